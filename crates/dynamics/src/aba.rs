@@ -1,0 +1,120 @@
+//! Articulated-body algorithm: forward dynamics q̈ = FD(q, v, τ, fext) in O(n).
+//!
+//! Written in the world frame, like Pinocchio 3's ABA: the articulated inertias of children
+//! add into their parent without a coordinate change, so the backward pass is a sequence
+//! of symmetric rank-one updates.
+
+use nalgebra::{DVector, Matrix6, Vector3, Vector6};
+
+use crate::data::Data;
+use crate::kinematics::body_placements_and_inertias;
+use crate::model::{Model, NO_PARENT};
+use crate::spatial::{Inertia, Motion, Wrench};
+
+#[inline(always)]
+fn to6_motion(m: &Motion) -> Vector6<f64> {
+    Vector6::new(m.lin.x, m.lin.y, m.lin.z, m.ang.x, m.ang.y, m.ang.z)
+}
+
+#[inline(always)]
+fn to6_wrench(f: &Wrench) -> Vector6<f64> {
+    Vector6::new(f.force.x, f.force.y, f.force.z, f.torque.x, f.torque.y, f.torque.z)
+}
+
+/// The 6×6 matrix of a rigid-body inertia acting on (lin, ang) twists.
+#[inline(always)]
+fn to6_inertia(i: &Inertia) -> Matrix6<f64> {
+    let m = i.mass;
+    let h = &i.h;
+    let io = &i.i_o;
+    Matrix6::new(
+        m, 0.0, 0.0, 0.0, h.z, -h.y, //
+        0.0, m, 0.0, -h.z, 0.0, h.x, //
+        0.0, 0.0, m, h.y, -h.x, 0.0, //
+        0.0, -h.z, h.y, io[(0, 0)], io[(0, 1)], io[(0, 2)], //
+        h.z, 0.0, -h.x, io[(1, 0)], io[(1, 1)], io[(1, 2)], //
+        -h.y, h.x, 0.0, io[(2, 0)], io[(2, 1)], io[(2, 2)],
+    )
+}
+
+/// Joint accelerations for torques `tau` and optional external body wrenches (world frame,
+/// about the world origin, one per body). The result is also left in `data.ddq`.
+pub fn forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Wrench]>,
+) -> &'d DVector<f64> {
+    let n = model.dof();
+    assert_eq!(v.len(), n, "v has {} entries, the model has {n} joints", v.len());
+    assert_eq!(tau.len(), n, "tau has {} entries, the model has {n} joints", tau.len());
+    if let Some(f) = fext {
+        assert_eq!(f.len(), n, "fext has {} wrenches, the model has {n} bodies", f.len());
+    }
+    body_placements_and_inertias(model, data, q);
+
+    // Pass 1: twists, velocity-product accelerations and bias forces.
+    for i in 0..n {
+        let s = data.joint_motion[i];
+        let p = model.parents[i];
+        let vp = if p == NO_PARENT {
+            Motion::ZERO
+        } else {
+            data.velocity[p]
+        };
+        let sv = s.scale(v[i]);
+        let vi = vp + sv;
+        data.velocity[i] = vi;
+        data.bias_acc[i] = vi.cross(&sv);
+        let inertia = &data.world_inertia[i];
+        let mut pa = vi.cross_force(&inertia.mul(&vi));
+        if let Some(fext) = fext {
+            pa = pa - fext[i];
+        }
+        data.art_inertia[i] = to6_inertia(inertia);
+        data.art_bias[i] = to6_wrench(&pa);
+    }
+
+    // Pass 2: articulated inertias and bias forces, leaves to root.
+    for i in (0..n).rev() {
+        let s = to6_motion(&data.joint_motion[i]);
+        let ia = data.art_inertia[i];
+        let u = ia * s;
+        let d_inv = 1.0 / s.dot(&u);
+        let u_tau = tau[i] - s.dot(&data.art_bias[i]);
+        data.u_force[i] = u;
+        data.d_inv[i] = d_inv;
+        data.u_tau[i] = u_tau;
+        let p = model.parents[i];
+        if p != NO_PARENT {
+            let ia_reduced = ia - (u * d_inv) * u.transpose();
+            let c = to6_motion(&data.bias_acc[i]);
+            let pa = data.art_bias[i] + ia_reduced * c + u * (u_tau * d_inv);
+            data.art_inertia[p] += ia_reduced;
+            data.art_bias[p] += pa;
+        }
+    }
+
+    // Pass 3: accelerations, root to leaves. Gravity is an upward base acceleration.
+    let g = model.gravity();
+    let base = Vector6::new(-g.x, -g.y, -g.z, 0.0, 0.0, 0.0);
+    for i in 0..n {
+        let p = model.parents[i];
+        let ap = if p == NO_PARENT {
+            base
+        } else {
+            to6_motion(&data.acceleration[p])
+        };
+        let a = ap + to6_motion(&data.bias_acc[i]);
+        let qdd = (data.u_tau[i] - data.u_force[i].dot(&a)) * data.d_inv[i];
+        data.ddq[i] = qdd;
+        let s = &data.joint_motion[i];
+        data.acceleration[i] = Motion::new(
+            Vector3::new(a[0], a[1], a[2]) + s.lin * qdd,
+            Vector3::new(a[3], a[4], a[5]) + s.ang * qdd,
+        );
+    }
+    &data.ddq
+}

@@ -1,0 +1,69 @@
+//! Composite-rigid-body algorithm: the joint-space mass matrix M(q).
+//!
+//! In the world frame the composite inertia of a subtree is the plain sum of its bodies'
+//! inertias, and M[j, i] = Sⱼ · (Icᵢ Sᵢ) for every ancestor j of i: no coordinate changes.
+
+use nalgebra::DMatrix;
+
+use crate::data::Data;
+use crate::kinematics::body_placements_and_inertias;
+use crate::model::{Model, NO_PARENT};
+
+/// The symmetric positive-definite mass matrix M(q) (both triangles filled).
+pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
+    body_placements_and_inertias(model, data, q);
+    composite_mass_matrix(model, data);
+    &data.mass_matrix
+}
+
+pub(crate) fn composite_mass_matrix(model: &Model, data: &mut Data) {
+    let n = model.dof();
+    data.composite.copy_from_slice(&data.world_inertia);
+    for i in (0..n).rev() {
+        let ic = data.composite[i];
+        let f = ic.mul(&data.joint_motion[i]);
+        let mut j = i;
+        while j != NO_PARENT {
+            let mji = data.joint_motion[j].dot(&f);
+            data.mass_matrix[(j, i)] = mji;
+            data.mass_matrix[(i, j)] = mji;
+            j = model.parents[j];
+        }
+        // Entries between i and joints that are not its ancestors stay zero (branches).
+        let p = model.parents[i];
+        if p != NO_PARENT {
+            data.composite[p] += ic;
+        }
+    }
+    // In a chain every pair is related; otherwise clear the pairs on different branches.
+    let chain = (1..n).all(|i| model.parents[i] == i - 1);
+    if !chain {
+        zero_unrelated(model, &mut data.mass_matrix);
+    }
+}
+
+/// Zeroes M[i, j] when neither of i, j is an ancestor of the other. For a chain there is none.
+fn zero_unrelated(model: &Model, m: &mut DMatrix<f64>) {
+    let n = model.dof();
+    for i in 0..n {
+        for j in 0..i {
+            if !is_ancestor(model, j, i) {
+                m[(i, j)] = 0.0;
+                m[(j, i)] = 0.0;
+            }
+        }
+    }
+}
+
+/// Whether body `a` is body `b` or one of its ancestors.
+#[inline]
+pub(crate) fn is_ancestor(model: &Model, a: usize, b: usize) -> bool {
+    let mut j = b;
+    while j != NO_PARENT && j >= a {
+        if j == a {
+            return true;
+        }
+        j = model.parents[j];
+    }
+    false
+}

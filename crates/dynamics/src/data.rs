@@ -1,0 +1,69 @@
+//! The preallocated workspace every algorithm writes into (Pinocchio's `Data`, MuJoCo's
+//! `mjData`). Build one per model with [`Data::new`]; after that no algorithm allocates.
+
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+
+use crate::model::Model;
+use crate::spatial::{Inertia, Motion, Pose, Wrench};
+
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// World <- body pose of each moving body (after any algorithm).
+    pub body_pose: Vec<Pose>,
+    /// World <- frame pose of each frame (after `forward_kinematics`).
+    pub frame_pose: Vec<Pose>,
+    /// Joint motion subspace (unit joint twist) of each body, world frame, world origin.
+    pub joint_motion: Vec<Motion>,
+    /// Body inertia in the world frame about the world origin.
+    pub world_inertia: Vec<Inertia>,
+    /// Body twist and spatial acceleration (world frame, world origin).
+    pub velocity: Vec<Motion>,
+    pub acceleration: Vec<Motion>,
+    /// Net body wrench from RNEA's forward pass, then subtree wrench after the backward pass.
+    pub force: Vec<Wrench>,
+
+    pub tau: DVector<f64>,
+    pub gravity: DVector<f64>,
+    pub velocity_product: DVector<f64>,
+    pub ddq: DVector<f64>,
+    pub mass_matrix: DMatrix<f64>,
+    pub coriolis_matrix: DMatrix<f64>,
+
+    // ABA scratch.
+    pub(crate) art_inertia: Vec<Matrix6<f64>>,
+    pub(crate) art_bias: Vec<Vector6<f64>>,
+    pub(crate) u_force: Vec<Vector6<f64>>,
+    pub(crate) d_inv: Vec<f64>,
+    pub(crate) u_tau: Vec<f64>,
+    pub(crate) bias_acc: Vec<Motion>,
+    // Composite inertias for CRBA.
+    pub(crate) composite: Vec<Inertia>,
+}
+
+impl Data {
+    pub fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Data {
+            body_pose: vec![Pose::IDENTITY; n],
+            frame_pose: vec![Pose::IDENTITY; model.frames().len()],
+            joint_motion: vec![Motion::ZERO; n],
+            world_inertia: vec![Inertia::ZERO; n],
+            velocity: vec![Motion::ZERO; n],
+            acceleration: vec![Motion::ZERO; n],
+            force: vec![Wrench::ZERO; n],
+            tau: DVector::zeros(n),
+            gravity: DVector::zeros(n),
+            velocity_product: DVector::zeros(n),
+            ddq: DVector::zeros(n),
+            mass_matrix: DMatrix::zeros(n, n),
+            coriolis_matrix: DMatrix::zeros(n, n),
+            art_inertia: vec![Matrix6::zeros(); n],
+            art_bias: vec![Vector6::zeros(); n],
+            u_force: vec![Vector6::zeros(); n],
+            d_inv: vec![0.0; n],
+            u_tau: vec![0.0; n],
+            bias_acc: vec![Motion::ZERO; n],
+            composite: vec![Inertia::ZERO; n],
+        }
+    }
+}

@@ -1,0 +1,38 @@
+//! Frame Jacobians: world-aligned, at a point fixed on a body.
+
+use nalgebra::{Matrix6xX, Vector3};
+
+use crate::data::Data;
+use crate::kinematics::body_placements;
+use crate::model::{FrameId, Model, NO_PARENT};
+
+/// Jacobian of the point `point` (given in frame `frame`'s coordinates) of the body the frame
+/// rides on: rows 0..3 are the point's linear velocity, rows 3..6 the body's angular velocity,
+/// both in world coordinates, so `[ṗ; ω] = J q̇`. Also leaves body poses in `data`.
+pub fn frame_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    point: &Vector3<f64>,
+    jac: &mut Matrix6xX<f64>,
+) {
+    body_placements(model, data, q);
+    jac.fill(0.0);
+    let f = &model.frames()[frame];
+    let Some(body) = f.body else { return };
+    let x = data.body_pose[body].transform_point(&f.placement.transform_point(point));
+    let mut j = body;
+    while j != NO_PARENT {
+        let s = &data.joint_motion[j];
+        let v = s.point_velocity(&x);
+        let mut col = jac.column_mut(j);
+        col[0] = v.x;
+        col[1] = v.y;
+        col[2] = v.z;
+        col[3] = s.ang.x;
+        col[4] = s.ang.y;
+        col[5] = s.ang.z;
+        j = model.parents[j];
+    }
+}

@@ -1,0 +1,82 @@
+//! Forward kinematics: body and frame poses, world-frame joint twists and inertias.
+
+use crate::data::Data;
+use crate::model::{FrameId, Model, NO_PARENT};
+use crate::spatial::{axis_angle, Motion, Pose};
+
+/// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
+/// algorithm starts here.
+#[inline]
+pub(crate) fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
+    let n = model.dof();
+    assert_eq!(q.len(), n, "q has {} entries, the model has {n} joints", q.len());
+    for i in 0..n {
+        let axis = &model.axes[i];
+        let placement = &model.placements[i];
+        // Joint frame in the parent body at q, then its world pose.
+        let local = if model.revolute[i] {
+            Pose::new(placement.rotation * axis_angle(axis, q[i]), placement.translation)
+        } else {
+            Pose::new(
+                placement.rotation,
+                placement.translation + placement.rotation * (axis * q[i]),
+            )
+        };
+        let parent = model.parents[i];
+        let pose = if parent == NO_PARENT {
+            local
+        } else {
+            data.body_pose[parent].compose(&local)
+        };
+        let world_axis = pose.rotation * axis;
+        data.joint_motion[i] = if model.revolute[i] {
+            // A rotation about an axis through the body origin p: the point at the world
+            // origin moves with p × ω.
+            Motion::new(pose.translation.cross(&world_axis), world_axis)
+        } else {
+            Motion::new(world_axis, nalgebra::Vector3::zeros())
+        };
+        data.body_pose[i] = pose;
+    }
+}
+
+/// Body placements plus world-frame body inertias.
+#[inline]
+pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[f64]) {
+    body_placements(model, data, q);
+    for i in 0..model.dof() {
+        data.world_inertia[i] = model.inertias[i].transform(&data.body_pose[i]);
+    }
+}
+
+/// Poses of all bodies and frames for configuration `q`, in `data.body_pose` and
+/// `data.frame_pose`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    body_placements(model, data, q);
+    update_frames(model, data);
+}
+
+/// Frame poses from the body poses already in `data`.
+pub fn update_frames(model: &Model, data: &mut Data) {
+    for (f, frame) in model.frames().iter().enumerate() {
+        data.frame_pose[f] = match frame.body {
+            Some(b) => data.body_pose[b].compose(&frame.placement),
+            None => frame.placement,
+        };
+    }
+}
+
+/// World <- frame pose, valid after [`forward_kinematics`].
+pub fn frame_transform(_model: &Model, data: &Data, frame: FrameId) -> Pose {
+    data.frame_pose[frame]
+}
+
+/// World pose of one frame for configuration `q` (updates the body poses only).
+pub fn frame_pose_at(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Pose {
+    body_placements(model, data, q);
+    let f = &model.frames()[frame];
+    match f.body {
+        Some(b) => data.body_pose[b].compose(&f.placement),
+        None => f.placement,
+    }
+}

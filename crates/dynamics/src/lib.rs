@@ -1,0 +1,69 @@
+//! Rigid-body dynamics for fixed-base robot manipulators.
+//!
+//! An immutable [`Model`] built once from a URDF, a preallocated [`Data`] workspace, and one
+//! function per algorithm: [`forward_kinematics`], [`frame_jacobian`], [`inverse_dynamics`]
+//! (RNEA), [`mass_matrix`] (CRBA), [`gravity_torque`], [`velocity_product`],
+//! [`coriolis_matrix`], [`forward_dynamics`] (ABA), and the energies. After `Data::new` no
+//! algorithm allocates.
+//!
+//! Conventions: SI units; spatial vectors (linear, angular) in the world frame about the
+//! world origin; joint order is the URDF's depth-first order.
+
+mod aba;
+mod coriolis;
+mod crba;
+mod data;
+mod energy;
+mod error;
+mod jacobian;
+mod kinematics;
+mod model;
+mod rnea;
+pub mod spatial;
+mod urdf;
+
+pub use aba::forward_dynamics;
+pub use coriolis::coriolis_matrix;
+pub use crba::mass_matrix;
+pub use data::Data;
+pub use energy::{kinetic_energy, potential_energy};
+pub use error::{ErrorKind, ModelError};
+pub use jacobian::frame_jacobian;
+pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
+pub use model::{
+    Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, NO_PARENT,
+};
+pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
+pub use spatial::{Inertia, Motion, Pose, Wrench};
+
+/// Up to three names closest to `name` (edit distance), for "did you mean" hints.
+pub fn nearest_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let mut scored: Vec<(usize, &str)> = candidates.map(|c| (edit_distance(name, c), c)).collect();
+    scored.sort();
+    let limit = (name.chars().count() / 2).max(2);
+    scored
+        .into_iter()
+        .filter(|(d, _)| *d <= limit)
+        .take(3)
+        .map(|(_, c)| format!("\"{c}\""))
+        .collect()
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = if ca == cb {
+                prev
+            } else {
+                1 + prev.min(row[j]).min(row[j + 1])
+            };
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}

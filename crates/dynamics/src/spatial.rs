@@ -1,0 +1,386 @@
+//! Spatial algebra in Featherstone's notation, with vectors ordered (linear, angular) as in
+//! Pinocchio. Everything here is small, `Copy` and allocation-free.
+//!
+//! Unless a doc says otherwise, spatial vectors are expressed in the world frame and taken
+//! about the world origin: a motion `(lin, ang)` means the body's angular velocity `ang` and
+//! the velocity `lin` of the body point that currently sits at the world origin.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A rigid transform. Maps child coordinates to parent coordinates:
+/// `x_parent = rotation * x_child + translation`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub rotation: Matrix3<f64>,
+    pub translation: Vector3<f64>,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl Pose {
+    pub const IDENTITY: Pose = Pose {
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        translation: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
+        Self {
+            rotation,
+            translation,
+        }
+    }
+
+    /// URDF convention: `rpy` are fixed-axis roll, pitch, yaw, i.e. `R = Rz(y) Ry(p) Rx(r)`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        Self::new(rpy_to_matrix(rpy), Vector3::from(xyz))
+    }
+
+    /// `self * other`: first `other` (grandchild -> child), then `self` (child -> parent).
+    #[inline(always)]
+    pub fn compose(&self, other: &Pose) -> Pose {
+        Pose {
+            rotation: self.rotation * other.rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+
+    #[inline(always)]
+    pub fn inverse(&self) -> Pose {
+        let rt = self.rotation.transpose();
+        Pose {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
+    }
+
+    #[inline(always)]
+    pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * p + self.translation
+    }
+}
+
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    Matrix3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    )
+}
+
+/// Rotation by `angle` (rad) about the unit vector `axis` (Rodrigues).
+#[inline(always)]
+pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+/// Skew-symmetric matrix: `skew(a) * b = a × b`.
+#[inline(always)]
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// A spatial motion vector (twist or spatial acceleration).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    pub lin: Vector3<f64>,
+    pub ang: Vector3<f64>,
+}
+
+impl Motion {
+    pub const ZERO: Motion = Motion {
+        lin: Vector3::new(0.0, 0.0, 0.0),
+        ang: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    #[inline(always)]
+    pub fn new(lin: Vector3<f64>, ang: Vector3<f64>) -> Self {
+        Self { lin, ang }
+    }
+
+    /// Motion cross product `self × m` (derivative of `m` moving with velocity `self`).
+    #[inline(always)]
+    pub fn cross(&self, m: &Motion) -> Motion {
+        Motion {
+            lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
+            ang: self.ang.cross(&m.ang),
+        }
+    }
+
+    /// Force cross product `self ×* f`.
+    #[inline(always)]
+    pub fn cross_force(&self, f: &Wrench) -> Wrench {
+        Wrench {
+            force: self.ang.cross(&f.force),
+            torque: self.ang.cross(&f.torque) + self.lin.cross(&f.force),
+        }
+    }
+
+    /// Power pairing `self · f`.
+    #[inline(always)]
+    pub fn dot(&self, f: &Wrench) -> f64 {
+        self.lin.dot(&f.force) + self.ang.dot(&f.torque)
+    }
+
+    /// Velocity of the body point `p` (world coordinates) for this world-origin twist.
+    #[inline(always)]
+    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.lin + self.ang.cross(p)
+    }
+
+    #[inline(always)]
+    pub fn scale(&self, s: f64) -> Motion {
+        Motion {
+            lin: self.lin * s,
+            ang: self.ang * s,
+        }
+    }
+}
+
+impl std::ops::Add for Motion {
+    type Output = Motion;
+    #[inline(always)]
+    fn add(self, o: Motion) -> Motion {
+        Motion {
+            lin: self.lin + o.lin,
+            ang: self.ang + o.ang,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Motion {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Motion) {
+        self.lin += o.lin;
+        self.ang += o.ang;
+    }
+}
+
+/// A spatial force: `force` (N) and `torque` (N·m) about the reference point (by default the
+/// world origin).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    pub force: Vector3<f64>,
+    pub torque: Vector3<f64>,
+}
+
+impl Wrench {
+    pub const ZERO: Wrench = Wrench {
+        force: Vector3::new(0.0, 0.0, 0.0),
+        torque: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    pub fn new(force: Vector3<f64>, torque: Vector3<f64>) -> Self {
+        Self { force, torque }
+    }
+
+    /// A pure force `force` (world frame, N) applied at the world point `point` (m), as a
+    /// wrench about the world origin.
+    #[inline(always)]
+    pub fn at_point(force: Vector3<f64>, point: Vector3<f64>) -> Self {
+        Self {
+            force,
+            torque: point.cross(&force),
+        }
+    }
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    #[inline(always)]
+    fn add(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force + o.force,
+            torque: self.torque + o.torque,
+        }
+    }
+}
+
+impl std::ops::Sub for Wrench {
+    type Output = Wrench;
+    #[inline(always)]
+    fn sub(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force - o.force,
+            torque: self.torque - o.torque,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Wrench {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Wrench) {
+        self.force += o.force;
+        self.torque += o.torque;
+    }
+}
+
+/// Rigid-body inertia in the compact form used by RNEA and CRBA: mass `m`, first moment
+/// `h = m c` (c the centre of mass) and the rotational inertia `i_o` about the reference
+/// point (not about the centre of mass). With this form `I * (v, w) = (m v - h × w,
+/// i_o w + h × v)`, and adding two inertias at the same reference point is a plain sum.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inertia {
+    pub mass: f64,
+    pub h: Vector3<f64>,
+    pub i_o: Matrix3<f64>,
+}
+
+impl Inertia {
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        h: Vector3::new(0.0, 0.0, 0.0),
+        i_o: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// From mass (kg), centre of mass `com` (m) and rotational inertia about the centre of
+    /// mass `i_com` (kg·m²), all in the same frame.
+    pub fn from_com(mass: f64, com: Vector3<f64>, i_com: Matrix3<f64>) -> Self {
+        let h = com * mass;
+        let sc = skew(&com);
+        Self {
+            mass,
+            h,
+            i_o: i_com - sc * sc * mass,
+        }
+    }
+
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.h / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// Rotational inertia about the centre of mass.
+    pub fn i_com(&self) -> Matrix3<f64> {
+        let c = self.com();
+        let sc = skew(&c);
+        self.i_o + sc * sc * self.mass
+    }
+
+    #[inline(always)]
+    pub fn mul(&self, m: &Motion) -> Wrench {
+        Wrench {
+            force: m.lin * self.mass - self.h.cross(&m.ang),
+            torque: self.i_o * m.ang + self.h.cross(&m.lin),
+        }
+    }
+
+    /// Expresses an inertia given in a child frame in the parent frame of `pose`.
+    #[inline(always)]
+    pub fn transform(&self, pose: &Pose) -> Inertia {
+        let r = &pose.rotation;
+        let p = &pose.translation;
+        let h_rot = r * self.h;
+        let i_rot = r * self.i_o * r.transpose();
+        // Parallel-axis shift of the reference point by p:
+        // i_p = i_rot - [h][p] - [p][h] - m [p][p], h_p = h_rot + m p.
+        let sp = skew(p);
+        let sh = skew(&h_rot);
+        let i_o = i_rot - sh * sp - sp * sh - sp * sp * self.mass;
+        Inertia {
+            mass: self.mass,
+            h: h_rot + p * self.mass,
+            i_o,
+        }
+    }
+
+    /// Kinetic energy `½ vᵀ I v` for a twist about the same reference point.
+    #[inline(always)]
+    pub fn kinetic_energy(&self, v: &Motion) -> f64 {
+        0.5 * v.dot(&self.mul(v))
+    }
+}
+
+impl std::ops::Add for Inertia {
+    type Output = Inertia;
+    #[inline(always)]
+    fn add(self, o: Inertia) -> Inertia {
+        Inertia {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i_o: self.i_o + o.i_o,
+        }
+    }
+}
+
+impl std::ops::AddAssign for Inertia {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Inertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i_o += o.i_o;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rpy_matches_composed_axis_rotations() {
+        let rpy = [0.3, -0.7, 1.9];
+        let ex = Vector3::x();
+        let ey = Vector3::y();
+        let ez = Vector3::z();
+        let expected = axis_angle(&ez, rpy[2]) * axis_angle(&ey, rpy[1]) * axis_angle(&ex, rpy[0]);
+        assert!((rpy_to_matrix(rpy) - expected).norm() < 1e-14);
+    }
+
+    #[test]
+    fn inertia_transform_keeps_mass_and_moves_com() {
+        let i = Inertia::from_com(
+            2.0,
+            Vector3::new(0.1, 0.2, 0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.4, 0.03, 0.02, 0.03, 0.5),
+        );
+        let pose = Pose::new(
+            axis_angle(&Vector3::new(1.0, 2.0, 3.0).normalize(), 0.8),
+            Vector3::new(-0.5, 0.4, 1.0),
+        );
+        let t = i.transform(&pose);
+        assert_eq!(t.mass, 2.0);
+        assert!((t.com() - pose.transform_point(&i.com())).norm() < 1e-14);
+        let expected = pose.rotation * i.i_com() * pose.rotation.transpose();
+        assert!((t.i_com() - expected).norm() < 1e-13);
+    }
+
+    #[test]
+    fn force_cross_is_dual_of_motion_cross() {
+        // (v × m) · f = -m · (v ×* f)
+        let v = Motion::new(Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.3, 0.1, -0.7));
+        let m = Motion::new(Vector3::new(-0.4, 0.9, 1.5), Vector3::new(2.0, -1.0, 0.2));
+        let f = Wrench::new(Vector3::new(0.6, 0.2, -1.1), Vector3::new(-0.3, 0.8, 0.4));
+        let lhs = v.cross(&m).dot(&f);
+        let rhs = -m.dot(&v.cross_force(&f));
+        assert!((lhs - rhs).abs() < 1e-13);
+    }
+}

@@ -1,0 +1,36 @@
+//! `safetrack`: the command-line face of the project. Each subcommand lives in `cmd/`.
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "safetrack", version, about = "Safe trajectory tracking for robot manipulators")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate rigid-body dynamics for JSON-lines states read on stdin.
+    Dynamics(cmd::dynamics::Args),
+    /// Time the dynamics algorithms (nanoseconds per call, best of 20 passes).
+    Bench(cmd::bench::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Dynamics(args)) => cmd::dynamics::run(args),
+        Some(Command::Bench(args)) => cmd::bench::run(args),
+        None => Ok(0),
+    };
+    match result {
+        Ok(code) => std::process::exit(code),
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            std::process::exit(2);
+        }
+    }
+}
