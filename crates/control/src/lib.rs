@@ -4,9 +4,13 @@
 //! Everything here is allocation-free once constructed: each type owns the buffers
 //! (and, for model-based parts, its own [`dynamics::Model`] and [`dynamics::Data`]) it needs.
 
+pub mod computed_torque;
+pub mod observer;
 pub mod scaling;
 pub mod trajectory;
 
+pub use computed_torque::ComputedTorque;
+pub use observer::{seed_estimate, MomentumObserver};
 pub use scaling::{ScalingLaw, TimeStamp, TrajectoryScaling};
 pub use trajectory::{Desired, Quintic, ReferenceMode};
 
