@@ -1,4 +1,5 @@
-//! `safetrack gui`: the interactive simulator.
+//! `safetrack gui`: the interactive simulator (being written; the window lands with the
+//! scenario loop in `sim`).
 
 pub mod camera;
 pub mod mesh;

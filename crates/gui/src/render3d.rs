@@ -180,7 +180,13 @@ impl Renderer3d {
                 self.draw(gl, item, scene, frame, item.color[3]);
             }
             gl.enable(glow::BLEND);
-            gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
+            // Colour blends; the framebuffer's alpha stays opaque (screenshots, compositors).
+            gl.blend_func_separate(
+                glow::SRC_ALPHA,
+                glow::ONE_MINUS_SRC_ALPHA,
+                glow::ZERO,
+                glow::ONE,
+            );
             gl.depth_mask(false);
             gl.uniform_1_f32(self.program.u_lit.as_ref(), 1.0);
             for item in &scene.translucent {

@@ -22,7 +22,7 @@ pub const ARROW_COLOR: [f32; 4] = [1.0, 0.92, 0.10, 1.0];
 pub const GRID_COLOR: [f32; 4] = [0.42, 0.45, 0.50, 1.0];
 pub const BACKGROUND: [f32; 4] = [0.20, 0.22, 0.26, 1.0];
 
-/// Side of the drawn square of the (infinite) plane, and the slab's thickness (m).
+/// Width of the drawn part of the (infinite) plane, and the slab's thickness (m).
 pub const PLANE_PATCH: f32 = 1.0;
 pub const PLANE_THICKNESS: f32 = 0.02;
 /// Contact-force arrow length per newton (m/N), and its bounds.
@@ -131,6 +131,31 @@ impl RobotScene {
     }
 }
 
+impl RobotScene {
+    /// Lowest world z of the robot's shapes at the given frame poses (their bounding boxes'
+    /// corners), for placing the floor grid under the robot.
+    pub fn lowest_point(&self, frame_poses: &[Pose]) -> Option<f64> {
+        let mut lowest: Option<f32> = None;
+        for v in &self.visuals {
+            let (Some(pose), Some((lo, hi))) = (frame_poses.get(v.frame), v.mesh.bounds()) else {
+                continue;
+            };
+            let m = pose_matrix(pose) * v.origin;
+            for corner in 0..8 {
+                let p = nalgebra::Vector4::new(
+                    if corner & 1 == 0 { lo[0] } else { hi[0] },
+                    if corner & 2 == 0 { lo[1] } else { hi[1] },
+                    if corner & 4 == 0 { lo[2] } else { hi[2] },
+                    1.0,
+                );
+                let z = (m * p).z;
+                lowest = Some(lowest.map_or(z, |l| l.min(z)));
+            }
+        }
+        lowest.map(f64::from)
+    }
+}
+
 /// Homogeneous matrix of a pose (child to parent).
 pub fn pose_matrix(pose: &Pose) -> Matrix4<f32> {
     let mut m = Matrix4::identity();
@@ -178,6 +203,8 @@ pub struct WorldView {
     pub contact_point: Vector3<f64>,
     /// Contact force on the robot (N, world).
     pub force: Vector3<f64>,
+    /// Height of the floor grid (m): under the robot's lowest point, at most 0.
+    pub floor_z: f64,
 }
 
 /// Meshes that do not depend on the model, made once.
@@ -193,7 +220,7 @@ impl Default for FixedMeshes {
     fn default() -> Self {
         Self {
             grid: Arc::new(mesh::grid(2.0, 0.1)),
-            slab: Arc::new(mesh::cuboid([PLANE_PATCH, PLANE_PATCH, PLANE_THICKNESS])),
+            slab: Arc::new(mesh::cuboid([1.0, 1.0, 1.0])),
             unit_sphere: Arc::new(mesh::sphere(1.0, 16, 24)),
             // Unit-length shaft from z = 0 to z = 1, scaled along z per frame.
             shaft: Arc::new({
@@ -214,6 +241,45 @@ pub fn plane_patch_centre(world: &WorldView) -> Vector3<f64> {
     world.plane_anchor - n * n.dot(&(world.plane_anchor - world.plane_point))
 }
 
+/// The drawn part of the (infinite) plane: a rectangle `centre ± u ± v` (u, v are half
+/// extents, u × v along the normal). A wall (a near-horizontal normal) stands on the floor
+/// and reaches half a metre above the anchor; any other plane is a square around it.
+#[derive(Clone, Copy, Debug)]
+pub struct PlanePatch {
+    pub centre: Vector3<f32>,
+    pub u: Vector3<f32>,
+    pub v: Vector3<f32>,
+    pub normal: Vector3<f32>,
+}
+
+pub fn plane_patch(world: &WorldView) -> Option<PlanePatch> {
+    let n: Vector3<f32> = world.plane_normal.cast::<f32>().try_normalize(1e-6)?;
+    let p0: Vector3<f32> = plane_patch_centre(world).cast();
+    let half = PLANE_PATCH / 2.0;
+    if n.z.abs() < 0.3 {
+        let across = Vector3::z().cross(&n).normalize();
+        let up = n.cross(&across);
+        let top = 0.5f32;
+        // Distance along `up` from the anchor down to the floor.
+        let down = ((world.floor_z as f32 - p0.z) / up.z).min(-0.1);
+        let centre = p0 + up * (0.5 * (top + down));
+        Some(PlanePatch {
+            centre,
+            u: across * (half + 0.1),
+            v: up * (0.5 * (top - down)),
+            normal: n,
+        })
+    } else {
+        let r = frame_with_z(n);
+        Some(PlanePatch {
+            centre: p0,
+            u: r.column(0) * half,
+            v: r.column(1) * half,
+            normal: n,
+        })
+    }
+}
+
 /// Builds the draw lists for one frame.
 pub fn build_frame(
     robot: Option<&RobotScene>,
@@ -230,7 +296,7 @@ pub fn build_frame(
     };
     frame.lines.push(DrawItem {
         mesh: fixed.grid.clone(),
-        model: Matrix4::identity(),
+        model: Matrix4::new_translation(&Vector3::new(0.0, 0.0, world.floor_z as f32)),
         color: GRID_COLOR,
     });
     if let Some(robot) = robot {
@@ -281,13 +347,13 @@ pub fn build_frame(
         });
     }
     // The planar object: a slab whose front face is the plane.
-    let n: Vector3<f32> = world.plane_normal.cast();
-    if n.norm() > 0.5 {
-        let centre: Vector3<f32> = plane_patch_centre(world).cast();
-        let rot = frame_with_z(n);
+    if let Some(patch) = plane_patch(world) {
+        let rot = Matrix3::from_columns(&[patch.u.normalize(), patch.v.normalize(), patch.normal]);
+        let scale = Vector3::new(2.0 * patch.u.norm(), 2.0 * patch.v.norm(), PLANE_THICKNESS);
         frame.translucent.push(DrawItem {
             mesh: fixed.slab.clone(),
-            model: placement(rot, centre - n.normalize() * (PLANE_THICKNESS / 2.0)),
+            model: placement(rot, patch.centre - patch.normal * (PLANE_THICKNESS / 2.0))
+                * Matrix4::new_nonuniform_scaling(&scale),
             color: PLANE_COLOR,
         });
     }
