@@ -229,10 +229,6 @@ pub struct Plant {
     pub coulomb_friction: Vec<f64>,
     /// Joint speed (rad/s) over which Coulomb friction is regularised (tanh).
     pub coulomb_velocity: f64,
-    /// A point mass (kg) carried by the contact frame, unknown to the controller.
-    pub payload_mass: f64,
-    /// Its position in the contact frame (m).
-    pub payload_offset: [f64; 3],
 }
 
 /// `[sensors]`: seeded Gaussian noise on the measured joint state.
@@ -332,8 +328,6 @@ impl Default for Plant {
             viscous_friction: Vec::new(),
             coulomb_friction: Vec::new(),
             coulomb_velocity: 1e-2,
-            payload_mass: 0.0,
-            payload_offset: [0.0; 3],
         }
     }
 }
@@ -684,8 +678,6 @@ impl Scenario {
             }
         }
         positive("plant.coulomb_velocity", p.coulomb_velocity, "rad/s")?;
-        non_negative("plant.payload_mass", p.payload_mass, "kg")?;
-        finite("plant.payload_offset", &p.payload_offset)?;
 
         let n = &self.sensors;
         non_negative("sensors.position_noise", n.position_noise, "rad")?;

@@ -1,0 +1,236 @@
+//! Sphere-on-the-hand against a plane (scenario.md §6): a linear spring-damper normal force
+//! with the damping ramped in over the first `ramp` metres of penetration, never pulling,
+//! and regularised Coulomb friction.
+
+use dynamics::{Data, FrameId, Model};
+use nalgebra::{Matrix6xX, Vector3};
+
+/// A plane through `point` with unit `normal` pointing towards the robot (world frame, m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane {
+    pub point: Vector3<f64>,
+    pub normal: Vector3<f64>,
+}
+
+/// Parameters of the contact law (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactParams {
+    /// Sphere radius r (m).
+    pub radius: f64,
+    /// Spring constant k (N/m).
+    pub stiffness: f64,
+    /// Damping c_d (N·s/m).
+    pub damping: f64,
+    /// Penetration over which the damping ramps in (m).
+    pub ramp: f64,
+    /// Coulomb coefficient μ.
+    pub friction: f64,
+    /// Slip velocity v_slip (m/s).
+    pub slip_velocity: f64,
+}
+
+/// The contact at one state: all vectors world frame, SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactState {
+    /// Penetration δ > 0.
+    pub in_contact: bool,
+    /// δ = r - n·(c - p) (m); negative when apart.
+    pub penetration: f64,
+    /// Sphere centre c (m).
+    pub centre: Vector3<f64>,
+    /// Contact point pc = c - r n (m), the sphere point nearest the plane (also when apart).
+    pub point: Vector3<f64>,
+    /// Velocity of the hand's body point at pc (m/s); zero when apart.
+    pub point_velocity: Vector3<f64>,
+    /// Normal force fn ≥ 0 (N).
+    pub normal_force: f64,
+    /// F = fn n + ft (N), applied to the hand at pc.
+    pub force: Vector3<f64>,
+}
+
+impl ContactState {
+    pub const NONE: ContactState = ContactState {
+        in_contact: false,
+        penetration: f64::NEG_INFINITY,
+        centre: Vector3::new(0.0, 0.0, 0.0),
+        point: Vector3::new(0.0, 0.0, 0.0),
+        point_velocity: Vector3::new(0.0, 0.0, 0.0),
+        normal_force: 0.0,
+        force: Vector3::new(0.0, 0.0, 0.0),
+    };
+}
+
+impl ContactParams {
+    /// The contact force law for penetration `delta` (m) and contact-point velocity `vc`
+    /// (m/s): returns (fn, F).
+    pub fn force(&self, delta: f64, n: &Vector3<f64>, vc: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        if delta <= 0.0 {
+            return (0.0, Vector3::zeros());
+        }
+        let vn = n.dot(vc);
+        let ramp = (delta / self.ramp).min(1.0);
+        let f_n = (self.stiffness * delta + ramp * self.damping * (-vn)).max(0.0);
+        let vt = vc - n * vn;
+        let ft = vt * (-self.friction * f_n / vt.norm().max(self.slip_velocity));
+        (f_n, n * f_n + ft)
+    }
+}
+
+/// The sphere fixed to a frame of the robot.
+#[derive(Clone, Debug)]
+pub struct SpherePlaneContact {
+    pub params: ContactParams,
+    frame: FrameId,
+    /// Sphere centre in the frame (m).
+    offset: Vector3<f64>,
+    /// Jacobian scratch, 6 × dof.
+    jac: Matrix6xX<f64>,
+}
+
+impl SpherePlaneContact {
+    /// A sphere centred at `offset` (m, in frame `frame`).
+    pub fn new(model: &Model, frame: FrameId, offset: Vector3<f64>, params: ContactParams) -> Self {
+        Self {
+            params,
+            frame,
+            offset,
+            jac: Matrix6xX::zeros(model.dof()),
+        }
+    }
+
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
+    /// Evaluates the contact at state (`q` rad, `v` rad/s) against `plane`; when in contact,
+    /// also adds the generalized force `J(pc)ᵀ F` (N·m) into `tau_ext`. Allocation-free.
+    pub fn evaluate(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        plane: &Plane,
+        tau_ext: &mut [f64],
+    ) -> ContactState {
+        let pose = dynamics::frame_pose_at(model, data, q, self.frame);
+        let n = plane.normal;
+        let r = self.params.radius;
+        let centre = pose.transform_point(&self.offset);
+        let point = centre - n * r;
+        let penetration = r - n.dot(&(centre - plane.point));
+        if penetration <= 0.0 || model.frame_body(self.frame).is_none() {
+            return ContactState {
+                in_contact: penetration > 0.0,
+                penetration,
+                centre,
+                point,
+                ..ContactState::NONE
+            };
+        }
+        // Velocity of the body point at pc, from the Jacobian at that point (frame coords).
+        let local = pose.inverse().transform_point(&point);
+        dynamics::frame_jacobian(model, data, q, self.frame, &local, &mut self.jac);
+        let mut vc = Vector3::zeros();
+        for (j, vj) in v.iter().enumerate() {
+            let col = self.jac.column(j);
+            vc += Vector3::new(col[0], col[1], col[2]) * *vj;
+        }
+        let (normal_force, force) = self.params.force(penetration, &n, &vc);
+        for (j, t) in tau_ext.iter_mut().enumerate() {
+            let col = self.jac.column(j);
+            *t += col[0] * force.x + col[1] * force.y + col[2] * force.z;
+        }
+        ContactState {
+            in_contact: true,
+            penetration,
+            centre,
+            point,
+            point_velocity: vc,
+            normal_force,
+            force,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> ContactParams {
+        ContactParams {
+            radius: 0.03,
+            stiffness: 1e5,
+            damping: 1e3,
+            ramp: 1e-3,
+            friction: 0.5,
+            slip_velocity: 1e-3,
+        }
+    }
+
+    #[test]
+    fn law_is_spring_plus_ramped_damper() {
+        let p = params();
+        let n = Vector3::new(-1.0, 0.0, 0.0);
+        assert_eq!(p.force(-1e-3, &n, &Vector3::new(1.0, 0.0, 0.0)).0, 0.0);
+        assert_eq!(p.force(0.0, &n, &Vector3::new(1.0, 0.0, 0.0)).0, 0.0);
+        // Half-way up the ramp, moving into the plane at 0.1 m/s.
+        let (f, v) = p.force(0.5e-3, &n, &Vector3::new(0.1, 0.0, 0.0));
+        assert!((f - (50.0 + 0.5 * 100.0)).abs() < 1e-9);
+        assert_eq!(v, n * f);
+        // Past the ramp, the full damper; pulling away fast never pulls.
+        let (f, _) = p.force(2e-3, &n, &Vector3::new(0.1, 0.0, 0.0));
+        assert!((f - 300.0).abs() < 1e-9);
+        let (f, _) = p.force(2e-3, &n, &Vector3::new(-1.0, 0.0, 0.0));
+        assert_eq!(f, 0.0);
+    }
+
+    #[test]
+    fn friction_opposes_sliding_and_is_regularised() {
+        let p = params();
+        let n = Vector3::new(-1.0, 0.0, 0.0);
+        let (f, v) = p.force(1e-3, &n, &Vector3::new(0.0, 0.2, 0.0));
+        assert!((f - 100.0).abs() < 1e-9);
+        assert!((v.y + 0.5 * 100.0).abs() < 1e-9);
+        // Below v_slip friction is proportional to the slip speed.
+        let (_, v) = p.force(1e-3, &n, &Vector3::new(0.0, 0.5e-3, 0.0));
+        assert!((v.y + 0.5 * 100.0 * 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn generalized_force_matches_jacobian_transpose() {
+        let mut model = dynamics::Model::load("builtin:sawyer").unwrap();
+        model.remove_body("head").unwrap();
+        let mut data = Data::new(&model);
+        let hand = model.frame_id("right_hand").unwrap();
+        let mut c = SpherePlaneContact::new(&model, hand, Vector3::zeros(), params());
+        let q = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
+        let v = [0.1, 0.2, -0.1, 0.3, 0.0, 0.1, 0.2];
+        let hand_pos = dynamics::frame_pose_at(&model, &mut data, &q, hand).translation;
+        let n = Vector3::new(-1.0, 0.0, 0.0);
+        let plane = Plane {
+            point: hand_pos + n * 0.029,
+            normal: n,
+        };
+        let mut tau = [0.0; 7];
+        let s = c.evaluate(&model, &mut data, &q, &v, &plane, &mut tau);
+        assert!(s.in_contact);
+        assert!((s.penetration - 1e-3).abs() < 1e-12);
+        // Compare with the Jacobian at pc and a finite-difference point velocity.
+        let local = dynamics::frame_pose_at(&model, &mut data, &q, hand)
+            .inverse()
+            .transform_point(&s.point);
+        let mut jac = Matrix6xX::zeros(7);
+        dynamics::frame_jacobian(&model, &mut data, &q, hand, &local, &mut jac);
+        let f6 = nalgebra::Vector6::new(s.force.x, s.force.y, s.force.z, 0.0, 0.0, 0.0);
+        let expect = jac.transpose() * f6;
+        for j in 0..7 {
+            assert!((tau[j] - expect[j]).abs() < 1e-9);
+        }
+        let h = 1e-7;
+        let qp: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + h * b).collect();
+        let moved = dynamics::frame_pose_at(&model, &mut data, &qp, hand).transform_point(&local);
+        let fd = (moved - s.point) / h;
+        assert!((fd - s.point_velocity).norm() < 1e-5);
+    }
+}

@@ -1,0 +1,117 @@
+//! Fixed-step integrators for the joint state (q, v) of a fixed-base arm (every joint
+//! coordinate is a plain real, so q ∈ Rⁿ and no manifold update is needed).
+
+/// Which scheme [`Stepper::step`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// Classic fourth-order Runge-Kutta: four acceleration evaluations per step.
+    Rk4,
+    /// Semi-implicit (symplectic) Euler: `v += h a(t, q, v)`, then `q += h v`.
+    SemiImplicitEuler,
+}
+
+/// An integrator with its stage buffers preallocated; [`Stepper::step`] allocates nothing.
+#[derive(Clone, Debug)]
+pub struct Stepper {
+    kind: Integrator,
+    q_stage: Vec<f64>,
+    v_stage: Vec<f64>,
+    /// Stage accelerations k1..k4 of v (rad/s²); the stage derivatives of q are the stage
+    /// velocities, kept in `vk`.
+    ak: [Vec<f64>; 4],
+    vk: [Vec<f64>; 4],
+}
+
+impl Stepper {
+    pub fn new(kind: Integrator, dof: usize) -> Self {
+        let z = || vec![0.0; dof];
+        Self {
+            kind,
+            q_stage: z(),
+            v_stage: z(),
+            ak: [z(), z(), z(), z()],
+            vk: [z(), z(), z(), z()],
+        }
+    }
+
+    pub fn kind(&self) -> Integrator {
+        self.kind
+    }
+
+    /// Advances `(q, v)` from time `t` by `h` seconds. `accel(t, q, v, a)` writes the joint
+    /// accelerations at that state into `a`; RK4 calls it at t, t + h/2 (twice) and t + h.
+    pub fn step<F>(&mut self, t: f64, h: f64, q: &mut [f64], v: &mut [f64], mut accel: F)
+    where
+        F: FnMut(f64, &[f64], &[f64], &mut [f64]),
+    {
+        let n = q.len();
+        match self.kind {
+            Integrator::SemiImplicitEuler => {
+                accel(t, q, v, &mut self.ak[0]);
+                for i in 0..n {
+                    v[i] += h * self.ak[0][i];
+                    q[i] += h * v[i];
+                }
+            }
+            Integrator::Rk4 => {
+                // Stage 1 at (q, v).
+                self.vk[0].copy_from_slice(v);
+                accel(t, q, v, &mut self.ak[0]);
+                // Stages 2 and 3 at the midpoint, stage 4 at the end.
+                for (s, c) in [(1usize, 0.5), (2, 0.5), (3, 1.0)] {
+                    for i in 0..n {
+                        self.q_stage[i] = q[i] + c * h * self.vk[s - 1][i];
+                        self.v_stage[i] = v[i] + c * h * self.ak[s - 1][i];
+                    }
+                    self.vk[s].copy_from_slice(&self.v_stage);
+                    accel(t + c * h, &self.q_stage, &self.v_stage, &mut self.ak[s]);
+                }
+                let w = h / 6.0;
+                for i in 0..n {
+                    q[i] += w * (self.vk[0][i] + 2.0 * self.vk[1][i] + 2.0 * self.vk[2][i] + self.vk[3][i]);
+                    v[i] += w * (self.ak[0][i] + 2.0 * self.ak[1][i] + 2.0 * self.ak[2][i] + self.ak[3][i]);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Harmonic oscillator q̈ = -q: RK4 is fourth order, semi-implicit Euler first order
+    /// but with bounded energy error.
+    #[test]
+    fn orders_of_accuracy() {
+        let run = |kind, h: f64| {
+            let mut s = Stepper::new(kind, 1);
+            let (mut q, mut v) = ([1.0], [0.0]);
+            let steps = (1.0 / h).round() as usize;
+            for k in 0..steps {
+                s.step(k as f64 * h, h, &mut q, &mut v, |_, q, _, a| a[0] = -q[0]);
+            }
+            (q[0] - 1f64.cos()).abs()
+        };
+        let (e1, e2) = (run(Integrator::Rk4, 0.01), run(Integrator::Rk4, 0.005));
+        assert!((e1 / e2 - 16.0).abs() < 1.0, "rk4 ratio {}", e1 / e2);
+        let (e1, e2) = (
+            run(Integrator::SemiImplicitEuler, 0.01),
+            run(Integrator::SemiImplicitEuler, 0.005),
+        );
+        assert!((e1 / e2 - 2.0).abs() < 0.2, "euler ratio {}", e1 / e2);
+    }
+
+    #[test]
+    fn rk4_passes_stage_times() {
+        let mut s = Stepper::new(Integrator::Rk4, 1);
+        let (mut q, mut v) = ([0.0], [0.0]);
+        let mut times = Vec::new();
+        s.step(1.0, 0.1, &mut q, &mut v, |t, _, _, a| {
+            times.push(t);
+            a[0] = 1.0;
+        });
+        assert_eq!(times, vec![1.0, 1.05, 1.05, 1.1]);
+        assert!((q[0] - 0.005).abs() < 1e-15 && (v[0] - 0.1).abs() < 1e-15);
+    }
+}

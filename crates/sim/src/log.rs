@@ -1,0 +1,127 @@
+//! The run's time series: one row per logged control tick, columns fixed at construction,
+//! stored row-major in one preallocated buffer so recording a row allocates nothing.
+
+use crate::runner::TickRecord;
+
+#[derive(Clone, Debug)]
+pub struct Log {
+    columns: Vec<String>,
+    joint_names: Vec<String>,
+    data: Vec<f64>,
+}
+
+/// Columns before the per-joint ones, in order.
+pub const SCALAR_COLUMNS: [&str; 21] = [
+    "t",
+    "s",
+    "fs",
+    "in_contact",
+    "penetration",
+    "normal_force",
+    "force_x",
+    "force_y",
+    "force_z",
+    "contact_point_x",
+    "contact_point_y",
+    "contact_point_z",
+    "plane_point_x",
+    "plane_point_y",
+    "plane_point_z",
+    "force_estimate_x",
+    "force_estimate_y",
+    "force_estimate_z",
+    "normal_force_estimate",
+    "tau_ext_norm",
+    "tau_true_norm",
+];
+
+/// Per-joint column groups, each followed by `_JOINTNAME`: measured position `q` (rad),
+/// desired position `qd` (rad), torque `u` (N·m), the estimate `tau_ext` the scaling used
+/// (N·m), and the true external torque `tau_true = J(pc)ᵀ F` (N·m).
+pub const JOINT_GROUPS: [&str; 5] = ["q", "qd", "u", "tau_ext", "tau_true"];
+
+impl Log {
+    /// An empty log for these joints with room for `rows` rows.
+    pub fn new(joint_names: &[&str], rows: usize) -> Self {
+        let mut columns: Vec<String> = SCALAR_COLUMNS.iter().map(|c| c.to_string()).collect();
+        for g in JOINT_GROUPS {
+            for j in joint_names {
+                columns.push(format!("{g}_{j}"));
+            }
+        }
+        let width = columns.len();
+        Self {
+            columns,
+            joint_names: joint_names.iter().map(|j| j.to_string()).collect(),
+            data: Vec::with_capacity(rows * width),
+        }
+    }
+
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    pub fn width(&self) -> usize {
+        self.columns.len()
+    }
+
+    pub fn rows(&self) -> usize {
+        self.data.len() / self.width()
+    }
+
+    /// Rows that fit without reallocating.
+    pub fn capacity_rows(&self) -> usize {
+        self.data.capacity() / self.width()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    pub fn clear(&mut self) {
+        self.data.clear();
+    }
+
+    /// Row `i` as a slice in column order.
+    pub fn row(&self, i: usize) -> &[f64] {
+        let w = self.width();
+        &self.data[i * w..(i + 1) * w]
+    }
+
+    /// Index of a column by name.
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// Values of column `index` over all rows.
+    pub fn column(&self, index: usize) -> impl Iterator<Item = f64> + '_ {
+        self.data.chunks_exact(self.width()).map(move |r| r[index])
+    }
+
+    /// Values of a column by name (empty if there is no such column).
+    pub fn series(&self, name: &str) -> Vec<f64> {
+        match self.column_index(name) {
+            Some(i) => self.column(i).collect(),
+            None => Vec::new(),
+        }
+    }
+
+    /// Appends one row; allocation-free while within [`Log::capacity_rows`].
+    pub fn record(&mut self, r: &TickRecord) {
+        let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        self.data.extend_from_slice(&[r.t, r.s, r.fs, f64::from(u8::from(r.in_contact)), r.penetration, r.normal_force]);
+        self.data.extend_from_slice(&v3(&r.force));
+        self.data.extend_from_slice(&v3(&r.contact_point));
+        self.data.extend_from_slice(&v3(&r.plane_point));
+        self.data.extend_from_slice(&v3(&r.force_estimate));
+        self.data.extend_from_slice(&[r.normal_force_estimate, norm(&r.tau_ext), norm(&r.tau_ext_true)]);
+        for group in [&r.q, &r.q_desired, &r.u, &r.tau_ext, &r.tau_ext_true] {
+            self.data.extend_from_slice(group);
+        }
+    }
+}

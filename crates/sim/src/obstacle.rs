@@ -1,0 +1,131 @@
+//! The plane's motion (scenario.md §7): keyframes interpolated linearly, or a live offset
+//! along the normal (the interactive slider) that overrides them.
+
+use nalgebra::Vector3;
+
+use crate::contact::Plane;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// The scenario's plane point (m, world): the position at t = 0.
+    base_point: Vector3<f64>,
+    /// Unit normal towards the robot.
+    normal: Vector3<f64>,
+    /// (t s, point m), times non-decreasing.
+    keyframes: Vec<(f64, Vector3<f64>)>,
+    /// Live offset along the normal from `base_point` (m), overriding the keyframes.
+    offset: Option<f64>,
+}
+
+impl Obstacle {
+    /// `normal` need not be unit but must not be zero (checked by scenario validation).
+    pub fn new(point: Vector3<f64>, normal: Vector3<f64>, keyframes: Vec<(f64, Vector3<f64>)>) -> Self {
+        Self {
+            base_point: point,
+            normal: normal.normalize(),
+            keyframes,
+            offset: None,
+        }
+    }
+
+    pub fn normal(&self) -> Vector3<f64> {
+        self.normal
+    }
+
+    /// Moves the plane to `base_point + offset·normal` (m; positive = towards the robot),
+    /// from now on, ignoring the keyframes.
+    pub fn set_offset(&mut self, offset: f64) {
+        self.offset = Some(offset);
+    }
+
+    /// Back to the scripted motion.
+    pub fn clear_offset(&mut self) {
+        self.offset = None;
+    }
+
+    pub fn offset(&self) -> Option<f64> {
+        self.offset
+    }
+
+    /// The plane at time `t` (s). The scenario point is the position at t = 0 and the first
+    /// keyframe is reached linearly from it (a keyframe at t = 0 replaces it); between
+    /// keyframes the point moves linearly; after the last one it holds.
+    pub fn plane_at(&self, t: f64) -> Plane {
+        Plane {
+            point: self.point_at(t),
+            normal: self.normal,
+        }
+    }
+
+    fn point_at(&self, t: f64) -> Vector3<f64> {
+        if let Some(off) = self.offset {
+            return self.base_point + self.normal * off;
+        }
+        let mut prev = (0.0, self.base_point);
+        for &(tk, pk) in &self.keyframes {
+            if t < tk {
+                let span = tk - prev.0;
+                if span <= 0.0 || t <= prev.0 {
+                    return prev.1;
+                }
+                let w = (t - prev.0) / span;
+                return prev.1 + (pk - prev.1) * w;
+            }
+            prev = (tk, pk);
+        }
+        prev.1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wall() -> Obstacle {
+        Obstacle::new(
+            Vector3::new(0.75, 0.0, 0.0),
+            Vector3::new(-2.0, 0.0, 0.0),
+            vec![
+                (2.0, Vector3::new(0.75, 0.0, 0.0)),
+                (2.5, Vector3::new(0.70, 0.0, 0.0)),
+                (3.0, Vector3::new(0.70, 0.1, 0.0)),
+            ],
+        )
+    }
+
+    #[test]
+    fn interpolates_and_holds() {
+        let o = wall();
+        assert_eq!(o.normal(), Vector3::new(-1.0, 0.0, 0.0));
+        assert_eq!(o.plane_at(0.0).point.x, 0.75);
+        assert_eq!(o.plane_at(1.9).point.x, 0.75);
+        assert!((o.plane_at(2.25).point.x - 0.725).abs() < 1e-12);
+        assert!((o.plane_at(2.75).point.y - 0.05).abs() < 1e-12);
+        assert_eq!(o.plane_at(10.0).point, Vector3::new(0.70, 0.1, 0.0));
+    }
+
+    #[test]
+    fn ramps_from_the_scenario_point_to_the_first_keyframe() {
+        let o = Obstacle::new(
+            Vector3::new(0.8, 0.0, 0.0),
+            Vector3::new(-1.0, 0.0, 0.0),
+            vec![(2.0, Vector3::new(0.7, 0.0, 0.0))],
+        );
+        assert!((o.plane_at(1.0).point.x - 0.75).abs() < 1e-12);
+        let step = Obstacle::new(
+            Vector3::new(0.8, 0.0, 0.0),
+            Vector3::new(-1.0, 0.0, 0.0),
+            vec![(0.0, Vector3::new(0.7, 0.0, 0.0))],
+        );
+        assert_eq!(step.plane_at(0.0).point.x, 0.7);
+    }
+
+    #[test]
+    fn live_offset_overrides_keyframes() {
+        let mut o = wall();
+        o.set_offset(0.02);
+        assert!((o.plane_at(2.75).point - Vector3::new(0.73, 0.0, 0.0)).norm() < 1e-12);
+        o.clear_offset();
+        assert_eq!(o.plane_at(10.0).point, Vector3::new(0.70, 0.1, 0.0));
+    }
+}

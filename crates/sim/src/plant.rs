@@ -1,0 +1,204 @@
+//! The simulated robot: forward dynamics `M q̈ + C q̇ + G = u - τf + J(pc)ᵀ F` with the
+//! sphere-plane contact re-evaluated at every integrator stage, `u` held over the control
+//! period (zero-order hold), optional joint friction.
+
+use dynamics::{Data, Model};
+
+use crate::contact::{ContactState, Plane, SpherePlaneContact};
+use crate::integrator::{Integrator, Stepper};
+use crate::obstacle::Obstacle;
+
+/// Joint friction: viscous `b v` plus regularised Coulomb `fc tanh(v / v_c)` (N·m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointFriction {
+    /// Viscous coefficients (N·m·s/rad), one per joint (zeros = none).
+    pub viscous: Vec<f64>,
+    /// Coulomb levels (N·m), one per joint.
+    pub coulomb: Vec<f64>,
+    /// Regularisation speed v_c (rad/s).
+    pub coulomb_velocity: f64,
+}
+
+impl JointFriction {
+    pub fn none(dof: usize) -> Self {
+        Self {
+            viscous: vec![0.0; dof],
+            coulomb: vec![0.0; dof],
+            coulomb_velocity: 1e-2,
+        }
+    }
+
+    fn is_none(&self) -> bool {
+        self.viscous.iter().chain(&self.coulomb).all(|c| *c == 0.0)
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Plant {
+    model: Model,
+    data: Data,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    /// Simulated time (s).
+    t: f64,
+    q_init: Vec<f64>,
+    contact: SpherePlaneContact,
+    friction: JointFriction,
+    has_friction: bool,
+    stepper: Stepper,
+    /// Integrator steps per control period.
+    substeps: u32,
+    /// Scratch: total joint torque of one stage (N·m).
+    tau: Vec<f64>,
+    /// J(pc)ᵀ F at the last sensed state (N·m), the true external joint torque.
+    tau_contact: Vec<f64>,
+    sensed: ContactState,
+}
+
+impl Plant {
+    /// A plant starting at rest at `q0` (rad), time 0.
+    pub fn new(
+        model: Model,
+        q0: &[f64],
+        contact: SpherePlaneContact,
+        friction: JointFriction,
+        integrator: Integrator,
+        substeps: u32,
+    ) -> Self {
+        let n = model.dof();
+        assert_eq!(q0.len(), n, "q0 length checked by the scenario");
+        Self {
+            data: Data::new(&model),
+            q: q0.to_vec(),
+            v: vec![0.0; n],
+            t: 0.0,
+            q_init: q0.to_vec(),
+            contact,
+            has_friction: !friction.is_none(),
+            friction,
+            stepper: Stepper::new(integrator, n),
+            substeps: substeps.max(1),
+            tau: vec![0.0; n],
+            tau_contact: vec![0.0; n],
+            sensed: ContactState::NONE,
+            model,
+        }
+    }
+
+    /// Back to rest at the initial configuration, time 0.
+    pub fn reset(&mut self) {
+        self.q.copy_from_slice(&self.q_init);
+        self.v.fill(0.0);
+        self.t = 0.0;
+        self.sensed = ContactState::NONE;
+        self.tau_contact.fill(0.0);
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// Joint positions (rad).
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+    /// Joint velocities (rad/s).
+    pub fn v(&self) -> &[f64] {
+        &self.v
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    pub fn contact(&self) -> &SpherePlaneContact {
+        &self.contact
+    }
+    pub fn integrator(&self) -> Integrator {
+        self.stepper.kind()
+    }
+    pub fn substeps(&self) -> u32 {
+        self.substeps
+    }
+
+    /// Sets the state directly (tests, benchmarks).
+    pub fn set_state(&mut self, q: &[f64], v: &[f64], t: f64) {
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        self.t = t;
+    }
+
+    /// Evaluates the contact at the current state against `plane` (the sensors' view of
+    /// the world for the log); also computes the true external joint torque `J(pc)ᵀ F`.
+    pub fn sense(&mut self, plane: &Plane) -> &ContactState {
+        self.tau_contact.fill(0.0);
+        self.sensed = self.contact.evaluate(
+            &self.model,
+            &mut self.data,
+            &self.q,
+            &self.v,
+            plane,
+            &mut self.tau_contact,
+        );
+        &self.sensed
+    }
+
+    /// The contact at the last [`Plant::sense`].
+    pub fn sensed_contact(&self) -> &ContactState {
+        &self.sensed
+    }
+
+    /// `J(pc)ᵀ F` at the last [`Plant::sense`] (N·m).
+    pub fn true_external_torque(&self) -> &[f64] {
+        &self.tau_contact
+    }
+
+    /// Holds `u` (N·m) for `dt` seconds in `substeps` integrator steps; the plane moves as
+    /// `obstacle` says, evaluated at every stage time.
+    pub fn advance(&mut self, u: &[f64], dt: f64, obstacle: &Obstacle) {
+        let h = dt / f64::from(self.substeps);
+        let t0 = self.t;
+        for k in 0..self.substeps {
+            self.step_from(t0 + f64::from(k) * h, u, h, obstacle);
+        }
+        self.t = t0 + dt;
+    }
+
+    /// One integrator step of `h` seconds with torque `u` (what `plant_step_ns` times).
+    pub fn step(&mut self, u: &[f64], h: f64, obstacle: &Obstacle) {
+        let t = self.t;
+        self.step_from(t, u, h, obstacle);
+        self.t = t + h;
+    }
+
+    fn step_from(&mut self, t: f64, u: &[f64], h: f64, obstacle: &Obstacle) {
+        let Self {
+            model,
+            data,
+            q,
+            v,
+            contact,
+            friction,
+            has_friction,
+            stepper,
+            tau,
+            ..
+        } = self;
+        stepper.step(t, h, q, v, |ts, qs, vs, acc| {
+            tau.copy_from_slice(u);
+            if *has_friction {
+                for j in 0..tau.len() {
+                    tau[j] -= friction.viscous[j] * vs[j]
+                        + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
+                }
+            }
+            contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), tau);
+            let a = dynamics::forward_dynamics(model, data, qs, vs, tau, None);
+            acc.copy_from_slice(a.as_slice());
+        });
+    }
+
+    /// Kinetic plus potential energy (J) at the current state.
+    pub fn energy(&mut self) -> f64 {
+        dynamics::kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)
+            + dynamics::potential_energy(&self.model, &mut self.data, &self.q)
+    }
+}
