@@ -17,6 +17,10 @@ enum Command {
     Dynamics(cmd::dynamics::Args),
     /// Time the dynamics algorithms (nanoseconds per call, best of 20 passes).
     Bench(cmd::bench::Args),
+    /// Run one scenario headless: log.csv, summary.json and plots into --out.
+    Run(cmd::run::Args),
+    /// Run a scenario with trajectory scaling off and on; overlay plots and a table.
+    Compare(cmd::compare::Args),
 }
 
 fn main() {
@@ -24,7 +28,10 @@ fn main() {
     let result = match cli.command {
         Some(Command::Dynamics(args)) => cmd::dynamics::run(args),
         Some(Command::Bench(args)) => cmd::bench::run(args),
-        None => Ok(0),
+        Some(Command::Run(args)) => cmd::run::run(args),
+        Some(Command::Compare(args)) => cmd::compare::run(args),
+        // No subcommand: the seed's whole demonstration, scaling off vs on.
+        None => cmd::compare::run(cmd::compare::Args::default()),
     };
     match result {
         Ok(code) => std::process::exit(code),

@@ -17,6 +17,7 @@ pub mod log;
 pub mod noise;
 pub mod obstacle;
 pub mod plant;
+pub mod report;
 pub mod runner;
 pub mod scenario;
 

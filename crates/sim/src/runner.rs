@@ -605,3 +605,11 @@ impl Simulation {
         }
     }
 }
+
+impl Simulation {
+    /// Writes this run's outputs (log.csv, summary.json, scenario.toml, PNG and SVG plots)
+    /// into `dir`, atomically: see [`crate::report::write_run`].
+    pub fn write_outputs(&self, dir: &std::path::Path) -> Result<(), SimError> {
+        crate::report::write_run(dir, self)
+    }
+}

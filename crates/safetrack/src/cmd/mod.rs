@@ -1,2 +1,4 @@
 pub mod bench;
+pub mod compare;
 pub mod dynamics;
+pub mod run;

@@ -1,0 +1,83 @@
+//! `safetrack run`: one scenario, headless; writes log.csv, summary.json, scenario.toml and
+//! plots into the output folder.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use sim::{Scenario, Simulation, Summary};
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    /// Scenario file (TOML). Without it, the built-in seed scenario.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Override one field, VALUE in TOML syntax (repeatable), e.g.
+    /// `--set scaling.enabled=false` or `--set obstacle.point=[0.8,0,0]`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder (created; files of the same name are replaced).
+    #[arg(long, value_name = "DIR", default_value = "safetrack-out")]
+    pub out: PathBuf,
+    /// No progress bar, even on a terminal.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The scenario from `--scenario` (or the seed) with every `--set` applied, validated.
+pub fn load_scenario(path: Option<&Path>, sets: &[String]) -> Result<Scenario> {
+    let mut sc = match path {
+        Some(p) => Scenario::from_file(p)?,
+        None => Scenario::seed(),
+    };
+    for s in sets {
+        sc.apply_set(s)?;
+    }
+    sc.validate()?;
+    Ok(sc)
+}
+
+/// Runs a simulation to its end with a progress bar on a terminal (none otherwise).
+pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Summary {
+    if quiet || !std::io::stderr().is_terminal() {
+        return sim.run_to_end(|_, _| {});
+    }
+    let bar = indicatif::ProgressBar::new(sim.total_ticks() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>12} [{bar:40}] {percent:>3}% {elapsed}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(label.to_string());
+    let summary = sim.run_to_end(|done, _| bar.set_position(done as u64));
+    bar.finish_and_clear();
+    summary
+}
+
+pub fn print_summary(s: &Summary) {
+    let first = s
+        .first_contact_time
+        .map_or("none".to_string(), |t| format!("{t:.3} s"));
+    println!(
+        "peak contact force {:.1} N, final {:.1} N, first contact {first}, final time stamp {:.3} s (fs {:.3}), \
+         final joint error {:.4} rad, {} ticks in {:.3} s",
+        s.peak_contact_force,
+        s.final_contact_force,
+        s.final_time_stamp,
+        s.final_fs,
+        s.final_joint_error,
+        s.ticks,
+        s.wall_time_s
+    );
+}
+
+pub fn run(args: Args) -> Result<i32> {
+    let sc = load_scenario(args.scenario.as_deref(), &args.set)?;
+    let mut sim = Simulation::new(&sc)?;
+    let label = if sc.scaling.enabled { "scaling on" } else { "scaling off" };
+    let summary = run_with_progress(&mut sim, label, args.quiet);
+    sim.write_outputs(&args.out)?;
+    print_summary(&summary);
+    println!("wrote {}", args.out.display());
+    Ok(0)
+}
