@@ -3,7 +3,7 @@
 //! and regularised Coulomb friction.
 
 use dynamics::{Data, FrameId, Model};
-use nalgebra::{Matrix6xX, Vector3};
+use nalgebra::Vector3;
 
 /// A plane through `point` with unit `normal` pointing towards the robot (world frame, m).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,18 +83,15 @@ pub struct SpherePlaneContact {
     frame: FrameId,
     /// Sphere centre in the frame (m).
     offset: Vector3<f64>,
-    /// Jacobian scratch, 6 × dof.
-    jac: Matrix6xX<f64>,
 }
 
 impl SpherePlaneContact {
     /// A sphere centred at `offset` (m, in frame `frame`).
-    pub fn new(model: &Model, frame: FrameId, offset: Vector3<f64>, params: ContactParams) -> Self {
+    pub fn new(frame: FrameId, offset: Vector3<f64>, params: ContactParams) -> Self {
         Self {
             params,
             frame,
             offset,
-            jac: Matrix6xX::zeros(model.dof()),
         }
     }
 
@@ -105,7 +102,7 @@ impl SpherePlaneContact {
     /// Evaluates the contact at state (`q` rad, `v` rad/s) against `plane`; when in contact,
     /// also adds the generalized force `J(pc)ᵀ F` (N·m) into `tau_ext`. Allocation-free.
     pub fn evaluate(
-        &mut self,
+        &self,
         model: &Model,
         data: &mut Data,
         q: &[f64],
@@ -128,18 +125,22 @@ impl SpherePlaneContact {
                 ..ContactState::NONE
             };
         }
-        // Velocity of the body point at pc, from the Jacobian at that point (frame coords).
-        let local = pose.inverse().transform_point(&point);
-        dynamics::frame_jacobian(model, data, q, self.frame, &local, &mut self.jac);
+        // The linear Jacobian at pc has column j = S_j.lin + S_j.ang × pc for the joints on
+        // the path to the root (S_j the world-frame joint twist `frame_pose_at` just left in
+        // `data.joint_motion`), zero elsewhere. Walking that path once gives both the
+        // point velocity and Jᵀ F without forming J or repeating the kinematics.
+        let body = model.frame_body(self.frame).expect("checked above");
         let mut vc = Vector3::zeros();
-        for (j, vj) in v.iter().enumerate() {
-            let col = self.jac.column(j);
-            vc += Vector3::new(col[0], col[1], col[2]) * *vj;
+        let mut j = Some(body);
+        while let Some(b) = j {
+            vc += data.joint_motion[b].point_velocity(&point) * v[b];
+            j = model.parent(b);
         }
         let (normal_force, force) = self.params.force(penetration, &n, &vc);
-        for (j, t) in tau_ext.iter_mut().enumerate() {
-            let col = self.jac.column(j);
-            *t += col[0] * force.x + col[1] * force.y + col[2] * force.z;
+        let mut j = Some(body);
+        while let Some(b) = j {
+            tau_ext[b] += data.joint_motion[b].point_velocity(&point).dot(&force);
+            j = model.parent(b);
         }
         ContactState {
             in_contact: true,
@@ -203,13 +204,13 @@ mod tests {
         model.remove_body("head").unwrap();
         let mut data = Data::new(&model);
         let hand = model.frame_id("right_hand").unwrap();
-        let mut c = SpherePlaneContact::new(&model, hand, Vector3::zeros(), params());
+        let c = SpherePlaneContact::new(hand, Vector3::zeros(), params());
         let q = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
         let v = [0.1, 0.2, -0.1, 0.3, 0.0, 0.1, 0.2];
         let hand_pos = dynamics::frame_pose_at(&model, &mut data, &q, hand).translation;
         let n = Vector3::new(-1.0, 0.0, 0.0);
         let plane = Plane {
-            point: hand_pos + n * 0.029,
+            point: hand_pos - n * 0.029,
             normal: n,
         };
         let mut tau = [0.0; 7];
@@ -220,7 +221,7 @@ mod tests {
         let local = dynamics::frame_pose_at(&model, &mut data, &q, hand)
             .inverse()
             .transform_point(&s.point);
-        let mut jac = Matrix6xX::zeros(7);
+        let mut jac = nalgebra::Matrix6xX::zeros(7);
         dynamics::frame_jacobian(&model, &mut data, &q, hand, &local, &mut jac);
         let f6 = nalgebra::Vector6::new(s.force.x, s.force.y, s.force.z, 0.0, 0.0, 0.0);
         let expect = jac.transpose() * f6;

@@ -11,6 +11,7 @@
 //! # Ok::<(), sim::SimError>(())
 //! ```
 
+pub mod bench;
 pub mod contact;
 pub mod integrator;
 pub mod log;

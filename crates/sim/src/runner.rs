@@ -16,12 +16,14 @@
 
 use std::time::Instant;
 
-use control::{ComputedTorque, Desired, MomentumObserver, Quintic, ReferenceMode, TrajectoryScaling};
+use control::{
+    ComputedTorque, Desired, MomentumObserver, Quintic, ReferenceMode, TimeStamp, TrajectoryScaling,
+};
 use dynamics::{FrameId, Model};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 use serde::Serialize;
 
-use crate::contact::{ContactParams, Plane, SpherePlaneContact};
+use crate::contact::{ContactParams, ContactState, Plane, SpherePlaneContact};
 use crate::integrator::Integrator;
 use crate::log::Log;
 use crate::noise::Gaussian;
@@ -225,7 +227,6 @@ impl Simulation {
         let c = &sc.contact;
         let sphere_offset = Vector3::from(c.offset);
         let contact = SpherePlaneContact::new(
-            &model,
             frame,
             sphere_offset,
             ContactParams {
@@ -332,38 +333,68 @@ impl Simulation {
         if self.finished() {
             return &self.record;
         }
-        let i = self.tick;
-        let t = i as f64 * self.dt;
+        let t = self.tick as f64 * self.dt;
+        let (plane, contact) = self.sense(t);
+        let ts = self.update_scaling();
+        self.desired_motion(&ts);
+        self.control();
+        self.snapshot(t, &ts, &plane, &contact);
+        self.plant.advance(&self.record.u, self.dt, &self.obstacle);
+        self.log_tick(&plane);
+        &self.record
+    }
 
-        // 1. Sense: the plant's state and contact at t_i, the sensors' (noisy) view of it.
+    /// Sense: the plane at t_i, the plant's contact at t_i, the sensors' (noisy) view of
+    /// the joint state.
+    fn sense(&mut self, t: f64) -> (Plane, ContactState) {
         let plane = self.obstacle.plane_at(t);
         let contact = *self.plant.sense(&plane);
         self.measure();
+        (plane, contact)
+    }
 
-        // 2. Estimate the external torque and update the time stamp.
+    /// The external-torque estimate of this tick (seed's always; the observer when
+    /// selected) and the time stamp it yields.
+    fn update_scaling(&mut self) -> TimeStamp {
         let seed_est = &mut self.record.tau_ext_seed;
-        if i == 0 {
+        if self.tick == 0 {
             seed_est.fill(0.0);
         } else {
             control::seed_estimate(&self.u_prev, &self.tau_hat_prev, seed_est);
         }
         let used: &[f64] = match self.estimator {
             EstimatorKind::Seed => &self.record.tau_ext_seed,
-            EstimatorKind::Momentum => self.observer.update(&self.q_meas, &self.qdot_meas, &self.u_prev),
+            EstimatorKind::Momentum => {
+                self.observer
+                    .update(&self.q_meas, &self.qdot_meas, &self.u_prev)
+            }
         };
         self.record.tau_ext.copy_from_slice(used);
-        let ts = self.scaling.update(&self.record.tau_ext);
+        self.scaling.update(&self.record.tau_ext)
+    }
 
-        // 3. Desired motion at the time stamp and its free-space torque τ̂.
-        self.trajectory.desired(ts.s, ts.s_dot, ts.s_ddot, self.reference, &mut self.desired);
-        self.controller.desired_torque(&self.desired, &mut self.tau_hat);
+    /// Desired motion at the time stamp and its free-space torque τ̂ = ID(qd, q̇d, q̈d).
+    fn desired_motion(&mut self, ts: &TimeStamp) {
+        self.trajectory
+            .desired(ts.s, ts.s_dot, ts.s_ddot, self.reference, &mut self.desired);
+        self.controller
+            .desired_torque(&self.desired, &mut self.tau_hat);
+    }
 
-        // 4. Controller.
-        self.controller.torque(&self.q_meas, &self.qdot_meas, &self.desired, &mut self.record.u);
+    /// Controller: u from the measured state and the desired motion.
+    fn control(&mut self) {
+        self.controller.torque(
+            &self.q_meas,
+            &self.qdot_meas,
+            &self.desired,
+            &mut self.record.u,
+        );
+    }
 
-        // The record of tick i holds the state at t_i: copy it before the plant moves.
+    /// The record of tick i holds the state at t_i: taken before the plant moves.
+    fn snapshot(&mut self, t: f64, ts: &TimeStamp, plane: &Plane, contact: &ContactState) {
         let r = &mut self.record;
-        r.tick = i;
+        r.tick = self.tick;
         r.t = t;
         r.s = ts.s;
         r.fs = ts.fs;
@@ -372,7 +403,8 @@ impl Simulation {
         r.q_desired.copy_from_slice(&self.desired.q);
         r.qdot_desired.copy_from_slice(&self.desired.qd);
         r.qddot_desired.copy_from_slice(&self.desired.qdd);
-        r.tau_ext_true.copy_from_slice(self.plant.true_external_torque());
+        r.tau_ext_true
+            .copy_from_slice(self.plant.true_external_torque());
         r.normal_force = contact.normal_force;
         r.force = contact.force;
         r.contact_point = contact.point;
@@ -380,27 +412,38 @@ impl Simulation {
         r.plane_normal = plane.normal;
         r.in_contact = contact.in_contact;
         r.penetration = contact.penetration;
+    }
 
-        // 5. Plant: hold u over [t_i, t_i + Δt).
-        self.plant.advance(&self.record.u, self.dt, &self.obstacle);
-
-        // 6. Log, statistics, and the signals the next tick needs.
-        self.estimate_force(&plane);
+    /// Log: the force estimate, statistics over every tick, the row if logged, and the
+    /// signals the next tick needs.
+    fn log_tick(&mut self, plane: &Plane) {
+        self.estimate_force(plane);
         let r = &self.record;
         self.stats.peak_force = self.stats.peak_force.max(r.normal_force);
         if r.in_contact && self.stats.first_contact.is_none() {
-            self.stats.first_contact = Some(t);
+            self.stats.first_contact = Some(r.t);
         }
         for (p, u) in self.stats.peak_abs_u.iter_mut().zip(&r.u) {
             *p = p.max(u.abs());
         }
-        if self.logging && i % self.log_every == 0 {
+        if self.logging && self.tick % self.log_every == 0 {
             self.log.record(r);
         }
         self.u_prev.copy_from_slice(&r.u);
         self.tau_hat_prev.copy_from_slice(&self.tau_hat);
         self.tick += 1;
-        &self.record
+    }
+
+    /// The control part of a tick alone (estimate, scaling, desired motion, τ̂,
+    /// controller) on the current measured state: what `control_tick_ns` times.
+    pub(crate) fn control_only(&mut self) {
+        let ts = self.update_scaling();
+        self.desired_motion(&ts);
+        self.control();
+    }
+
+    pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
+        (&mut self.plant, &self.obstacle)
     }
 
     /// Measured joint state: the plant's plus seeded Gaussian noise.

@@ -1,0 +1,64 @@
+//! Timings for `safetrack bench`: `plant_step_ns` (one RK4 step of 0.1 ms of the seed arm
+//! pressing on the wall) and `control_tick_ns` (estimate, scaling, desired motion, τ̂ and
+//! the computed-torque controller). Best of several passes, to shrink the noise of a
+//! shared machine.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use crate::runner::{SimError, Simulation};
+use crate::scenario::Scenario;
+
+/// Nanoseconds per call: the best of `passes` passes of `calls` calls each.
+fn best_of(passes: usize, calls: usize, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..passes {
+        let start = Instant::now();
+        for _ in 0..calls {
+            f();
+        }
+        best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
+    }
+    best
+}
+
+/// A seed simulation (scaling off) run to t = 2 s, where the hand presses on the wall.
+fn pressing() -> Result<Simulation, SimError> {
+    let mut sc = Scenario::seed();
+    sc.scaling.enabled = false;
+    let mut sim = Simulation::new(&sc)?;
+    sim.set_logging(false);
+    while sim.time() < 2.0 {
+        sim.tick();
+    }
+    Ok(sim)
+}
+
+/// One plant step (RK4, h = 0.1 ms, contact evaluated at all four stages), in ns.
+pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
+    let mut sim = pressing()?;
+    let u = sim.record().u.clone();
+    let (plant, obstacle) = sim.plant_and_obstacle();
+    let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
+    assert!(plant.sense(&obstacle.plane_at(t)).in_contact, "the benchmark state is in contact");
+    let h = 1e-4;
+    Ok(best_of(passes, calls, || {
+        // Same contact state every call, so every call costs the same.
+        plant.set_state(&q, &v, t);
+        plant.step(black_box(&u), h, obstacle);
+    }))
+}
+
+/// The control part of one tick (seed estimator, linear scaling, quintic, τ̂, computed
+/// torque), in ns.
+pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
+    let mut sim = pressing()?;
+    Ok(best_of(passes, calls, || sim.control_only()))
+}
+
+/// The whole seed run (5 s, scaling on) without logging: `wall_time_s` of the loop.
+pub fn seed_run_s() -> Result<f64, SimError> {
+    let mut sim = Simulation::new(&Scenario::seed())?;
+    sim.set_logging(false);
+    Ok(sim.run_to_end(|_, _| {}).wall_time_s)
+}
