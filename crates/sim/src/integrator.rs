@@ -38,6 +38,16 @@ impl Stepper {
         self.kind
     }
 
+    /// Weight of each acceleration evaluation, in call order, in the step's average
+    /// (RK4: 1/6, 1/3, 1/3, 1/6; Euler: 1). A quantity evaluated at every stage and
+    /// combined with these weights is what acted on average over the step.
+    pub fn stage_weights(&self) -> &'static [f64] {
+        match self.kind {
+            Integrator::Rk4 => &[1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
+            Integrator::SemiImplicitEuler => &[1.0],
+        }
+    }
+
     /// Advances `(q, v)` from time `t` by `h` seconds. `accel(t, q, v, a)` writes the joint
     /// accelerations at that state into `a`; RK4 calls it at t, t + h/2 (twice) and t + h.
     pub fn step<F>(&mut self, t: f64, h: f64, q: &mut [f64], v: &mut [f64], mut accel: F)

@@ -11,7 +11,7 @@ pub struct Log {
 }
 
 /// Columns before the per-joint ones, in order.
-pub const SCALAR_COLUMNS: [&str; 21] = [
+pub const SCALAR_COLUMNS: [&str; 24] = [
     "t",
     "s",
     "fs",
@@ -21,6 +21,9 @@ pub const SCALAR_COLUMNS: [&str; 21] = [
     "force_x",
     "force_y",
     "force_z",
+    "mean_force_x",
+    "mean_force_y",
+    "mean_force_z",
     "contact_point_x",
     "contact_point_y",
     "contact_point_z",
@@ -37,8 +40,14 @@ pub const SCALAR_COLUMNS: [&str; 21] = [
 
 /// Per-joint column groups, each followed by `_JOINTNAME`: measured position `q` (rad),
 /// desired position `qd` (rad), torque `u` (N·m), the estimate `tau_ext` the scaling used
-/// (N·m), and the true external torque `tau_true = J(pc)ᵀ F` (N·m).
-pub const JOINT_GROUPS: [&str; 5] = ["q", "qd", "u", "tau_ext", "tau_true"];
+/// (N·m), the seed's estimate `tau_seed = u_{i-1} - τ̂_{i-1}` (N·m, equal to `tau_ext` with
+/// `estimator = "seed"`), and the true external torque `tau_true = J(pc)ᵀ F` (N·m) averaged
+/// over the period that ended at `t` (the period the estimators saw).
+///
+/// Scalar columns: `force_*` is the contact force sampled at `t`; `mean_force_*` is its
+/// average over the period that ended at `t` (stick-phase friction can change within one
+/// integrator step, so the sample alone may alias it).
+pub const JOINT_GROUPS: [&str; 6] = ["q", "qd", "u", "tau_ext", "tau_seed", "tau_true"];
 
 impl Log {
     /// An empty log for these joints with room for `rows` rows.
@@ -116,11 +125,12 @@ impl Log {
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
         self.data.extend_from_slice(&[r.t, r.s, r.fs, f64::from(u8::from(r.in_contact)), r.penetration, r.normal_force]);
         self.data.extend_from_slice(&v3(&r.force));
+        self.data.extend_from_slice(&v3(&r.force_mean));
         self.data.extend_from_slice(&v3(&r.contact_point));
         self.data.extend_from_slice(&v3(&r.plane_point));
         self.data.extend_from_slice(&v3(&r.force_estimate));
         self.data.extend_from_slice(&[r.normal_force_estimate, norm(&r.tau_ext), norm(&r.tau_ext_true)]);
-        for group in [&r.q, &r.q_desired, &r.u, &r.tau_ext, &r.tau_ext_true] {
+        for group in [&r.q, &r.q_desired, &r.u, &r.tau_ext, &r.tau_ext_seed, &r.tau_ext_true] {
             self.data.extend_from_slice(group);
         }
     }

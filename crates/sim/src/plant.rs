@@ -3,6 +3,7 @@
 //! period (zero-order hold), optional joint friction.
 
 use dynamics::{Data, Model};
+use nalgebra::Vector3;
 
 use crate::contact::{ContactState, Plane, SpherePlaneContact};
 use crate::integrator::{Integrator, Stepper};
@@ -52,6 +53,12 @@ pub struct Plant {
     tau: Vec<f64>,
     /// J(pc)ᵀ F at the last sensed state (N·m), the true external joint torque.
     tau_contact: Vec<f64>,
+    /// J(pc)ᵀ F averaged over the last [`Plant::advance`] (stage-weighted) (N·m).
+    tau_contact_mean: Vec<f64>,
+    /// Contact force averaged the same way (N, world).
+    force_mean: Vector3<f64>,
+    /// Scratch: J(pc)ᵀ F of one stage (N·m).
+    tau_stage: Vec<f64>,
     sensed: ContactState,
 }
 
@@ -80,6 +87,9 @@ impl Plant {
             substeps: substeps.max(1),
             tau: vec![0.0; n],
             tau_contact: vec![0.0; n],
+            tau_contact_mean: vec![0.0; n],
+            tau_stage: vec![0.0; n],
+            force_mean: Vector3::zeros(),
             sensed: ContactState::NONE,
             model,
         }
@@ -92,6 +102,8 @@ impl Plant {
         self.t = 0.0;
         self.sensed = ContactState::NONE;
         self.tau_contact.fill(0.0);
+        self.tau_contact_mean.fill(0.0);
+        self.force_mean = Vector3::zeros();
     }
 
     pub fn model(&self) -> &Model {
@@ -151,20 +163,44 @@ impl Plant {
         &self.tau_contact
     }
 
+    /// `J(pc)ᵀ F` averaged over the last [`Plant::advance`] (N·m): the external torque that
+    /// actually acted over the period, each step's stages combined with the integrator's
+    /// weights. Unlike the sample at one state, it does not alias contact forces that
+    /// change within a step (stiff stick-phase friction does).
+    pub fn mean_external_torque(&self) -> &[f64] {
+        &self.tau_contact_mean
+    }
+
+    /// The contact force averaged over the last [`Plant::advance`] like
+    /// [`Plant::mean_external_torque`] (N, world).
+    pub fn mean_contact_force(&self) -> Vector3<f64> {
+        self.force_mean
+    }
+
     /// Holds `u` (N·m) for `dt` seconds in `substeps` integrator steps; the plane moves as
     /// `obstacle` says, evaluated at every stage time.
     pub fn advance(&mut self, u: &[f64], dt: f64, obstacle: &Obstacle) {
         let h = dt / f64::from(self.substeps);
         let t0 = self.t;
+        self.tau_contact_mean.fill(0.0);
+        self.force_mean = Vector3::zeros();
         for k in 0..self.substeps {
             self.step_from(t0 + f64::from(k) * h, u, h, obstacle);
         }
+        let scale = 1.0 / f64::from(self.substeps);
+        for t in &mut self.tau_contact_mean {
+            *t *= scale;
+        }
+        self.force_mean *= scale;
         self.t = t0 + dt;
     }
 
-    /// One integrator step of `h` seconds with torque `u` (what `plant_step_ns` times).
+    /// One integrator step of `h` seconds with torque `u` (what `plant_step_ns` times);
+    /// [`Plant::mean_external_torque`] then holds that step's average.
     pub fn step(&mut self, u: &[f64], h: f64, obstacle: &Obstacle) {
         let t = self.t;
+        self.tau_contact_mean.fill(0.0);
+        self.force_mean = Vector3::zeros();
         self.step_from(t, u, h, obstacle);
         self.t = t + h;
     }
@@ -180,8 +216,13 @@ impl Plant {
             has_friction,
             stepper,
             tau,
+            tau_stage,
+            tau_contact_mean,
+            force_mean,
             ..
         } = self;
+        let weights = stepper.stage_weights();
+        let mut stage = 0;
         stepper.step(t, h, q, v, |ts, qs, vs, acc| {
             tau.copy_from_slice(u);
             if *has_friction {
@@ -190,7 +231,15 @@ impl Plant {
                         + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
                 }
             }
-            contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), tau);
+            tau_stage.fill(0.0);
+            let cs = contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), tau_stage);
+            let w = weights[stage % weights.len()];
+            *force_mean += cs.force * w;
+            stage += 1;
+            for j in 0..tau.len() {
+                tau[j] += tau_stage[j];
+                tau_contact_mean[j] += w * tau_stage[j];
+            }
             let a = dynamics::forward_dynamics(model, data, qs, vs, tau, None);
             acc.copy_from_slice(a.as_slice());
         });

@@ -70,7 +70,10 @@ pub struct TickRecord {
     pub tau_ext: Vec<f64>,
     /// The seed's estimate `u_{i-1} - τ̂_{i-1}` (N·m), always computed.
     pub tau_ext_seed: Vec<f64>,
-    /// True external joint torque `J(pc)ᵀ F` at t_i (N·m).
+    /// True external joint torque `J(pc)ᵀ F` (N·m), averaged over the period that ended
+    /// at t_i (what acted while the sensors' last period ran; the estimators estimate
+    /// that same period). The instant sample would alias stick-phase friction that
+    /// chatters within an integrator step.
     pub tau_ext_true: Vec<f64>,
     /// Contact-force estimate `F̂ = (Jᵀ)⁺ τ̂ext` at the sphere's plane-facing point (N).
     pub force_estimate: Vector3<f64>,
@@ -79,6 +82,8 @@ pub struct TickRecord {
     /// Normal contact force fn (N) and full contact force F (N).
     pub normal_force: f64,
     pub force: Vector3<f64>,
+    /// Contact force averaged over the period that ended at t_i, like `tau_ext_true` (N).
+    pub force_mean: Vector3<f64>,
     /// Contact point pc = c - r n (m), also when apart (the sphere point nearest the plane).
     pub contact_point: Vector3<f64>,
     /// Plane point and unit normal (m) at t_i.
@@ -110,6 +115,7 @@ impl TickRecord {
             normal_force_estimate: 0.0,
             normal_force: 0.0,
             force: Vector3::zeros(),
+            force_mean: Vector3::zeros(),
             contact_point: Vector3::zeros(),
             plane_point: Vector3::zeros(),
             plane_normal: Vector3::zeros(),
@@ -404,9 +410,10 @@ impl Simulation {
         r.qdot_desired.copy_from_slice(&self.desired.qd);
         r.qddot_desired.copy_from_slice(&self.desired.qdd);
         r.tau_ext_true
-            .copy_from_slice(self.plant.true_external_torque());
+            .copy_from_slice(self.plant.mean_external_torque());
         r.normal_force = contact.normal_force;
         r.force = contact.force;
+        r.force_mean = self.plant.mean_contact_force();
         r.contact_point = contact.point;
         r.plane_point = plane.point;
         r.plane_normal = plane.normal;

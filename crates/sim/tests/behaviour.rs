@@ -1,0 +1,205 @@
+//! The behaviours issue 3 asks for, on the seed scenario (scenario.md §9).
+
+use sim::{EstimatorKind, Scenario, Simulation, Summary};
+
+fn run(sets: &[&str]) -> (Simulation, Summary) {
+    let mut sc = Scenario::seed();
+    for s in sets {
+        sc.apply_set(s).unwrap();
+    }
+    let mut sim = Simulation::new(&sc).unwrap();
+    let summary = sim.run_to_end(|_, _| {});
+    (sim, summary)
+}
+
+/// Largest x the hand's sphere reaches along the quintic (the wall is across x).
+fn reach_x() -> f64 {
+    let sc = Scenario::seed();
+    let model = sim::load_model(&sc).unwrap();
+    let mut data = dynamics::Data::new(&model);
+    let hand = model.frame_id("right_hand").unwrap();
+    let traj = control::Quintic::new(&sc.trajectory.q0, &sc.trajectory.q1, 0.5, 3.0).unwrap();
+    let mut d = control::Desired::zeros(7);
+    (0..=400)
+        .map(|k| {
+            traj.path(k as f64 * 0.01, &mut d);
+            dynamics::frame_pose_at(&model, &mut data, &d.q, hand).translation.x + 0.03
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn free_motion_tracks_with_tiny_error() {
+    let (sim, s) = run(&["obstacle.point=[5.0, 0, 0]"]);
+    assert_eq!(s.first_contact_time, None);
+    let log = sim.log();
+    let mut worst: f64 = 0.0;
+    for j in log.joint_names() {
+        let q = log.series(&format!("q_{j}"));
+        let qd = log.series(&format!("qd_{j}"));
+        for (a, b) in q.iter().zip(&qd) {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    assert!(worst < 1e-3, "largest tracking error {worst} rad");
+    assert!(s.final_joint_error < 1e-4, "{}", s.final_joint_error);
+    assert!((s.final_time_stamp - 4.999).abs() < 1e-9);
+}
+
+#[test]
+fn scaling_off_presses_with_about_90_newtons() {
+    let (_, s) = run(&["scaling.enabled=false"]);
+    let first = s.first_contact_time.unwrap();
+    assert!((1.3..1.5).contains(&first), "first contact {first}");
+    assert!((150.0..260.0).contains(&s.peak_contact_force), "peak {}", s.peak_contact_force);
+    assert!((80.0..100.0).contains(&s.final_contact_force), "final {}", s.final_contact_force);
+    assert_eq!(s.final_fs, 1.0);
+}
+
+#[test]
+fn scaling_on_settles_under_20_newtons_and_stops_the_time_stamp() {
+    let (sim, s) = run(&[]);
+    assert!((150.0..260.0).contains(&s.peak_contact_force), "peak {}", s.peak_contact_force);
+    assert!(s.final_contact_force < 20.0, "final {}", s.final_contact_force);
+    assert!(s.final_time_stamp < 2.0, "final s {}", s.final_time_stamp);
+    // Settled: over the last second the force stays under 20 N and s barely moves.
+    let log = sim.log();
+    let (t, f, st) = (log.series("t"), log.series("normal_force"), log.series("s"));
+    let last: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 4.0).collect();
+    assert!(last.iter().all(|&i| f[i] < 20.0));
+    let ds = st[*last.last().unwrap()] - st[last[0]];
+    assert!(ds.abs() < 0.05, "s moved {ds} in the last second");
+}
+
+#[test]
+fn wall_moved_away_lets_the_arm_finish_at_q1() {
+    let x = reach_x() + 0.05;
+    let (_, s) = run(&[&format!("obstacle.point=[{x}, 0, 0]")]);
+    assert_eq!(s.first_contact_time, None, "wall at {x}");
+    assert!(s.final_joint_error < 1e-4, "{}", s.final_joint_error);
+    assert!((s.final_time_stamp - 4.999).abs() < 1e-9);
+}
+
+#[test]
+fn wall_pushed_towards_the_arm_reverses_the_time_stamp() {
+    let (sim, s) = run(&[
+        "scaling.tau_low=1",
+        "scaling.tau_stop=3",
+        "obstacle.keyframes=[{t=2.0, point=[0.75,0,0]}, {t=3.0, point=[0.68,0,0]}]",
+    ]);
+    let log = sim.log();
+    let (t, fs, st) = (log.series("t"), log.series("fs"), log.series("s"));
+    let min_fs = fs.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(min_fs < -0.1, "fs never clearly negative: {min_fs}");
+    // The time stamp runs backwards while the wall advances.
+    let i2 = t.iter().position(|&x| x >= 2.0).unwrap();
+    let peak = st[..=i2].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let low = st[i2..].iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(peak - low > 0.05, "s went back only {} s", peak - low);
+    assert!(s.final_time_stamp < peak);
+}
+
+/// RMS of the difference of two per-joint column groups over ticks with t in [t0, t1].
+fn rms_error(sim: &Simulation, a: &str, b: &str, t0: f64, t1: f64) -> (f64, f64) {
+    let log = sim.log();
+    let t = log.series("t");
+    let (mut err, mut norm, mut n) = (0.0, 0.0, 0);
+    for j in log.joint_names() {
+        let (x, y) = (log.series(&format!("{a}_{j}")), log.series(&format!("{b}_{j}")));
+        for i in (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1) {
+            err += (x[i] - y[i]).powi(2);
+            norm += y[i].powi(2);
+            n += 1;
+        }
+    }
+    ((err / n as f64).sqrt(), (norm / n as f64).sqrt())
+}
+
+#[test]
+fn momentum_observer_tracks_the_true_external_torque_the_seed_estimate_does_not() {
+    // Scaling off: the arm presses steadily, the best case for any estimator.
+    let (sim, _) = run(&["scaling.enabled=false", "scaling.estimator=momentum"]);
+    assert_eq!(sim.estimator(), EstimatorKind::Momentum);
+    let (obs_err, scale) = rms_error(&sim, "tau_ext", "tau_true", 2.5, 5.0);
+    let (seed_err, _) = rms_error(&sim, "tau_seed", "tau_true", 2.5, 5.0);
+    assert!(scale > 5.0, "true external torque is {scale} N·m RMS");
+    assert!(obs_err < 0.05 * scale, "observer error {obs_err} vs {scale}");
+    assert!(seed_err > 0.5 * scale, "seed error only {seed_err} vs {scale}");
+    // Free motion: the observer reads (close to) zero.
+    let (sim, _) = run(&["obstacle.point=[5.0, 0, 0]", "scaling.estimator=momentum"]);
+    let m = sim.log().series("tau_ext_norm").into_iter().fold(0.0, f64::max);
+    assert!(m < 0.05, "observer in free motion {m} N·m");
+}
+
+#[test]
+fn momentum_estimator_also_keeps_the_force_small() {
+    let (_, s) = run(&["scaling.estimator=momentum"]);
+    assert!(s.final_contact_force < 20.0, "final {}", s.final_contact_force);
+    assert!(s.final_time_stamp < 2.0);
+}
+
+#[test]
+fn plant_conserves_energy_without_contact_or_torque() {
+    let mut sc = Scenario::seed();
+    sc.apply_set("obstacle.point=[5.0, 0, 0]").unwrap();
+    let model = sim::load_model(&sc).unwrap();
+    let hand = model.frame_id("right_hand").unwrap();
+    let contact = sim::SpherePlaneContact::new(
+        hand,
+        nalgebra::Vector3::zeros(),
+        sim::ContactParams { radius: 0.03, stiffness: 1e5, damping: 1e3, ramp: 1e-3, friction: 0.5, slip_velocity: 1e-3 },
+    );
+    let obstacle = sim::Obstacle::new(nalgebra::Vector3::new(5.0, 0.0, 0.0), nalgebra::Vector3::new(-1.0, 0.0, 0.0), vec![]);
+    let mut plant = sim::Plant::new(
+        model,
+        &sc.trajectory.q0,
+        contact,
+        sim::JointFriction::none(7),
+        sim::Integrator::Rk4,
+        10,
+    );
+    // Falling from q0 with a spin, u = 0: kinetic and potential energy trade places.
+    plant.set_state(&sc.trajectory.q0, &[0.5, -0.3, 0.8, 0.2, -1.0, 0.6, 2.0], 0.0);
+    let e0 = plant.energy();
+    let (mut drift, mut ke_max): (f64, f64) = (0.0, 0.0);
+    let u = [0.0; 7];
+    for _ in 0..1000 {
+        plant.advance(&u, 1e-3, &obstacle);
+        let e = plant.energy();
+        drift = drift.max((e - e0).abs());
+        let pe = {
+            let m = plant.model().clone();
+            let mut d = dynamics::Data::new(&m);
+            dynamics::potential_energy(&m, &mut d, plant.q())
+        };
+        ke_max = ke_max.max(e - pe);
+    }
+    assert!(ke_max > 1.0, "the arm should move: {ke_max} J");
+    assert!(drift / ke_max < 1e-6, "energy drift {drift} J of {ke_max} J");
+}
+
+#[test]
+fn reset_replays_the_same_run_and_live_setters_take_effect() {
+    let mut sc = Scenario::seed();
+    sc.apply_set("simulation.duration=2.0").unwrap();
+    let mut sim = Simulation::new(&sc).unwrap();
+    let first = sim.run_to_end(|_, _| {});
+    sim.reset();
+    assert_eq!(sim.ticks_done(), 0);
+    assert!(sim.log().is_empty());
+    let again = sim.run_to_end(|_, _| {});
+    assert_eq!(first.final_time_stamp, again.final_time_stamp);
+    assert_eq!(first.peak_contact_force, again.peak_contact_force);
+
+    // Live: wall moved 0.5 m away and scaling off at once; the arm then finishes freely.
+    sim.reset();
+    sim.set_plane_offset(-0.5);
+    assert!((sim.plane().point.x - 1.25).abs() < 1e-12);
+    sim.set_scaling_enabled(false);
+    assert!(sim.set_gains(-1.0, 1.0).is_err());
+    assert!(sim.set_scaling_thresholds(3.0, 1.0).is_err());
+    sim.set_gains(12.0, 1.0).unwrap();
+    let s = sim.run_to_end(|_, _| {});
+    assert_eq!(s.first_contact_time, None);
+    assert!((sim.record().s - 1.999).abs() < 1e-9);
+}
