@@ -1,0 +1,94 @@
+//! "A control tick and a plant step allocate nothing": a counting global allocator that
+//! counts only on the thread under test, around ticks through the impact and the contact.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use sim::{EstimatorKind, Scenario, Simulation};
+
+struct Counting;
+
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if ARMED.with(Cell::get) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if ARMED.with(Cell::get) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = COUNT.load(Ordering::Relaxed);
+    ARMED.with(|a| a.set(true));
+    f();
+    ARMED.with(|a| a.set(false));
+    COUNT.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn the_counter_counts() {
+    assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 10]))) >= 1);
+}
+
+#[test]
+fn ticks_allocate_nothing_with_logging_into_preallocated_storage() {
+    for estimator in [EstimatorKind::Seed, EstimatorKind::Momentum] {
+        let mut sc = Scenario::seed();
+        sc.scaling.estimator = estimator;
+        sc.simulation.duration = 2.0; // through the impact at 1.45 s and into contact
+        let mut sim = Simulation::new(&sc).unwrap();
+        let n = allocations(|| {
+            while !sim.finished() {
+                sim.tick();
+            }
+        });
+        assert_eq!(n, 0, "{estimator:?}: {n} allocations in {} ticks", sim.ticks_done());
+        assert_eq!(sim.log().rows(), 2000);
+        assert!(sim.summary().first_contact_time.is_some());
+    }
+}
+
+#[test]
+fn ticks_allocate_nothing_with_logging_off_and_live_changes() {
+    let mut sc = Scenario::seed();
+    sc.simulation.duration = 2.0;
+    sc.simulation.substeps = 4;
+    sc.simulation.integrator = sim::scenario::IntegratorKind::SemiImplicitEuler;
+    sc.sensors.position_noise = 1e-5;
+    sc.plant.viscous_friction = vec![0.1; 7];
+    let mut sim = Simulation::new(&sc).unwrap();
+    sim.set_logging(false);
+    let n = allocations(|| {
+        for k in 0..2000 {
+            if k == 700 {
+                sim.set_plane_offset(0.01);
+                sim.set_scaling_enabled(false);
+                sim.set_gains(12.0, 0.9).unwrap();
+                sim.set_estimator(EstimatorKind::Momentum);
+            }
+            sim.tick();
+        }
+        let _ = sim.plane();
+    });
+    assert_eq!(n, 0);
+    assert!(sim.log().is_empty());
+}
