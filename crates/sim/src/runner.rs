@@ -225,7 +225,8 @@ impl Simulation {
     pub fn new(sc: &Scenario) -> Result<Simulation, SimError> {
         sc.validate()?;
         let model = load_model(sc)?;
-        sc.validate_for_model(model.dof(), |f| model.frame_id(f).is_some())?;
+        let frame_names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        sc.validate_for_model(model.dof(), &frame_names)?;
         let n = model.dof();
         let frame = model.frame_id(&sc.contact.frame).expect("checked above");
         let err = |field: &str, e: control::ControlError| SimError::Scenario(sc.error_at(field, e.message));

@@ -686,12 +686,8 @@ impl Scenario {
     }
 
     /// Checks against the robot: one entry per joint in q0, q1 and the friction vectors,
-    /// and a contact frame the robot has. `dof` and `has_frame` come from the model.
-    pub fn validate_for_model(
-        &self,
-        dof: usize,
-        has_frame: impl Fn(&str) -> bool,
-    ) -> Result<(), ScenarioError> {
+    /// and a contact frame the robot has. `dof` and `frame_names` come from the model.
+    pub fn validate_for_model(&self, dof: usize, frame_names: &[&str]) -> Result<(), ScenarioError> {
         let len = |f: &str, v: &[f64], allow_empty: bool| {
             if v.len() == dof || (allow_empty && v.is_empty()) {
                 Ok(())
@@ -709,10 +705,17 @@ impl Scenario {
         len("trajectory.q1", &self.trajectory.q1, false)?;
         len("plant.viscous_friction", &self.plant.viscous_friction, true)?;
         len("plant.coulomb_friction", &self.plant.coulomb_friction, true)?;
-        if !has_frame(&self.contact.frame) {
+        let frame = self.contact.frame.as_str();
+        if !frame_names.contains(&frame) {
+            let near = dynamics::nearest_names(frame, frame_names.iter().copied());
+            let hint = if near.is_empty() {
+                String::new()
+            } else {
+                format!("; did you mean {}?", near.join(", "))
+            };
             return Err(self.error_at(
                 "contact.frame",
-                format!("the robot has no frame \"{}\"", self.contact.frame),
+                format!("the robot has no frame \"{frame}\"{hint}"),
             ));
         }
         Ok(())
@@ -907,13 +910,14 @@ mod tests {
     #[test]
     fn model_checks_name_the_field() {
         let sc = Scenario::from_toml_str("[trajectory]\nq0 = [0, 0]\nq1 = [0, 0]\n", "f.toml").unwrap();
-        let e = sc.validate_for_model(7, |_| true).unwrap_err();
+        let e = sc.validate_for_model(7, &["right_hand"]).unwrap_err();
         assert_eq!((e.line, e.field.as_str()), (Some(2), "trajectory.q0"));
         assert!(e.message.contains("7 joints"));
-        let sc = Scenario::from_toml_str("[contact]\nframe = \"nose\"\n", "f.toml").unwrap();
-        let e = sc.validate_for_model(7, |f| f == "right_hand").unwrap_err();
+        let sc = Scenario::from_toml_str("[contact]\nframe = \"right_hnd\"\n", "f.toml").unwrap();
+        let e = sc.validate_for_model(7, &["right_hand", "base"]).unwrap_err();
         assert_eq!((e.line, e.field.as_str()), (Some(2), "contact.frame"));
-        assert!(e.message.contains("nose"));
+        assert!(e.message.contains("right_hnd"));
+        assert!(e.message.contains("did you mean \"right_hand\""), "{e}");
     }
 
     #[test]
