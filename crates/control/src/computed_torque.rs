@@ -43,7 +43,11 @@ pub fn check_gains(natural_frequency: f64, damping_ratio: f64) -> Result<(), Con
 impl ComputedTorque {
     /// A controller on `model` (its own copy) with natural frequency ωn (rad/s) and damping
     /// ratio ζ.
-    pub fn new(model: Model, natural_frequency: f64, damping_ratio: f64) -> Result<Self, ControlError> {
+    pub fn new(
+        model: Model,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> Result<Self, ControlError> {
         check_gains(natural_frequency, damping_ratio)?;
         let data = Data::new(&model);
         let n = model.dof();
@@ -75,7 +79,11 @@ impl ComputedTorque {
     }
 
     /// New ωn and ζ; on error the old gains stay.
-    pub fn set_gains(&mut self, natural_frequency: f64, damping_ratio: f64) -> Result<(), ControlError> {
+    pub fn set_gains(
+        &mut self,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> Result<(), ControlError> {
         check_gains(natural_frequency, damping_ratio)?;
         self.natural_frequency = natural_frequency;
         self.damping_ratio = damping_ratio;
@@ -103,7 +111,8 @@ impl ComputedTorque {
             let ed = qdot[j] - desired.qd[j];
             self.a_ref[j] = desired.qdd[j] - self.kd * ed - self.kp * e;
         }
-        let tau = dynamics::inverse_dynamics(&self.model, &mut self.data, q, qdot, &self.a_ref, None);
+        let tau =
+            dynamics::inverse_dynamics(&self.model, &mut self.data, q, qdot, &self.a_ref, None);
         u.copy_from_slice(tau.as_slice());
         if let Some(limits) = &self.limits {
             for (u, l) in u.iter_mut().zip(limits) {
@@ -166,7 +175,12 @@ mod tests {
             .collect();
         let expect = m * nalgebra::DVector::from_column_slice(&a) + c + g;
         for j in 0..7 {
-            assert!((u[j] - expect[j]).abs() < 1e-9, "joint {j}: {} vs {}", u[j], expect[j]);
+            assert!(
+                (u[j] - expect[j]).abs() < 1e-9,
+                "joint {j}: {} vs {}",
+                u[j],
+                expect[j]
+            );
         }
     }
 

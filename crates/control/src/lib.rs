@@ -4,6 +4,10 @@
 //! Everything here is allocation-free once constructed: each type owns the buffers
 //! (and, for model-based parts, its own [`dynamics::Model`] and [`dynamics::Data`]) it needs.
 
+// Joint-indexed loops (`for j in 0..n`) read like the formulas they implement, over
+// several vectors at once; iterator chains would hide that.
+#![allow(clippy::needless_range_loop)]
+
 pub mod computed_torque;
 pub mod observer;
 pub mod scaling;

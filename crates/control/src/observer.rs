@@ -69,7 +69,9 @@ impl MomentumObserver {
             )));
         }
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(ControlError::new(format!("period must be positive, got {dt}")));
+            return Err(ControlError::new(format!(
+                "period must be positive, got {dt}"
+            )));
         }
         if gain * dt >= 1.0 {
             return Err(ControlError::new(format!(
@@ -171,7 +173,9 @@ mod tests {
         let mut u = vec![0.0; 7];
         obs.update(&q, &v, &u);
         for _ in 0..500 {
-            let a_ref: Vec<f64> = (0..7).map(|j| -100.0 * (q[j] - q0[j]) - 20.0 * v[j]).collect();
+            let a_ref: Vec<f64> = (0..7)
+                .map(|j| -100.0 * (q[j] - q0[j]) - 20.0 * v[j])
+                .collect();
             let id = dynamics::inverse_dynamics(&model, &mut data, &q, &v, &a_ref, None);
             for j in 0..7 {
                 u[j] = id[j] - tau_ext[j];
@@ -188,7 +192,11 @@ mod tests {
         }
         for j in 0..7 {
             let r = obs.estimate()[j];
-            assert!((r - tau_ext[j]).abs() < 0.05, "joint {j}: {r} vs {}", tau_ext[j]);
+            assert!(
+                (r - tau_ext[j]).abs() < 0.05,
+                "joint {j}: {r} vs {}",
+                tau_ext[j]
+            );
         }
     }
 

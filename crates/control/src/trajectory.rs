@@ -193,7 +193,10 @@ mod tests {
             let s = 0.45 + k as f64 * 0.05;
             let (a, b, c) = (t.blend(s - e), t.blend(s), t.blend(s + e));
             assert!(((c.h - a.h) / (2.0 * e) - b.dh).abs() < 1e-7, "h' at {s}");
-            assert!(((c.dh - a.dh) / (2.0 * e) - b.ddh).abs() < 1e-6, "h'' at {s}");
+            assert!(
+                ((c.dh - a.dh) / (2.0 * e) - b.ddh).abs() < 1e-6,
+                "h'' at {s}"
+            );
         }
     }
 

@@ -25,16 +25,56 @@ fn entries(dir: &Path) -> Vec<String> {
 fn bad_scenarios_fail_with_one_line_and_write_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let cases: &[(&str, &str, &[&str])] = &[
-        ("unknown_key", "[scaling]\nenabled = true\ntau_lo = 1.0\n", &["bad.toml:3", "scaling.tau_lo", "unknown field"]),
-        ("wrong_type", "[controller]\nperiod = \"fast\"\n", &["bad.toml:2", "controller.period", "invalid type"]),
-        ("wrong_length", "[trajectory]\nq0 = [0.0, 0.0, 0.0]\nq1 = [0.0, 0.0, 0.0]\n", &["bad.toml:2", "trajectory.q0", "7 joints"]),
-        ("short_vector", "[obstacle]\npoint = [0.7, 0.0]\n", &["bad.toml:2", "obstacle.point", "length"]),
-        ("non_finite", "[contact]\nstiffness = nan\n", &["bad.toml:2", "contact.stiffness", "finite"]),
-        ("negative_duration", "[simulation]\nduration = -1.0\n", &["bad.toml:2", "simulation.duration", "positive"]),
-        ("negative_period", "[controller]\nperiod = -0.001\n", &["bad.toml:2", "controller.period", "positive"]),
-        ("tau_order", "[scaling]\ntau_low = 3.0\ntau_stop = 3.0\n", &["bad.toml:3", "scaling.tau_stop", "greater than"]),
-        ("zero_normal", "[obstacle]\nnormal = [0.0, 0.0, 0.0]\n", &["bad.toml:2", "obstacle.normal", "zero"]),
-        ("unknown_frame", "[contact]\nframe = \"nose\"\n", &["bad.toml:2", "contact.frame", "nose"]),
+        (
+            "unknown_key",
+            "[scaling]\nenabled = true\ntau_lo = 1.0\n",
+            &["bad.toml:3", "scaling.tau_lo", "unknown field"],
+        ),
+        (
+            "wrong_type",
+            "[controller]\nperiod = \"fast\"\n",
+            &["bad.toml:2", "controller.period", "invalid type"],
+        ),
+        (
+            "wrong_length",
+            "[trajectory]\nq0 = [0.0, 0.0, 0.0]\nq1 = [0.0, 0.0, 0.0]\n",
+            &["bad.toml:2", "trajectory.q0", "7 joints"],
+        ),
+        (
+            "short_vector",
+            "[obstacle]\npoint = [0.7, 0.0]\n",
+            &["bad.toml:2", "obstacle.point", "length"],
+        ),
+        (
+            "non_finite",
+            "[contact]\nstiffness = nan\n",
+            &["bad.toml:2", "contact.stiffness", "finite"],
+        ),
+        (
+            "negative_duration",
+            "[simulation]\nduration = -1.0\n",
+            &["bad.toml:2", "simulation.duration", "positive"],
+        ),
+        (
+            "negative_period",
+            "[controller]\nperiod = -0.001\n",
+            &["bad.toml:2", "controller.period", "positive"],
+        ),
+        (
+            "tau_order",
+            "[scaling]\ntau_low = 3.0\ntau_stop = 3.0\n",
+            &["bad.toml:3", "scaling.tau_stop", "greater than"],
+        ),
+        (
+            "zero_normal",
+            "[obstacle]\nnormal = [0.0, 0.0, 0.0]\n",
+            &["bad.toml:2", "obstacle.normal", "zero"],
+        ),
+        (
+            "unknown_frame",
+            "[contact]\nframe = \"nose\"\n",
+            &["bad.toml:2", "contact.frame", "nose"],
+        ),
         ("syntax", "[scaling\nenabled = true\n", &["bad.toml:1"]),
     ];
     for (name, text, needles) in cases {
@@ -44,11 +84,19 @@ fn bad_scenarios_fail_with_one_line_and_write_nothing() {
         let out = safetrack(&dir, &["run", "--scenario", "bad.toml", "--out", "out"]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_ne!(out.status.code(), Some(0), "{name}: {stderr}");
-        assert_eq!(stderr.trim_end().lines().count(), 1, "{name}: not one line:\n{stderr}");
+        assert_eq!(
+            stderr.trim_end().lines().count(),
+            1,
+            "{name}: not one line:\n{stderr}"
+        );
         for n in *needles {
             assert!(stderr.contains(n), "{name}: {n:?} missing from {stderr:?}");
         }
-        assert_eq!(entries(&dir), vec!["bad.toml"], "{name}: something was written");
+        assert_eq!(
+            entries(&dir),
+            vec!["bad.toml"],
+            "{name}: something was written"
+        );
     }
 }
 
@@ -68,7 +116,10 @@ fn bad_set_and_missing_file_fail_cleanly_and_keep_existing_outputs() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_ne!(out.status.code(), Some(0), "{args:?}");
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
-        assert!(stderr.contains("--set") || stderr.contains("missing.toml"), "{stderr}");
+        assert!(
+            stderr.contains("--set") || stderr.contains("missing.toml"),
+            "{stderr}"
+        );
         assert_eq!(entries(&out_dir), vec!["keep.txt"]);
         assert_eq!(entries(tmp.path()), vec!["out"], "staging left behind");
     }
@@ -80,9 +131,23 @@ fn run_writes_log_summary_and_plots() {
     let seed = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/seed.toml");
     let out = safetrack(
         tmp.path(),
-        &["run", "--scenario", seed, "--set", "simulation.duration=1.6", "--set", "scaling.enabled=false", "--out", "res"],
+        &[
+            "run",
+            "--scenario",
+            seed,
+            "--set",
+            "simulation.duration=1.6",
+            "--set",
+            "scaling.enabled=false",
+            "--out",
+            "res",
+        ],
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let dir = tmp.path().join("res");
     let mut want = vec!["log.csv", "summary.json", "scenario.toml"];
     for p in ["joint_torques", "contact_force", "time_stamp", "joints"] {
@@ -113,13 +178,40 @@ fn run_writes_log_summary_and_plots() {
     assert_eq!(summary["peak_abs_torque"].as_array().unwrap().len(), 7);
     let csv = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for col in ["t", "s", "fs", "normal_force", "force_x", "contact_point_x", "plane_point_x", "q_right_j0", "qd_right_j6", "u_right_j3", "tau_ext_right_j1", "tau_true_right_j1"] {
+    for col in [
+        "t",
+        "s",
+        "fs",
+        "normal_force",
+        "force_x",
+        "contact_point_x",
+        "plane_point_x",
+        "q_right_j0",
+        "qd_right_j6",
+        "u_right_j3",
+        "tau_ext_right_j1",
+        "tau_true_right_j1",
+    ] {
         assert!(header.split(',').any(|c| c == col), "log.csv lacks {col}");
     }
     assert_eq!(csv.lines().count(), 1601);
     // The effective scenario round-trips: it runs again as is.
-    let again = safetrack(tmp.path(), &["run", "--scenario", "res/scenario.toml", "--out", "res2", "--quiet"]);
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let again = safetrack(
+        tmp.path(),
+        &[
+            "run",
+            "--scenario",
+            "res/scenario.toml",
+            "--out",
+            "res2",
+            "--quiet",
+        ],
+    );
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     let png = std::fs::read(dir.join("contact_force.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
@@ -129,19 +221,34 @@ fn no_arguments_compares_the_seed_into_safetrack_out() {
     let tmp = tempfile::tempdir().unwrap();
     let out = safetrack(tmp.path(), &[]);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(stdout.contains("| peak contact force (N)"), "{stdout}");
     let dir = tmp.path().join("safetrack-out");
     let names = entries(&dir);
-    for want in ["comparison.md", "compare_contact_force.png", "compare_time_stamp.svg", "compare_joint_torques.png", "scaling_off", "scaling_on"] {
+    for want in [
+        "comparison.md",
+        "compare_contact_force.png",
+        "compare_time_stamp.svg",
+        "compare_joint_torques.png",
+        "scaling_off",
+        "scaling_on",
+    ] {
         assert!(names.iter().any(|n| n == want), "{want} missing: {names:?}");
     }
     let md = std::fs::read_to_string(dir.join("comparison.md")).unwrap();
     assert!(md.contains("final contact force"));
-    let on: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("scaling_on/summary.json")).unwrap()).unwrap();
-    let off: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("scaling_off/summary.json")).unwrap()).unwrap();
+    let on: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scaling_on/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let off: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scaling_off/summary.json")).unwrap(),
+    )
+    .unwrap();
     assert!(on["final_contact_force"].as_f64().unwrap() < 20.0);
     assert!(off["final_contact_force"].as_f64().unwrap() > 80.0);
 }

@@ -40,7 +40,10 @@ pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     let u = sim.record().u.clone();
     let (plant, obstacle) = sim.plant_and_obstacle();
     let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
-    assert!(plant.sense(&obstacle.plane_at(t)).in_contact, "the benchmark state is in contact");
+    assert!(
+        plant.sense(&obstacle.plane_at(t)).in_contact,
+        "the benchmark state is in contact"
+    );
     let h = 1e-4;
     Ok(best_of(passes, calls, || {
         // Same contact state every call, so every call costs the same.

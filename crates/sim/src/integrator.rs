@@ -78,8 +78,16 @@ impl Stepper {
                 }
                 let w = h / 6.0;
                 for i in 0..n {
-                    q[i] += w * (self.vk[0][i] + 2.0 * self.vk[1][i] + 2.0 * self.vk[2][i] + self.vk[3][i]);
-                    v[i] += w * (self.ak[0][i] + 2.0 * self.ak[1][i] + 2.0 * self.ak[2][i] + self.ak[3][i]);
+                    q[i] += w
+                        * (self.vk[0][i]
+                            + 2.0 * self.vk[1][i]
+                            + 2.0 * self.vk[2][i]
+                            + self.vk[3][i]);
+                    v[i] += w
+                        * (self.ak[0][i]
+                            + 2.0 * self.ak[1][i]
+                            + 2.0 * self.ak[2][i]
+                            + self.ak[3][i]);
                 }
             }
         }

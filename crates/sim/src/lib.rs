@@ -11,6 +11,10 @@
 //! # Ok::<(), sim::SimError>(())
 //! ```
 
+// Joint-indexed loops (`for j in 0..n`) read like the formulas they implement, over
+// several vectors at once; iterator chains would hide that.
+#![allow(clippy::needless_range_loop)]
+
 pub mod bench;
 pub mod contact;
 pub mod integrator;

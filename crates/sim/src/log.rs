@@ -123,14 +123,32 @@ impl Log {
     pub fn record(&mut self, r: &TickRecord) {
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        self.data.extend_from_slice(&[r.t, r.s, r.fs, f64::from(u8::from(r.in_contact)), r.penetration, r.normal_force]);
+        self.data.extend_from_slice(&[
+            r.t,
+            r.s,
+            r.fs,
+            f64::from(u8::from(r.in_contact)),
+            r.penetration,
+            r.normal_force,
+        ]);
         self.data.extend_from_slice(&v3(&r.force));
         self.data.extend_from_slice(&v3(&r.force_mean));
         self.data.extend_from_slice(&v3(&r.contact_point));
         self.data.extend_from_slice(&v3(&r.plane_point));
         self.data.extend_from_slice(&v3(&r.force_estimate));
-        self.data.extend_from_slice(&[r.normal_force_estimate, norm(&r.tau_ext), norm(&r.tau_ext_true)]);
-        for group in [&r.q, &r.q_desired, &r.u, &r.tau_ext, &r.tau_ext_seed, &r.tau_ext_true] {
+        self.data.extend_from_slice(&[
+            r.normal_force_estimate,
+            norm(&r.tau_ext),
+            norm(&r.tau_ext_true),
+        ]);
+        for group in [
+            &r.q,
+            &r.q_desired,
+            &r.u,
+            &r.tau_ext,
+            &r.tau_ext_seed,
+            &r.tau_ext_true,
+        ] {
             self.data.extend_from_slice(group);
         }
     }

@@ -19,7 +19,11 @@ pub struct Obstacle {
 
 impl Obstacle {
     /// `normal` need not be unit but must not be zero (checked by scenario validation).
-    pub fn new(point: Vector3<f64>, normal: Vector3<f64>, keyframes: Vec<(f64, Vector3<f64>)>) -> Self {
+    pub fn new(
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+        keyframes: Vec<(f64, Vector3<f64>)>,
+    ) -> Self {
         Self {
             base_point: point,
             normal: normal.normalize(),

@@ -72,7 +72,9 @@ fn move_into(staging: &Path, out: &Path) -> Result<(), SimError> {
 /// Writes one run's outputs into `dir` (atomically, see [`write_atomically`]).
 pub fn write_run(dir: &Path, sim: &Simulation) -> Result<(), SimError> {
     let summary = sim.summary();
-    write_atomically(dir, |stage| write_run_files(stage, sim.scenario(), sim.log(), &summary))
+    write_atomically(dir, |stage| {
+        write_run_files(stage, sim.scenario(), sim.log(), &summary)
+    })
 }
 
 /// The files of one run, written directly into `dir` (which must exist).
@@ -120,19 +122,65 @@ pub fn comparison_table(off: &Summary, on: &Summary) -> String {
     let opt = |v: Option<f64>| v.map_or("none".to_string(), |t| format!("{t:.3}"));
     let peak = |s: &Summary| s.peak_abs_torque.iter().cloned().fold(0.0, f64::max);
     let rows: Vec<(&str, String, String)> = vec![
-        ("peak contact force (N)", format!("{:.1}", off.peak_contact_force), format!("{:.1}", on.peak_contact_force)),
-        ("final contact force (N)", format!("{:.1}", off.final_contact_force), format!("{:.1}", on.final_contact_force)),
-        ("first contact time (s)", opt(off.first_contact_time), opt(on.first_contact_time)),
-        ("final time stamp (s)", format!("{:.3}", off.final_time_stamp), format!("{:.3}", on.final_time_stamp)),
-        ("final fs", format!("{:.3}", off.final_fs), format!("{:.3}", on.final_fs)),
-        ("largest peak abs torque (N·m)", format!("{:.2}", peak(off)), format!("{:.2}", peak(on))),
-        ("final joint error ‖q − q1‖ (rad)", format!("{:.4}", off.final_joint_error), format!("{:.4}", on.final_joint_error)),
-        ("simulated time (s)", format!("{:.3}", off.sim_duration), format!("{:.3}", on.sim_duration)),
-        ("wall time of the loop (s)", format!("{:.3}", off.wall_time_s), format!("{:.3}", on.wall_time_s)),
+        (
+            "peak contact force (N)",
+            format!("{:.1}", off.peak_contact_force),
+            format!("{:.1}", on.peak_contact_force),
+        ),
+        (
+            "final contact force (N)",
+            format!("{:.1}", off.final_contact_force),
+            format!("{:.1}", on.final_contact_force),
+        ),
+        (
+            "first contact time (s)",
+            opt(off.first_contact_time),
+            opt(on.first_contact_time),
+        ),
+        (
+            "final time stamp (s)",
+            format!("{:.3}", off.final_time_stamp),
+            format!("{:.3}", on.final_time_stamp),
+        ),
+        (
+            "final fs",
+            format!("{:.3}", off.final_fs),
+            format!("{:.3}", on.final_fs),
+        ),
+        (
+            "largest peak abs torque (N·m)",
+            format!("{:.2}", peak(off)),
+            format!("{:.2}", peak(on)),
+        ),
+        (
+            "final joint error ‖q − q1‖ (rad)",
+            format!("{:.4}", off.final_joint_error),
+            format!("{:.4}", on.final_joint_error),
+        ),
+        (
+            "simulated time (s)",
+            format!("{:.3}", off.sim_duration),
+            format!("{:.3}", on.sim_duration),
+        ),
+        (
+            "wall time of the loop (s)",
+            format!("{:.3}", off.wall_time_s),
+            format!("{:.3}", on.wall_time_s),
+        ),
     ];
     let w0 = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
-    let w1 = rows.iter().map(|r| r.1.len()).max().unwrap_or(0).max("scaling off".len());
-    let w2 = rows.iter().map(|r| r.2.len()).max().unwrap_or(0).max("scaling on".len());
+    let w1 = rows
+        .iter()
+        .map(|r| r.1.len())
+        .max()
+        .unwrap_or(0)
+        .max("scaling off".len());
+    let w2 = rows
+        .iter()
+        .map(|r| r.2.len())
+        .max()
+        .unwrap_or(0)
+        .max("scaling on".len());
     let pad = |s: &str, w: usize| format!("{s}{}", " ".repeat(w.saturating_sub(s.chars().count())));
     let mut t = format!(
         "| {} | {} | {} |\n|{}|{}|{}|\n",
@@ -144,7 +192,12 @@ pub fn comparison_table(off: &Summary, on: &Summary) -> String {
         "-".repeat(w2 + 2)
     );
     for (name, a, b) in rows {
-        t.push_str(&format!("| {} | {} | {} |\n", pad(name, w0), pad(&a, w1), pad(&b, w2)));
+        t.push_str(&format!(
+            "| {} | {} | {} |\n",
+            pad(name, w0),
+            pad(&a, w1),
+            pad(&b, w2)
+        ));
     }
     t
 }
@@ -161,11 +214,21 @@ pub fn write_comparison(dir: &Path, off: &Simulation, on: &Simulation) -> Result
             write_run_files(&sub, sim.scenario(), sim.log(), summary)?;
         }
         let runs = [
-            Run { label: "scaling off", log: off.log() },
-            Run { label: "scaling on", log: on.log() },
+            Run {
+                label: "scaling off",
+                log: off.log(),
+            },
+            Run {
+                label: "scaling on",
+                log: on.log(),
+            },
         ];
         for plot in [Plot::ContactForce, Plot::TimeStamp, Plot::JointTorques] {
-            save_plot(stage, &format!("compare_{}", plot.file_name()), &plot.panels(&runs))?;
+            save_plot(
+                stage,
+                &format!("compare_{}", plot.file_name()),
+                &plot.panels(&runs),
+            )?;
         }
         let md = format!(
             "# Scaling off vs on\n\nScenario: `{}`. Overlay plots: `compare_contact_force`, \
@@ -242,9 +305,21 @@ impl Plot {
         let joints = runs[0].log.joint_names();
         let single = runs.len() == 1;
         // In a comparison the run picks the colour; alone, the joint does.
-        let colour = |run: usize, joint: usize| if single { PALETTE[joint % 8] } else { PALETTE[run % 8] };
+        let colour = |run: usize, joint: usize| {
+            if single {
+                PALETTE[joint % 8]
+            } else {
+                PALETTE[run % 8]
+            }
+        };
         let label = |run: &Run, what: &str| {
-            if run.label.is_empty() { what.to_string() } else if what.is_empty() { run.label.to_string() } else { format!("{what}, {}", run.label) }
+            if run.label.is_empty() {
+                what.to_string()
+            } else if what.is_empty() {
+                run.label.to_string()
+            } else {
+                format!("{what}, {}", run.label)
+            }
         };
         match self {
             Plot::ContactForce => vec![Panel {
@@ -268,7 +343,12 @@ impl Plot {
                     series: runs
                         .iter()
                         .enumerate()
-                        .map(|(k, r)| Series { label: label(r, "s"), color: PALETTE[k % 8], width: 2, points: xy(r.log, "s") })
+                        .map(|(k, r)| Series {
+                            label: label(r, "s"),
+                            color: PALETTE[k % 8],
+                            width: 2,
+                            points: xy(r.log, "s"),
+                        })
                         .chain(single.then(|| Series {
                             label: "t".into(),
                             color: PALETTE[7],
@@ -283,7 +363,12 @@ impl Plot {
                     series: runs
                         .iter()
                         .enumerate()
-                        .map(|(k, r)| Series { label: label(r, "fs"), color: PALETTE[k % 8], width: 2, points: xy(r.log, "fs") })
+                        .map(|(k, r)| Series {
+                            label: label(r, "fs"),
+                            color: PALETTE[k % 8],
+                            width: 2,
+                            points: xy(r.log, "fs"),
+                        })
                         .collect(),
                 },
             ],
@@ -293,7 +378,12 @@ impl Plot {
                 series: joints
                     .iter()
                     .enumerate()
-                    .map(|(j, name)| Series { label: name.clone(), color: colour(0, j), width: 1, points: xy(runs[0].log, &format!("u_{name}")) })
+                    .map(|(j, name)| Series {
+                        label: name.clone(),
+                        color: colour(0, j),
+                        width: 1,
+                        points: xy(runs[0].log, &format!("u_{name}")),
+                    })
                     .collect(),
             }],
             Plot::JointTorques => joints
@@ -304,7 +394,12 @@ impl Plot {
                     series: runs
                         .iter()
                         .enumerate()
-                        .map(|(k, r)| Series { label: label(r, ""), color: colour(k, 0), width: 1, points: xy(r.log, &format!("u_{name}")) })
+                        .map(|(k, r)| Series {
+                            label: label(r, ""),
+                            color: colour(k, 0),
+                            width: 1,
+                            points: xy(r.log, &format!("u_{name}")),
+                        })
                         .collect(),
                 })
                 .collect(),
@@ -315,8 +410,18 @@ impl Plot {
                     title: format!("{name}: desired vs actual"),
                     y_label: "rad".into(),
                     series: vec![
-                        Series { label: "qd (desired)".into(), color: PALETTE[7], width: 1, points: xy(runs[0].log, &format!("qd_{name}")) },
-                        Series { label: "q (actual)".into(), color: colour(0, j), width: 2, points: xy(runs[0].log, &format!("q_{name}")) },
+                        Series {
+                            label: "qd (desired)".into(),
+                            color: PALETTE[7],
+                            width: 1,
+                            points: xy(runs[0].log, &format!("qd_{name}")),
+                        },
+                        Series {
+                            label: "q (actual)".into(),
+                            color: colour(0, j),
+                            width: 2,
+                            points: xy(runs[0].log, &format!("q_{name}")),
+                        },
                     ],
                 })
                 .collect(),
@@ -330,7 +435,11 @@ fn ensure_font() {
     static DONE: OnceLock<()> = OnceLock::new();
     DONE.get_or_init(|| {
         for style in [FontStyle::Normal, FontStyle::Bold] {
-            let _ = plotters::style::register_font("sans-serif", style, epaint_default_fonts::UBUNTU_LIGHT);
+            let _ = plotters::style::register_font(
+                "sans-serif",
+                style,
+                epaint_default_fonts::UBUNTU_LIGHT,
+            );
         }
     });
 }
@@ -340,7 +449,10 @@ fn save_plot(dir: &Path, name: &str, panels: &[Panel]) -> Result<(), SimError> {
     ensure_font();
     let cols = if panels.len() > 2 { 2 } else { 1 };
     let rows = panels.len().div_ceil(cols);
-    let (w, h) = (if cols == 1 { 1000 } else { 1400 }, (rows as u32 * 330).max(420));
+    let (w, h) = (
+        if cols == 1 { 1000 } else { 1400 },
+        (rows as u32 * 330).max(420),
+    );
 
     let png_path = dir.join(format!("{name}.png"));
     let mut buf = vec![0u8; (w * h * 3) as usize];
@@ -371,7 +483,11 @@ fn encode_png(path: &Path, rgb: &[u8], w: u32, h: u32) -> Result<(), SimError> {
     writer.finish().map_err(|e| io_err(path, e))
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel], cols: usize) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    cols: usize,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -392,7 +508,12 @@ where
     DB::ErrorType: 'static,
 {
     let pts = panel.series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         if x.is_finite() && y.is_finite() {
             x0 = x0.min(x);
@@ -430,9 +551,12 @@ where
         if !s.label.is_empty() {
             any_label = true;
             let c = s.color;
-            drawn
-                .label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], ShapeStyle::from(&c).stroke_width(2)));
+            drawn.label(s.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(
+                    vec![(x, y), (x + 18, y)],
+                    ShapeStyle::from(&c).stroke_width(2),
+                )
+            });
         }
     }
     if any_label {

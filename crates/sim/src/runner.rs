@@ -229,7 +229,9 @@ impl Simulation {
         sc.validate_for_model(model.dof(), &frame_names)?;
         let n = model.dof();
         let frame = model.frame_id(&sc.contact.frame).expect("checked above");
-        let err = |field: &str, e: control::ControlError| SimError::Scenario(sc.error_at(field, e.message));
+        let err = |field: &str, e: control::ControlError| {
+            SimError::Scenario(sc.error_at(field, e.message))
+        };
 
         let c = &sc.contact;
         let sphere_offset = Vector3::from(c.offset);
@@ -247,8 +249,16 @@ impl Simulation {
         );
         let p = &sc.plant;
         let friction = JointFriction {
-            viscous: if p.viscous_friction.is_empty() { vec![0.0; n] } else { p.viscous_friction.clone() },
-            coulomb: if p.coulomb_friction.is_empty() { vec![0.0; n] } else { p.coulomb_friction.clone() },
+            viscous: if p.viscous_friction.is_empty() {
+                vec![0.0; n]
+            } else {
+                p.viscous_friction.clone()
+            },
+            coulomb: if p.coulomb_friction.is_empty() {
+                vec![0.0; n]
+            } else {
+                p.coulomb_friction.clone()
+            },
             coulomb_velocity: p.coulomb_velocity,
         };
         let integrator = match sc.simulation.integrator {
@@ -284,7 +294,10 @@ impl Simulation {
         let obstacle = Obstacle::new(
             Vector3::from(o.point),
             Vector3::from(o.normal),
-            o.keyframes.iter().map(|k| (k.t, Vector3::from(k.point))).collect(),
+            o.keyframes
+                .iter()
+                .map(|k| (k.t, Vector3::from(k.point)))
+                .collect(),
         );
 
         let total_ticks = (sc.simulation.duration / dt).round().max(1.0) as usize;
@@ -292,7 +305,14 @@ impl Simulation {
         let rows = total_ticks.div_ceil(log_every);
         let names = model.joint_names();
         let log = Log::new(&names, rows);
-        let plant = Plant::new(model, &t.q0, contact, friction, integrator, sc.simulation.substeps);
+        let plant = Plant::new(
+            model,
+            &t.q0,
+            contact,
+            friction,
+            integrator,
+            sc.simulation.substeps,
+        );
 
         Ok(Simulation {
             scenario: sc.clone(),
@@ -434,7 +454,7 @@ impl Simulation {
         for (p, u) in self.stats.peak_abs_u.iter_mut().zip(&r.u) {
             *p = p.max(u.abs());
         }
-        if self.logging && self.tick % self.log_every == 0 {
+        if self.logging && self.tick.is_multiple_of(self.log_every) {
             self.log.record(r);
         }
         self.u_prev.copy_from_slice(&r.u);
@@ -488,7 +508,10 @@ impl Simulation {
             jjt += col * col.transpose();
             jtau += col * self.record.tau_ext[j];
         }
-        let f = jjt.try_inverse().map(|inv| inv * jtau).unwrap_or_else(Vector3::zeros);
+        let f = jjt
+            .try_inverse()
+            .map(|inv| inv * jtau)
+            .unwrap_or_else(Vector3::zeros);
         self.record.force_estimate = f;
         self.record.normal_force_estimate = f.dot(&plane.normal);
     }
@@ -606,8 +629,14 @@ impl Simulation {
     }
     /// New controller gains from the next tick on; refused (old gains kept) unless both
     /// are positive and finite.
-    pub fn set_gains(&mut self, natural_frequency: f64, damping_ratio: f64) -> Result<(), SimError> {
-        Ok(self.controller.set_gains(natural_frequency, damping_ratio)?)
+    pub fn set_gains(
+        &mut self,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> Result<(), SimError> {
+        Ok(self
+            .controller
+            .set_gains(natural_frequency, damping_ratio)?)
     }
     /// (tau_low, tau_stop) in N·m.
     pub fn scaling_thresholds(&self) -> (f64, f64) {
@@ -652,7 +681,12 @@ impl Simulation {
             ticks: self.tick,
             wall_time_s: self.stats.wall_time_s,
             scaling_enabled: self.scaling.enabled(),
-            joint_names: self.model().joint_names().iter().map(|s| s.to_string()).collect(),
+            joint_names: self
+                .model()
+                .joint_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
         }
     }
 }

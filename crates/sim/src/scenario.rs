@@ -441,7 +441,10 @@ impl Scenario {
             message,
         };
         let Some((field, value)) = arg.split_once('=') else {
-            return Err(err("", "expected FIELD=VALUE, e.g. scaling.enabled=false".into()));
+            return Err(err(
+                "",
+                "expected FIELD=VALUE, e.g. scaling.enabled=false".into(),
+            ));
         };
         let field = field.trim();
         let value = value.trim();
@@ -468,7 +471,13 @@ impl Scenario {
             let prefix = parts[..depth].join(".");
             let known = table
                 .keys()
-                .map(|k| if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") })
+                .map(|k| {
+                    if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    }
+                })
                 .collect::<Vec<_>>()
                 .join(", ");
             err(field, format!("unknown field; known: {known}"))
@@ -495,7 +504,9 @@ impl Scenario {
         match toml::Value::Table(root).try_into::<Scenario>() {
             Ok(mut sc) => {
                 sc.origin = origin;
-                sc.origin.overrides.push((field.to_string(), arg.to_string()));
+                sc.origin
+                    .overrides
+                    .push((field.to_string(), arg.to_string()));
                 *self = sc;
                 Ok(())
             }
@@ -567,7 +578,10 @@ impl Scenario {
 
         let r = &self.robot;
         if r.urdf.trim().is_empty() {
-            return e("robot.urdf", "is empty; give a URDF path or builtin:sawyer".into());
+            return e(
+                "robot.urdf",
+                "is empty; give a URDF path or builtin:sawyer".into(),
+            );
         }
         finite("robot.gravity", &r.gravity)?;
 
@@ -618,7 +632,10 @@ impl Scenario {
 
         let k = &self.contact;
         if k.frame.trim().is_empty() {
-            return e("contact.frame", "is empty; name a frame of the robot".into());
+            return e(
+                "contact.frame",
+                "is empty; name a frame of the robot".into(),
+            );
         }
         finite("contact.offset", &k.offset)?;
         positive("contact.radius", k.radius, "m")?;
@@ -633,7 +650,10 @@ impl Scenario {
         finite("obstacle.normal", &o.normal)?;
         let n2: f64 = o.normal.iter().map(|v| v * v).sum();
         if n2.sqrt() < 1e-12 {
-            return e("obstacle.normal", "is zero; give a direction pointing towards the robot".into());
+            return e(
+                "obstacle.normal",
+                "is zero; give a direction pointing towards the robot".into(),
+            );
         }
         let mut t_prev = f64::NEG_INFINITY;
         for (i, kf) in o.keyframes.iter().enumerate() {
@@ -687,17 +707,18 @@ impl Scenario {
 
     /// Checks against the robot: one entry per joint in q0, q1 and the friction vectors,
     /// and a contact frame the robot has. `dof` and `frame_names` come from the model.
-    pub fn validate_for_model(&self, dof: usize, frame_names: &[&str]) -> Result<(), ScenarioError> {
+    pub fn validate_for_model(
+        &self,
+        dof: usize,
+        frame_names: &[&str],
+    ) -> Result<(), ScenarioError> {
         let len = |f: &str, v: &[f64], allow_empty: bool| {
             if v.len() == dof || (allow_empty && v.is_empty()) {
                 Ok(())
             } else {
                 Err(self.error_at(
                     f,
-                    format!(
-                        "has {} entries but the robot has {dof} joints",
-                        v.len()
-                    ),
+                    format!("has {} entries but the robot has {dof} joints", v.len()),
                 ))
             }
         };
@@ -742,7 +763,11 @@ fn one_line(message: &str) -> String {
 
 /// 1-based line of byte offset `pos`.
 fn line_of(text: &str, pos: usize) -> usize {
-    text[..pos.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
+    text[..pos.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
 }
 
 /// Dotted path of the innermost key whose key or value contains byte offset `pos`.
@@ -770,13 +795,15 @@ fn find_in_table(table: &DeTable<'_>, pos: usize) -> Option<String> {
 fn find_in_value(value: &DeValue<'_>, pos: usize) -> Option<String> {
     match value {
         DeValue::Table(t) => find_in_table(t, pos).map(|p| format!(".{p}")),
-        DeValue::Array(a) => a.iter().enumerate().find_map(|(i, e)| {
-            match find_in_value(e.get_ref(), pos) {
-                Some(inner) => Some(format!("[{i}]{inner}")),
-                None if e.span().contains(&pos) => Some(format!("[{i}]")),
-                None => None,
-            }
-        }),
+        DeValue::Array(a) => {
+            a.iter()
+                .enumerate()
+                .find_map(|(i, e)| match find_in_value(e.get_ref(), pos) {
+                    Some(inner) => Some(format!("[{i}]{inner}")),
+                    None if e.span().contains(&pos) => Some(format!("[{i}]")),
+                    None => None,
+                })
+        }
         _ => None,
     }
 }
@@ -815,8 +842,10 @@ mod tests {
     #[test]
     fn seed_file_is_the_default() {
         let sc = Scenario::seed();
-        let mut d = Scenario::default();
-        d.origin = sc.origin.clone();
+        let d = Scenario {
+            origin: sc.origin.clone(),
+            ..Scenario::default()
+        };
         assert_eq!(sc, d);
         sc.validate().unwrap();
     }
@@ -868,9 +897,17 @@ mod tests {
     #[test]
     fn wrong_type_and_length_are_located() {
         let e = parse_err("[controller]\nperiod = \"fast\"\n");
-        assert_eq!((e.line, e.field.as_str()), (Some(2), "controller.period"), "{e}");
+        assert_eq!(
+            (e.line, e.field.as_str()),
+            (Some(2), "controller.period"),
+            "{e}"
+        );
         let e = parse_err("[obstacle]\npoint = [0.7, 0.0]\n");
-        assert_eq!((e.line, e.field.as_str()), (Some(2), "obstacle.point"), "{e}");
+        assert_eq!(
+            (e.line, e.field.as_str()),
+            (Some(2), "obstacle.point"),
+            "{e}"
+        );
         let e = parse_err("[obstacle]\nkeyframes = [{ t = 1.0, point = [0, 0, 0] }, { t = \"x\", point = [0,0,0] }]\n");
         assert_eq!(e.line, Some(2), "{e}");
         assert!(e.field.starts_with("obstacle.keyframes[1]"), "{e}");
@@ -888,7 +925,11 @@ mod tests {
     #[test]
     fn semantic_errors_name_field_and_line() {
         let e = invalid("[scaling]\ntau_low = 5.0\ntau_stop = 4.0\n");
-        assert_eq!((e.line, e.field.as_str()), (Some(3), "scaling.tau_stop"), "{e}");
+        assert_eq!(
+            (e.line, e.field.as_str()),
+            (Some(3), "scaling.tau_stop"),
+            "{e}"
+        );
         let e = invalid("[simulation]\n\nduration = -1.0\n");
         assert_eq!((e.line, e.field.as_str()), (Some(3), "simulation.duration"));
         assert!(e.to_string().contains("positive"));
@@ -904,17 +945,24 @@ mod tests {
         let e = invalid("[trajectory]\nq1 = [0, 0]\n");
         assert_eq!(e.field, "trajectory.q1");
         let e = invalid("[obstacle]\nkeyframes = [\n  { t = 2.0, point = [0.7, 0, 0] },\n  { t = 1.0, point = [0.7, 0, 0] },\n]\n");
-        assert_eq!((e.line, e.field.as_str()), (Some(4), "obstacle.keyframes[1].t"), "{e}");
+        assert_eq!(
+            (e.line, e.field.as_str()),
+            (Some(4), "obstacle.keyframes[1].t"),
+            "{e}"
+        );
     }
 
     #[test]
     fn model_checks_name_the_field() {
-        let sc = Scenario::from_toml_str("[trajectory]\nq0 = [0, 0]\nq1 = [0, 0]\n", "f.toml").unwrap();
+        let sc =
+            Scenario::from_toml_str("[trajectory]\nq0 = [0, 0]\nq1 = [0, 0]\n", "f.toml").unwrap();
         let e = sc.validate_for_model(7, &["right_hand"]).unwrap_err();
         assert_eq!((e.line, e.field.as_str()), (Some(2), "trajectory.q0"));
         assert!(e.message.contains("7 joints"));
         let sc = Scenario::from_toml_str("[contact]\nframe = \"right_hnd\"\n", "f.toml").unwrap();
-        let e = sc.validate_for_model(7, &["right_hand", "base"]).unwrap_err();
+        let e = sc
+            .validate_for_model(7, &["right_hand", "base"])
+            .unwrap_err();
         assert_eq!((e.line, e.field.as_str()), (Some(2), "contact.frame"));
         assert!(e.message.contains("right_hnd"));
         assert!(e.message.contains("did you mean \"right_hand\""), "{e}");
@@ -928,7 +976,8 @@ mod tests {
         sc.apply_set("scaling.law=linear").unwrap();
         sc.apply_set("scaling.estimator=\"momentum\"").unwrap();
         sc.apply_set("simulation.duration = 2").unwrap();
-        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]").unwrap();
+        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]")
+            .unwrap();
         assert!(!sc.scaling.enabled);
         assert_eq!(sc.obstacle.point, [0.8, 0.0, 0.0]);
         assert_eq!(sc.scaling.estimator, EstimatorKind::Momentum);
@@ -965,7 +1014,8 @@ mod tests {
     #[test]
     fn round_trips_through_toml() {
         let mut sc = Scenario::seed();
-        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]").unwrap();
+        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]")
+            .unwrap();
         let back = Scenario::from_toml_str(&sc.to_toml_string(), "builtin:seed").unwrap();
         assert_eq!(back.obstacle, sc.obstacle);
         assert_eq!(back.trajectory, sc.trajectory);

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! The behaviours issue 3 asks for, on the seed scenario (scenario.md §9).
 
 use sim::{EstimatorKind, Scenario, Simulation, Summary};
@@ -23,7 +24,10 @@ fn reach_x() -> f64 {
     (0..=400)
         .map(|k| {
             traj.path(k as f64 * 0.01, &mut d);
-            dynamics::frame_pose_at(&model, &mut data, &d.q, hand).translation.x + 0.03
+            dynamics::frame_pose_at(&model, &mut data, &d.q, hand)
+                .translation
+                .x
+                + 0.03
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }
@@ -51,16 +55,32 @@ fn scaling_off_presses_with_about_90_newtons() {
     let (_, s) = run(&["scaling.enabled=false"]);
     let first = s.first_contact_time.unwrap();
     assert!((1.3..1.5).contains(&first), "first contact {first}");
-    assert!((150.0..260.0).contains(&s.peak_contact_force), "peak {}", s.peak_contact_force);
-    assert!((80.0..100.0).contains(&s.final_contact_force), "final {}", s.final_contact_force);
+    assert!(
+        (150.0..260.0).contains(&s.peak_contact_force),
+        "peak {}",
+        s.peak_contact_force
+    );
+    assert!(
+        (80.0..100.0).contains(&s.final_contact_force),
+        "final {}",
+        s.final_contact_force
+    );
     assert_eq!(s.final_fs, 1.0);
 }
 
 #[test]
 fn scaling_on_settles_under_20_newtons_and_stops_the_time_stamp() {
     let (sim, s) = run(&[]);
-    assert!((150.0..260.0).contains(&s.peak_contact_force), "peak {}", s.peak_contact_force);
-    assert!(s.final_contact_force < 20.0, "final {}", s.final_contact_force);
+    assert!(
+        (150.0..260.0).contains(&s.peak_contact_force),
+        "peak {}",
+        s.peak_contact_force
+    );
+    assert!(
+        s.final_contact_force < 20.0,
+        "final {}",
+        s.final_contact_force
+    );
     assert!(s.final_time_stamp < 2.0, "final s {}", s.final_time_stamp);
     // Settled: over the last second the force stays under 20 N and s barely moves.
     let log = sim.log();
@@ -105,7 +125,10 @@ fn rms_error(sim: &Simulation, a: &str, b: &str, t0: f64, t1: f64) -> (f64, f64)
     let t = log.series("t");
     let (mut err, mut norm, mut n) = (0.0, 0.0, 0);
     for j in log.joint_names() {
-        let (x, y) = (log.series(&format!("{a}_{j}")), log.series(&format!("{b}_{j}")));
+        let (x, y) = (
+            log.series(&format!("{a}_{j}")),
+            log.series(&format!("{b}_{j}")),
+        );
         for i in (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1) {
             err += (x[i] - y[i]).powi(2);
             norm += y[i].powi(2);
@@ -123,18 +146,32 @@ fn momentum_observer_tracks_the_true_external_torque_the_seed_estimate_does_not(
     let (obs_err, scale) = rms_error(&sim, "tau_ext", "tau_true", 2.5, 5.0);
     let (seed_err, _) = rms_error(&sim, "tau_seed", "tau_true", 2.5, 5.0);
     assert!(scale > 5.0, "true external torque is {scale} N·m RMS");
-    assert!(obs_err < 0.05 * scale, "observer error {obs_err} vs {scale}");
-    assert!(seed_err > 0.5 * scale, "seed error only {seed_err} vs {scale}");
+    assert!(
+        obs_err < 0.05 * scale,
+        "observer error {obs_err} vs {scale}"
+    );
+    assert!(
+        seed_err > 0.5 * scale,
+        "seed error only {seed_err} vs {scale}"
+    );
     // Free motion: the observer reads (close to) zero.
     let (sim, _) = run(&["obstacle.point=[5.0, 0, 0]", "scaling.estimator=momentum"]);
-    let m = sim.log().series("tau_ext_norm").into_iter().fold(0.0, f64::max);
+    let m = sim
+        .log()
+        .series("tau_ext_norm")
+        .into_iter()
+        .fold(0.0, f64::max);
     assert!(m < 0.05, "observer in free motion {m} N·m");
 }
 
 #[test]
 fn momentum_estimator_also_keeps_the_force_small() {
     let (_, s) = run(&["scaling.estimator=momentum"]);
-    assert!(s.final_contact_force < 20.0, "final {}", s.final_contact_force);
+    assert!(
+        s.final_contact_force < 20.0,
+        "final {}",
+        s.final_contact_force
+    );
     assert!(s.final_time_stamp < 2.0);
 }
 
@@ -147,9 +184,20 @@ fn plant_conserves_energy_without_contact_or_torque() {
     let contact = sim::SpherePlaneContact::new(
         hand,
         nalgebra::Vector3::zeros(),
-        sim::ContactParams { radius: 0.03, stiffness: 1e5, damping: 1e3, ramp: 1e-3, friction: 0.5, slip_velocity: 1e-3 },
+        sim::ContactParams {
+            radius: 0.03,
+            stiffness: 1e5,
+            damping: 1e3,
+            ramp: 1e-3,
+            friction: 0.5,
+            slip_velocity: 1e-3,
+        },
     );
-    let obstacle = sim::Obstacle::new(nalgebra::Vector3::new(5.0, 0.0, 0.0), nalgebra::Vector3::new(-1.0, 0.0, 0.0), vec![]);
+    let obstacle = sim::Obstacle::new(
+        nalgebra::Vector3::new(5.0, 0.0, 0.0),
+        nalgebra::Vector3::new(-1.0, 0.0, 0.0),
+        vec![],
+    );
     let mut plant = sim::Plant::new(
         model,
         &sc.trajectory.q0,
@@ -159,7 +207,11 @@ fn plant_conserves_energy_without_contact_or_torque() {
         10,
     );
     // Falling from q0 with a spin, u = 0: kinetic and potential energy trade places.
-    plant.set_state(&sc.trajectory.q0, &[0.5, -0.3, 0.8, 0.2, -1.0, 0.6, 2.0], 0.0);
+    plant.set_state(
+        &sc.trajectory.q0,
+        &[0.5, -0.3, 0.8, 0.2, -1.0, 0.6, 2.0],
+        0.0,
+    );
     let e0 = plant.energy();
     let (mut drift, mut ke_max): (f64, f64) = (0.0, 0.0);
     let u = [0.0; 7];
@@ -175,7 +227,10 @@ fn plant_conserves_energy_without_contact_or_torque() {
         ke_max = ke_max.max(e - pe);
     }
     assert!(ke_max > 1.0, "the arm should move: {ke_max} J");
-    assert!(drift / ke_max < 1e-6, "energy drift {drift} J of {ke_max} J");
+    assert!(
+        drift / ke_max < 1e-6,
+        "energy drift {drift} J of {ke_max} J"
+    );
 }
 
 #[test]
@@ -202,4 +257,33 @@ fn reset_replays_the_same_run_and_live_setters_take_effect() {
     let s = sim.run_to_end(|_, _| {});
     assert_eq!(s.first_contact_time, None);
     assert!((sim.record().s - 1.999).abs() < 1e-9);
+}
+
+#[test]
+fn every_shipped_scenario_loads_and_builds() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let sc = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            Simulation::new(&sc).unwrap_or_else(|e| panic!("{e}"));
+            count += 1;
+        }
+    }
+    assert!(count >= 4, "{count} scenarios");
+}
+
+#[test]
+fn moving_wall_scenario_lets_the_arm_finish_after_the_wall_leaves() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/moving_wall.toml"
+    );
+    let sc = Scenario::from_file(path).unwrap();
+    let mut sim = Simulation::new(&sc).unwrap();
+    let s = sim.run_to_end(|_, _| {});
+    assert!(s.first_contact_time.is_some());
+    assert_eq!(s.final_contact_force, 0.0);
+    assert!(s.final_joint_error < 1e-3, "{}", s.final_joint_error);
 }

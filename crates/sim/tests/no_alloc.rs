@@ -61,7 +61,12 @@ fn ticks_allocate_nothing_with_logging_into_preallocated_storage() {
                 sim.tick();
             }
         });
-        assert_eq!(n, 0, "{estimator:?}: {n} allocations in {} ticks", sim.ticks_done());
+        assert_eq!(
+            n,
+            0,
+            "{estimator:?}: {n} allocations in {} ticks",
+            sim.ticks_done()
+        );
         assert_eq!(sim.log().rows(), 2000);
         assert!(sim.summary().first_contact_time.is_some());
     }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use sim::Simulation;
 
-use super::run::{load_scenario, run_with_progress};
+use super::run::{load_scenario, out, outln, run_with_progress};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct Args {
@@ -48,8 +48,11 @@ pub fn run(args: Args) -> Result<i32> {
         sims.push(sim);
     }
     let table = sim::report::write_comparison(&args.out, &sims[0], &sims[1])?;
-    println!("Scenario: {}\n", base.source_name());
-    print!("{table}");
-    println!("\nwrote {} (comparison.md, compare_*.png/svg, scaling_off/, scaling_on/)", args.out.display());
+    outln!("Scenario: {}\n", base.source_name());
+    out!("{table}");
+    outln!(
+        "\nwrote {} (comparison.md, compare_*.png/svg, scaling_off/, scaling_on/)",
+        args.out.display()
+    );
     Ok(0)
 }

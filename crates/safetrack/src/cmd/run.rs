@@ -5,7 +5,23 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+
+/// `println!` that ignores a closed stdout (`safetrack run | head -1`) instead of
+/// panicking: the results are on disk either way.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
 use sim::{Scenario, Simulation, Summary};
+pub(crate) use {out, outln};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct Args {
@@ -58,7 +74,7 @@ pub fn print_summary(s: &Summary) {
     let first = s
         .first_contact_time
         .map_or("none".to_string(), |t| format!("{t:.3} s"));
-    println!(
+    outln!(
         "peak contact force {:.1} N, final {:.1} N, first contact {first}, final time stamp {:.3} s (fs {:.3}), \
          final joint error {:.4} rad, {} ticks in {:.3} s",
         s.peak_contact_force,
@@ -74,10 +90,14 @@ pub fn print_summary(s: &Summary) {
 pub fn run(args: Args) -> Result<i32> {
     let sc = load_scenario(args.scenario.as_deref(), &args.set)?;
     let mut sim = Simulation::new(&sc)?;
-    let label = if sc.scaling.enabled { "scaling on" } else { "scaling off" };
+    let label = if sc.scaling.enabled {
+        "scaling on"
+    } else {
+        "scaling off"
+    };
     let summary = run_with_progress(&mut sim, label, args.quiet);
     sim.write_outputs(&args.out)?;
     print_summary(&summary);
-    println!("wrote {}", args.out.display());
+    outln!("wrote {}", args.out.display());
     Ok(0)
 }
