@@ -17,13 +17,13 @@ pub struct OrbitCamera {
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        // Looks at the arm and the wall from the front left, slightly from above, so that the
-        // wall stands at the right of the arm and the hand's approach is visible.
+        // Looks at the arm from its side, slightly from above: the wall stands at the right
+        // of the arm, its face towards the hand, so the approach and the contact show.
         Self {
-            target: Vector3::new(0.45, 0.0, 0.35),
-            yaw: -1.05,
-            pitch: 0.32,
-            distance: 2.6,
+            target: Vector3::new(0.42, 0.05, 0.08),
+            yaw: -1.75,
+            pitch: 0.22,
+            distance: 2.55,
             fov_y: 40f32.to_radians(),
         }
     }

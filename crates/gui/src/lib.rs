@@ -1,8 +1,166 @@
-//! `safetrack gui`: the interactive simulator (being written; the window lands with the
-//! scenario loop in `sim`).
+//! `safetrack gui`: the interactive simulator. One native window (eframe/egui on OpenGL,
+//! which Mesa's software renderer provides anywhere) drives the same scenario loop as
+//! `safetrack run`: the robot in 3D, live scopes, the scaling switch, the plane slider,
+//! gains and thresholds, play / pause / step / reset at a chosen speed.
+//!
+//! Layout: [`sim_thread`] is the only module that touches the loop; [`state`] holds the
+//! application's logic without drawing; [`app`] draws; [`scene`], [`mesh`], [`camera`] and
+//! [`render3d`] make the 3D view; [`scopes`] the plots.
 
+pub mod app;
 pub mod camera;
 pub mod mesh;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
+pub mod sim_thread;
+pub mod state;
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use anyhow::Context as _;
+use eframe::egui;
+
+pub use app::Capture;
+
+/// What `safetrack gui` was asked to do.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Scenario file; the seed scenario when `None`.
+    pub scenario: Option<PathBuf>,
+    /// `FIELD=VALUE` overrides, applied in order.
+    pub sets: Vec<String>,
+    /// Screenshot mode: run for `after` simulated seconds, save one PNG here, exit.
+    pub screenshot: Option<PathBuf>,
+    pub after: f64,
+    /// Window size in points (default 1280 x 800).
+    pub size: Option<[f32; 2]>,
+}
+
+/// Builds the scenario the options describe.
+pub fn load_scenario(opts: &Options) -> anyhow::Result<sim::Scenario> {
+    let mut scenario = match &opts.scenario {
+        Some(path) => sim::Scenario::from_file(path)
+            .with_context(|| format!("cannot load scenario {}", path.display()))?,
+        None => sim::Scenario::seed(),
+    };
+    for set in &opts.sets {
+        scenario
+            .apply_set(set)
+            .with_context(|| format!("--set {set}"))?;
+    }
+    Ok(scenario)
+}
+
+/// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).
+pub fn run(opts: Options) -> anyhow::Result<()> {
+    match &opts.screenshot {
+        Some(path) => {
+            let capture = capture(&opts)?;
+            save_png(path, &capture.image)?;
+            eprintln!(
+                "screenshot of t = {:.3} s saved to {}",
+                capture.sim_time,
+                path.display()
+            );
+            Ok(())
+        }
+        None => open_window(opts, None),
+    }
+}
+
+/// Screenshot mode in-process: runs the scenario for `opts.after` simulated seconds as fast
+/// as possible, draws the window, and returns the captured frame. Needs a display (X11 or
+/// Wayland; Xvfb will do). A process can open a window only once.
+pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
+    let result = Arc::new(Mutex::new(None));
+    open_window(
+        opts.clone(),
+        Some(app::ShotJob::new(opts.after.max(0.0), result.clone())),
+    )?;
+    let capture = result
+        .lock()
+        .map_err(|_| anyhow::anyhow!("screenshot state poisoned"))?
+        .take();
+    capture.ok_or_else(|| anyhow::anyhow!("the window closed before the screenshot was taken"))
+}
+
+fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> {
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        anyhow::bail!(
+            "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Run on a desktop, or \
+             under Xvfb: xvfb-run -a safetrack gui ... (Debian: apt-get install xvfb \
+             libgl1-mesa-dri libegl1 libxkbcommon-x11-0)"
+        );
+    }
+    let scenario = load_scenario(&opts)?;
+    let size = opts.size.unwrap_or([1280.0, 800.0]);
+    let title = match &opts.scenario {
+        Some(p) => format!("safetrack · {}", p.display()),
+        None => "safetrack · seed scenario".to_owned(),
+    };
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title(title.clone())
+            .with_inner_size(size)
+            .with_min_inner_size([640.0, 480.0]),
+        renderer: eframe::Renderer::Glow,
+        depth_buffer: 24,
+        multisampling: 0,
+        // Tests run this from a harness thread.
+        event_loop_builder: Some(Box::new(|builder| {
+            winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(builder, true);
+            winit::platform::wayland::EventLoopBuilderExtWayland::with_any_thread(builder, true);
+        })),
+        ..Default::default()
+    };
+    let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
+    let setup_slot = setup_error.clone();
+    let result = eframe::run_native(
+        &title,
+        native,
+        Box::new(move |cc| {
+            let ctx = cc.egui_ctx.clone();
+            let waker: sim_thread::Waker = Box::new(move || {
+                ctx.request_repaint_after(std::time::Duration::from_millis(15));
+            });
+            match state::AppState::new(scenario, Some(waker)) {
+                Ok(state) => Ok(Box::new(app::GuiApp::new(cc, state, shot))),
+                Err(e) => {
+                    let message = format!("{e:#}");
+                    if let Ok(mut slot) = setup_slot.lock() {
+                        *slot = Some(e);
+                    }
+                    Err(message.into())
+                }
+            }
+        }),
+    );
+    if let Some(e) = setup_error.lock().ok().and_then(|mut s| s.take()) {
+        return Err(e);
+    }
+    result.map_err(|e| anyhow::anyhow!("the window failed: {e}"))
+}
+
+/// Writes an RGBA image as PNG.
+pub fn save_png(path: &Path, image: &egui::ColorImage) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create folder {}", dir.display()))?;
+    }
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let [w, h] = image.size;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header()?;
+    let mut bytes = Vec::with_capacity(w * h * 4);
+    for c in &image.pixels {
+        bytes.extend_from_slice(&c.to_srgba_unmultiplied());
+    }
+    writer.write_image_data(&bytes)?;
+    writer.finish()?;
+    Ok(())
+}

@@ -195,8 +195,13 @@ pub fn sphere(radius: f32, stacks: usize, slices: usize) -> CpuMesh {
         for j in 0..slices as u32 {
             let a = i * row + j;
             let b = a + row;
-            mesh.indices
-                .extend_from_slice(&[a, b, b + 1, a, b + 1, a + 1]);
+            // At the poles one of the two triangles has two corners in the same place.
+            if i + 1 < stacks as u32 {
+                mesh.indices.extend_from_slice(&[a, b, b + 1]);
+            }
+            if i > 0 {
+                mesh.indices.extend_from_slice(&[a, b + 1, a + 1]);
+            }
         }
     }
     mesh
@@ -337,7 +342,7 @@ pub fn to_array(v: &Vector3<f64>) -> [f32; 3] {
 mod tests {
     use super::*;
 
-    fn check_outward(mesh: &CpuMesh) {
+    fn check_outward(name: &str, mesh: &CpuMesh) {
         // Every triangle's winding agrees with its vertex normals, and for convex shapes
         // centred at the origin the normals point away from the centre.
         for tri in mesh.indices.chunks(3) {
@@ -354,7 +359,7 @@ mod tests {
             }
             let vn = mesh.normals[tri[0] as usize];
             let dot = n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2];
-            assert!(dot > 0.0, "triangle winding disagrees with its normal");
+            assert!(dot > 0.0, "{name}: triangle winding disagrees with its normal");
         }
     }
 
@@ -363,13 +368,13 @@ mod tests {
         let b = cuboid([1.0, 2.0, 3.0]);
         assert_eq!(b.primitive_count(), 12);
         assert_eq!(b.bounds(), Some(([-0.5, -1.0, -1.5], [0.5, 1.0, 1.5])));
-        check_outward(&b);
+        check_outward("box", &b);
         let c = cylinder(0.5, 2.0, 16);
-        check_outward(&c);
+        check_outward("cylinder", &c);
         let (lo, hi) = c.bounds().unwrap();
         assert!((lo[2] + 1.0).abs() < 1e-6 && (hi[2] - 1.0).abs() < 1e-6);
-        check_outward(&sphere(1.0, 8, 12));
-        check_outward(&cone(0.1, 0.3, 12));
+        check_outward("sphere", &sphere(1.0, 8, 12));
+        check_outward("cone", &cone(0.1, 0.3, 12));
         let g = grid(1.0, 0.5);
         assert_eq!(g.topology, Topology::Lines);
         assert_eq!(g.primitive_count(), 10);

@@ -208,17 +208,13 @@ impl Renderer3d {
         frame: u64,
         alpha: f32,
     ) {
-        let id = item.mesh.id;
-        if !self.meshes.contains_key(&id) {
-            match unsafe { upload(gl, &item.mesh) } {
-                Some(gpu) => {
-                    self.meshes.insert(id, gpu);
-                }
+        let gpu = match self.meshes.entry(item.mesh.id) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => match unsafe { upload(gl, &item.mesh) }
+            {
+                Some(gpu) => e.insert(gpu),
                 None => return,
-            }
-        }
-        let Some(gpu) = self.meshes.get_mut(&id) else {
-            return;
+            },
         };
         gpu.last_used = frame;
         let mvp = scene.view_projection * item.model;

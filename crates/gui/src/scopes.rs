@@ -192,7 +192,11 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
         Plot::new(id)
             .width(each)
             .height((height - 20.0).max(80.0))
-            .legend(Legend::default())
+            .legend(
+                Legend::default()
+                    .position(egui_plot::Corner::RightTop)
+                    .background_alpha(0.6),
+            )
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
             .x_axis_label(title.to_owned())
@@ -204,7 +208,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
         let range = (x0, x1);
         let (torques, label) = match view.torque {
             TorqueSignal::Commanded => (&data.u, "u"),
-            TorqueSignal::External => (&data.tau_ext, "τ̂ext"),
+            TorqueSignal::External => (&data.tau_ext, "τext"),
         };
         plot("scope-torque", "t (s)  ·  joint torques (N·m)").show(ui, |p| {
             if follow {

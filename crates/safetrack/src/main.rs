@@ -21,6 +21,8 @@ enum Command {
     Run(cmd::run::Args),
     /// Run a scenario with trajectory scaling off and on; overlay plots and a table.
     Compare(cmd::compare::Args),
+    /// Open the interactive simulator (or, with --screenshot, save one frame of a run).
+    Gui(cmd::gui::Args),
 }
 
 fn main() {
@@ -30,6 +32,7 @@ fn main() {
         Some(Command::Bench(args)) => cmd::bench::run(args),
         Some(Command::Run(args)) => cmd::run::run(args),
         Some(Command::Compare(args)) => cmd::compare::run(args),
+        Some(Command::Gui(args)) => cmd::gui::run(args),
         // No subcommand: the seed's whole demonstration, scaling off vs on.
         None => cmd::compare::run(cmd::compare::Args::default()),
     };

@@ -1,4 +1,5 @@
 pub mod bench;
 pub mod compare;
 pub mod dynamics;
+pub mod gui;
 pub mod run;

@@ -1,0 +1,673 @@
+//! The window: panels, controls, the 3D view and the scopes, drawn from [`AppState`].
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use eframe::egui::{self, Color32, RichText};
+
+use crate::camera::OrbitCamera;
+use crate::render3d::{self, Renderer3d};
+use crate::scene::{self, FixedMeshes};
+use crate::scopes::{self, ScopeView, TorqueSignal};
+use crate::sim_thread::{estimator_label, Notice, Speed, Status};
+use crate::state::{self, AppState, PLANE_OFFSET_RANGE, SPEEDS};
+
+/// A frame captured in screenshot mode, with where the scene's objects landed on it.
+pub struct Capture {
+    pub image: Arc<egui::ColorImage>,
+    /// The 3D view's rectangle in pixels (min x, min y, max x, max y).
+    pub view_rect: [f32; 4],
+    /// Pixel positions of points on the drawn plane square (its centre and four points
+    /// halfway to its corners), and of the centres of the robot's visual shapes, projected
+    /// with the camera of the captured frame.
+    pub plane_pixels: Vec<[f32; 2]>,
+    pub robot_pixels: Vec<[f32; 2]>,
+    /// Colours of the robot's visual shapes, in the order of `robot_pixels`.
+    pub robot_colors: Vec<[f32; 4]>,
+    /// Ticks the scopes held when the frame was taken.
+    pub scope_ticks: usize,
+    pub sim_time: f64,
+}
+
+enum ShotStage {
+    Running,
+    Settling(u32),
+    Requested,
+    Done,
+}
+
+/// Screenshot mode: run to `after`, draw, capture, close.
+pub struct ShotJob {
+    after: f64,
+    stage: ShotStage,
+    image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    pub result: Arc<Mutex<Option<Capture>>>,
+    started: Instant,
+    timeout: Duration,
+}
+
+impl ShotJob {
+    pub fn new(after: f64, result: Arc<Mutex<Option<Capture>>>) -> Self {
+        Self {
+            after,
+            stage: ShotStage::Running,
+            image: Arc::new(Mutex::new(None)),
+            result,
+            started: Instant::now(),
+            timeout: Duration::from_secs(600),
+        }
+    }
+}
+
+/// Smoothed frame timing for the status bar.
+#[derive(Default)]
+struct FrameStats {
+    last: Option<Instant>,
+    interval: f32,
+    cpu: f32,
+}
+
+impl FrameStats {
+    fn update(&mut self, cpu: Option<f32>) {
+        let now = Instant::now();
+        if let Some(last) = self.last {
+            let dt = now.duration_since(last).as_secs_f32();
+            self.interval = if self.interval == 0.0 {
+                dt
+            } else {
+                0.9 * self.interval + 0.1 * dt
+            };
+        }
+        if let Some(c) = cpu {
+            self.cpu = if self.cpu == 0.0 {
+                c
+            } else {
+                0.9 * self.cpu + 0.1 * c
+            };
+        }
+        self.last = Some(now);
+    }
+}
+
+pub struct GuiApp {
+    pub state: AppState,
+    camera: OrbitCamera,
+    renderer: Option<Arc<Mutex<Renderer3d>>>,
+    renderer_error: Option<String>,
+    fixed: FixedMeshes,
+    scope_view: ScopeView,
+    stats: FrameStats,
+    shot: Option<ShotJob>,
+    /// 3D view rectangle of the last frame (points).
+    view_rect: egui::Rect,
+}
+
+impl GuiApp {
+    pub fn new(cc: &eframe::CreationContext<'_>, state: AppState, shot: Option<ShotJob>) -> Self {
+        let (renderer, renderer_error) = match cc.gl.as_ref() {
+            Some(gl) => match Renderer3d::new(gl) {
+                Ok(r) => (Some(Arc::new(Mutex::new(r))), None),
+                Err(e) => (None, Some(e)),
+            },
+            None => (
+                None,
+                Some("the 3D view needs the glow (OpenGL) renderer".into()),
+            ),
+        };
+        if let Some(job) = &shot {
+            state.run_until(job.after);
+        }
+        Self {
+            state,
+            camera: OrbitCamera::default(),
+            renderer,
+            renderer_error,
+            fixed: FixedMeshes::default(),
+            scope_view: ScopeView::default(),
+            stats: FrameStats::default(),
+            shot,
+            view_rect: egui::Rect::NOTHING,
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        let st = &mut self.state;
+        let snap = st.snapshot.clone();
+        ui.heading("Simulation");
+        ui.horizontal(|ui| {
+            let can_run = matches!(snap.status, Status::Paused);
+            if ui
+                .add_enabled(can_run, egui::Button::new("Play"))
+                .on_hover_text("run at the chosen speed")
+                .clicked()
+            {
+                st.play();
+            }
+            if ui
+                .add_enabled(snap.status == Status::Running, egui::Button::new("Pause"))
+                .clicked()
+            {
+                st.pause();
+            }
+            if ui
+                .add_enabled(
+                    matches!(snap.status, Status::Paused | Status::Running),
+                    egui::Button::new("Step"),
+                )
+                .on_hover_text("one control period (1 ms)")
+                .clicked()
+            {
+                st.step();
+            }
+            if ui.button("Reset").clicked() {
+                st.reset();
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Speed");
+            let current = snap.settings.speed;
+            egui::ComboBox::from_id_salt("speed")
+                .selected_text(state::speed_label(current))
+                .show_ui(ui, |ui| {
+                    for speed in SPEEDS {
+                        if ui
+                            .selectable_label(speed == current, state::speed_label(speed))
+                            .clicked()
+                        {
+                            st.set_speed(speed);
+                        }
+                    }
+                });
+        });
+        ui.label(format!(
+            "t = {:.3} s of {:.1} s   ({})",
+            snap.t,
+            snap.duration,
+            status_text(&snap.status)
+        ));
+        ui.label(format!(
+            "s = {:.3} s   fs = {:.3}   fn = {:.1} N",
+            snap.s, snap.fs, snap.normal_force
+        ));
+
+        ui.separator();
+        ui.heading("Trajectory scaling");
+        let mut scaling = snap.settings.scaling;
+        if ui
+            .checkbox(&mut scaling, "scaling on")
+            .on_hover_text("takes effect at the next control tick")
+            .changed()
+        {
+            st.set_scaling(scaling);
+        }
+        ui.horizontal(|ui| {
+            ui.label("estimator");
+            egui::ComboBox::from_id_salt("estimator")
+                .selected_text(estimator_label(snap.settings.estimator))
+                .show_ui(ui, |ui| {
+                    for &kind in &snap.estimators {
+                        if ui
+                            .selectable_label(
+                                kind == snap.settings.estimator,
+                                estimator_label(kind),
+                            )
+                            .clicked()
+                        {
+                            st.set_estimator(kind);
+                        }
+                    }
+                });
+        });
+        let mut apply_thresholds = false;
+        egui::Grid::new("thresholds").num_columns(2).show(ui, |ui| {
+            ui.label("tau_low (N·m)");
+            apply_thresholds |= number_field(ui, &mut st.fields.tau_low);
+            ui.end_row();
+            ui.label("tau_stop (N·m)");
+            apply_thresholds |= number_field(ui, &mut st.fields.tau_stop);
+            ui.end_row();
+        });
+        if ui.button("Apply thresholds").clicked() || apply_thresholds {
+            let _ = st.submit_thresholds();
+        }
+        if let Some(e) = &st.fields.thresholds_error {
+            ui.colored_label(Color32::from_rgb(255, 110, 100), e);
+        }
+        ui.label(
+            RichText::new(format!(
+                "in the loop: {} … {} N·m",
+                snap.settings.tau_low, snap.settings.tau_stop
+            ))
+            .weak(),
+        );
+
+        ui.separator();
+        ui.heading("Controller");
+        let mut apply_gains = false;
+        egui::Grid::new("gains").num_columns(2).show(ui, |ui| {
+            ui.label("ωn (rad/s)");
+            apply_gains |= number_field(ui, &mut st.fields.wn);
+            ui.end_row();
+            ui.label("ζ");
+            apply_gains |= number_field(ui, &mut st.fields.zeta);
+            ui.end_row();
+        });
+        if ui.button("Apply gains").clicked() || apply_gains {
+            let _ = st.submit_gains();
+        }
+        if let Some(e) = &st.fields.gains_error {
+            ui.colored_label(Color32::from_rgb(255, 110, 100), e);
+        }
+        ui.label(
+            RichText::new(format!(
+                "in the loop: ωn = {}, ζ = {}",
+                snap.settings.wn, snap.settings.zeta
+            ))
+            .weak(),
+        );
+
+        ui.separator();
+        ui.heading("Object");
+        let mut offset = st.plane_offset;
+        let slider = egui::Slider::new(&mut offset, PLANE_OFFSET_RANGE)
+            .text("plane (m)")
+            .fixed_decimals(3);
+        if ui
+            .add(slider)
+            .on_hover_text("moves the plane along its normal; + is towards the robot")
+            .changed()
+        {
+            st.set_plane_offset(offset);
+        }
+        let p = snap.world.plane_point;
+        ui.label(format!(
+            "plane point [{:.3}, {:.3}, {:.3}] m",
+            p.x, p.y, p.z
+        ));
+        if snap.scripted_plane {
+            let scripted = snap.settings.plane_offset.is_none();
+            ui.horizontal(|ui| {
+                ui.label(if scripted {
+                    "moved by the scenario's keyframes"
+                } else {
+                    "held by the slider"
+                });
+                if !scripted && ui.button("Follow keyframes").clicked() {
+                    st.clear_plane_offset();
+                }
+            });
+        }
+
+        ui.separator();
+        ui.heading("Scenario");
+        ui.label(RichText::new(&snap.scenario_name).weak());
+        ui.horizontal(|ui| {
+            let edit = ui.add(
+                egui::TextEdit::singleline(&mut st.scenario_path)
+                    .hint_text("scenario.toml")
+                    .desired_width(170.0),
+            );
+            if ui.button("Load").clicked() || entered(ui, &edit) {
+                st.load_scenario();
+            }
+        });
+        ui.horizontal(|ui| {
+            let edit = ui.add(
+                egui::TextEdit::singleline(&mut st.set_text)
+                    .hint_text("FIELD=VALUE")
+                    .desired_width(170.0),
+            );
+            if ui.button("Set").clicked() || entered(ui, &edit) {
+                st.apply_set();
+            }
+        });
+        ui.horizontal(|ui| {
+            let edit = ui.add(
+                egui::TextEdit::singleline(&mut st.export_path)
+                    .hint_text("output folder")
+                    .desired_width(170.0),
+            );
+            if ui.button("Export").clicked() || entered(ui, &edit) {
+                st.export();
+            }
+        })
+        .response
+        .on_hover_text("writes log.csv, summary.json and plots, as `safetrack run` does");
+
+        ui.separator();
+        ui.horizontal(|ui| {
+            ui.label("Scope torques");
+            ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::Commanded, "u");
+            ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::External, "τext (estimate)");
+        });
+        ui.horizontal(|ui| {
+            ui.label("window");
+            for (label, w) in [
+                ("2 s", Some(2.0)),
+                ("5 s", Some(5.0)),
+                ("10 s", Some(10.0)),
+                ("all", None),
+            ] {
+                ui.selectable_value(&mut self.scope_view.window, w, label);
+            }
+        });
+        if !self.state.notices.is_empty() {
+            ui.separator();
+            let errors = self
+                .state
+                .notices
+                .iter()
+                .any(|n| matches!(n, Notice::Error(_)));
+            egui::CollapsingHeader::new(format!("Messages ({})", self.state.notices.len()))
+                .default_open(errors)
+                .show(ui, |ui| {
+                    for notice in self.state.notices.iter().rev() {
+                        match notice {
+                            Notice::Info(m) => {
+                                ui.label(RichText::new(m).color(Color32::from_rgb(150, 210, 150)))
+                            }
+                            Notice::Error(m) => {
+                                ui.label(RichText::new(m).color(Color32::from_rgb(255, 120, 100)))
+                            }
+                        };
+                    }
+                    if ui.small_button("clear").clicked() {
+                        self.state.notices.clear();
+                    }
+                });
+        }
+    }
+
+    fn view3d(&mut self, ui: &mut egui::Ui) {
+        if let Some(message) = self.state.failed().map(str::to_owned) {
+            egui::Frame::new()
+                .fill(Color32::from_rgb(120, 20, 20))
+                .inner_margin(8.0)
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(
+                            RichText::new(format!("Simulation stopped: {message}"))
+                                .color(Color32::WHITE)
+                                .strong(),
+                        );
+                        if ui.button("Reset").clicked() {
+                            self.state.reset();
+                        }
+                    });
+                });
+        }
+        let size = ui.available_size();
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        self.view_rect = rect;
+        let shift = ui.input(|i| i.modifiers.shift);
+        if response.dragged_by(egui::PointerButton::Primary) && !shift {
+            let d = response.drag_delta();
+            self.camera.orbit(d.x, d.y);
+        } else if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (response.dragged_by(egui::PointerButton::Primary) && shift)
+        {
+            let d = response.drag_delta();
+            self.camera.pan(d.x, d.y, rect.height());
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom(scroll);
+            }
+        }
+        if response.double_clicked() {
+            self.camera = OrbitCamera::default();
+        }
+        let aspect = rect.width() / rect.height().max(1.0);
+        match &self.renderer {
+            Some(renderer) => {
+                let frame = scene::build_frame(
+                    self.state.robot.as_deref(),
+                    &self.fixed,
+                    &self.state.snapshot.world,
+                    &self.camera,
+                    aspect,
+                );
+                ui.painter().add(render3d::paint_callback(
+                    rect,
+                    renderer.clone(),
+                    Arc::new(frame),
+                ));
+            }
+            None => {
+                ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    self.renderer_error.as_deref().unwrap_or("no 3D renderer"),
+                    egui::FontId::proportional(16.0),
+                    Color32::LIGHT_RED,
+                );
+            }
+        }
+        let snap = &self.state.snapshot;
+        let overlay = format!(
+            "t = {:.3} s   s = {:.3} s   fs = {:.2}   fn = {:.1} N   scaling {}",
+            snap.t,
+            snap.s,
+            snap.fs,
+            snap.normal_force,
+            if snap.settings.scaling { "ON" } else { "OFF" }
+        );
+        ui.painter().text(
+            rect.left_top() + egui::vec2(10.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            overlay,
+            egui::FontId::monospace(14.0),
+            Color32::from_gray(235),
+        );
+        ui.painter().text(
+            rect.left_bottom() + egui::vec2(10.0, -8.0),
+            egui::Align2::LEFT_BOTTOM,
+            "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view",
+            egui::FontId::proportional(12.0),
+            Color32::from_gray(170),
+        );
+    }
+
+    fn status_bar(&self, ui: &mut egui::Ui) {
+        let snap = &self.state.snapshot;
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "frame {:.1} ms ({:.0} fps, cpu {:.1} ms)",
+                self.stats.interval * 1e3,
+                if self.stats.interval > 0.0 {
+                    1.0 / self.stats.interval
+                } else {
+                    0.0
+                },
+                self.stats.cpu * 1e3
+            ));
+            ui.separator();
+            let target = match snap.settings.speed {
+                Speed::RealTime(f) => format!("target {f}×"),
+                Speed::Max => "target max".into(),
+            };
+            ui.label(format!(
+                "real-time factor {:.2} ({target})",
+                snap.real_time_factor
+            ));
+            ui.separator();
+            ui.label(format!(
+                "{} ticks · {}",
+                snap.ticks,
+                status_text(&snap.status)
+            ));
+            if let Some(robot) = &self.state.robot {
+                ui.separator();
+                ui.label(format!(
+                    "{} visuals, {} triangles",
+                    robot.visuals.len(),
+                    robot.triangles
+                ));
+            }
+        });
+    }
+
+    /// Screenshot mode: once the run reached `after` and the scopes caught up, capture.
+    fn drive_shot(&mut self, ctx: &egui::Context) {
+        let Some(job) = &mut self.shot else {
+            return;
+        };
+        let snap = &self.state.snapshot;
+        let reached = match &snap.status {
+            Status::Paused | Status::Finished | Status::Failed(_) => {
+                snap.t + 1e-9 >= job.after.min(snap.duration) || snap.status != Status::Paused
+            }
+            Status::Running => false,
+        };
+        if job.started.elapsed() > job.timeout {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            job.stage = ShotStage::Done;
+            return;
+        }
+        match job.stage {
+            ShotStage::Running => {
+                if reached {
+                    job.stage = ShotStage::Settling(0);
+                }
+            }
+            ShotStage::Settling(n) => {
+                // A few frames so the plots' auto bounds and the layout settle.
+                if n >= 3 {
+                    let slot = job.image.clone();
+                    ctx.request_screenshot(move |image| {
+                        if let Ok(mut s) = slot.lock() {
+                            *s = Some(image);
+                        }
+                    });
+                    job.stage = ShotStage::Requested;
+                } else {
+                    job.stage = ShotStage::Settling(n + 1);
+                }
+            }
+            ShotStage::Requested => {
+                let image = job.image.lock().ok().and_then(|mut s| s.take());
+                if let Some(image) = image {
+                    let ppp = ctx.pixels_per_point();
+                    let r = self.view_rect;
+                    let size = [r.width(), r.height()];
+                    let to_px = |p: [f32; 2]| [(r.min.x + p[0]) * ppp, (r.min.y + p[1]) * ppp];
+                    let world = &self.state.snapshot.world;
+                    // The drawn rectangle's centre and four points halfway to its corners.
+                    let plane_pixels = scene::plane_patch(world)
+                        .map(|patch| {
+                            [
+                                (0.0, 0.0),
+                                (0.5, 0.5),
+                                (0.5, -0.5),
+                                (-0.5, 0.5),
+                                (-0.5, -0.5),
+                            ]
+                            .iter()
+                            .filter_map(|&(a, b)| {
+                                let p = patch.centre + patch.u * a + patch.v * b;
+                                self.camera.project(p, size)
+                            })
+                            .map(to_px)
+                            .collect()
+                        })
+                        .unwrap_or_default();
+                    let mut robot_pixels = Vec::new();
+                    let mut robot_colors = Vec::new();
+                    if let Some(robot) = &self.state.robot {
+                        for v in &robot.visuals {
+                            if let Some(pose) = world.frame_poses.get(v.frame) {
+                                let centre = (scene::pose_matrix(pose) * v.origin)
+                                    .fixed_view::<3, 1>(0, 3)
+                                    .into_owned();
+                                if let Some(p) = self.camera.project(centre, size) {
+                                    robot_pixels.push(to_px(p));
+                                    robot_colors.push(v.color);
+                                }
+                            }
+                        }
+                    }
+                    let capture = Capture {
+                        image,
+                        view_rect: [r.min.x * ppp, r.min.y * ppp, r.max.x * ppp, r.max.y * ppp],
+                        plane_pixels,
+                        robot_pixels,
+                        robot_colors,
+                        scope_ticks: self.state.scopes.len(),
+                        sim_time: self.state.snapshot.t,
+                    };
+                    if let Ok(mut slot) = job.result.lock() {
+                        *slot = Some(capture);
+                    }
+                    job.stage = ShotStage::Done;
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            }
+            ShotStage::Done => {}
+        }
+        ctx.request_repaint();
+    }
+}
+
+impl eframe::App for GuiApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.stats.update(frame.info().cpu_usage);
+        if self.shot.is_some() {
+            self.state.sync_blocking();
+        } else {
+            self.state.sync();
+        }
+        let ctx = ui.ctx().clone();
+
+        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("controls")
+            .default_size(300.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            });
+        let follow = self.state.running() || self.shot.is_some();
+        egui::Panel::bottom("scopes")
+            .default_size(270.0)
+            .min_size(200.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                scopes::show(ui, &self.state.scopes, &self.scope_view, follow);
+            });
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
+
+        self.drive_shot(&ctx);
+        if self.state.running() {
+            ctx.request_repaint_after(Duration::from_millis(15));
+        }
+    }
+
+    fn on_exit(&mut self, gl: Option<&eframe::glow::Context>) {
+        if let (Some(gl), Some(r)) = (gl, &self.renderer) {
+            if let Ok(mut r) = r.lock() {
+                r.destroy(gl);
+            }
+        }
+    }
+}
+
+fn status_text(status: &Status) -> String {
+    match status {
+        Status::Paused => "paused".into(),
+        Status::Running => "running".into(),
+        Status::Finished => "finished".into(),
+        Status::Failed(_) => "stopped on an error".into(),
+    }
+}
+
+/// A single-line numeric field; true when the user pressed Enter in it.
+fn number_field(ui: &mut egui::Ui, text: &mut String) -> bool {
+    let response = ui.add(egui::TextEdit::singleline(text).desired_width(90.0));
+    entered(ui, &response)
+}
+
+fn entered(ui: &egui::Ui, response: &egui::Response) -> bool {
+    response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))
+}

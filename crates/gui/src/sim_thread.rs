@@ -1,0 +1,773 @@
+//! The one place the application touches the scenario loop: a thread that owns the
+//! `sim::Simulation` (the same loop `safetrack run` drives), ticks it at the chosen pace,
+//! applies the user's live changes between ticks, and publishes a snapshot plus the new
+//! ticks' samples behind a mutex. The UI only ever `try_lock`s that mutex, so it never
+//! waits on the simulation.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use nalgebra::Vector3;
+use sim::EstimatorKind;
+
+use crate::scene::{RobotScene, WorldView};
+use crate::scopes::Sample;
+
+/// How fast simulated time runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Speed {
+    /// A multiple of real time (0.1 .. 10).
+    RealTime(f64),
+    /// As fast as the machine allows.
+    Max,
+}
+
+/// What the user asks of the loop. Live changes take effect at the next tick.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Play,
+    Pause,
+    /// One control period, then pause.
+    Step,
+    /// Back to t = 0 keeping the live settings.
+    Reset,
+    SetSpeed(Speed),
+    /// Run as fast as possible until simulated time reaches the value, then pause.
+    RunUntil(f64),
+    SetScaling(bool),
+    SetGains {
+        wn: f64,
+        zeta: f64,
+    },
+    SetThresholds {
+        tau_low: f64,
+        tau_stop: f64,
+    },
+    SetEstimator(EstimatorKind),
+    /// Plane displacement along its normal from the scenario's point (m, + towards the
+    /// robot); overrides the scenario's keyframes.
+    SetPlaneOffset(f64),
+    /// Back to the scenario's plane motion.
+    ClearPlaneOffset,
+    /// Load a scenario file (replaces the loop; settings come from the file).
+    Load(PathBuf),
+    /// Apply one `FIELD=VALUE` to the scenario and rebuild the loop.
+    ApplySet(String),
+    /// Write the run so far as `safetrack run` does (log.csv, summary.json, plots).
+    Export(PathBuf),
+    /// Test hook: make the next tick panic inside the loop's thread.
+    #[doc(hidden)]
+    InjectPanic,
+    Shutdown,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    Paused,
+    Running,
+    /// The scenario's duration is reached.
+    Finished,
+    /// A NaN, a diverging state or a panic: the loop stopped; reset or load to go on.
+    Failed(String),
+}
+
+/// The estimators the menu offers.
+pub const ESTIMATORS: [EstimatorKind; 2] = [EstimatorKind::Seed, EstimatorKind::Momentum];
+
+/// Menu label of an estimator.
+pub fn estimator_label(kind: EstimatorKind) -> &'static str {
+    match kind {
+        EstimatorKind::Seed => "seed (u − ID of desired)",
+        EstimatorKind::Momentum => "momentum observer",
+    }
+}
+
+/// The loop's live settings, as the loop holds them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub scaling: bool,
+    pub wn: f64,
+    pub zeta: f64,
+    pub tau_low: f64,
+    pub tau_stop: f64,
+    pub estimator: EstimatorKind,
+    /// `None`: the plane follows the scenario (fixed or keyframed).
+    pub plane_offset: Option<f64>,
+    pub speed: Speed,
+}
+
+/// The latest state of the loop, for drawing.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    /// Bumped at every reset, load or rebuild: the UI then clears its scopes.
+    pub generation: u64,
+    pub status: Status,
+    pub t: f64,
+    pub s: f64,
+    pub fs: f64,
+    pub normal_force: f64,
+    pub duration: f64,
+    pub ticks: u64,
+    /// Simulated seconds per wall second over the last half second of running.
+    pub real_time_factor: f64,
+    pub world: WorldView,
+    pub settings: Settings,
+    pub estimators: Vec<EstimatorKind>,
+    pub joint_names: Vec<String>,
+    pub scenario_name: String,
+    /// The scenario moves the plane by keyframes.
+    pub scripted_plane: bool,
+}
+
+/// A reply to a command that can fail or produce something (load, set, export).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Notice {
+    Info(String),
+    Error(String),
+}
+
+/// What the thread publishes.
+pub struct Shared {
+    pub snapshot: Snapshot,
+    /// Samples of the ticks since the UI last took them.
+    pub samples: Vec<Sample>,
+    /// A freshly built robot geometry, after start or load.
+    pub robot: Option<Arc<RobotScene>>,
+    pub notices: Vec<Notice>,
+}
+
+/// The UI's handle on the simulation thread.
+pub struct SimHandle {
+    tx: Sender<Command>,
+    shared: Arc<Mutex<Shared>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+/// Called by the thread after it publishes (e.g. to request a repaint).
+pub type Waker = Box<dyn Fn() + Send>;
+
+const MAX_PENDING_SAMPLES: usize = 400_000;
+/// Longest stretch of ticking between two looks at the command queue.
+const BATCH_WALL: Duration = Duration::from_millis(8);
+/// Joint speed beyond which the state counts as diverged (rad/s or m/s).
+const DIVERGED_SPEED: f64 = 1e4;
+
+impl SimHandle {
+    /// Builds the loop from `scenario` and starts the thread (paused at t = 0).
+    pub fn spawn(scenario: sim::Scenario, waker: Option<Waker>) -> anyhow::Result<Self> {
+        let mut worker = Worker::new(scenario)?;
+        let shared = Arc::new(Mutex::new(Shared {
+            snapshot: worker.snapshot(),
+            samples: Vec::new(),
+            robot: Some(worker.robot.clone()),
+            notices: std::mem::take(&mut worker.notices),
+        }));
+        worker.new_robot = false;
+        let (tx, rx) = mpsc::channel();
+        let thread_shared = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("safetrack-sim".into())
+            .spawn(move || worker.run(rx, thread_shared, waker))?;
+        Ok(Self {
+            tx,
+            shared,
+            thread: Some(thread),
+        })
+    }
+
+    pub fn send(&self, command: Command) {
+        // The thread only stops on Shutdown (sent by drop), so a send cannot fail before.
+        let _ = self.tx.send(command);
+    }
+
+    /// Runs `f` on the published state if the thread is not publishing right now.
+    pub fn try_with<R>(&self, f: impl FnOnce(&mut Shared) -> R) -> Option<R> {
+        match self.shared.try_lock() {
+            Ok(mut guard) => Some(f(&mut guard)),
+            Err(std::sync::TryLockError::WouldBlock) => None,
+            Err(std::sync::TryLockError::Poisoned(p)) => Some(f(&mut p.into_inner())),
+        }
+    }
+
+    /// Like [`Self::try_with`] but waits for the lock (tests and the screenshot mode).
+    pub fn with<R>(&self, f: impl FnOnce(&mut Shared) -> R) -> R {
+        let mut guard = self.shared.lock().unwrap_or_else(|p| p.into_inner());
+        f(&mut guard)
+    }
+}
+
+impl Drop for SimHandle {
+    fn drop(&mut self) {
+        let _ = self.tx.send(Command::Shutdown);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// Everything the thread owns.
+struct Worker {
+    scenario: sim::Scenario,
+    /// `None` after a panic inside the loop (its state is unknown); reset rebuilds it.
+    sim: Option<sim::Simulation>,
+    data: dynamics::Data,
+    robot: Arc<RobotScene>,
+    hand_frame: Option<dynamics::FrameId>,
+    floor_z: f64,
+    plane_anchor: Vector3<f64>,
+    /// The last settings the loop held (to restore them into a rebuilt loop).
+    settings: Settings,
+    status: Status,
+    generation: u64,
+    stop_at: Option<f64>,
+    /// Pacing: simulated time and wall clock when the pace was last set.
+    anchor: (f64, Instant),
+    rtf_probe: (f64, Instant),
+    real_time_factor: f64,
+    pending: Vec<Sample>,
+    notices: Vec<Notice>,
+    new_robot: bool,
+    panic_next: bool,
+}
+
+impl Worker {
+    fn new(scenario: sim::Scenario) -> anyhow::Result<Self> {
+        let simulation = sim::Simulation::new(&scenario)?;
+        let model = simulation.model();
+        let robot = Arc::new(RobotScene::from_model(model));
+        let data = dynamics::Data::new(model);
+        let now = Instant::now();
+        let settings = settings_of(&simulation, Speed::RealTime(1.0));
+        let mut worker = Self {
+            scenario,
+            sim: Some(simulation),
+            data,
+            robot,
+            hand_frame: None,
+            floor_z: 0.0,
+            plane_anchor: Vector3::zeros(),
+            settings,
+            status: Status::Paused,
+            generation: 0,
+            stop_at: None,
+            anchor: (0.0, now),
+            rtf_probe: (0.0, now),
+            real_time_factor: 0.0,
+            pending: Vec::new(),
+            notices: Vec::new(),
+            new_robot: true,
+            panic_next: false,
+        };
+        worker.take_model_geometry();
+        Ok(worker)
+    }
+
+    /// After a (new) loop is built: the hand frame, the floor under the robot and the
+    /// anchor of the drawn plane, from the initial configuration.
+    fn take_model_geometry(&mut self) {
+        let Some(simulation) = &self.sim else {
+            return;
+        };
+        let model = simulation.model();
+        self.hand_frame = model.frame_id(&self.scenario.contact.frame);
+        self.data = dynamics::Data::new(model);
+        dynamics::forward_kinematics(model, &mut self.data, simulation.q());
+        self.floor_z = self
+            .robot
+            .lowest_point(&self.data.frame_pose)
+            .unwrap_or(0.0)
+            .min(0.0);
+        self.plane_anchor = self
+            .hand_frame
+            .map(|f| self.data.frame_pose[f].translation)
+            .unwrap_or_else(|| Vector3::new(0.0, 0.0, 0.5));
+        for w in &self.robot.warnings {
+            self.notices.push(Notice::Error(w.clone()));
+        }
+        for w in &model.warnings {
+            self.notices.push(Notice::Info(format!("model: {w}")));
+        }
+    }
+
+    fn run(mut self, rx: Receiver<Command>, shared: Arc<Mutex<Shared>>, waker: Option<Waker>) {
+        loop {
+            // Commands: wait for one while idle, take what is queued while running.
+            let mut changed = false;
+            let first = if self.status == Status::Running {
+                match rx.try_recv() {
+                    Ok(c) => Some(c),
+                    Err(TryRecvError::Empty) => None,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            } else {
+                match rx.recv_timeout(Duration::from_millis(100)) {
+                    Ok(c) => Some(c),
+                    Err(RecvTimeoutError::Timeout) => None,
+                    Err(RecvTimeoutError::Disconnected) => return,
+                }
+            };
+            let mut next = first;
+            while let Some(command) = next {
+                if command == Command::Shutdown {
+                    return;
+                }
+                self.apply(command);
+                changed = true;
+                next = rx.try_recv().ok();
+            }
+            if self.status == Status::Running {
+                changed |= self.advance();
+            } else if self.real_time_factor != 0.0 {
+                self.real_time_factor = 0.0;
+                changed = true;
+            }
+            if changed {
+                self.publish(&shared);
+                if let Some(w) = &waker {
+                    w();
+                }
+            }
+        }
+    }
+
+    fn apply(&mut self, command: Command) {
+        let now = Instant::now();
+        match command {
+            Command::Play => {
+                if self.status == Status::Paused {
+                    self.status = Status::Running;
+                    self.stop_at = None;
+                    self.reanchor(now);
+                }
+            }
+            Command::Pause => {
+                if self.status == Status::Running {
+                    self.status = Status::Paused;
+                    self.stop_at = None;
+                }
+            }
+            Command::Step => {
+                if matches!(self.status, Status::Paused | Status::Running) {
+                    self.status = Status::Paused;
+                    self.stop_at = None;
+                    self.tick_once();
+                    if self.status == Status::Paused && self.finished() {
+                        self.status = Status::Finished;
+                    }
+                }
+            }
+            Command::Reset => self.reset(),
+            Command::SetSpeed(speed) => {
+                self.settings.speed = speed;
+                self.reanchor(now);
+            }
+            Command::RunUntil(t) => {
+                if matches!(self.status, Status::Paused | Status::Running) {
+                    self.stop_at = Some(t);
+                    self.settings.speed = Speed::Max;
+                    self.status = Status::Running;
+                    self.reanchor(now);
+                }
+            }
+            Command::SetScaling(on) => {
+                if let Some(sim) = &mut self.sim {
+                    sim.set_scaling_enabled(on);
+                }
+            }
+            Command::SetGains { wn, zeta } => {
+                if let Some(sim) = &mut self.sim {
+                    if let Err(e) = sim.set_gains(wn, zeta) {
+                        self.notices
+                            .push(Notice::Error(format!("gains refused: {e}")));
+                    }
+                }
+            }
+            Command::SetThresholds { tau_low, tau_stop } => {
+                if let Some(sim) = &mut self.sim {
+                    if let Err(e) = sim.set_scaling_thresholds(tau_low, tau_stop) {
+                        self.notices
+                            .push(Notice::Error(format!("thresholds refused: {e}")));
+                    }
+                }
+            }
+            Command::SetEstimator(kind) => {
+                if let Some(sim) = &mut self.sim {
+                    sim.set_estimator(kind);
+                }
+            }
+            Command::SetPlaneOffset(offset) => {
+                if let Some(sim) = &mut self.sim {
+                    sim.set_plane_offset(offset);
+                }
+            }
+            Command::ClearPlaneOffset => {
+                if let Some(sim) = &mut self.sim {
+                    sim.clear_plane_offset();
+                }
+            }
+            Command::Load(path) => match sim::Scenario::from_file(&path) {
+                Ok(scenario) => {
+                    if self.replace_scenario(scenario) {
+                        self.notices
+                            .push(Notice::Info(format!("loaded {}", path.display())));
+                    }
+                }
+                Err(e) => self.notices.push(Notice::Error(format!("{e}"))),
+            },
+            Command::ApplySet(assignment) => {
+                let mut scenario = self.scenario.clone();
+                match scenario.apply_set(&assignment) {
+                    Ok(()) => {
+                        if self.replace_scenario(scenario) {
+                            self.notices.push(Notice::Info(format!("set {assignment}")));
+                        }
+                    }
+                    Err(e) => self.notices.push(Notice::Error(format!("{e}"))),
+                }
+            }
+            Command::Export(dir) => self.export(dir),
+            Command::InjectPanic => self.panic_next = true,
+            Command::Shutdown => {}
+        }
+        if let Some(sim) = &self.sim {
+            let speed = self.settings.speed;
+            self.settings = settings_of(sim, speed);
+        }
+    }
+
+    /// A new loop from `scenario`, with its settings and geometry. Keeps the old loop (and
+    /// says why) when the new scenario does not build.
+    fn replace_scenario(&mut self, scenario: sim::Scenario) -> bool {
+        match sim::Simulation::new(&scenario) {
+            Ok(simulation) => {
+                self.robot = Arc::new(RobotScene::from_model(simulation.model()));
+                self.scenario = scenario;
+                self.sim = Some(simulation);
+                self.new_robot = true;
+                self.take_model_geometry();
+                self.after_reset();
+                true
+            }
+            Err(e) => {
+                self.notices.push(Notice::Error(format!("{e}")));
+                false
+            }
+        }
+    }
+
+    /// Back to t = 0 keeping the live settings. After a failure the loop is rebuilt from
+    /// the scenario (its state may be anything) and the live settings restored.
+    fn reset(&mut self) {
+        let failed = matches!(self.status, Status::Failed(_));
+        match (&mut self.sim, failed) {
+            (Some(sim), false) => sim.reset(),
+            _ => match sim::Simulation::new(&self.scenario) {
+                Ok(mut simulation) => {
+                    let s = &self.settings;
+                    simulation.set_scaling_enabled(s.scaling);
+                    // Both were accepted by the loop before, so they are valid.
+                    let _ = simulation.set_gains(s.wn, s.zeta);
+                    let _ = simulation.set_scaling_thresholds(s.tau_low, s.tau_stop);
+                    simulation.set_estimator(s.estimator);
+                    if let Some(offset) = s.plane_offset {
+                        simulation.set_plane_offset(offset);
+                    }
+                    self.sim = Some(simulation);
+                }
+                Err(e) => {
+                    self.status = Status::Failed(format!("the scenario does not build: {e}"));
+                    return;
+                }
+            },
+        }
+        self.after_reset();
+    }
+
+    fn after_reset(&mut self) {
+        self.status = Status::Paused;
+        self.stop_at = None;
+        self.panic_next = false;
+        self.generation += 1;
+        self.pending.clear();
+    }
+
+    fn export(&mut self, dir: PathBuf) {
+        match &self.sim {
+            Some(simulation) => match simulation.write_outputs(&dir) {
+                Ok(()) => self
+                    .notices
+                    .push(Notice::Info(format!("run written to {}", dir.display()))),
+                Err(e) => self
+                    .notices
+                    .push(Notice::Error(format!("export failed: {e}"))),
+            },
+            None => self.notices.push(Notice::Error(
+                "nothing to export: the loop stopped on an error; reset first".into(),
+            )),
+        }
+    }
+
+    fn reanchor(&mut self, now: Instant) {
+        let t = self.time();
+        self.anchor = (t, now);
+        self.rtf_probe = (t, now);
+    }
+
+    fn time(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    fn period(&self) -> f64 {
+        self.scenario.controller.period
+    }
+
+    fn finished(&self) -> bool {
+        self.sim.as_ref().is_none_or(|s| s.finished())
+    }
+
+    /// Ticks for up to one batch at the current pace. Returns whether anything changed.
+    fn advance(&mut self) -> bool {
+        let start = Instant::now();
+        let dt = self.period();
+        let mut ticked = false;
+        let mut target = match self.settings.speed {
+            Speed::Max => f64::INFINITY,
+            Speed::RealTime(factor) => {
+                let mut due =
+                    self.anchor.0 + factor * start.duration_since(self.anchor.1).as_secs_f64();
+                if due - self.time() > (0.1 * factor).max(4.0 * dt) {
+                    // Fell behind (a slow machine, a long stall): do not catch up in a
+                    // burst; the real-time factor shows the shortfall.
+                    self.anchor = (self.time(), start);
+                    due = self.time() + dt;
+                }
+                due
+            }
+        };
+        if let Some(stop) = self.stop_at {
+            target = target.min(stop);
+        }
+        while self.status == Status::Running
+            && self.time() + 0.5 * dt <= target
+            && start.elapsed() < BATCH_WALL
+        {
+            self.tick_once();
+            ticked = true;
+            if self.status == Status::Running && self.finished() {
+                self.status = Status::Finished;
+            }
+        }
+        if let Some(stop) = self.stop_at {
+            if self.status == Status::Running && self.time() + 0.5 * dt > stop {
+                self.status = Status::Paused;
+                self.stop_at = None;
+            }
+        }
+        self.measure_rtf();
+        if !ticked && self.status == Status::Running {
+            // Ahead of the wall clock: sleep until the next tick is due.
+            if let Speed::RealTime(factor) = self.settings.speed {
+                let ahead = (self.time() + dt - target) / factor.max(1e-3);
+                std::thread::sleep(Duration::from_secs_f64(ahead.clamp(1e-4, 2e-3)));
+            }
+        }
+        ticked || self.status != Status::Running
+    }
+
+    fn measure_rtf(&mut self) {
+        let now = Instant::now();
+        let wall = now.duration_since(self.rtf_probe.1).as_secs_f64();
+        if wall >= 0.5 {
+            let t = self.time();
+            self.real_time_factor = (t - self.rtf_probe.0) / wall;
+            self.rtf_probe = (t, now);
+        }
+    }
+
+    /// One control period, guarded: a panic or a non-finite / diverging state stops the loop.
+    fn tick_once(&mut self) {
+        let panic_now = std::mem::take(&mut self.panic_next);
+        let Some(simulation) = self.sim.as_mut() else {
+            return;
+        };
+        if simulation.finished() {
+            return;
+        }
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            if panic_now {
+                panic!("injected by a test");
+            }
+            simulation.tick();
+        }));
+        match outcome {
+            Ok(()) => {
+                let problem = check_state(simulation.record(), simulation.q(), simulation.qdot());
+                self.pending.push(sample_of(simulation.record()));
+                if self.pending.len() > MAX_PENDING_SAMPLES {
+                    self.pending.drain(..MAX_PENDING_SAMPLES / 4);
+                }
+                if let Some(problem) = problem {
+                    self.fail(problem);
+                }
+            }
+            Err(payload) => {
+                let message = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown panic".into());
+                let t = simulation.time();
+                self.sim = None;
+                self.fail(format!(
+                    "the simulation panicked at t = {t:.3} s: {message}"
+                ));
+            }
+        }
+    }
+
+    fn fail(&mut self, message: String) {
+        self.status = Status::Failed(message);
+        self.stop_at = None;
+    }
+
+    /// The world as the view draws it, from the plant's current state.
+    fn world(&mut self) -> WorldView {
+        let mut world = WorldView {
+            sphere_radius: self.scenario.contact.radius,
+            floor_z: self.floor_z,
+            plane_anchor: self.plane_anchor,
+            ..WorldView::default()
+        };
+        let Some(simulation) = &self.sim else {
+            // No loop (it panicked): keep the frames where they were last drawn.
+            world.frame_poses = self.data.frame_pose.clone();
+            return world;
+        };
+        let model = simulation.model();
+        let q = simulation.q();
+        if q.iter().all(|v| v.is_finite()) {
+            dynamics::forward_kinematics(model, &mut self.data, q);
+        }
+        world.frame_poses = self.data.frame_pose.clone();
+        let plane = simulation.plane();
+        world.plane_point = plane.point;
+        world.plane_normal = plane.normal;
+        if let Some(f) = self.hand_frame {
+            let pose = &self.data.frame_pose[f];
+            world.sphere_centre =
+                pose.translation + pose.rotation * Vector3::from(self.scenario.contact.offset);
+        }
+        let r = simulation.record();
+        world.in_contact = r.in_contact;
+        world.contact_point = r.contact_point;
+        world.force = r.force;
+        world
+    }
+
+    fn snapshot(&mut self) -> Snapshot {
+        let world = self.world();
+        let (s, fs, normal_force, joint_names) = match &self.sim {
+            Some(sim) => {
+                let r = sim.record();
+                let names = sim
+                    .model()
+                    .joint_names()
+                    .iter()
+                    .map(|n| n.to_string())
+                    .collect();
+                if sim.ticks_done() == 0 {
+                    (0.0, 1.0, 0.0, names)
+                } else {
+                    (r.s, r.fs, r.normal_force, names)
+                }
+            }
+            None => (0.0, 0.0, 0.0, Vec::new()),
+        };
+        Snapshot {
+            generation: self.generation,
+            status: self.status.clone(),
+            t: self.time(),
+            s,
+            fs,
+            normal_force,
+            duration: self.scenario.simulation.duration,
+            ticks: self.sim.as_ref().map_or(0, |s| s.ticks_done() as u64),
+            real_time_factor: self.real_time_factor,
+            world,
+            settings: self.settings.clone(),
+            estimators: ESTIMATORS.to_vec(),
+            joint_names,
+            scenario_name: self.scenario.source_name().to_owned(),
+            scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
+        }
+    }
+
+    fn publish(&mut self, shared: &Arc<Mutex<Shared>>) {
+        let snapshot = self.snapshot();
+        let mut guard = shared.lock().unwrap_or_else(|p| p.into_inner());
+        guard.snapshot = snapshot;
+        if guard.samples.is_empty() {
+            std::mem::swap(&mut guard.samples, &mut self.pending);
+        } else {
+            guard.samples.append(&mut self.pending);
+            if guard.samples.len() > MAX_PENDING_SAMPLES {
+                guard.samples.drain(..MAX_PENDING_SAMPLES / 4);
+            }
+        }
+        if self.new_robot {
+            guard.robot = Some(self.robot.clone());
+            self.new_robot = false;
+        }
+        guard.notices.append(&mut self.notices);
+    }
+}
+
+/// The loop's live settings, read from the loop itself.
+fn settings_of(sim: &sim::Simulation, speed: Speed) -> Settings {
+    let (wn, zeta) = sim.gains();
+    let (tau_low, tau_stop) = sim.scaling_thresholds();
+    Settings {
+        scaling: sim.scaling_enabled(),
+        wn,
+        zeta,
+        tau_low,
+        tau_stop,
+        estimator: sim.estimator(),
+        plane_offset: sim.plane_offset(),
+        speed,
+    }
+}
+
+fn sample_of(r: &sim::TickRecord) -> Sample {
+    Sample {
+        t: r.t,
+        s: r.s,
+        fs: r.fs,
+        u: r.u.clone(),
+        tau_ext: r.tau_ext.clone(),
+        normal_force: r.normal_force,
+    }
+}
+
+/// Why the loop must stop after a tick, if it must: a non-finite value in the tick's
+/// record or in the plant's new state, or a joint speed beyond any physical one.
+pub fn check_state(r: &sim::TickRecord, q: &[f64], qdot: &[f64]) -> Option<String> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !finite(q) || !finite(qdot) || !finite(&r.u) || !r.normal_force.is_finite() {
+        return Some(format!(
+            "the state became NaN or infinite after t = {:.3} s",
+            r.t
+        ));
+    }
+    if let Some(v) = qdot.iter().find(|v| v.abs() > DIVERGED_SPEED) {
+        return Some(format!(
+            "the state diverged after t = {:.3} s (a joint speed of {v:.3e})",
+            r.t
+        ));
+    }
+    None
+}

@@ -1,0 +1,330 @@
+//! The application's state and logic, apart from drawing: what the controls hold, how a
+//! typed value is checked before it reaches the loop, and how the published snapshot and
+//! samples are taken in. Everything here works without a window (and is tested so).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use sim::EstimatorKind;
+
+use crate::scene::RobotScene;
+use crate::scopes::ScopeData;
+use crate::sim_thread::{Command, Notice, SimHandle, Snapshot, Speed, Status, Waker};
+
+/// Speeds offered in the speed menu.
+pub const SPEEDS: [Speed; 8] = [
+    Speed::RealTime(0.1),
+    Speed::RealTime(0.25),
+    Speed::RealTime(0.5),
+    Speed::RealTime(1.0),
+    Speed::RealTime(2.0),
+    Speed::RealTime(5.0),
+    Speed::RealTime(10.0),
+    Speed::Max,
+];
+
+/// Range of the plane slider (m along the plane's normal, + towards the robot).
+pub const PLANE_OFFSET_RANGE: std::ops::RangeInclusive<f64> = -0.30..=0.30;
+
+/// Ticks the scopes keep (10 min at 1 kHz).
+const SCOPE_CAPACITY: usize = 600_000;
+/// Notices kept for the message area.
+const NOTICES_KEPT: usize = 6;
+
+pub fn speed_label(speed: Speed) -> String {
+    match speed {
+        Speed::RealTime(f) => format!("{f}×"),
+        Speed::Max => "as fast as possible".into(),
+    }
+}
+
+/// Text fields of the numeric settings; a value reaches the loop only once it parses and
+/// passes its check.
+#[derive(Clone, Debug, Default)]
+pub struct Fields {
+    pub wn: String,
+    pub zeta: String,
+    pub tau_low: String,
+    pub tau_stop: String,
+    pub gains_error: Option<String>,
+    pub thresholds_error: Option<String>,
+}
+
+/// Reads a typed number: finite, and `check` holds.
+pub fn parse_value(
+    name: &str,
+    text: &str,
+    check: fn(f64) -> bool,
+    rule: &str,
+) -> Result<f64, String> {
+    let trimmed = text.trim();
+    let value: f64 = trimmed
+        .parse()
+        .map_err(|_| format!("{name}: \"{trimmed}\" is not a number"))?;
+    if !value.is_finite() {
+        return Err(format!("{name}: {trimmed} is not a finite number"));
+    }
+    if !check(value) {
+        return Err(format!("{name} must be {rule} (got {value})"));
+    }
+    Ok(value)
+}
+
+/// Checks ωn and ζ.
+pub fn parse_gains(wn: &str, zeta: &str) -> Result<(f64, f64), String> {
+    let wn = parse_value(
+        "ωn",
+        wn,
+        |v| v > 0.0 && v <= 1e4,
+        "positive (rad/s, at most 1e4)",
+    )?;
+    let zeta = parse_value("ζ", zeta, |v| v > 0.0 && v <= 1e3, "positive (at most 1e3)")?;
+    Ok((wn, zeta))
+}
+
+/// Checks tau_low and tau_stop (0 <= tau_low < tau_stop).
+pub fn parse_thresholds(tau_low: &str, tau_stop: &str) -> Result<(f64, f64), String> {
+    let low = parse_value("tau_low", tau_low, |v| v >= 0.0, "zero or positive (N·m)")?;
+    let stop = parse_value("tau_stop", tau_stop, |v| v > 0.0, "positive (N·m)")?;
+    if stop <= low {
+        return Err(format!(
+            "tau_stop ({stop}) must be greater than tau_low ({low})"
+        ));
+    }
+    Ok((low, stop))
+}
+
+pub struct AppState {
+    pub sim: SimHandle,
+    pub snapshot: Snapshot,
+    pub scopes: ScopeData,
+    pub robot: Option<Arc<RobotScene>>,
+    pub fields: Fields,
+    /// The slider's value (m).
+    pub plane_offset: f64,
+    pub scenario_path: String,
+    pub set_text: String,
+    pub export_path: String,
+    pub notices: Vec<Notice>,
+    generation: u64,
+}
+
+impl AppState {
+    pub fn new(scenario: sim::Scenario, waker: Option<Waker>) -> anyhow::Result<Self> {
+        let sim = SimHandle::spawn(scenario, waker)?;
+        let snapshot = sim.with(|s| s.snapshot.clone());
+        let mut state = Self {
+            sim,
+            generation: snapshot.generation,
+            snapshot,
+            scopes: ScopeData::new(SCOPE_CAPACITY),
+            robot: None,
+            fields: Fields::default(),
+            plane_offset: 0.0,
+            scenario_path: String::new(),
+            set_text: String::new(),
+            export_path: "safetrack-out/gui-run".into(),
+            notices: Vec::new(),
+        };
+        state.refresh_fields();
+        state.sync();
+        Ok(state)
+    }
+
+    /// Takes in what the loop published, without waiting. Returns false if the loop was
+    /// publishing at that instant (the previous state stays on screen).
+    pub fn sync(&mut self) -> bool {
+        let taken = self.sim.try_with(|shared| {
+            (
+                shared.snapshot.clone(),
+                std::mem::take(&mut shared.samples),
+                shared.robot.take(),
+                std::mem::take(&mut shared.notices),
+            )
+        });
+        let Some((snapshot, samples, robot, notices)) = taken else {
+            return false;
+        };
+        self.take(snapshot, samples, robot, notices);
+        true
+    }
+
+    /// Like [`Self::sync`] but waits for the lock.
+    pub fn sync_blocking(&mut self) {
+        let (snapshot, samples, robot, notices) = self.sim.with(|shared| {
+            (
+                shared.snapshot.clone(),
+                std::mem::take(&mut shared.samples),
+                shared.robot.take(),
+                std::mem::take(&mut shared.notices),
+            )
+        });
+        self.take(snapshot, samples, robot, notices);
+    }
+
+    fn take(
+        &mut self,
+        snapshot: Snapshot,
+        samples: Vec<crate::scopes::Sample>,
+        robot: Option<Arc<RobotScene>>,
+        notices: Vec<Notice>,
+    ) {
+        if snapshot.generation != self.generation {
+            // Reset, load or rebuild: the scopes start over. Samples published after the
+            // reset belong to the new run and are kept.
+            self.scopes.clear();
+            self.generation = snapshot.generation;
+        }
+        let reloaded = robot.is_some();
+        for sample in &samples {
+            self.scopes.push(sample);
+        }
+        if let Some(robot) = robot {
+            self.robot = Some(robot);
+        }
+        self.snapshot = snapshot;
+        if reloaded {
+            // A new scenario: the controls show its settings.
+            self.refresh_fields();
+        }
+        self.notices.extend(notices);
+        if self.notices.len() > NOTICES_KEPT {
+            let extra = self.notices.len() - NOTICES_KEPT;
+            self.notices.drain(..extra);
+        }
+    }
+
+    /// Sets the text fields and the slider from the loop's settings.
+    pub fn refresh_fields(&mut self) {
+        let s = &self.snapshot.settings;
+        self.fields.wn = format!("{}", s.wn);
+        self.fields.zeta = format!("{}", s.zeta);
+        self.fields.tau_low = format!("{}", s.tau_low);
+        self.fields.tau_stop = format!("{}", s.tau_stop);
+        self.fields.gains_error = None;
+        self.fields.thresholds_error = None;
+        self.plane_offset = s.plane_offset.unwrap_or(0.0);
+    }
+
+    pub fn running(&self) -> bool {
+        self.snapshot.status == Status::Running
+    }
+
+    pub fn failed(&self) -> Option<&str> {
+        match &self.snapshot.status {
+            Status::Failed(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    pub fn play(&self) {
+        self.sim.send(Command::Play);
+    }
+    pub fn pause(&self) {
+        self.sim.send(Command::Pause);
+    }
+    pub fn step(&self) {
+        self.sim.send(Command::Step);
+    }
+    pub fn reset(&self) {
+        self.sim.send(Command::Reset);
+    }
+    pub fn set_speed(&self, speed: Speed) {
+        self.sim.send(Command::SetSpeed(speed));
+    }
+    pub fn run_until(&self, t: f64) {
+        self.sim.send(Command::RunUntil(t));
+    }
+
+    /// The scaling switch.
+    pub fn set_scaling(&self, on: bool) {
+        self.sim.send(Command::SetScaling(on));
+    }
+
+    /// The plane slider: clamps to its range and moves the plane in the loop.
+    pub fn set_plane_offset(&mut self, offset: f64) {
+        let offset = offset.clamp(*PLANE_OFFSET_RANGE.start(), *PLANE_OFFSET_RANGE.end());
+        self.plane_offset = offset;
+        self.sim.send(Command::SetPlaneOffset(offset));
+    }
+
+    /// Back to the scenario's plane motion (its keyframes).
+    pub fn clear_plane_offset(&mut self) {
+        self.plane_offset = 0.0;
+        self.sim.send(Command::ClearPlaneOffset);
+    }
+
+    pub fn set_estimator(&self, kind: EstimatorKind) {
+        self.sim.send(Command::SetEstimator(kind));
+    }
+
+    /// Applies the typed ωn and ζ, or refuses them with a message (nothing is sent).
+    pub fn submit_gains(&mut self) -> Result<(), String> {
+        let result = parse_gains(&self.fields.wn, &self.fields.zeta);
+        self.fields.gains_error = result.as_ref().err().cloned();
+        let (wn, zeta) = result?;
+        self.sim.send(Command::SetGains { wn, zeta });
+        Ok(())
+    }
+
+    /// Applies the typed tau_low and tau_stop, or refuses them with a message.
+    pub fn submit_thresholds(&mut self) -> Result<(), String> {
+        let result = parse_thresholds(&self.fields.tau_low, &self.fields.tau_stop);
+        self.fields.thresholds_error = result.as_ref().err().cloned();
+        let (tau_low, tau_stop) = result?;
+        self.sim.send(Command::SetThresholds { tau_low, tau_stop });
+        Ok(())
+    }
+
+    pub fn load_scenario(&mut self) {
+        let path = self.scenario_path.trim();
+        if path.is_empty() {
+            self.notices.push(Notice::Error(
+                "type the path of a scenario file first".into(),
+            ));
+            return;
+        }
+        self.sim.send(Command::Load(PathBuf::from(path)));
+    }
+
+    pub fn apply_set(&mut self) {
+        let text = self.set_text.trim();
+        if !text.contains('=') {
+            self.notices
+                .push(Notice::Error(format!("\"{text}\" is not FIELD=VALUE")));
+            return;
+        }
+        self.sim.send(Command::ApplySet(text.to_owned()));
+    }
+
+    pub fn export(&mut self) {
+        let path = self.export_path.trim();
+        if path.is_empty() {
+            self.notices
+                .push(Notice::Error("type a folder to export the run to".into()));
+            return;
+        }
+        self.sim.send(Command::Export(PathBuf::from(path)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typed_values_are_checked() {
+        assert_eq!(parse_gains("10", "1"), Ok((10.0, 1.0)));
+        assert_eq!(parse_gains(" 12.5 ", "0.7"), Ok((12.5, 0.7)));
+        assert!(parse_gains("ten", "1")
+            .unwrap_err()
+            .contains("not a number"));
+        assert!(parse_gains("-1", "1").unwrap_err().contains("positive"));
+        assert!(parse_gains("10", "NaN").unwrap_err().contains("finite"));
+        assert!(parse_gains("inf", "1").unwrap_err().contains("finite"));
+        assert_eq!(parse_thresholds("2", "6"), Ok((2.0, 6.0)));
+        assert!(parse_thresholds("6", "2").unwrap_err().contains("greater"));
+        assert!(parse_thresholds("-1", "2").is_err());
+        assert!(parse_thresholds("", "2").is_err());
+    }
+}
