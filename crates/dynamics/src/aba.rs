@@ -18,7 +18,9 @@ fn to6_motion(m: &Motion) -> Vector6<f64> {
 
 #[inline(always)]
 fn to6_wrench(f: &Wrench) -> Vector6<f64> {
-    Vector6::new(f.force.x, f.force.y, f.force.z, f.torque.x, f.torque.y, f.torque.z)
+    Vector6::new(
+        f.force.x, f.force.y, f.force.z, f.torque.x, f.torque.y, f.torque.z,
+    )
 }
 
 /// The 6×6 matrix of a rigid-body inertia acting on (lin, ang) twists.
@@ -28,12 +30,42 @@ fn to6_inertia(i: &Inertia) -> Matrix6<f64> {
     let h = &i.h;
     let io = &i.i_o;
     Matrix6::new(
-        m, 0.0, 0.0, 0.0, h.z, -h.y, //
-        0.0, m, 0.0, -h.z, 0.0, h.x, //
-        0.0, 0.0, m, h.y, -h.x, 0.0, //
-        0.0, -h.z, h.y, io[(0, 0)], io[(0, 1)], io[(0, 2)], //
-        h.z, 0.0, -h.x, io[(1, 0)], io[(1, 1)], io[(1, 2)], //
-        -h.y, h.x, 0.0, io[(2, 0)], io[(2, 1)], io[(2, 2)],
+        m,
+        0.0,
+        0.0,
+        0.0,
+        h.z,
+        -h.y, //
+        0.0,
+        m,
+        0.0,
+        -h.z,
+        0.0,
+        h.x, //
+        0.0,
+        0.0,
+        m,
+        h.y,
+        -h.x,
+        0.0, //
+        0.0,
+        -h.z,
+        h.y,
+        io[(0, 0)],
+        io[(0, 1)],
+        io[(0, 2)], //
+        h.z,
+        0.0,
+        -h.x,
+        io[(1, 0)],
+        io[(1, 1)],
+        io[(1, 2)], //
+        -h.y,
+        h.x,
+        0.0,
+        io[(2, 0)],
+        io[(2, 1)],
+        io[(2, 2)],
     )
 }
 
@@ -48,10 +80,25 @@ pub fn forward_dynamics<'d>(
     fext: Option<&[Wrench]>,
 ) -> &'d DVector<f64> {
     let n = model.dof();
-    assert_eq!(v.len(), n, "v has {} entries, the model has {n} joints", v.len());
-    assert_eq!(tau.len(), n, "tau has {} entries, the model has {n} joints", tau.len());
+    assert_eq!(
+        v.len(),
+        n,
+        "v has {} entries, the model has {n} joints",
+        v.len()
+    );
+    assert_eq!(
+        tau.len(),
+        n,
+        "tau has {} entries, the model has {n} joints",
+        tau.len()
+    );
     if let Some(f) = fext {
-        assert_eq!(f.len(), n, "fext has {} wrenches, the model has {n} bodies", f.len());
+        assert_eq!(
+            f.len(),
+            n,
+            "fext has {} wrenches, the model has {n} bodies",
+            f.len()
+        );
     }
     body_placements_and_inertias(model, data, q);
 

@@ -2,6 +2,8 @@
 
 use crate::data::Data;
 use crate::model::{FrameId, Model, NO_PARENT};
+use nalgebra::{Matrix3, Vector3};
+
 use crate::spatial::{axis_angle, Motion, Pose};
 
 /// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
@@ -9,13 +11,21 @@ use crate::spatial::{axis_angle, Motion, Pose};
 #[inline]
 pub(crate) fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
-    assert_eq!(q.len(), n, "q has {} entries, the model has {n} joints", q.len());
+    assert_eq!(
+        q.len(),
+        n,
+        "q has {} entries, the model has {n} joints",
+        q.len()
+    );
     for i in 0..n {
         let axis = &model.axes[i];
         let placement = &model.placements[i];
         // Joint frame in the parent body at q, then its world pose.
         let local = if model.revolute[i] {
-            Pose::new(placement.rotation * axis_angle(axis, q[i]), placement.translation)
+            Pose::new(
+                rotate_about(&placement.rotation, axis, q[i]),
+                placement.translation,
+            )
         } else {
             Pose::new(
                 placement.rotation,
@@ -37,6 +47,34 @@ pub(crate) fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
             Motion::new(world_axis, nalgebra::Vector3::zeros())
         };
         data.body_pose[i] = pose;
+    }
+}
+
+/// `r * Rot(axis, angle)`, with the common case of a joint about a coordinate axis done in
+/// 12 multiplications instead of building the rotation and a full product.
+#[inline(always)]
+fn rotate_about(r: &Matrix3<f64>, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let plane = if axis.x == 0.0 && axis.y == 0.0 {
+        Some((0, 1, axis.z))
+    } else if axis.y == 0.0 && axis.z == 0.0 {
+        Some((1, 2, axis.x))
+    } else if axis.z == 0.0 && axis.x == 0.0 {
+        Some((2, 0, axis.y))
+    } else {
+        None
+    };
+    match plane {
+        Some((a, b, sign)) => {
+            // A rotation by sign·angle about a coordinate axis mixes two columns of r.
+            let s = s * sign;
+            let (ca, cb) = (r.column(a).into_owned(), r.column(b).into_owned());
+            let mut out = *r;
+            out.set_column(a, &(ca * c + cb * s));
+            out.set_column(b, &(cb * c - ca * s));
+            out
+        }
+        None => r * axis_angle(axis, angle),
     }
 }
 

@@ -9,6 +9,9 @@
 //! Conventions: SI units; spatial vectors (linear, angular) in the world frame about the
 //! world origin; joint order is the URDF's depth-first order.
 
+// The algorithms walk the tree by body index, reading several per-body arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 mod aba;
 mod coriolis;
 mod crba;

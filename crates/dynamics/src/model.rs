@@ -75,13 +75,26 @@ pub struct Inertial {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Box { size: Vector3<f64> },
-    Cylinder { radius: f64, length: f64 },
-    Capsule { radius: f64, length: f64 },
-    Sphere { radius: f64 },
+    Box {
+        size: Vector3<f64>,
+    },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// A mesh file as the URDF names it (`package://`, relative or absolute); resolve it
     /// against [`Model::base_dir`]. The dynamics never read it.
-    Mesh { filename: String, scale: Vector3<f64> },
+    Mesh {
+        filename: String,
+        scale: Vector3<f64>,
+    },
 }
 
 /// A visual or collision shape fixed to a link frame.
@@ -241,11 +254,7 @@ impl Model {
             .collect();
         match roots.len() {
             0 if self.links.is_empty() => {
-                return Err(self.err(
-                    ErrorKind::NoRobot,
-                    "robot".into(),
-                    "has no links".into(),
-                ))
+                return Err(self.err(ErrorKind::NoRobot, "robot".into(), "has no links".into()))
             }
             0 => {
                 return Err(self.err(

@@ -7,7 +7,7 @@
 use nalgebra::DVector;
 
 use crate::data::Data;
-use crate::kinematics::body_placements_and_inertias;
+use crate::kinematics::{body_placements, body_placements_and_inertias};
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::{Motion, Wrench};
 
@@ -30,12 +30,15 @@ pub fn inverse_dynamics<'d>(
 
 /// G(q): the torque that holds the robot still against gravity.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<f64> {
-    body_placements_and_inertias(model, data, q);
-    // With v = a = 0 each body only carries its weight: f = I·(−g, 0).
-    let minus_g = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
-    let n = model.dof();
-    for i in 0..n {
-        data.force[i] = data.world_inertia[i].mul(&minus_g);
+    body_placements(model, data, q);
+    // With v = a = 0 each body only carries its weight, a force −m g through its centre of
+    // mass: only the world first moment h = m c is needed, not the rotational inertia.
+    let g = model.gravity();
+    for i in 0..model.dof() {
+        let pose = &data.body_pose[i];
+        let inertia = &model.inertias[i];
+        let h = pose.rotation * inertia.h + pose.translation * inertia.mass;
+        data.force[i] = Wrench::new(-g * inertia.mass, -h.cross(&g));
     }
     backward_pass(model, data);
     data.gravity.copy_from(&data.tau);
@@ -66,12 +69,27 @@ pub(crate) fn rnea_passes(
     fext: Option<&[Wrench]>,
 ) {
     let n = model.dof();
-    assert_eq!(v.len(), n, "v has {} entries, the model has {n} joints", v.len());
+    assert_eq!(
+        v.len(),
+        n,
+        "v has {} entries, the model has {n} joints",
+        v.len()
+    );
     if let Some(a) = a {
-        assert_eq!(a.len(), n, "a has {} entries, the model has {n} joints", a.len());
+        assert_eq!(
+            a.len(),
+            n,
+            "a has {} entries, the model has {n} joints",
+            a.len()
+        );
     }
     if let Some(f) = fext {
-        assert_eq!(f.len(), n, "fext has {} wrenches, the model has {n} bodies", f.len());
+        assert_eq!(
+            f.len(),
+            n,
+            "fext has {} wrenches, the model has {n} bodies",
+            f.len()
+        );
     }
     // Gravity enters as an upward acceleration of the base.
     let base_acc = if with_gravity {

@@ -295,21 +295,34 @@ impl Inertia {
     }
 
     /// Expresses an inertia given in a child frame in the parent frame of `pose`.
+    ///
+    /// Written out entry by entry: the rotated tensor R I Rᵀ and the parallel-axis shift
+    /// are symmetric, so only six entries of each are computed. This runs once per body in
+    /// every dynamics call.
     #[inline(always)]
     pub fn transform(&self, pose: &Pose) -> Inertia {
         let r = &pose.rotation;
         let p = &pose.translation;
-        let h_rot = r * self.h;
-        let i_rot = r * self.i_o * r.transpose();
-        // Parallel-axis shift of the reference point by p:
-        // i_p = i_rot - [h][p] - [p][h] - m [p][p], h_p = h_rot + m p.
-        let sp = skew(p);
-        let sh = skew(&h_rot);
-        let i_o = i_rot - sh * sp - sp * sh - sp * sp * self.mass;
+        let m = self.mass;
+        let h = r * self.h;
+        let ri = r * self.i_o;
+        let rot = |a: usize, b: usize| {
+            ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
+        };
+        // i_p = R i_o Rᵀ − [h][p] − [p][h] − m [p][p], with [a][b] = b aᵀ − (a·b) 1:
+        // entry (a, b) = rot(a, b) − p_a h_b − h_a p_b − m p_a p_b + δ_ab (2 h·p + m p·p).
+        let diag = 2.0 * h.dot(p) + m * p.dot(p);
+        let shift = |a: usize, b: usize| -p[a] * h[b] - h[a] * p[b] - m * p[a] * p[b];
+        let xx = rot(0, 0) + shift(0, 0) + diag;
+        let yy = rot(1, 1) + shift(1, 1) + diag;
+        let zz = rot(2, 2) + shift(2, 2) + diag;
+        let xy = rot(0, 1) + shift(0, 1);
+        let xz = rot(0, 2) + shift(0, 2);
+        let yz = rot(1, 2) + shift(1, 2);
         Inertia {
-            mass: self.mass,
-            h: h_rot + p * self.mass,
-            i_o,
+            mass: m,
+            h: h + p * m,
+            i_o: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
         }
     }
 

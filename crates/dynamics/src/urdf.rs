@@ -37,7 +37,12 @@ impl Model {
         let path = path.as_ref();
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| {
-            ModelError::new(ErrorKind::Io, &source, "file", format!("cannot read it: {e}"))
+            ModelError::new(
+                ErrorKind::Io,
+                &source,
+                "file",
+                format!("cannot read it: {e}"),
+            )
         })?;
         let base_dir = path.parent().map(|p| {
             if p.as_os_str().is_empty() {
@@ -99,10 +104,12 @@ impl Model {
             .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), c.rgba.0)))
             .collect();
 
+        // Physically impossible inertias, reported together in one warning.
+        let mut odd_inertia = Vec::new();
         let mut links = Vec::with_capacity(robot.links.len());
         for l in &robot.links {
             let element = format!("link \"{}\"", l.name);
-            let inertial = convert_inertial(&l.inertial, &element, source_name, &mut warnings)?;
+            let inertial = convert_inertial(&l.inertial, &element, source_name, &mut odd_inertia)?;
             let visuals = l
                 .visual
                 .iter()
@@ -129,6 +136,16 @@ impl Model {
             });
         }
 
+        match odd_inertia.len() {
+            0 => {}
+            1 => warnings.push(format!("{source_name}: {}; loaded as given", odd_inertia[0])),
+            n => warnings.push(format!(
+                "{source_name}: {n} links have an inertia no rigid body can have ({}; first: {}); loaded as given (harmless when tiny, like helper links of 1e-8 kg)",
+                odd_inertia.iter().map(|o| o.split(':').next().unwrap_or("")).collect::<Vec<_>>().join(", "),
+                odd_inertia[0].split_once(": ").map_or("", |(_, d)| d)
+            )),
+        }
+
         let mut joints = Vec::with_capacity(robot.joints.len());
         for j in &robot.joints {
             let element = format!("joint \"{}\"", j.name);
@@ -150,7 +167,11 @@ impl Model {
             };
             let raw_axis = Vector3::from(j.axis.xyz.0);
             if !raw_axis.iter().all(|v| v.is_finite()) {
-                return Err(err(ErrorKind::ZeroAxis, &element, "axis is not finite".into()));
+                return Err(err(
+                    ErrorKind::ZeroAxis,
+                    &element,
+                    "axis is not finite".into(),
+                ));
             }
             let axis = if kind.is_moving() {
                 let n = raw_axis.norm();
@@ -171,18 +192,27 @@ impl Model {
                 ));
             }
             let origin = pose(&j.origin);
-            if !origin.translation.iter().chain(origin.rotation.iter()).all(|v| v.is_finite()) {
-                return Err(err(ErrorKind::BadInertial, &element, "origin is not finite".into()));
+            if !origin
+                .translation
+                .iter()
+                .chain(origin.rotation.iter())
+                .all(|v| v.is_finite())
+            {
+                return Err(err(
+                    ErrorKind::BadInertial,
+                    &element,
+                    "origin is not finite".into(),
+                ));
             }
             let continuous = kind == JointKind::Continuous;
-            let (lower, upper) = if continuous || j.limit.lower >= j.limit.upper && j.limit.lower == 0.0
-            {
-                // URDF writes absent limits as 0 0 for revolute joints of old files; treat an
-                // empty range as "no position limit" rather than locking the joint.
-                (f64::NEG_INFINITY, f64::INFINITY)
-            } else {
-                (j.limit.lower, j.limit.upper)
-            };
+            let (lower, upper) =
+                if continuous || j.limit.lower >= j.limit.upper && j.limit.lower == 0.0 {
+                    // URDF writes absent limits as 0 0 for revolute joints of old files; treat an
+                    // empty range as "no position limit" rather than locking the joint.
+                    (f64::NEG_INFINITY, f64::INFINITY)
+                } else {
+                    (j.limit.lower, j.limit.upper)
+                };
             let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
             joints.push(JointInfo {
                 name: j.name.clone(),
@@ -225,8 +255,8 @@ fn has_robot_element(text: &str) -> bool {
             }
             continue;
         }
-        if rest.starts_with("<robot") {
-            let next = rest[6..].chars().next();
+        if let Some(after) = rest.strip_prefix("<robot") {
+            let next = after.chars().next();
             return matches!(next, Some(c) if c.is_whitespace() || c == '>' || c == '/');
         }
         rest = &rest[1..];
@@ -277,7 +307,7 @@ fn convert_inertial(
     inertial: &urdf_rs::Inertial,
     element: &str,
     source: &str,
-    warnings: &mut Vec<String>,
+    odd: &mut Vec<String>,
 ) -> Result<Option<Inertial>, ModelError> {
     let bad = |message: String| ModelError::new(ErrorKind::BadInertial, source, element, message);
     let m = inertial.mass.value;
@@ -308,7 +338,12 @@ fn convert_inertial(
         }
     }
     let o = pose(&inertial.origin);
-    if !o.translation.iter().chain(o.rotation.iter()).all(|v| v.is_finite()) {
+    if !o
+        .translation
+        .iter()
+        .chain(o.rotation.iter())
+        .all(|v| v.is_finite())
+    {
         return Err(bad("inertial origin is not finite".into()));
     }
     if m == 0.0 && entries.iter().all(|(_, v)| *v == 0.0) {
@@ -318,16 +353,19 @@ fn convert_inertial(
         i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
     );
     let eig = SymmetricEigen::new(tensor).eigenvalues;
-    let scale = eig.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+    let scale = eig
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let tol = 1e-9 * scale;
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     if eig.iter().any(|&e| e < -tol) {
-        warnings.push(format!(
-            "{source}: {element}: inertia tensor is not positive semi-definite (eigenvalues {a:.3e}, {b:.3e}, {c:.3e}); loaded as given"
+        odd.push(format!(
+            "{element}: inertia not positive semi-definite (eigenvalues {a:.1e}, {b:.1e}, {c:.1e})"
         ));
     } else if a + b < c - tol || a + c < b - tol || b + c < a - tol {
-        warnings.push(format!(
-            "{source}: {element}: inertia tensor breaks the triangle inequality (principal moments {a:.3e}, {b:.3e}, {c:.3e}); loaded as given"
+        odd.push(format!(
+            "{element}: principal moments {a:.1e}, {b:.1e}, {c:.1e} break the triangle inequality"
         ));
     }
     Ok(Some(Inertial {

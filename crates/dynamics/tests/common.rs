@@ -56,7 +56,10 @@ pub fn random_tree(seed: u64, n: usize, branching: bool) -> TreeSpec {
             format!("l{}", rng.random_range(0..i))
         };
         let name = format!("l{i}");
-        links.push(format!(r#"<link name="{name}">{}</link>"#, inertial(&mut rng)));
+        links.push(format!(
+            r#"<link name="{name}">{}</link>"#,
+            inertial(&mut rng)
+        ));
         let kind = match rng.random_range(0..5) {
             0 => "prismatic",
             1 => "continuous",
@@ -74,7 +77,10 @@ pub fn random_tree(seed: u64, n: usize, branching: bool) -> TreeSpec {
         names.push(name.clone());
         if rng.random_bool(0.4) {
             let fixed = format!("f{i}");
-            links.push(format!(r#"<link name="{fixed}">{}</link>"#, inertial(&mut rng)));
+            links.push(format!(
+                r#"<link name="{fixed}">{}</link>"#,
+                inertial(&mut rng)
+            ));
             joints.push(format!(
                 r#"<joint name="fj{i}" type="fixed"><parent link="{name}"/><child link="{fixed}"/><origin xyz="{}" rpy="{}"/></joint>"#,
                 r3(&mut rng, 0.3),
@@ -102,5 +108,8 @@ pub fn rng(seed: u64) -> StdRng {
 pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = a.iter().chain(b).fold(1.0f64, |m, v| m.max(v.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }

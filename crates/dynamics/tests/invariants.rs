@@ -190,7 +190,10 @@ fn energy_is_conserved_in_free_motion() {
         let e0 = energy(&mut data, &q, &v);
         let dt = 1e-4;
         let mut fd = |q: &[f64], v: &[f64]| -> Vec<f64> {
-            forward_dynamics(&model, &mut data, q, v, &zero, None).iter().copied().collect()
+            forward_dynamics(&model, &mut data, q, v, &zero, None)
+                .iter()
+                .copied()
+                .collect()
         };
         for _ in 0..5000 {
             let k1a = fd(&q, &v);

@@ -1,0 +1,113 @@
+//! `safetrack bench`: nanoseconds per call of each algorithm, the best of 20 passes over
+//! 1000 random states (as MuJoCo's `testspeed` reports), printed as one JSON object.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use anyhow::Result;
+use dynamics::{Data, Model};
+use nalgebra::{Matrix6xX, Vector3};
+use rand::{Rng, SeedableRng};
+use serde_json::{Map, Value};
+
+use super::model_args::ModelArgs;
+
+#[derive(clap::Args, Debug)]
+#[command(about = "Time the dynamics algorithms: ns per call, best of 20 passes over 1000 random states")]
+pub struct Args {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Number of random states per pass.
+    #[arg(long, default_value_t = 1000)]
+    pub states: usize,
+    /// Number of passes; the fastest is reported.
+    #[arg(long, default_value_t = 20)]
+    pub passes: usize,
+}
+
+struct States {
+    q: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    a: Vec<Vec<f64>>,
+}
+
+/// Best-of-`passes` time per call of `f` over all states, in ns.
+fn time_per_call(states: &States, passes: usize, mut f: impl FnMut(&[f64], &[f64], &[f64])) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..passes {
+        let start = Instant::now();
+        for k in 0..states.q.len() {
+            f(&states.q[k], &states.v[k], &states.a[k]);
+        }
+        let ns = start.elapsed().as_nanos() as f64 / states.q.len() as f64;
+        best = best.min(ns);
+    }
+    (best * 10.0).round() / 10.0
+}
+
+pub fn run(args: Args) -> Result<i32> {
+    let model: Model = args.model.load()?;
+    let n = model.dof();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    let mut draw = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
+    let count = args.states.max(1);
+    let states = States {
+        q: (0..count).map(|_| draw(3.0)).collect(),
+        v: (0..count).map(|_| draw(2.0)).collect(),
+        a: (0..count).map(|_| draw(5.0)).collect(),
+    };
+    let passes = args.passes.max(1);
+    let mut data = Data::new(&model);
+    let mut jac = Matrix6xX::zeros(n);
+    let tip = model.frames().len() - 1;
+    let mut out = Map::new();
+    let mut put = |key: &str, ns: f64| {
+        out.insert(key.to_string(), Value::from(ns));
+    };
+    put(
+        "rnea_ns",
+        time_per_call(&states, passes, |q, v, a| {
+            black_box(dynamics::inverse_dynamics(&model, &mut data, q, v, a, None));
+        }),
+    );
+    put(
+        "crba_ns",
+        time_per_call(&states, passes, |q, _, _| {
+            black_box(dynamics::mass_matrix(&model, &mut data, q));
+        }),
+    );
+    put(
+        "aba_ns",
+        time_per_call(&states, passes, |q, v, a| {
+            black_box(dynamics::forward_dynamics(&model, &mut data, q, v, a, None));
+        }),
+    );
+    put(
+        "gravity_ns",
+        time_per_call(&states, passes, |q, _, _| {
+            black_box(dynamics::gravity_torque(&model, &mut data, q));
+        }),
+    );
+    put(
+        "velocity_product_ns",
+        time_per_call(&states, passes, |q, v, _| {
+            black_box(dynamics::velocity_product(&model, &mut data, q, v));
+        }),
+    );
+    put(
+        "fk_ns",
+        time_per_call(&states, passes, |q, _, _| {
+            dynamics::forward_kinematics(&model, &mut data, q);
+            black_box(&data.frame_pose);
+        }),
+    );
+    put(
+        "jacobian_ns",
+        time_per_call(&states, passes, |q, _, _| {
+            dynamics::frame_jacobian(&model, &mut data, q, tip, &Vector3::zeros(), &mut jac);
+            black_box(&jac);
+        }),
+    );
+    println!("{}", Value::Object(out));
+    Ok(0)
+}
