@@ -2,4 +2,5 @@ pub mod bench;
 pub mod compare;
 pub mod dynamics;
 pub mod gui;
+pub mod model_args;
 pub mod run;
