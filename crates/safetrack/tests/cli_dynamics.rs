@@ -1,0 +1,168 @@
+//! `safetrack dynamics` and `safetrack bench` as a user drives them: JSON lines in and out,
+//! bad lines answered in place, bad models refused with one line and a non-zero exit.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn safetrack(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_safetrack"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start safetrack");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+const Q0: &str = "[0, -1.18, 0, 2.18, 0, -1.0008, 3.3161]";
+
+#[test]
+fn answers_every_line_and_flags_bad_ones() {
+    let input = format!(
+        "{{\"q\": {Q0}}}\n{{\"q\": [1, 2]}}\nnot json\n{{\"q\": {Q0}, \"v\": [1,1,1,1,1,1,1], \"tau\": [0,0,0,0,0,0,0]}}\n{{\"q\": {Q0}, \"speed\": 1}}\n"
+    );
+    let (code, out, err) = safetrack(&["dynamics", "--remove-body", "head"], &input);
+    assert_eq!(
+        code, 1,
+        "a failed line makes the exit status 1; stderr: {err}"
+    );
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("each answer is JSON"))
+        .collect();
+    assert_eq!(lines.len(), 5);
+    assert!(lines[1]["error"]
+        .as_str()
+        .unwrap()
+        .starts_with("line 2: \"q\" has 2 entries"));
+    assert!(lines[2]["error"]
+        .as_str()
+        .unwrap()
+        .starts_with("line 3: not JSON"));
+    assert!(lines[4]["error"]
+        .as_str()
+        .unwrap()
+        .contains("unknown key \"speed\""));
+    for good in [&lines[0], &lines[3]] {
+        assert_eq!(good["joint_names"].as_array().unwrap().len(), 7);
+        assert_eq!(good["mass_matrix"].as_array().unwrap().len(), 7);
+        assert!(good["frames"]["right_hand"]["translation"].is_array());
+        assert!(good["frames"].get("head").is_none(), "head was removed");
+    }
+    // At rest with zero acceleration, inverse dynamics is the gravity torque, and with
+    // zero torque the arm falls: forward dynamics is nonzero.
+    let id = lines[0]["inverse_dynamics"].as_array().unwrap();
+    let g = lines[0]["gravity_torque"].as_array().unwrap();
+    for (a, b) in id.iter().zip(g) {
+        assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-12);
+    }
+    assert!(g.iter().any(|x| x.as_f64().unwrap().abs() > 1.0));
+}
+
+#[test]
+fn info_lists_dof_joints_and_frames() {
+    let (code, out, _) = safetrack(&["dynamics", "--remove-body", "head", "--info"], "");
+    assert_eq!(code, 0);
+    let info: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(info["dof"], 7);
+    assert_eq!(info["joint_names"][0], "right_j0");
+    assert!(info["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|f| f == "right_hand"));
+}
+
+#[test]
+fn gravity_flag_changes_the_gravity_torque() {
+    let line = format!("{{\"q\": {Q0}}}\n");
+    let (code, out, _) = safetrack(
+        &["dynamics", "--remove-body", "head", "--gravity", "0,0,0"],
+        &line,
+    );
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for x in v["gravity_torque"].as_array().unwrap() {
+        assert_eq!(x.as_f64().unwrap(), 0.0);
+    }
+}
+
+#[test]
+fn bad_models_get_one_line_and_a_nonzero_exit() {
+    let dir = std::env::temp_dir().join(format!("safetrack-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let not_xml = dir.join("not_xml.urdf");
+    std::fs::write(&not_xml, "hello").unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["--urdf".into(), "/no/such.urdf".into()],
+            "/no/such.urdf: file: cannot read it",
+        ),
+        (
+            vec!["--urdf".into(), not_xml.display().to_string()],
+            "not XML",
+        ),
+        (
+            vec!["--remove-body".into(), "hed".into()],
+            "did you mean \"head\"",
+        ),
+        (
+            vec!["--gravity".into(), "1,2".into()],
+            "three comma-separated numbers",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut all = vec!["dynamics".to_string()];
+        all.extend(args);
+        let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+        let (code, out, err) = safetrack(&refs, "");
+        assert_ne!(code, 0, "{refs:?}");
+        assert!(out.is_empty());
+        let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
+        assert_eq!(errors.len(), 1, "{err}");
+        assert!(errors[0].contains(needle), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bench_prints_every_timing() {
+    let (code, out, err) = safetrack(
+        &[
+            "bench",
+            "--remove-body",
+            "head",
+            "--states",
+            "20",
+            "--passes",
+            "2",
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for key in [
+        "rnea_ns",
+        "crba_ns",
+        "aba_ns",
+        "gravity_ns",
+        "velocity_product_ns",
+        "fk_ns",
+        "jacobian_ns",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key} in {out}");
+    }
+}
