@@ -287,3 +287,19 @@ fn moving_wall_scenario_lets_the_arm_finish_after_the_wall_leaves() {
     assert_eq!(s.final_contact_force, 0.0);
     assert!(s.final_joint_error < 1e-3, "{}", s.final_joint_error);
 }
+
+#[test]
+fn seed_reference_mode_and_semi_implicit_euler_also_keep_the_force_small() {
+    for set in [
+        "scaling.reference=seed",
+        "simulation.integrator=semi_implicit_euler",
+    ] {
+        let (_, s) = run(&[set]);
+        assert!(
+            s.final_contact_force < 20.0,
+            "{set}: final {}",
+            s.final_contact_force
+        );
+        assert!(s.final_time_stamp < 2.0, "{set}: s {}", s.final_time_stamp);
+    }
+}
