@@ -303,3 +303,53 @@ fn seed_reference_mode_and_semi_implicit_euler_also_keep_the_force_small() {
         assert!(s.final_time_stamp < 2.0, "{set}: s {}", s.final_time_stamp);
     }
 }
+
+/// Any URDF arm works: a planar two-link arm from a file next to the scenario (relative
+/// path), its own frame, q0 and q1.
+#[test]
+fn a_scenario_can_name_another_robot() {
+    let dir = tempfile::tempdir().unwrap();
+    let link = |name: &str| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="0.25 0 0"/><mass value="1.0"/>
+               <inertia ixx="0.01" iyy="0.03" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial></link>"#
+        )
+    };
+    let urdf = format!(
+        r#"<robot name="two_link">
+  <link name="base"/>{}{}<link name="tip"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit effort="50" lower="-3" upper="3" velocity="5"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/><limit effort="50" lower="-3" upper="3" velocity="5"/></joint>
+  <joint name="tip_fixed" type="fixed"><parent link="fore"/><child link="tip"/><origin xyz="0.5 0 0"/></joint>
+</robot>"#,
+        link("upper"),
+        link("fore")
+    );
+    std::fs::write(dir.path().join("two_link.urdf"), urdf).unwrap();
+    let scenario = r#"
+[robot]
+urdf = "two_link.urdf"
+remove_bodies = []
+[trajectory]
+q0 = [0.0, 1.5]
+q1 = [0.8, 0.2]
+t_start = 0.2
+duration = 1.0
+[contact]
+frame = "tip"
+[obstacle]
+point = [5.0, 0.0, 0.0]
+[simulation]
+duration = 1.5
+"#;
+    let path = dir.path().join("arm.toml");
+    std::fs::write(&path, scenario).unwrap();
+    let sc = Scenario::from_file(&path).unwrap();
+    let mut sim = Simulation::new(&sc).unwrap();
+    let s = sim.run_to_end(|_, _| {});
+    assert_eq!(sim.model().dof(), 2);
+    assert_eq!(s.joint_names, vec!["shoulder", "elbow"]);
+    assert!(s.final_joint_error < 1e-4, "{}", s.final_joint_error);
+}
