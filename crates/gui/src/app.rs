@@ -27,6 +27,11 @@ pub struct Capture {
     /// Ticks the scopes held when the frame was taken.
     pub scope_ticks: usize,
     pub sim_time: f64,
+    /// Smoothed time between frames and CPU time per frame (ms), as the status bar showed
+    /// them, and the loop's real-time factor over the run to `after`.
+    pub frame_ms: f32,
+    pub cpu_ms: f32,
+    pub real_time_factor: f64,
 }
 
 enum ShotStage {
@@ -39,6 +44,7 @@ enum ShotStage {
 /// Screenshot mode: run to `after`, draw, capture, close.
 pub struct ShotJob {
     after: f64,
+    speed: Speed,
     stage: ShotStage,
     image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     pub result: Arc<Mutex<Option<Capture>>>,
@@ -47,9 +53,10 @@ pub struct ShotJob {
 }
 
 impl ShotJob {
-    pub fn new(after: f64, result: Arc<Mutex<Option<Capture>>>) -> Self {
+    pub fn new(after: f64, speed: Speed, result: Arc<Mutex<Option<Capture>>>) -> Self {
         Self {
             after,
+            speed,
             stage: ShotStage::Running,
             image: Arc::new(Mutex::new(None)),
             result,
@@ -103,7 +110,12 @@ pub struct GuiApp {
 }
 
 impl GuiApp {
-    pub fn new(cc: &eframe::CreationContext<'_>, state: AppState, shot: Option<ShotJob>) -> Self {
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        state: AppState,
+        shot: Option<ShotJob>,
+        initial_speed: Speed,
+    ) -> Self {
         let (renderer, renderer_error) = match cc.gl.as_ref() {
             Some(gl) => match Renderer3d::new(gl) {
                 Ok(r) => (Some(Arc::new(Mutex::new(r))), None),
@@ -114,8 +126,12 @@ impl GuiApp {
                 Some("the 3D view needs the glow (OpenGL) renderer".into()),
             ),
         };
-        if let Some(job) = &shot {
-            state.run_until(job.after);
+        match &shot {
+            Some(job) => {
+                state.set_speed(job.speed);
+                state.run_until(job.after);
+            }
+            None => state.set_speed(initial_speed),
         }
         Self {
             state,
@@ -338,7 +354,11 @@ impl GuiApp {
         ui.horizontal(|ui| {
             ui.label("Scope torques");
             ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::Commanded, "u");
-            ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::External, "τext (estimate)");
+            ui.selectable_value(
+                &mut self.scope_view.torque,
+                TorqueSignal::External,
+                "τext (estimate)",
+            );
         });
         ui.horizontal(|ui| {
             ui.label("window");
@@ -351,15 +371,19 @@ impl GuiApp {
                 ui.selectable_value(&mut self.scope_view.window, w, label);
             }
         });
-        if !self.state.notices.is_empty() {
+        if let Some(latest) = self.state.notices.last() {
             ui.separator();
-            let errors = self
-                .state
-                .notices
-                .iter()
-                .any(|n| matches!(n, Notice::Error(_)));
-            egui::CollapsingHeader::new(format!("Messages ({})", self.state.notices.len()))
-                .default_open(errors)
+            // The newest message stays in view; older ones fold away below.
+            match latest {
+                Notice::Info(m) => {
+                    ui.label(RichText::new(m).color(Color32::from_rgb(150, 210, 150)))
+                }
+                Notice::Error(m) => {
+                    ui.label(RichText::new(m).color(Color32::from_rgb(255, 120, 100)))
+                }
+            };
+            egui::CollapsingHeader::new(format!("All messages ({})", self.state.notices.len()))
+                .id_salt("messages")
                 .show(ui, |ui| {
                     for notice in self.state.notices.iter().rev() {
                         match notice {
@@ -474,25 +498,39 @@ impl GuiApp {
     fn status_bar(&self, ui: &mut egui::Ui) {
         let snap = &self.state.snapshot;
         ui.horizontal(|ui| {
-            ui.label(format!(
-                "frame {:.1} ms ({:.0} fps, cpu {:.1} ms)",
-                self.stats.interval * 1e3,
-                if self.stats.interval > 0.0 {
-                    1.0 / self.stats.interval
-                } else {
-                    0.0
-                },
-                self.stats.cpu * 1e3
-            ));
+            if snap.status == Status::Running {
+                ui.label(format!(
+                    "frame {:.1} ms ({:.0} fps, cpu {:.1} ms)",
+                    self.stats.interval * 1e3,
+                    if self.stats.interval > 0.0 {
+                        1.0 / self.stats.interval
+                    } else {
+                        0.0
+                    },
+                    self.stats.cpu * 1e3
+                ));
+            } else {
+                // Paused, the window only redraws on input: the interval means nothing.
+                ui.label(format!("frame cpu {:.1} ms (idle)", self.stats.cpu * 1e3));
+            }
             ui.separator();
             let target = match snap.settings.speed {
                 Speed::RealTime(f) => format!("target {f}×"),
                 Speed::Max => "target max".into(),
             };
-            ui.label(format!(
-                "real-time factor {:.2} ({target})",
-                snap.real_time_factor
-            ));
+            if snap.status == Status::Running {
+                ui.label(format!(
+                    "real-time factor {:.2} ({target})",
+                    snap.real_time_factor
+                ));
+            } else {
+                match snap.last_run_factor {
+                    Some(f) => ui.label(format!(
+                        "real-time factor of the last run {f:.2} ({target})"
+                    )),
+                    None => ui.label(format!("real-time factor – ({target})")),
+                };
+            }
             ui.separator();
             ui.label(format!(
                 "{} ticks · {}",
@@ -597,6 +635,9 @@ impl GuiApp {
                         robot_colors,
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
+                        frame_ms: self.stats.interval * 1e3,
+                        cpu_ms: self.stats.cpu * 1e3,
+                        real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

@@ -81,7 +81,7 @@ impl OrbitCamera {
 
     /// Zooms by a wheel delta (positive: closer).
     pub fn zoom(&mut self, scroll: f32) {
-        self.distance = (self.distance * (-scroll * 0.002).exp()).clamp(0.1, 50.0);
+        self.distance = (self.distance * (-scroll * 0.0015).exp()).clamp(0.1, 50.0);
     }
 
     /// Projects a world point into a view rectangle of `size` (x right, y down, in the

@@ -36,6 +36,9 @@ pub struct Options {
     pub after: f64,
     /// Window size in points (default 1280 x 800).
     pub size: Option<[f32; 2]>,
+    /// Pace of the loop: in the window, the initial speed (default 1× real time); in
+    /// screenshot mode, the pace of the run up to `after` (default as fast as possible).
+    pub speed: Option<sim_thread::Speed>,
 }
 
 /// Builds the scenario the options describe.
@@ -60,9 +63,13 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
             let capture = capture(&opts)?;
             save_png(path, &capture.image)?;
             eprintln!(
-                "screenshot of t = {:.3} s saved to {}",
+                "screenshot of t = {:.3} s saved to {} (frame {:.1} ms, cpu {:.1} ms per frame, \
+                 real-time factor {:.2} over the run)",
                 capture.sim_time,
-                path.display()
+                path.display(),
+                capture.frame_ms,
+                capture.cpu_ms,
+                capture.real_time_factor
             );
             Ok(())
         }
@@ -77,7 +84,11 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     let result = Arc::new(Mutex::new(None));
     open_window(
         opts.clone(),
-        Some(app::ShotJob::new(opts.after.max(0.0), result.clone())),
+        Some(app::ShotJob::new(
+            opts.after.max(0.0),
+            opts.speed.unwrap_or(sim_thread::Speed::Max),
+            result.clone(),
+        )),
     )?;
     let capture = result
         .lock()
@@ -115,6 +126,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
         })),
         ..Default::default()
     };
+    let speed = opts.speed.unwrap_or(sim_thread::Speed::RealTime(1.0));
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -126,7 +138,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
                 ctx.request_repaint_after(std::time::Duration::from_millis(15));
             });
             match state::AppState::new(scenario, Some(waker)) {
-                Ok(state) => Ok(Box::new(app::GuiApp::new(cc, state, shot))),
+                Ok(state) => Ok(Box::new(app::GuiApp::new(cc, state, shot, speed))),
                 Err(e) => {
                     let message = format!("{e:#}");
                     if let Ok(mut slot) = setup_slot.lock() {

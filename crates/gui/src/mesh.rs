@@ -359,7 +359,10 @@ mod tests {
             }
             let vn = mesh.normals[tri[0] as usize];
             let dot = n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2];
-            assert!(dot > 0.0, "{name}: triangle winding disagrees with its normal");
+            assert!(
+                dot > 0.0,
+                "{name}: triangle winding disagrees with its normal"
+            );
         }
     }
 

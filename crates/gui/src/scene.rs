@@ -224,13 +224,13 @@ impl Default for FixedMeshes {
             unit_sphere: Arc::new(mesh::sphere(1.0, 16, 24)),
             // Unit-length shaft from z = 0 to z = 1, scaled along z per frame.
             shaft: Arc::new({
-                let mut m = mesh::cylinder(0.008, 1.0, 16);
+                let mut m = mesh::cylinder(0.01, 1.0, 16);
                 for p in &mut m.positions {
                     p[2] += 0.5;
                 }
                 m
             }),
-            head: Arc::new(mesh::cone(0.022, 0.05, 20)),
+            head: Arc::new(mesh::cone(0.025, 0.05, 20)),
         }
     }
 }
@@ -323,14 +323,15 @@ pub fn build_frame(
             SPHERE_FREE_COLOR
         },
     });
-    // Force arrow from the contact point along the force on the robot.
+    // The contact force on the robot, drawn as an arrow ending at the contact point: it
+    // comes out of the plane and pushes on the hand (seen through the translucent plane).
     let force: Vector3<f32> = world.force.cast();
     let magnitude = force.norm();
     if world.in_contact && magnitude > 0.5 {
         let length = (magnitude * ARROW_METRES_PER_NEWTON).clamp(0.06, ARROW_MAX_LENGTH);
         let dir = force / magnitude;
         let rot = frame_with_z(dir);
-        let start: Vector3<f32> = world.contact_point.cast();
+        let start: Vector3<f32> = world.contact_point.cast::<f32>() - dir * length;
         let head_len = 0.05f32.min(length * 0.5);
         let shaft_len = length - head_len;
         frame.opaque.push(DrawItem {

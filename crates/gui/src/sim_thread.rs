@@ -36,7 +36,7 @@ pub enum Command {
     /// Back to t = 0 keeping the live settings.
     Reset,
     SetSpeed(Speed),
-    /// Run as fast as possible until simulated time reaches the value, then pause.
+    /// Run at the current speed until simulated time reaches the value, then pause.
     RunUntil(f64),
     SetScaling(bool),
     SetGains {
@@ -114,6 +114,9 @@ pub struct Snapshot {
     pub ticks: u64,
     /// Simulated seconds per wall second over the last half second of running.
     pub real_time_factor: f64,
+    /// Simulated seconds per wall second over the whole last stretch of running (from
+    /// play to pause, finish or the end of a run-until).
+    pub last_run_factor: Option<f64>,
     pub world: WorldView,
     pub settings: Settings,
     pub estimators: Vec<EstimatorKind>,
@@ -228,6 +231,8 @@ struct Worker {
     anchor: (f64, Instant),
     rtf_probe: (f64, Instant),
     real_time_factor: f64,
+    running_since: Option<(f64, Instant)>,
+    last_run_factor: Option<f64>,
     pending: Vec<Sample>,
     notices: Vec<Notice>,
     new_robot: bool,
@@ -257,6 +262,8 @@ impl Worker {
             anchor: (0.0, now),
             rtf_probe: (0.0, now),
             real_time_factor: 0.0,
+            running_since: None,
+            last_run_factor: None,
             pending: Vec::new(),
             notices: Vec::new(),
             new_robot: true,
@@ -320,10 +327,22 @@ impl Worker {
                 next = rx.try_recv().ok();
             }
             if self.status == Status::Running {
+                if self.running_since.is_none() {
+                    self.running_since = Some((self.time(), Instant::now()));
+                }
                 changed |= self.advance();
-            } else if self.real_time_factor != 0.0 {
-                self.real_time_factor = 0.0;
-                changed = true;
+            }
+            if self.status != Status::Running {
+                if let Some((t0, since)) = self.running_since.take() {
+                    let wall = since.elapsed().as_secs_f64();
+                    if wall > 0.0 && self.time() > t0 {
+                        self.last_run_factor = Some((self.time() - t0) / wall);
+                    }
+                }
+                if self.real_time_factor != 0.0 {
+                    self.real_time_factor = 0.0;
+                    changed = true;
+                }
             }
             if changed {
                 self.publish(&shared);
@@ -368,7 +387,6 @@ impl Worker {
             Command::RunUntil(t) => {
                 if matches!(self.status, Status::Paused | Status::Running) {
                     self.stop_at = Some(t);
-                    self.settings.speed = Speed::Max;
                     self.status = Status::Running;
                     self.reanchor(now);
                 }
@@ -697,6 +715,7 @@ impl Worker {
             duration: self.scenario.simulation.duration,
             ticks: self.sim.as_ref().map_or(0, |s| s.ticks_done() as u64),
             real_time_factor: self.real_time_factor,
+            last_run_factor: self.last_run_factor,
             world,
             settings: self.settings.clone(),
             estimators: ESTIMATORS.to_vec(),

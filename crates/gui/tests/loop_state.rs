@@ -60,12 +60,17 @@ fn scopes_hold_the_ticks_run() {
     assert_eq!(state.scopes.len(), 300);
     assert!(state.scopes.t.windows(2).all(|w| w[1] > w[0]));
     assert_eq!(state.scopes.u.len(), state.snapshot.joint_names.len());
-    assert!(state.scopes.u[1].iter().any(|&u| u.abs() > 1.0), "gravity needs torque");
+    assert!(
+        state.scopes.u[1].iter().any(|&u| u.abs() > 1.0),
+        "gravity needs torque"
+    );
     // A single step adds one tick; reset clears the scopes.
     state.step();
     wait_for(&mut state, "one step", |s| s.scopes.len() == 301);
     state.reset();
-    wait_for(&mut state, "the reset", |s| s.snapshot.t == 0.0 && s.scopes.is_empty());
+    wait_for(&mut state, "the reset", |s| {
+        s.snapshot.t == 0.0 && s.scopes.is_empty()
+    });
 }
 
 #[test]
@@ -77,7 +82,12 @@ fn the_switch_changes_the_loops_scaling() {
     wait_for(&mut off, "scaling off", |s| !s.snapshot.settings.scaling);
     run_to(&mut off, 3.0);
     assert!(off.scopes.fs.iter().all(|&f| f == 1.0), "off: fs stays 1");
-    assert!(off.scopes.s.iter().zip(&off.scopes.t).all(|(s, t)| (s - t).abs() < 1e-9));
+    assert!(off
+        .scopes
+        .s
+        .iter()
+        .zip(&off.scopes.t)
+        .all(|(s, t)| (s - t).abs() < 1e-9));
 
     // Off until the hand is on the wall, then flipped on mid-run: from the next tick the
     // time stamp slows, stops or backs off, and the arm presses less than without.
@@ -85,16 +95,30 @@ fn the_switch_changes_the_loops_scaling() {
     flipped.set_scaling(false);
     run_to(&mut flipped, 1.6);
     assert!(flipped.scopes.fs.iter().all(|&f| f == 1.0));
-    assert!(mean_force(&flipped, 1.5, 1.6) > 5.0, "the hand touches the wall by 1.6 s");
+    assert!(
+        mean_force(&flipped, 1.5, 1.6) > 5.0,
+        "the hand touches the wall by 1.6 s"
+    );
     flipped.set_scaling(true);
     wait_for(&mut flipped, "scaling on", |s| s.snapshot.settings.scaling);
     run_to(&mut flipped, 3.0);
     let last = flipped.scopes.len() - 1;
-    let min_fs = flipped.scopes.fs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let min_fs = flipped
+        .scopes
+        .fs
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
     assert!(min_fs < 0.5, "fs drops once scaling is on (min {min_fs})");
-    assert!(flipped.scopes.s[last] < flipped.scopes.t[last] - 0.2, "the time stamp lags");
+    assert!(
+        flipped.scopes.s[last] < flipped.scopes.t[last] - 0.2,
+        "the time stamp lags"
+    );
     let (f_off, f_on) = (mean_force(&off, 2.5, 3.0), mean_force(&flipped, 2.5, 3.0));
-    assert!(f_on < 0.5 * f_off, "scaling eases the push: {f_on} N vs {f_off} N");
+    assert!(
+        f_on < 0.5 * f_off,
+        "scaling eases the push: {f_on} N vs {f_off} N"
+    );
 }
 
 #[test]
@@ -136,7 +160,10 @@ fn invalid_values_are_refused_and_valid_ones_applied() {
     state.fields.tau_stop = "6".into();
     assert!(state.submit_thresholds().is_err());
     state.sync_blocking();
-    assert_eq!(state.snapshot.settings, before, "nothing refused reached the loop");
+    assert_eq!(
+        state.snapshot.settings, before,
+        "nothing refused reached the loop"
+    );
 
     state.fields.wn = "12".into();
     state.fields.zeta = "0.8".into();
@@ -161,7 +188,9 @@ fn real_time_pace_is_kept() {
     state.play();
     std::thread::sleep(Duration::from_millis(1500));
     state.pause();
-    wait_for(&mut state, "the pause", |s| s.snapshot.status == Status::Paused);
+    wait_for(&mut state, "the pause", |s| {
+        s.snapshot.status == Status::Paused
+    });
     let wall = start.elapsed().as_secs_f64();
     let t = state.snapshot.t;
     // Never ahead of the wall clock; behind only if the machine is too slow.
@@ -178,13 +207,23 @@ fn a_diverging_loop_stops_with_a_message_and_resets() {
     state.submit_gains().unwrap();
     run_to(&mut state, 1.0);
     let message = state.failed().map(str::to_owned);
-    let message = message.unwrap_or_else(|| panic!("no failure, status {:?}", state.snapshot.status));
-    assert!(message.contains("diverged") || message.contains("NaN"), "{message}");
-    assert!(state.snapshot.t < 1.0, "the loop stopped at once (t = {})", state.snapshot.t);
+    let message =
+        message.unwrap_or_else(|| panic!("no failure, status {:?}", state.snapshot.status));
+    assert!(
+        message.contains("diverged") || message.contains("NaN"),
+        "{message}"
+    );
+    assert!(
+        state.snapshot.t < 1.0,
+        "the loop stopped at once (t = {})",
+        state.snapshot.t
+    );
     // Play does nothing while failed; reset brings the loop back with the gains kept.
     state.play();
     state.reset();
-    wait_for(&mut state, "the reset", |s| s.snapshot.status == Status::Paused);
+    wait_for(&mut state, "the reset", |s| {
+        s.snapshot.status == Status::Paused
+    });
     assert_eq!(state.snapshot.t, 0.0);
     assert_eq!(state.snapshot.settings.wn, 1e4);
 }
@@ -200,11 +239,12 @@ fn a_panic_in_the_loop_shows_and_resets() {
     // The window side keeps working: exports are refused with a message, reset rebuilds.
     state.export();
     state.reset();
-    wait_for(&mut state, "the rebuilt loop", |s| s.snapshot.status == Status::Paused);
-    assert!(state
-        .notices
-        .iter()
-        .any(|n| matches!(n, gui::sim_thread::Notice::Error(m) if m.contains("nothing to export"))));
+    wait_for(&mut state, "the rebuilt loop", |s| {
+        s.snapshot.status == Status::Paused
+    });
+    assert!(state.notices.iter().any(
+        |n| matches!(n, gui::sim_thread::Notice::Error(m) if m.contains("nothing to export"))
+    ));
     run_to(&mut state, 0.2);
     assert_eq!(state.scopes.len(), 200);
 }

@@ -31,7 +31,11 @@ fn window_draws_robot_plane_and_scopes() {
     gui::save_png(&out, &capture.image).expect("PNG written");
     eprintln!("frame saved to {}", out.display());
 
-    assert!((capture.sim_time - after).abs() < 0.01, "ran to t = {}", capture.sim_time);
+    assert!(
+        (capture.sim_time - after).abs() < 0.01,
+        "ran to t = {}",
+        capture.sim_time
+    );
     assert!(
         capture.scope_ticks >= 1700,
         "the scopes hold the run's ticks (got {})",
@@ -54,7 +58,11 @@ fn window_draws_robot_plane_and_scopes() {
     let bg = [bg[0], bg[1], bg[2]];
 
     // The plane: a translucent blue over whatever is behind it.
-    let blue: Vec<[u8; 4]> = capture.plane_pixels.iter().filter_map(|&p| pixel(p)).collect();
+    let blue: Vec<[u8; 4]> = capture
+        .plane_pixels
+        .iter()
+        .filter_map(|&p| pixel(p))
+        .collect();
     let blueish = blue
         .iter()
         .filter(|p| p[2] as i32 > p[0] as i32 + 25 && p[2] as i32 > p[1] as i32 + 10)
@@ -84,7 +92,10 @@ fn window_draws_robot_plane_and_scopes() {
             }
         }
     }
-    assert!(seen >= 8, "the robot is in view ({seen} shape centres inside the view)");
+    assert!(
+        seen >= 8,
+        "the robot is in view ({seen} shape centres inside the view)"
+    );
     assert!(
         drawn * 10 >= seen * 7,
         "the robot is drawn: {drawn} of {seen} shape centres differ from the background"

@@ -18,11 +18,34 @@ pub struct Args {
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
     /// Simulated seconds to run before the screenshot.
-    #[arg(long, value_name = "SECONDS", default_value_t = 2.0, requires = "screenshot")]
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 2.0,
+        requires = "screenshot"
+    )]
     pub after: f64,
     /// Window size in points, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<[f32; 2]>,
+    /// Pace: a multiple of real time (0.1 to 10) or "max". Default: 1 in the window,
+    /// max for --screenshot.
+    #[arg(long, value_name = "FACTOR|max", value_parser = parse_speed)]
+    pub speed: Option<gui::sim_thread::Speed>,
+}
+
+fn parse_speed(text: &str) -> Result<gui::sim_thread::Speed, String> {
+    if text.eq_ignore_ascii_case("max") {
+        return Ok(gui::sim_thread::Speed::Max);
+    }
+    let factor: f64 = text
+        .trim_end_matches(['x', '×'])
+        .parse()
+        .map_err(|_| format!("\"{text}\" is not a speed: a factor like 0.5, 1, 10, or max"))?;
+    if !(0.1..=10.0).contains(&factor) {
+        return Err(format!("speed {factor} is outside 0.1 to 10 (or max)"));
+    }
+    Ok(gui::sim_thread::Speed::RealTime(factor))
 }
 
 fn parse_size(text: &str) -> Result<[f32; 2], String> {
@@ -41,10 +64,16 @@ fn parse_size(text: &str) -> Result<[f32; 2], String> {
 
 pub fn run(args: Args) -> Result<i32> {
     if !args.after.is_finite() || args.after < 0.0 {
-        anyhow::bail!("--after must be zero or a positive number of seconds (got {})", args.after);
+        anyhow::bail!(
+            "--after must be zero or a positive number of seconds (got {})",
+            args.after
+        );
     }
     if let Some(path) = &args.screenshot {
-        if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("png")) {
+        if path
+            .extension()
+            .is_none_or(|e| !e.eq_ignore_ascii_case("png"))
+        {
             anyhow::bail!("--screenshot {} must name a .png file", path.display());
         }
     }
@@ -54,6 +83,7 @@ pub fn run(args: Args) -> Result<i32> {
         screenshot: args.screenshot,
         after: args.after,
         size: args.size,
+        speed: args.speed,
     })?;
     Ok(0)
 }
