@@ -493,6 +493,73 @@ impl Model {
             .unwrap_or(0)
     }
 
+    /// Fixes a rigid payload to link `link` as a new link `name` (a frame too): mass (kg),
+    /// centre of mass `com` in the link frame (m), rotational inertia about the centre of
+    /// mass in the link frame (kg·m²; zero for a point mass). Like any fixed link it is
+    /// merged into the body it rides on, and it stays through later tree edits.
+    pub fn add_payload(
+        &mut self,
+        link: &str,
+        name: &str,
+        mass: f64,
+        com: Vector3<f64>,
+        inertia: Matrix3<f64>,
+    ) -> Result<FrameId, ModelError> {
+        let element = format!("payload \"{name}\"");
+        if !self.links.iter().any(|l| l.name == link) {
+            let near = crate::nearest_names(link, self.links.iter().map(|l| l.name.as_str()));
+            return Err(self.err(
+                ErrorKind::UnknownBody,
+                element,
+                format!(
+                    "the robot has no link \"{link}\" to carry it (nearest: {})",
+                    near.join(", ")
+                ),
+            ));
+        }
+        if self.links.iter().any(|l| l.name == name) {
+            return Err(self.err(
+                ErrorKind::Duplicate,
+                element,
+                "a link of this name exists already".into(),
+            ));
+        }
+        let finite = com.iter().chain(inertia.iter()).all(|v| v.is_finite());
+        if !mass.is_finite() || mass < 0.0 || !finite {
+            return Err(self.err(
+                ErrorKind::BadInertial,
+                element,
+                format!("mass {mass} kg, centre of mass and inertia must be finite, mass >= 0"),
+            ));
+        }
+        self.links.push(LinkInfo {
+            name: name.to_string(),
+            inertial: Some(Inertial {
+                mass,
+                origin: Pose::new(Matrix3::identity(), com),
+                inertia,
+            }),
+            visuals: Vec::new(),
+            collisions: Vec::new(),
+        });
+        self.joints.push(JointInfo {
+            name: format!("{name}_fixed"),
+            kind: JointKind::Fixed,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            velocity: f64::INFINITY,
+            effort: f64::INFINITY,
+            damping: 0.0,
+            friction: 0.0,
+            axis: Vector3::z(),
+            origin: Pose::IDENTITY,
+            parent_link: link.to_string(),
+            child_link: name.to_string(),
+        });
+        self.compile()?;
+        Ok(self.frame_id(name).expect("just added"))
+    }
+
     /// Checks a user-supplied joint-space vector: length `dof` and finite entries.
     pub fn check_vector(&self, what: &str, values: &[f64]) -> Result<(), ModelError> {
         if values.len() != self.dof() {

@@ -292,3 +292,74 @@ fn user_vectors_of_wrong_length_or_nan() {
     );
     assert!(m.check_vector("q", &[0.0; 7]).is_ok());
 }
+
+#[test]
+fn payloads_add_mass_where_asked_and_refuse_bad_input() {
+    let mut m = Model::load("builtin:sawyer").unwrap();
+    m.remove_body("head").unwrap();
+    let before = m.moving_mass();
+    let mut data = dynamics::Data::new(&m);
+    let q = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
+    let g0 = dynamics::gravity_torque(&m, &mut data, &q).clone();
+    let hand = m.frame_id("right_hand").unwrap();
+    dynamics::forward_kinematics(&m, &mut data, &q);
+    let hand_pos = dynamics::frame_transform(&m, &data, hand).translation;
+    let mut jac = nalgebra::Matrix6xX::zeros(7);
+    dynamics::frame_jacobian(
+        &m,
+        &mut data,
+        &q,
+        hand,
+        &nalgebra::Vector3::zeros(),
+        &mut jac,
+    );
+
+    let f = m
+        .add_payload(
+            "right_hand",
+            "payload",
+            2.0,
+            nalgebra::Vector3::zeros(),
+            nalgebra::Matrix3::zeros(),
+        )
+        .unwrap();
+    assert!((m.moving_mass() - before - 2.0).abs() < 1e-12);
+    let mut data = dynamics::Data::new(&m);
+    dynamics::forward_kinematics(&m, &mut data, &q);
+    assert!((dynamics::frame_transform(&m, &data, f).translation - hand_pos).norm() < 1e-15);
+    // A point mass on the hand adds Jᵀ (−m g) to the gravity torque.
+    let g1 = dynamics::gravity_torque(&m, &mut data, &q).clone();
+    let weight = nalgebra::Vector3::new(0.0, 0.0, 2.0 * 9.80665);
+    let expected = jac.fixed_rows::<3>(0).transpose() * weight;
+    assert!(((&g1 - &g0) - expected).amax() < 1e-9, "{}", (&g1 - &g0));
+
+    assert!(m
+        .add_payload(
+            "right_hnd",
+            "p2",
+            1.0,
+            nalgebra::Vector3::zeros(),
+            nalgebra::Matrix3::zeros()
+        )
+        .unwrap_err()
+        .to_string()
+        .contains("right_hand"));
+    assert!(m
+        .add_payload(
+            "right_hand",
+            "p3",
+            -1.0,
+            nalgebra::Vector3::zeros(),
+            nalgebra::Matrix3::zeros()
+        )
+        .is_err());
+    assert!(m
+        .add_payload(
+            "right_hand",
+            "payload",
+            1.0,
+            nalgebra::Vector3::zeros(),
+            nalgebra::Matrix3::zeros()
+        )
+        .is_err());
+}

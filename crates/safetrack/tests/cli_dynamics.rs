@@ -162,6 +162,8 @@ fn bench_prints_every_timing() {
         "velocity_product_ns",
         "fk_ns",
         "jacobian_ns",
+        "plant_step_ns",
+        "control_tick_ns",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key} in {out}");
     }

@@ -305,6 +305,20 @@ impl Simulation {
         let rows = total_ticks.div_ceil(log_every);
         let names = model.joint_names();
         let log = Log::new(&names, rows);
+        // The plant alone carries the payload: the controller and observer keep the model
+        // they were given, as a real controller would not know what the hand picked up.
+        let mut model = model;
+        if sc.plant.payload_mass > 0.0 {
+            model
+                .add_payload(
+                    &sc.contact.frame,
+                    "safetrack_payload",
+                    sc.plant.payload_mass,
+                    Vector3::from(sc.plant.payload_offset),
+                    nalgebra::Matrix3::zeros(),
+                )
+                .map_err(|e| SimError::Scenario(sc.error_at("plant.payload_mass", e.message)))?;
+        }
         let plant = Plant::new(
             model,
             &t.q0,

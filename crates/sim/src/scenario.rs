@@ -229,6 +229,11 @@ pub struct Plant {
     pub coulomb_friction: Vec<f64>,
     /// Joint speed (rad/s) over which Coulomb friction is regularised (tanh).
     pub coulomb_velocity: f64,
+    /// A point mass (kg) the simulated robot carries on the contact frame (the hand), unknown
+    /// to the controller and the observer: a model error. 0 = none.
+    pub payload_mass: f64,
+    /// Where the payload sits, in the contact frame (m).
+    pub payload_offset: [f64; 3],
 }
 
 /// `[sensors]`: seeded Gaussian noise on the measured joint state.
@@ -328,6 +333,8 @@ impl Default for Plant {
             viscous_friction: Vec::new(),
             coulomb_friction: Vec::new(),
             coulomb_velocity: 1e-2,
+            payload_mass: 0.0,
+            payload_offset: [0.0; 3],
         }
     }
 }
@@ -698,6 +705,8 @@ impl Scenario {
             }
         }
         positive("plant.coulomb_velocity", p.coulomb_velocity, "rad/s")?;
+        non_negative("plant.payload_mass", p.payload_mass, "kg")?;
+        finite("plant.payload_offset", &p.payload_offset)?;
 
         let n = &self.sensors;
         non_negative("sensors.position_noise", n.position_noise, "rad")?;

@@ -353,3 +353,74 @@ duration = 1.5
     assert_eq!(s.joint_names, vec!["shoulder", "elbow"]);
     assert!(s.final_joint_error < 1e-4, "{}", s.final_joint_error);
 }
+
+/// An unknown payload on the hand: the controller's model lacks it, so the arm sags off q1
+/// and the seed's estimator reads the model error as an external torque. At rest the plant
+/// receives u = G_plant(q) and the estimate is u − ID(q1, 0, 0) = G_plant(q) − G_ctrl(q1).
+#[test]
+fn unknown_payload_is_seen_as_external_torque() {
+    // Scaling on, the seed's estimate of this model error stops the motion as if the arm
+    // had hit something, though nothing is touched.
+    let away = "obstacle.point=[5.0, 0, 0]";
+    let payload = [
+        "plant.payload_mass=2.0",
+        "plant.payload_offset=[0, 0, 0.05]",
+    ];
+    let (_, fooled) = run(&[away, payload[0], payload[1]]);
+    assert_eq!(fooled.first_contact_time, None);
+    assert!(
+        fooled.final_time_stamp < 3.0,
+        "time stamp {}",
+        fooled.final_time_stamp
+    );
+
+    // Scaling off, the arm completes the motion and rests near q1.
+    let off = "scaling.enabled=false";
+    let (clean, s0) = run(&[away, off]);
+    let (loaded, s1) = run(&[away, off, payload[0], payload[1]]);
+    assert!(
+        s1.final_joint_error > 10.0 * s0.final_joint_error.max(1e-6),
+        "{} vs {}",
+        s1.final_joint_error,
+        s0.final_joint_error
+    );
+    let last = |sim: &Simulation, g: &str| -> Vec<f64> {
+        sim.log()
+            .joint_names()
+            .iter()
+            .map(|j| *sim.log().series(&format!("{g}_{j}")).last().unwrap())
+            .collect()
+    };
+    let est0 = last(&clean, "tau_ext");
+    assert!(
+        est0.iter().map(|x| x * x).sum::<f64>().sqrt() < 0.05,
+        "{est0:?}"
+    );
+
+    let sc = Scenario::seed();
+    let model = sim::load_model(&sc).unwrap();
+    let mut heavy = model.clone();
+    heavy
+        .add_payload(
+            "right_hand",
+            "p",
+            2.0,
+            nalgebra::Vector3::new(0.0, 0.0, 0.05),
+            nalgebra::Matrix3::zeros(),
+        )
+        .unwrap();
+    let q = loaded.q().to_vec();
+    let q1 = sc.trajectory.q1.clone();
+    let g_ctrl = dynamics::gravity_torque(&model, &mut dynamics::Data::new(&model), &q1).clone();
+    let g_plant = dynamics::gravity_torque(&heavy, &mut dynamics::Data::new(&heavy), &q).clone();
+    let expected = g_plant - g_ctrl;
+    let est1 = nalgebra::DVector::from_vec(last(&loaded, "tau_ext"));
+    assert!(
+        expected.norm() > 1.0,
+        "the payload weighs on the joints: {expected}"
+    );
+    assert!(
+        (&est1 - &expected).norm() < 0.05 * expected.norm(),
+        "estimate {est1} vs {expected}"
+    );
+}

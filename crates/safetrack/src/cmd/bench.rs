@@ -13,7 +13,9 @@ use serde_json::{Map, Value};
 use super::model_args::ModelArgs;
 
 #[derive(clap::Args, Debug)]
-#[command(about = "Time the dynamics algorithms: ns per call, best of 20 passes over 1000 random states")]
+#[command(
+    about = "Time the dynamics algorithms: ns per call, best of 20 passes over 1000 random states"
+)]
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
@@ -108,6 +110,10 @@ pub fn run(args: Args) -> Result<i32> {
             black_box(&jac);
         }),
     );
+    // The loop's own costs, on the seed scenario (built-in Sawyer, wall in contact).
+    let round = |ns: f64| (ns * 10.0).round() / 10.0;
+    put("plant_step_ns", round(sim::bench::plant_step_ns(passes, 2000)?));
+    put("control_tick_ns", round(sim::bench::control_tick_ns(passes, 2000)?));
     println!("{}", Value::Object(out));
     Ok(0)
 }
