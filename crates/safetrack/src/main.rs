@@ -5,7 +5,11 @@ mod cmd;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "safetrack", version, about = "Safe trajectory tracking for robot manipulators")]
+#[command(
+    name = "safetrack",
+    version,
+    about = "Safe trajectory tracking for robot manipulators"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,

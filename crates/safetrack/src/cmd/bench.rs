@@ -112,8 +112,14 @@ pub fn run(args: Args) -> Result<i32> {
     );
     // The loop's own costs, on the seed scenario (built-in Sawyer, wall in contact).
     let round = |ns: f64| (ns * 10.0).round() / 10.0;
-    put("plant_step_ns", round(sim::bench::plant_step_ns(passes, 2000)?));
-    put("control_tick_ns", round(sim::bench::control_tick_ns(passes, 2000)?));
+    put(
+        "plant_step_ns",
+        round(sim::bench::plant_step_ns(passes, 2000)?),
+    );
+    put(
+        "control_tick_ns",
+        round(sim::bench::control_tick_ns(passes, 2000)?),
+    );
     println!("{}", Value::Object(out));
     Ok(0)
 }

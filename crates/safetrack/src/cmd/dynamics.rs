@@ -32,7 +32,8 @@ pub fn run(args: Args) -> Result<i32> {
     let mut out = stdout.lock();
     if args.info {
         let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-        let info = json!({"dof": model.dof(), "joint_names": model.joint_names(), "frames": frames});
+        let info =
+            json!({"dof": model.dof(), "joint_names": model.joint_names(), "frames": frames});
         writeln!(out, "{info}")?;
         return Ok(0);
     }
@@ -75,7 +76,9 @@ fn vector(model: &Model, obj: &Map<String, Value>, key: &str) -> Result<Vec<f64>
             None => return Err(format!("\"{key}\"[{j}] is {item}, not a number")),
         }
     }
-    model.check_vector(key, &out).map_err(|e| format!("\"{key}\" {}", e.message))?;
+    model
+        .check_vector(key, &out)
+        .map_err(|e| format!("\"{key}\" {}", e.message))?;
     Ok(out)
 }
 

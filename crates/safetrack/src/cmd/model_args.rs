@@ -37,7 +37,10 @@ impl ModelArgs {
 pub fn parse_vec3(text: &str) -> Result<Vector3<f64>> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != 3 {
-        bail!("expected three comma-separated numbers, got {}", parts.len());
+        bail!(
+            "expected three comma-separated numbers, got {}",
+            parts.len()
+        );
     }
     let mut v = Vector3::zeros();
     for (i, p) in parts.iter().enumerate() {
