@@ -537,6 +537,14 @@ impl GuiApp {
                 snap.ticks,
                 status_text(&snap.status)
             ));
+            if !snap.model_warnings.is_empty() {
+                ui.separator();
+                ui.label(
+                    RichText::new(format!("{} model warning(s)", snap.model_warnings.len()))
+                        .color(Color32::from_rgb(230, 190, 90)),
+                )
+                .on_hover_text(snap.model_warnings.join("\n"));
+            }
             if let Some(robot) = &self.state.robot {
                 ui.separator();
                 ui.label(format!(
@@ -681,7 +689,11 @@ impl eframe::App for GuiApp {
 
         self.drive_shot(&ctx);
         if self.state.running() {
-            ctx.request_repaint_after(Duration::from_millis(15));
+            // About 60 frames a second: the next frame is due one period after this one
+            // began (a desktop's vsync paces the same; Xvfb has none).
+            let began = self.stats.last.unwrap_or_else(Instant::now);
+            let due = began + Duration::from_micros(16_667);
+            ctx.request_repaint_after(due.saturating_duration_since(Instant::now()));
         }
     }
 

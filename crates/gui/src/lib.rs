@@ -176,3 +176,46 @@ pub fn save_png(path: &Path, image: &egui::ColorImage) -> anyhow::Result<()> {
     writer.finish()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_round_trip() {
+        let pixels = vec![
+            egui::Color32::from_rgb(255, 0, 0),
+            egui::Color32::from_rgb(0, 255, 0),
+            egui::Color32::from_rgb(0, 0, 255),
+            egui::Color32::from_rgb(10, 20, 30),
+        ];
+        let image = egui::ColorImage::new([2, 2], pixels);
+        let path = std::env::temp_dir()
+            .join(format!("safetrack-gui-{}", std::process::id()))
+            .join("shot.png");
+        save_png(&path, &image).unwrap();
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (2, 2));
+        assert_eq!(&buf[..8], &[255, 0, 0, 255, 0, 255, 0, 255]);
+        assert_eq!(&buf[12..16], &[10, 20, 30, 255]);
+        std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn options_build_the_scenario() {
+        let opts = Options {
+            sets: vec!["scaling.enabled=false".into()],
+            ..Options::default()
+        };
+        assert!(!load_scenario(&opts).unwrap().scaling.enabled);
+        let bad = Options {
+            sets: vec!["scaling.nonsense=1".into()],
+            ..Options::default()
+        };
+        assert!(load_scenario(&bad).is_err());
+    }
+}

@@ -19,7 +19,8 @@ use crate::mesh::{SharedMesh, Topology};
 pub struct DrawItem {
     pub mesh: SharedMesh,
     pub model: Matrix4<f32>,
-    /// Linear 0..1 RGBA; alpha < 1 only takes effect for translucent items.
+    /// RGBA in 0..1; alpha < 1 only takes effect for translucent items (closed shapes,
+    /// counter-clockwise seen from outside: their back faces are culled).
     pub color: [f32; 4],
 }
 
@@ -188,10 +189,15 @@ impl Renderer3d {
                 glow::ONE,
             );
             gl.depth_mask(false);
+            // Closed translucent shapes: only the faces towards the eye (half the blending).
+            gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+            gl.front_face(glow::CCW);
             gl.uniform_1_f32(self.program.u_lit.as_ref(), 1.0);
             for item in &scene.translucent {
                 self.draw(gl, item, scene, frame, item.color[3]);
             }
+            gl.disable(glow::CULL_FACE);
             gl.depth_mask(true);
             gl.disable(glow::DEPTH_TEST);
             gl.bind_vertex_array(None);

@@ -121,6 +121,8 @@ pub struct Snapshot {
     pub settings: Settings,
     pub estimators: Vec<EstimatorKind>,
     pub joint_names: Vec<String>,
+    /// What the URDF import found odd but loaded anyway.
+    pub model_warnings: Vec<String>,
     pub scenario_name: String,
     /// The scenario moves the plane by keyframes.
     pub scripted_plane: bool,
@@ -156,6 +158,8 @@ pub type Waker = Box<dyn Fn() + Send>;
 const MAX_PENDING_SAMPLES: usize = 400_000;
 /// Longest stretch of ticking between two looks at the command queue.
 const BATCH_WALL: Duration = Duration::from_millis(8);
+/// Shortest interval between two publications while running.
+const PUBLISH_EVERY: Duration = Duration::from_millis(8);
 /// Joint speed beyond which the state counts as diverged (rad/s or m/s).
 const DIVERGED_SPEED: f64 = 1e4;
 
@@ -220,6 +224,8 @@ struct Worker {
     data: dynamics::Data,
     robot: Arc<RobotScene>,
     hand_frame: Option<dynamics::FrameId>,
+    joint_names: Vec<String>,
+    model_warnings: Vec<String>,
     floor_z: f64,
     plane_anchor: Vector3<f64>,
     /// The last settings the loop held (to restore them into a rebuilt loop).
@@ -253,6 +259,8 @@ impl Worker {
             data,
             robot,
             hand_frame: None,
+            joint_names: Vec::new(),
+            model_warnings: Vec::new(),
             floor_z: 0.0,
             plane_anchor: Vector3::zeros(),
             settings,
@@ -281,6 +289,7 @@ impl Worker {
         };
         let model = simulation.model();
         self.hand_frame = model.frame_id(&self.scenario.contact.frame);
+        self.joint_names = model.joint_names().iter().map(|n| n.to_string()).collect();
         self.data = dynamics::Data::new(model);
         dynamics::forward_kinematics(model, &mut self.data, simulation.q());
         self.floor_z = self
@@ -295,15 +304,16 @@ impl Worker {
         for w in &self.robot.warnings {
             self.notices.push(Notice::Error(w.clone()));
         }
-        for w in &model.warnings {
-            self.notices.push(Notice::Info(format!("model: {w}")));
-        }
+        self.model_warnings = model.warnings.clone();
     }
 
     fn run(mut self, rx: Receiver<Command>, shared: Arc<Mutex<Shared>>, waker: Option<Waker>) {
+        // Something to publish, and when it was last published: while running, at most
+        // every PUBLISH_EVERY (the window draws at 60 Hz at best); at once otherwise.
+        let mut changed = false;
+        let mut published = Instant::now();
         loop {
             // Commands: wait for one while idle, take what is queued while running.
-            let mut changed = false;
             let first = if self.status == Status::Running {
                 match rx.try_recv() {
                     Ok(c) => Some(c),
@@ -344,8 +354,10 @@ impl Worker {
                     changed = true;
                 }
             }
-            if changed {
+            if changed && (self.status != Status::Running || published.elapsed() >= PUBLISH_EVERY) {
                 self.publish(&shared);
+                published = Instant::now();
+                changed = false;
                 if let Some(w) = &waker {
                     w();
                 }
@@ -688,22 +700,12 @@ impl Worker {
 
     fn snapshot(&mut self) -> Snapshot {
         let world = self.world();
-        let (s, fs, normal_force, joint_names) = match &self.sim {
-            Some(sim) => {
+        let (s, fs, normal_force) = match &self.sim {
+            Some(sim) if sim.ticks_done() > 0 => {
                 let r = sim.record();
-                let names = sim
-                    .model()
-                    .joint_names()
-                    .iter()
-                    .map(|n| n.to_string())
-                    .collect();
-                if sim.ticks_done() == 0 {
-                    (0.0, 1.0, 0.0, names)
-                } else {
-                    (r.s, r.fs, r.normal_force, names)
-                }
+                (r.s, r.fs, r.normal_force)
             }
-            None => (0.0, 0.0, 0.0, Vec::new()),
+            _ => (0.0, 1.0, 0.0),
         };
         Snapshot {
             generation: self.generation,
@@ -719,7 +721,8 @@ impl Worker {
             world,
             settings: self.settings.clone(),
             estimators: ESTIMATORS.to_vec(),
-            joint_names,
+            joint_names: self.joint_names.clone(),
+            model_warnings: self.model_warnings.clone(),
             scenario_name: self.scenario.source_name().to_owned(),
             scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
         }
