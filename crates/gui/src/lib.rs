@@ -43,15 +43,13 @@ pub struct Options {
 
 /// Builds the scenario the options describe.
 pub fn load_scenario(opts: &Options) -> anyhow::Result<sim::Scenario> {
+    // Scenario errors name the file or the --set, the line and the field themselves.
     let mut scenario = match &opts.scenario {
-        Some(path) => sim::Scenario::from_file(path)
-            .with_context(|| format!("cannot load scenario {}", path.display()))?,
+        Some(path) => sim::Scenario::from_file(path)?,
         None => sim::Scenario::seed(),
     };
     for set in &opts.sets {
-        scenario
-            .apply_set(set)
-            .with_context(|| format!("--set {set}"))?;
+        scenario.apply_set(set)?;
     }
     Ok(scenario)
 }
