@@ -97,6 +97,25 @@ impl ScopeData {
         }
     }
 
+    /// Index of the tick nearest to time `t`, if any tick is held.
+    pub fn index_at(&self, t: f64) -> Option<usize> {
+        if self.t.is_empty() || !t.is_finite() {
+            return None;
+        }
+        let i = self.t.partition_point(|&x| x < t);
+        if i == 0 {
+            return Some(0);
+        }
+        if i >= self.t.len() {
+            return Some(self.t.len() - 1);
+        }
+        Some(if t - self.t[i - 1] <= self.t[i] - t {
+            i - 1
+        } else {
+            i
+        })
+    }
+
     pub fn last_time(&self) -> Option<f64> {
         self.t.last().copied()
     }
@@ -191,7 +210,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
     let plot = |id: &str, title: &str| {
         Plot::new(id)
             .width(each)
-            .height((height - 20.0).max(80.0))
+            .height((height - 20.0 - READOUT_HEIGHT).max(80.0))
             .legend(
                 Legend::default()
                     .position(egui_plot::Corner::RightTop)
@@ -203,14 +222,14 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
             .allow_scroll(false)
     };
 
-    ui.horizontal(|ui| {
+    let hovered = ui.horizontal(|ui| {
         // Visible range: while following, the window; when holding, whatever the plot has.
         let range = (x0, x1);
         let (torques, label) = match view.torque {
             TorqueSignal::Commanded => (&data.u, "u"),
             TorqueSignal::External => (&data.tau_ext, "τext"),
         };
-        plot("scope-torque", "t (s)  ·  joint torques (N·m)").show(ui, |p| {
+        let torque = plot("scope-torque", "t (s)  ·  joint torques (N·m)").show(ui, |p| {
             if follow {
                 p.set_plot_bounds_x(range.0..=range.1);
                 p.set_auto_bounds([false, true]);
@@ -223,8 +242,9 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
                         .color(JOINT_COLORS[j % JOINT_COLORS.len()]),
                 );
             }
+            hovered_time(p)
         });
-        plot("scope-force", "t (s)  ·  normal contact force (N)").show(ui, |p| {
+        let force = plot("scope-force", "t (s)  ·  normal contact force (N)").show(ui, |p| {
             if follow {
                 p.set_plot_bounds_x(range.0..=range.1);
                 p.set_auto_bounds([false, true]);
@@ -237,8 +257,9 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
                 )
                 .color(egui::Color32::from_rgb(255, 140, 40)),
             );
+            hovered_time(p)
         });
-        plot("scope-time", "t (s)  ·  time stamp s (s) and fs").show(ui, |p| {
+        let time = plot("scope-time", "t (s)  ·  time stamp s (s) and fs").show(ui, |p| {
             if follow {
                 p.set_plot_bounds_x(range.0..=range.1);
                 p.set_auto_bounds([false, true]);
@@ -258,8 +279,45 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
                 )
                 .color(egui::Color32::from_rgb(120, 230, 120)),
             );
+            hovered_time(p)
         });
+        [torque.inner, force.inner, time.inner]
+            .into_iter()
+            .flatten()
+            .next()
     });
+    // Hover readout: every signal at the time under the pointer (the cursors are linked).
+    let readout = hovered
+        .inner
+        .and_then(|t| data.index_at(t))
+        .map(|i| {
+            let (torques, label) = match view.torque {
+                TorqueSignal::Commanded => (&data.u, "u"),
+                TorqueSignal::External => (&data.tau_ext, "τext"),
+            };
+            let joint: Vec<String> = torques.iter().map(|c| format!("{:.2}", c[i])).collect();
+            format!(
+                "t = {:.3} s   {label} = [{}] N·m   fn = {:.2} N   s = {:.3} s   fs = {:.3}",
+                data.t[i],
+                joint.join(", "),
+                data.normal_force[i],
+                data.s[i],
+                data.fs[i]
+            )
+        })
+        .unwrap_or_else(|| "hover a scope to read its values; pause to zoom and pan".into());
+    ui.label(egui::RichText::new(readout).monospace().size(12.0));
+}
+
+/// Height kept under the plots for the hover readout (points).
+const READOUT_HEIGHT: f32 = 18.0;
+
+fn hovered_time(p: &egui_plot::PlotUi<'_>) -> Option<f64> {
+    if p.response().hovered() {
+        p.pointer_coordinate().map(|c| c.x)
+    } else {
+        None
+    }
 }
 
 fn visible_x(p: &egui_plot::PlotUi<'_>, range: (f64, f64), follow: bool) -> (f64, f64) {
@@ -302,6 +360,10 @@ mod tests {
         );
         let window = data.decimated(&data.normal_force, 2.0, 3.0, 2000);
         assert_eq!(window.len(), 1001);
+        assert_eq!(data.index_at(4.3212), Some(4321));
+        assert_eq!(data.index_at(-1.0), Some(0));
+        assert_eq!(data.index_at(99.0), Some(9999));
+        assert_eq!(ScopeData::new(10).index_at(1.0), None);
     }
 
     #[test]
