@@ -408,6 +408,7 @@ impl GuiApp {
                 .fill(Color32::from_rgb(120, 20, 20))
                 .inner_margin(8.0)
                 .show(ui, |ui| {
+                    ui.set_min_width(ui.available_width());
                     ui.horizontal(|ui| {
                         ui.label(
                             RichText::new(format!("Simulation stopped: {message}"))

@@ -147,7 +147,14 @@ impl Renderer3d {
         // SAFETY: all calls below run on egui's GL thread inside its paint callback, with
         // buffers we created and sizes we computed from the same slices.
         unsafe {
-            let clip = info.clip_rect_in_pixels();
+            // Only the view's own rectangle: the clip rectangle is the whole panel's, and
+            // clearing it would wipe what egui drew beside the view (a banner, say).
+            let own = info.viewport.intersect(info.clip_rect);
+            let clip = eframe::epaint::ViewportInPixels::from_points(
+                &own,
+                info.pixels_per_point,
+                info.screen_size_px,
+            );
             gl.enable(glow::SCISSOR_TEST);
             gl.scissor(
                 clip.left_px,
