@@ -32,6 +32,8 @@ pub struct Capture {
     pub frame_ms: f32,
     pub cpu_ms: f32,
     pub real_time_factor: f64,
+    /// The failure the banner showed, if the loop stopped on one.
+    pub failure: Option<String>,
 }
 
 enum ShotStage {
@@ -647,6 +649,7 @@ impl GuiApp {
                         frame_ms: self.stats.interval * 1e3,
                         cpu_ms: self.stats.cpu * 1e3,
                         real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
+                        failure: self.state.failed().map(str::to_owned),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
