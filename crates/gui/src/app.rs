@@ -492,7 +492,8 @@ impl GuiApp {
         ui.painter().text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
-            "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view",
+            "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view   \
+             space: play/pause   S: step   R: reset",
             egui::FontId::proportional(12.0),
             Color32::from_gray(170),
         );
@@ -557,6 +558,33 @@ impl GuiApp {
                 ));
             }
         });
+    }
+
+    /// Space: play / pause, S: one step, R: reset (unless a text field has the keyboard).
+    fn shortcuts(&self, ctx: &egui::Context) {
+        if ctx.memory(|m| m.focused().is_some()) {
+            return;
+        }
+        let (space, step, reset) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::S),
+                i.key_pressed(egui::Key::R),
+            )
+        });
+        if space {
+            match self.state.snapshot.status {
+                Status::Running => self.state.pause(),
+                Status::Paused => self.state.play(),
+                _ => {}
+            }
+        }
+        if step {
+            self.state.step();
+        }
+        if reset {
+            self.state.reset();
+        }
     }
 
     /// Screenshot mode: once the run reached `after` and the scopes caught up, capture.
@@ -674,6 +702,7 @@ impl eframe::App for GuiApp {
         }
         let ctx = ui.ctx().clone();
 
+        self.shortcuts(&ctx);
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
         egui::Panel::left("controls")
             .default_size(300.0)
