@@ -22,10 +22,9 @@ if ! python3 -c "import pinocchio" >/dev/null 2>&1; then
   python3 -m pip install --quiet pin
 fi
 
+echo "== cross-check of 'safetrack dynamics' against Pinocchio"
+cargo build -q --workspace
+SAFETRACK_BIN=target/debug/safetrack python3 tools/oracle/crosscheck.py
+
 echo "== cargo test (workspace, under a virtual display for the GUI tests)"
 xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --all-targets
-
-echo "== cross-check of 'safetrack dynamics' against Pinocchio"
-# `cargo test` above built the binary for the CLI tests; build it only if it is missing.
-[ -x target/debug/safetrack ] || cargo build -q --workspace
-SAFETRACK_BIN=target/debug/safetrack python3 tools/oracle/crosscheck.py
