@@ -7,7 +7,7 @@
 use nalgebra::{DVector, Matrix6, Vector3, Vector6};
 
 use crate::data::Data;
-use crate::kinematics::body_placements_and_inertias;
+use crate::kinematics::{body_placements, world_inertias};
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::{Inertia, Motion, Wrench};
 
@@ -79,6 +79,21 @@ pub fn forward_dynamics<'d>(
     tau: &[f64],
     fext: Option<&[Wrench]>,
 ) -> &'d DVector<f64> {
+    body_placements(model, data, q);
+    forward_dynamics_from_placements(model, data, v, tau, fext)
+}
+
+/// [`forward_dynamics`] for the configuration whose body placements `data` already holds
+/// (left by [`crate::frame_pose_at`], [`crate::forward_kinematics`] or
+/// [`crate::frame_jacobian`] with the same `q`): a simulator that evaluates a contact
+/// before the dynamics saves one kinematics pass per stage.
+pub fn forward_dynamics_from_placements<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Wrench]>,
+) -> &'d DVector<f64> {
     let n = model.dof();
     assert_eq!(
         v.len(),
@@ -100,7 +115,7 @@ pub fn forward_dynamics<'d>(
             f.len()
         );
     }
-    body_placements_and_inertias(model, data, q);
+    world_inertias(model, data);
 
     // Pass 1: twists, velocity-product accelerations and bias forces.
     for i in 0..n {

@@ -82,6 +82,12 @@ fn rotate_about(r: &Matrix3<f64>, axis: &Vector3<f64>, angle: f64) -> Matrix3<f6
 #[inline]
 pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[f64]) {
     body_placements(model, data, q);
+    world_inertias(model, data);
+}
+
+/// World-frame body inertias from the body poses already in `data`.
+#[inline]
+pub(crate) fn world_inertias(model: &Model, data: &mut Data) {
     for i in 0..model.dof() {
         data.world_inertia[i] = model.inertias[i].transform(&data.body_pose[i]);
     }
@@ -109,7 +115,10 @@ pub fn frame_transform(_model: &Model, data: &Data, frame: FrameId) -> Pose {
     data.frame_pose[frame]
 }
 
-/// World pose of one frame for configuration `q` (updates the body poses only).
+/// World pose of one frame for configuration `q`. Updates the body poses and the world
+/// joint twists in `data` (not the other frames), so that a caller can build Jacobian
+/// columns from `data.joint_motion` or call [`crate::forward_dynamics_from_placements`]
+/// without repeating the kinematics.
 pub fn frame_pose_at(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Pose {
     body_placements(model, data, q);
     let f = &model.frames()[frame];

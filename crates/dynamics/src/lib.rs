@@ -25,7 +25,7 @@ mod rnea;
 pub mod spatial;
 mod urdf;
 
-pub use aba::forward_dynamics;
+pub use aba::{forward_dynamics, forward_dynamics_from_placements};
 pub use coriolis::coriolis_matrix;
 pub use crba::mass_matrix;
 pub use data::Data;

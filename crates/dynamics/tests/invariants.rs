@@ -257,3 +257,30 @@ fn fixed_link_masses_merge_into_the_moving_body() {
     let expected = 0.02 + 2.0 * 0.04 + 0.001 + 1.0 * 0.25;
     assert!((mass_matrix(&a, &mut da, &[0.7])[(0, 0)] - expected).abs() < 1e-12);
 }
+
+/// Reusing the placements a frame query left gives the same accelerations.
+#[test]
+fn forward_dynamics_from_placements_matches_forward_dynamics() {
+    let model = sawyer();
+    let mut data = Data::new(&model);
+    let mut r = rng(11);
+    let hand = model.frame_id("right_hand").unwrap();
+    for _ in 0..20 {
+        let q = random_state(&mut r, 7, 3.0);
+        let v = random_state(&mut r, 7, 2.0);
+        let tau = random_state(&mut r, 7, 20.0);
+        let full: Vec<f64> = forward_dynamics(&model, &mut data, &q, &v, &tau, None)
+            .iter()
+            .copied()
+            .collect();
+        // Scramble the workspace with another state, then query the frame at q.
+        let other = random_state(&mut r, 7, 3.0);
+        mass_matrix(&model, &mut data, &other);
+        frame_pose_at(&model, &mut data, &q, hand);
+        let reused: Vec<f64> = forward_dynamics_from_placements(&model, &mut data, &v, &tau, None)
+            .iter()
+            .copied()
+            .collect();
+        assert_eq!(full, reused);
+    }
+}

@@ -240,7 +240,8 @@ impl Plant {
                 tau[j] += tau_stage[j];
                 tau_contact_mean[j] += w * tau_stage[j];
             }
-            let a = dynamics::forward_dynamics(model, data, qs, vs, tau, None);
+            // `contact.evaluate` has just computed the body placements at qs.
+            let a = dynamics::forward_dynamics_from_placements(model, data, vs, tau, None);
             acc.copy_from_slice(a.as_slice());
         });
     }
