@@ -26,5 +26,8 @@ echo "== cross-check of 'safetrack dynamics' against Pinocchio"
 cargo build -q --workspace
 SAFETRACK_BIN=target/debug/safetrack python3 tools/oracle/crosscheck.py
 
+echo "== benchmarks, run once each as smoke tests"
+cargo test --workspace --benches
+
 echo "== cargo test (workspace, under a virtual display for the GUI tests)"
-xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --all-targets
+xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace
