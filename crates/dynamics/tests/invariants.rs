@@ -18,6 +18,15 @@ fn sawyer() -> Model {
     m
 }
 
+/// A fresh workspace, the generator (for further draws) and a random state: q within ±3,
+/// v within ±2 (rad or m, per s).
+fn random_case(model: &Model, seed: u64) -> (Data, rand::rngs::StdRng, Vec<f64>, Vec<f64>) {
+    let mut r = rng(seed);
+    let q = random_state(&mut r, model.dof(), 3.0);
+    let v = random_state(&mut r, model.dof(), 2.0);
+    (Data::new(model), r, q, v)
+}
+
 fn models_for(seed: u64) -> Vec<Model> {
     vec![
         tree_model(seed, 1 + (seed % 7) as usize, false),
@@ -46,10 +55,7 @@ proptest! {
     fn inverse_dynamics_undoes_forward_dynamics(seed in 0u64..10_000) {
         for model in models_for(seed) {
             let n = model.dof();
-            let mut data = Data::new(&model);
-            let mut r = rng(seed);
-            let q = random_state(&mut r, n, 3.0);
-            let v = random_state(&mut r, n, 2.0);
+            let (mut data, mut r, q, v) = random_case(&model, seed);
             let tau = random_state(&mut r, n, 20.0);
             let fext: Vec<Wrench> = (0..n)
                 .map(|_| {
@@ -70,10 +76,7 @@ proptest! {
     fn rnea_equals_m_a_plus_c_v_plus_g(seed in 0u64..10_000) {
         for model in models_for(seed) {
             let n = model.dof();
-            let mut data = Data::new(&model);
-            let mut r = rng(seed);
-            let q = random_state(&mut r, n, 3.0);
-            let v = random_state(&mut r, n, 2.0);
+            let (mut data, mut r, q, v) = random_case(&model, seed);
             let a = random_state(&mut r, n, 5.0);
             let m = mass_matrix(&model, &mut data, &q).clone();
             let c = velocity_product(&model, &mut data, &q, &v).clone();
@@ -96,10 +99,7 @@ proptest! {
     fn mdot_minus_2c_is_skew_and_c_is_christoffel(seed in 0u64..10_000) {
         for model in models_for(seed) {
             let n = model.dof();
-            let mut data = Data::new(&model);
-            let mut r = rng(seed);
-            let q = random_state(&mut r, n, 3.0);
-            let v = random_state(&mut r, n, 2.0);
+            let (mut data, _, q, v) = random_case(&model, seed);
             let eps = 1e-6;
             // ∂M/∂q_k by central differences.
             let dm: Vec<DMatrix<f64>> = (0..n).map(|k| {
