@@ -35,8 +35,7 @@ pub fn coriolis_matrix<'d>(
             let s_dot = data.velocity[j].cross(&s);
             let is = inertia.mul(&s);
             let col = inertia.mul(&s_dot)
-                + (vb.cross_force(&is) - inertia.mul(&vb.cross(&s)) + s.cross_force(&h))
-                    .scale_half();
+                + (vb.cross_force(&is) - inertia.mul(&vb.cross(&s)) + s.cross_force(&h)).scale(0.5);
             let mut k = b;
             while k != NO_PARENT {
                 data.coriolis_matrix[(k, j)] += data.joint_motion[k].dot(&col);
@@ -46,15 +45,4 @@ pub fn coriolis_matrix<'d>(
         }
     }
     &data.coriolis_matrix
-}
-
-trait Half {
-    fn scale_half(self) -> Self;
-}
-
-impl Half for crate::spatial::Wrench {
-    #[inline(always)]
-    fn scale_half(self) -> Self {
-        crate::spatial::Wrench::new(self.force * 0.5, self.torque * 0.5)
-    }
 }

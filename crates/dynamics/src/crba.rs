@@ -29,41 +29,11 @@ pub(crate) fn composite_mass_matrix(model: &Model, data: &mut Data) {
             data.mass_matrix[(i, j)] = mji;
             j = model.parents[j];
         }
-        // Entries between i and joints that are not its ancestors stay zero (branches).
+        // Entries between joints on different branches are never written: they keep the
+        // zeros of `Data::new`.
         let p = model.parents[i];
         if p != NO_PARENT {
             data.composite[p] += ic;
         }
     }
-    // In a chain every pair is related; otherwise clear the pairs on different branches.
-    let chain = (1..n).all(|i| model.parents[i] == i - 1);
-    if !chain {
-        zero_unrelated(model, &mut data.mass_matrix);
-    }
-}
-
-/// Zeroes M[i, j] when neither of i, j is an ancestor of the other. For a chain there is none.
-fn zero_unrelated(model: &Model, m: &mut DMatrix<f64>) {
-    let n = model.dof();
-    for i in 0..n {
-        for j in 0..i {
-            if !is_ancestor(model, j, i) {
-                m[(i, j)] = 0.0;
-                m[(j, i)] = 0.0;
-            }
-        }
-    }
-}
-
-/// Whether body `a` is body `b` or one of its ancestors.
-#[inline]
-pub(crate) fn is_ancestor(model: &Model, a: usize, b: usize) -> bool {
-    let mut j = b;
-    while j != NO_PARENT && j >= a {
-        if j == a {
-            return true;
-        }
-        j = model.parents[j];
-    }
-    false
 }

@@ -200,6 +200,14 @@ impl Wrench {
         Self { force, torque }
     }
 
+    #[inline(always)]
+    pub fn scale(&self, s: f64) -> Wrench {
+        Wrench {
+            force: self.force * s,
+            torque: self.torque * s,
+        }
+    }
+
     /// A pure force `force` (world frame, N) applied at the world point `point` (m), as a
     /// wrench about the world origin.
     #[inline(always)]

@@ -230,16 +230,14 @@ impl Model {
             });
         }
 
-        let mut model = Model::from_tree(
-            robot.name.clone(),
+        Model::from_tree(
+            robot.name,
             source_name.to_string(),
             base_dir,
             links,
             joints,
             warnings,
-        )?;
-        model.name = robot.name;
-        Ok(model)
+        )
     }
 }
 
