@@ -230,10 +230,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
             TorqueSignal::External => (&data.tau_ext, "τext"),
         };
         let torque = plot("scope-torque", "t (s)  ·  joint torques (N·m)").show(ui, |p| {
-            if follow {
-                p.set_plot_bounds_x(range.0..=range.1);
-                p.set_auto_bounds([false, true]);
-            }
             let (a, b) = visible_x(p, range, follow);
             for (j, column) in torques.iter().enumerate() {
                 let points = data.decimated(column, a, b, buckets);
@@ -245,10 +241,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
             hovered_time(p)
         });
         let force = plot("scope-force", "t (s)  ·  normal contact force (N)").show(ui, |p| {
-            if follow {
-                p.set_plot_bounds_x(range.0..=range.1);
-                p.set_auto_bounds([false, true]);
-            }
             let (a, b) = visible_x(p, range, follow);
             p.line(
                 Line::new(
@@ -260,10 +252,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &ScopeView, follow: bool)
             hovered_time(p)
         });
         let time = plot("scope-time", "t (s)  ·  time stamp s (s) and fs").show(ui, |p| {
-            if follow {
-                p.set_plot_bounds_x(range.0..=range.1);
-                p.set_auto_bounds([false, true]);
-            }
             let (a, b) = visible_x(p, range, follow);
             p.line(
                 Line::new(
@@ -320,8 +308,12 @@ fn hovered_time(p: &egui_plot::PlotUi<'_>) -> Option<f64> {
     }
 }
 
-fn visible_x(p: &egui_plot::PlotUi<'_>, range: (f64, f64), follow: bool) -> (f64, f64) {
+/// The time window a scope shows: while following, the scrolling `range` (pinned, with the
+/// y axis fitted to the data); paused, whatever the user zoomed or panned to.
+fn visible_x(p: &mut egui_plot::PlotUi<'_>, range: (f64, f64), follow: bool) -> (f64, f64) {
     if follow {
+        p.set_plot_bounds_x(range.0..=range.1);
+        p.set_auto_bounds([false, true]);
         range
     } else {
         let b = p.plot_bounds();

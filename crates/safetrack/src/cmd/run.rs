@@ -40,6 +40,18 @@ pub struct Args {
     pub quiet: bool,
 }
 
+impl Default for Args {
+    /// The bare `safetrack`: the built-in seed scenario into `./safetrack-out`.
+    fn default() -> Self {
+        Self {
+            scenario: None,
+            set: Vec::new(),
+            out: PathBuf::from("safetrack-out"),
+            quiet: false,
+        }
+    }
+}
+
 /// The scenario from `--scenario` (or the seed) with every `--set` applied, validated.
 pub fn load_scenario(path: Option<&Path>, sets: &[String]) -> Result<Scenario> {
     let mut sc = match path {
