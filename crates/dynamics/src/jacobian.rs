@@ -18,6 +18,18 @@ pub fn frame_jacobian(
     jac: &mut Matrix6xX<f64>,
 ) {
     body_placements(model, data, q);
+    frame_jacobian_from_placements(model, data, frame, point, jac);
+}
+
+/// [`frame_jacobian`] for the configuration whose body placements `data` already holds (left
+/// by [`crate::frame_pose_at`] or [`crate::forward_kinematics`] with the same `q`).
+pub fn frame_jacobian_from_placements(
+    model: &Model,
+    data: &Data,
+    frame: FrameId,
+    point: &Vector3<f64>,
+    jac: &mut Matrix6xX<f64>,
+) {
     jac.fill(0.0);
     let f = &model.frames()[frame];
     let Some(body) = f.body else { return };

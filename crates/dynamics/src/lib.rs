@@ -31,7 +31,7 @@ pub use crba::mass_matrix;
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
-pub use jacobian::frame_jacobian;
+pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
 pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, NO_PARENT,

@@ -260,7 +260,7 @@ fn fixed_link_masses_merge_into_the_moving_body() {
 
 /// Reusing the placements a frame query left gives the same accelerations.
 #[test]
-fn forward_dynamics_from_placements_matches_forward_dynamics() {
+fn placement_reusing_variants_match_the_full_algorithms() {
     let model = sawyer();
     let mut data = Data::new(&model);
     let mut r = rng(11);
@@ -282,5 +282,14 @@ fn forward_dynamics_from_placements_matches_forward_dynamics() {
             .copied()
             .collect();
         assert_eq!(full, reused);
+        // Likewise the Jacobian at a point of the hand.
+        let point = Vector3::new(0.01, -0.02, 0.03);
+        let mut direct = Matrix6xX::zeros(7);
+        frame_jacobian(&model, &mut data, &q, hand, &point, &mut direct);
+        mass_matrix(&model, &mut data, &other);
+        frame_pose_at(&model, &mut data, &q, hand);
+        let mut from_placements = Matrix6xX::zeros(7);
+        frame_jacobian_from_placements(&model, &data, hand, &point, &mut from_placements);
+        assert_eq!(direct, from_placements);
     }
 }

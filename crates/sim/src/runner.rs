@@ -513,7 +513,8 @@ impl Simulation {
         let point = pose
             .inverse()
             .transform_point(&(centre - plane.normal * self.sphere_radius));
-        dynamics::frame_jacobian(model, data, &self.q_meas, self.frame, &point, &mut self.jac);
+        // `frame_pose_at` just placed the bodies at q_meas.
+        dynamics::frame_jacobian_from_placements(model, data, self.frame, &point, &mut self.jac);
         let mut jjt = Matrix3::zeros();
         let mut jtau = Vector3::zeros();
         for j in 0..self.jac.ncols() {
