@@ -8,8 +8,8 @@
 
 use dynamics::{Data, Model};
 
+use crate::params::{check_gains, ParamError};
 use crate::trajectory::Desired;
-use crate::ControlError;
 
 #[derive(Clone, Debug)]
 pub struct ComputedTorque {
@@ -25,21 +25,6 @@ pub struct ComputedTorque {
     a_ref: Vec<f64>,
 }
 
-/// Checks `ωn > 0` (rad/s) and `ζ > 0`, both finite.
-pub fn check_gains(natural_frequency: f64, damping_ratio: f64) -> Result<(), ControlError> {
-    if !(natural_frequency.is_finite() && natural_frequency > 0.0) {
-        return Err(ControlError::new(format!(
-            "natural_frequency must be positive (rad/s), got {natural_frequency}"
-        )));
-    }
-    if !(damping_ratio.is_finite() && damping_ratio > 0.0) {
-        return Err(ControlError::new(format!(
-            "damping_ratio must be positive, got {damping_ratio}"
-        )));
-    }
-    Ok(())
-}
-
 impl ComputedTorque {
     /// A controller on `model` (its own copy) with natural frequency ωn (rad/s) and damping
     /// ratio ζ.
@@ -47,7 +32,7 @@ impl ComputedTorque {
         model: Model,
         natural_frequency: f64,
         damping_ratio: f64,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, ParamError> {
         check_gains(natural_frequency, damping_ratio)?;
         let data = Data::new(&model);
         let n = model.dof();
@@ -83,7 +68,7 @@ impl ComputedTorque {
         &mut self,
         natural_frequency: f64,
         damping_ratio: f64,
-    ) -> Result<(), ControlError> {
+    ) -> Result<(), ParamError> {
         check_gains(natural_frequency, damping_ratio)?;
         self.natural_frequency = natural_frequency;
         self.damping_ratio = damping_ratio;
@@ -134,23 +119,13 @@ impl ComputedTorque {
         );
         out.copy_from_slice(tau.as_slice());
     }
-
-    /// Workspace access for other model-based computations at the controller (e.g. the
-    /// contact-force estimate), so they need no second copy of the model.
-    pub fn model_and_data(&mut self) -> (&Model, &mut Data) {
-        (&self.model, &mut self.data)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn sawyer() -> Model {
-        let mut m = Model::load("builtin:sawyer").unwrap();
-        m.remove_body("head").unwrap();
-        m
-    }
+    use crate::test_support::sawyer;
 
     #[test]
     fn matches_the_formula() {

@@ -10,25 +10,25 @@
 
 pub mod computed_torque;
 pub mod observer;
+pub mod params;
 pub mod scaling;
 pub mod trajectory;
 
 pub use computed_torque::ComputedTorque;
 pub use observer::{seed_estimate, MomentumObserver};
+pub use params::ParamError;
 pub use scaling::{ScalingLaw, TimeStamp, TrajectoryScaling};
 pub use trajectory::{Desired, Quintic, ReferenceMode};
 
-/// An invalid controller, trajectory or scaling parameter; the message says which and why.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{message}")]
-pub struct ControlError {
-    pub message: String,
-}
-
-impl ControlError {
-    pub fn new(message: impl Into<String>) -> Self {
-        Self {
-            message: message.into(),
-        }
+#[cfg(test)]
+pub(crate) mod test_support {
+    /// The seed's arm: the built-in Sawyer without its head.
+    pub fn sawyer() -> dynamics::Model {
+        let mut m = dynamics::Model::load("builtin:sawyer").unwrap();
+        m.remove_body("head").unwrap();
+        m
     }
+
+    /// The seed's start configuration (rad).
+    pub const SEED_Q0: [f64; 7] = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
 }

@@ -12,7 +12,7 @@
 use dynamics::{Data, Model};
 use nalgebra::DVector;
 
-use crate::ControlError;
+use crate::params::{self, ParamError};
 
 /// The seed's estimate `u_prev - tau_hat_prev` (N·m) into `out`.
 pub fn seed_estimate(u_prev: &[f64], tau_hat_prev: &[f64], out: &mut [f64]) {
@@ -28,8 +28,6 @@ pub struct MomentumObserver {
     data: Data,
     /// Gain K (1/s).
     gain: f64,
-    /// Period Δt (s).
-    dt: f64,
     started: bool,
     /// p(0) = M(q0) q̇0 (N·m·s).
     p0: DVector<f64>,
@@ -43,16 +41,15 @@ pub struct MomentumObserver {
 }
 
 impl MomentumObserver {
-    /// An observer on `model` with gain `gain` (1/s) updated every `dt` (s); `gain·dt < 1`
-    /// keeps the discrete filter monotone.
-    pub fn new(model: Model, gain: f64, dt: f64) -> Result<Self, ControlError> {
-        Self::check(gain, dt)?;
+    /// An observer on `model` with gain `gain` (1/s). Updated every Δt, it needs `K Δt < 1`
+    /// ([`params::check_observer_gain`]) to stay a monotone filter.
+    pub fn new(model: Model, gain: f64) -> Result<Self, ParamError> {
+        params::positive("observer_gain", gain, "1/s")?;
         let n = model.dof();
         Ok(Self {
             data: Data::new(&model),
             model,
             gain,
-            dt,
             started: false,
             p0: DVector::zeros(n),
             integral: DVector::zeros(n),
@@ -60,37 +57,6 @@ impl MomentumObserver {
             r: DVector::zeros(n),
             scratch: DVector::zeros(n),
         })
-    }
-
-    fn check(gain: f64, dt: f64) -> Result<(), ControlError> {
-        if !(gain.is_finite() && gain > 0.0) {
-            return Err(ControlError::new(format!(
-                "observer_gain must be positive (1/s), got {gain}"
-            )));
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(ControlError::new(format!(
-                "period must be positive, got {dt}"
-            )));
-        }
-        if gain * dt >= 1.0 {
-            return Err(ControlError::new(format!(
-                "observer_gain × period must be below 1, got {}",
-                gain * dt
-            )));
-        }
-        Ok(())
-    }
-
-    pub fn gain(&self) -> f64 {
-        self.gain
-    }
-
-    /// New gain (1/s), effective at the next update.
-    pub fn set_gain(&mut self, gain: f64) -> Result<(), ControlError> {
-        Self::check(gain, self.dt)?;
-        self.gain = gain;
-        Ok(())
     }
 
     /// Forget the history: the next update restarts from p(0) with r = 0.
@@ -104,9 +70,9 @@ impl MomentumObserver {
         self.r.as_slice()
     }
 
-    /// One tick: `q`, `qdot` measured now, `u_prev` the torque applied over the period
-    /// that just ended (ignored at the first update). Returns r ≈ τext (N·m).
-    pub fn update(&mut self, q: &[f64], qdot: &[f64], u_prev: &[f64]) -> &[f64] {
+    /// One tick: `q`, `qdot` measured now, `u_prev` the torque applied over the period of
+    /// `dt` seconds that just ended (ignored at the first update). Returns r ≈ τext (N·m).
+    pub fn update(&mut self, q: &[f64], qdot: &[f64], u_prev: &[f64], dt: f64) -> &[f64] {
         let n = self.r.len();
         // β_i = Cᵀ q̇ - G at the current state.
         let c = dynamics::coriolis_matrix(&self.model, &mut self.data, q, qdot);
@@ -133,7 +99,7 @@ impl MomentumObserver {
         for i in 0..n {
             // u is held over the period (exact); β by the trapezoid; r from the last tick.
             self.integral[i] +=
-                (u_prev[i] + 0.5 * (self.beta_prev[i] + self.scratch[i]) + self.r[i]) * self.dt;
+                (u_prev[i] + 0.5 * (self.beta_prev[i] + self.scratch[i]) + self.r[i]) * dt;
         }
         for i in 0..n {
             let mut p = 0.0;
@@ -151,11 +117,7 @@ impl MomentumObserver {
 mod tests {
     use super::*;
 
-    fn sawyer() -> Model {
-        let mut m = Model::load("builtin:sawyer").unwrap();
-        m.remove_body("head").unwrap();
-        m
-    }
+    use crate::test_support::{sawyer, SEED_Q0};
 
     /// Integrates the arm under a constant external joint torque with a fine explicit
     /// scheme and checks the residual converges to it (K = 50 1/s, 0.5 s ≫ 1/K).
@@ -163,15 +125,15 @@ mod tests {
     fn residual_converges_to_a_constant_external_torque() {
         let model = sawyer();
         let mut data = Data::new(&model);
-        let mut obs = MomentumObserver::new(model.clone(), 50.0, 1e-3).unwrap();
+        let mut obs = MomentumObserver::new(model.clone(), 50.0).unwrap();
         let tau_ext = [1.0, -2.0, 0.5, 1.5, -0.3, 0.2, 0.1];
-        let mut q = vec![0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
+        let mut q = SEED_Q0.to_vec();
         let mut v = vec![0.0; 7];
         // u: a computed-torque hold of q0 that also cancels τext, so the arm stays near
         // q0 while the environment pushes; held over each 1 ms period.
         let q0 = q.clone();
         let mut u = vec![0.0; 7];
-        obs.update(&q, &v, &u);
+        obs.update(&q, &v, &u, 1e-3);
         for _ in 0..500 {
             let a_ref: Vec<f64> = (0..7)
                 .map(|j| -100.0 * (q[j] - q0[j]) - 20.0 * v[j])
@@ -188,7 +150,7 @@ mod tests {
                     q[j] += 5e-5 * v[j];
                 }
             }
-            obs.update(&q, &v, &u);
+            obs.update(&q, &v, &u, 1e-3);
         }
         for j in 0..7 {
             let r = obs.estimate()[j];
@@ -202,8 +164,8 @@ mod tests {
 
     #[test]
     fn gain_is_checked() {
-        assert!(MomentumObserver::new(sawyer(), 0.0, 1e-3).is_err());
-        assert!(MomentumObserver::new(sawyer(), 1000.0, 1e-3).is_err());
+        assert!(MomentumObserver::new(sawyer(), 0.0).is_err());
+        assert!(MomentumObserver::new(sawyer(), -1.0).is_err());
     }
 
     #[test]

@@ -2,10 +2,11 @@
 //! desired motion is evaluated, slowed, stopped or reversed when the external torque
 //! estimate grows.
 
-use crate::ControlError;
+use crate::params::{self, ParamError};
 
 /// The law mapping the external-torque magnitude to a target time-stamp rate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ScalingLaw {
     /// `target = clamp((tau_stop - m) / (tau_stop - tau_low), -1, 1)`, rate limited.
     Linear,
@@ -29,24 +30,6 @@ pub fn linear_target(m: f64, tau_low: f64, tau_stop: f64) -> f64 {
     ((tau_stop - m) / (tau_stop - tau_low)).clamp(-1.0, 1.0)
 }
 
-/// Checks `0 <= tau_low < tau_stop`, both finite (N·m).
-pub fn check_thresholds(tau_low: f64, tau_stop: f64) -> Result<(), ControlError> {
-    if !(tau_low.is_finite() && tau_stop.is_finite()) {
-        return Err(ControlError::new("tau_low and tau_stop must be finite"));
-    }
-    if tau_low < 0.0 {
-        return Err(ControlError::new(format!(
-            "tau_low must not be negative, got {tau_low}"
-        )));
-    }
-    if tau_stop <= tau_low {
-        return Err(ControlError::new(format!(
-            "tau_stop ({tau_stop}) must be greater than tau_low ({tau_low})"
-        )));
-    }
-    Ok(())
-}
-
 /// Trajectory scaling state machine. Call [`TrajectoryScaling::update`] exactly once per
 /// control tick; the first call after construction or [`TrajectoryScaling::reset`] is
 /// tick 0, which has no estimate: `s_0 = 0`, `fs_0 = 1`.
@@ -57,50 +40,39 @@ pub struct TrajectoryScaling {
     tau_stop: f64,
     /// Maximum change of `fs` per second (1/s).
     rate: f64,
-    /// Control period Δt (s).
-    dt: f64,
     enabled: bool,
     /// Index of the next tick.
     tick: u64,
     s: f64,
     fs: f64,
+    /// Time t_{i} of the last update (s), where a switch-off continues from.
+    t_last: f64,
     /// While disabled `s_i = t_i + offset`: 0 when disabled from the start (so `s_i = t_i`
     /// exactly, as the seed does), otherwise the lag accumulated while enabled.
     offset: f64,
 }
 
 impl TrajectoryScaling {
-    /// A scaling with thresholds `tau_low < tau_stop` (N·m), `rate` (1/s, > 0) and control
-    /// period `dt` (s, > 0).
+    /// A scaling with thresholds `tau_low < tau_stop` (N·m) and `rate` (1/s, > 0).
     pub fn new(
         law: ScalingLaw,
         tau_low: f64,
         tau_stop: f64,
         rate: f64,
-        dt: f64,
         enabled: bool,
-    ) -> Result<Self, ControlError> {
-        check_thresholds(tau_low, tau_stop)?;
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(ControlError::new(format!(
-                "rate must be positive, got {rate}"
-            )));
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(ControlError::new(format!(
-                "period must be positive, got {dt}"
-            )));
-        }
+    ) -> Result<Self, ParamError> {
+        params::check_thresholds(tau_low, tau_stop)?;
+        params::check_rate(rate)?;
         Ok(Self {
             law,
             tau_low,
             tau_stop,
             rate,
-            dt,
             enabled,
             tick: 0,
             s: 0.0,
             fs: 1.0,
+            t_last: 0.0,
             offset: 0.0,
         })
     }
@@ -110,20 +82,15 @@ impl TrajectoryScaling {
         self.tick = 0;
         self.s = 0.0;
         self.fs = 1.0;
+        self.t_last = 0.0;
         self.offset = 0.0;
     }
 
-    pub fn law(&self) -> ScalingLaw {
-        self.law
-    }
     pub fn enabled(&self) -> bool {
         self.enabled
     }
     pub fn thresholds(&self) -> (f64, f64) {
         (self.tau_low, self.tau_stop)
-    }
-    pub fn rate(&self) -> f64 {
-        self.rate
     }
     /// Current time stamp `s` (s) and rate `fs`.
     pub fn s(&self) -> f64 {
@@ -137,26 +104,25 @@ impl TrajectoryScaling {
     /// time stamp at nominal speed from where it is (no jump back to `t`).
     pub fn set_enabled(&mut self, enabled: bool) {
         if self.enabled && !enabled {
-            // Last tick was i-1 = tick-1 at time (tick-1) Δt with stamp s.
-            let t_prev = self.tick.saturating_sub(1) as f64 * self.dt;
-            self.offset = self.s - t_prev;
+            self.offset = self.s - self.t_last;
         }
         self.enabled = enabled;
     }
 
     /// New thresholds (N·m), taking effect at the next tick.
-    pub fn set_thresholds(&mut self, tau_low: f64, tau_stop: f64) -> Result<(), ControlError> {
-        check_thresholds(tau_low, tau_stop)?;
+    pub fn set_thresholds(&mut self, tau_low: f64, tau_stop: f64) -> Result<(), ParamError> {
+        params::check_thresholds(tau_low, tau_stop)?;
         self.tau_low = tau_low;
         self.tau_stop = tau_stop;
         Ok(())
     }
 
-    /// Advances one tick given the external-torque estimate `tau_ext` (N·m, per joint) of
-    /// this tick; the estimate is ignored at tick 0.
-    pub fn update(&mut self, tau_ext: &[f64]) -> TimeStamp {
+    /// Advances one tick of `dt` seconds given the external-torque estimate `tau_ext` (N·m,
+    /// per joint) of this tick; the estimate is ignored at tick 0.
+    pub fn update(&mut self, tau_ext: &[f64], dt: f64) -> TimeStamp {
         let i = self.tick;
         self.tick += 1;
+        self.t_last = i as f64 * dt;
         if i == 0 {
             self.s = 0.0;
             self.fs = 1.0;
@@ -169,7 +135,7 @@ impl TrajectoryScaling {
         }
         if !self.enabled {
             self.fs = 1.0;
-            self.s = i as f64 * self.dt + self.offset;
+            self.s = self.t_last + self.offset;
             return TimeStamp {
                 s: self.s,
                 fs: 1.0,
@@ -181,15 +147,15 @@ impl TrajectoryScaling {
         let target = match self.law {
             ScalingLaw::Linear => linear_target(m, self.tau_low, self.tau_stop),
         };
-        let step = self.rate * self.dt;
+        let step = self.rate * dt;
         let fs_prev = self.fs;
         self.fs = fs_prev + (target - fs_prev).clamp(-step, step);
-        self.s = (self.s + self.fs * self.dt).max(0.0);
+        self.s = (self.s + self.fs * dt).max(0.0);
         TimeStamp {
             s: self.s,
             fs: self.fs,
             s_dot: self.fs,
-            s_ddot: (self.fs - fs_prev) / self.dt,
+            s_ddot: (self.fs - fs_prev) / dt,
         }
     }
 }
@@ -198,8 +164,10 @@ impl TrajectoryScaling {
 mod tests {
     use super::*;
 
+    const DT: f64 = 1e-3;
+
     fn seed(enabled: bool) -> TrajectoryScaling {
-        TrajectoryScaling::new(ScalingLaw::Linear, 2.0, 6.0, 20.0, 1e-3, enabled).unwrap()
+        TrajectoryScaling::new(ScalingLaw::Linear, 2.0, 6.0, 20.0, enabled).unwrap()
     }
 
     #[test]
@@ -215,36 +183,36 @@ mod tests {
     #[test]
     fn tick_zero_ignores_the_estimate() {
         let mut sc = seed(true);
-        let ts = sc.update(&[100.0]);
+        let ts = sc.update(&[100.0], DT);
         assert_eq!((ts.s, ts.fs), (0.0, 1.0));
-        let ts = sc.update(&[0.0]);
+        let ts = sc.update(&[0.0], DT);
         assert_eq!((ts.s, ts.fs), (1e-3, 1.0));
     }
 
     #[test]
     fn rate_limits_fs_and_stops_at_tau_stop() {
         let mut sc = seed(true);
-        sc.update(&[]);
-        let ts = sc.update(&[6.0]);
+        sc.update(&[], DT);
+        let ts = sc.update(&[6.0], DT);
         // One tick may change fs by rate·Δt = 0.02.
         assert!((ts.fs - 0.98).abs() < 1e-15);
         assert!((ts.s_ddot - (-20.0)).abs() < 1e-9);
         assert!((ts.s - 0.98e-3).abs() < 1e-15);
         for _ in 0..100 {
-            sc.update(&[6.0]);
+            sc.update(&[6.0], DT);
         }
         assert!(sc.fs().abs() < 1e-12);
         let s = sc.s();
-        let ts = sc.update(&[6.0]);
+        let ts = sc.update(&[6.0], DT);
         assert!((ts.s - s).abs() < 1e-15);
     }
 
     #[test]
     fn time_stamp_never_goes_below_zero() {
         let mut sc = seed(true);
-        sc.update(&[]);
+        sc.update(&[], DT);
         for _ in 0..1000 {
-            let ts = sc.update(&[50.0]);
+            let ts = sc.update(&[50.0], DT);
             assert!(ts.s >= 0.0);
         }
         assert_eq!(sc.s(), 0.0);
@@ -255,7 +223,7 @@ mod tests {
     fn disabled_follows_time_exactly() {
         let mut sc = seed(false);
         for i in 0..5000u32 {
-            let ts = sc.update(&[1e3]);
+            let ts = sc.update(&[1e3], DT);
             assert_eq!(ts.s, i as f64 * 1e-3);
             assert_eq!(ts.fs, 1.0);
         }
@@ -264,26 +232,25 @@ mod tests {
     #[test]
     fn disabling_live_keeps_the_lag() {
         let mut sc = seed(true);
-        sc.update(&[]);
+        sc.update(&[], DT);
         for _ in 0..200 {
-            sc.update(&[6.0]);
+            sc.update(&[6.0], DT);
         }
         let s = sc.s();
         sc.set_enabled(false);
-        let ts = sc.update(&[6.0]);
+        let ts = sc.update(&[6.0], DT);
         assert!((ts.s - (s + 1e-3)).abs() < 1e-12);
         assert_eq!(ts.s_ddot, 0.0);
         sc.set_enabled(true);
-        let ts = sc.update(&[0.0]);
+        let ts = sc.update(&[0.0], DT);
         assert_eq!(ts.fs, 1.0);
     }
 
     #[test]
     fn bad_parameters_are_rejected() {
-        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 3.0, 3.0, 20.0, 1e-3, true).is_err());
-        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 3.0, 2.0, 20.0, 1e-3, true).is_err());
-        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 1.0, 2.0, 0.0, 1e-3, true).is_err());
-        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 1.0, 2.0, 1.0, -1e-3, true).is_err());
+        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 3.0, 3.0, 20.0, true).is_err());
+        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 3.0, 2.0, 20.0, true).is_err());
+        assert!(TrajectoryScaling::new(ScalingLaw::Linear, 1.0, 2.0, 0.0, true).is_err());
         let mut sc = seed(true);
         assert!(sc.set_thresholds(5.0, 1.0).is_err());
         assert_eq!(sc.thresholds(), (2.0, 6.0));

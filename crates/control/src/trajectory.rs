@@ -4,10 +4,11 @@
 //! The path is parameterised by the time stamp `s` (seconds of nominal time), not by wall
 //! time: trajectory scaling advances `s` at rate `fs` instead of 1.
 
-use crate::ControlError;
+use crate::params::{self, ParamError};
 
 /// How the desired velocity and acceleration follow from the time law `s(t)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ReferenceMode {
     /// Consistent with the time law: `q̇d = q'(s) ṡ`, `q̈d = q''(s) ṡ² + q'(s) s̈`.
     Scaled,
@@ -58,25 +59,22 @@ pub struct Blend {
 impl Quintic {
     /// A quintic from `q0` to `q1` (same length) starting at `t_start` (s) and lasting
     /// `duration` (s, > 0). All values must be finite.
-    pub fn new(q0: &[f64], q1: &[f64], t_start: f64, duration: f64) -> Result<Self, ControlError> {
+    pub fn new(q0: &[f64], q1: &[f64], t_start: f64, duration: f64) -> Result<Self, ParamError> {
         if q0.len() != q1.len() {
-            return Err(ControlError::new(format!(
-                "q0 has {} entries but q1 has {}",
-                q0.len(),
-                q1.len()
-            )));
+            return Err(ParamError::Length {
+                param: "q1",
+                len: q1.len(),
+                other: "q0",
+                other_len: q0.len(),
+            });
         }
-        if q0.iter().chain(q1).any(|v| !v.is_finite()) {
-            return Err(ControlError::new("q0 and q1 must be finite"));
+        for (param, v) in [("q0", q0), ("q1", q1)] {
+            for x in v {
+                params::finite(param, *x)?;
+            }
         }
-        if !t_start.is_finite() {
-            return Err(ControlError::new("t_start must be finite"));
-        }
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(ControlError::new(format!(
-                "duration must be a positive number of seconds, got {duration}"
-            )));
-        }
+        params::finite("t_start", t_start)?;
+        params::positive("duration", duration, "s")?;
         Ok(Self {
             q0: q0.to_vec(),
             delta: q1.iter().zip(q0).map(|(b, a)| b - a).collect(),
@@ -93,16 +91,6 @@ impl Quintic {
     /// Start configuration (rad).
     pub fn q0(&self) -> &[f64] {
         &self.q0
-    }
-
-    /// Time stamp at which the motion starts (s).
-    pub fn t_start(&self) -> f64 {
-        self.t_start
-    }
-
-    /// Duration of the motion (s).
-    pub fn duration(&self) -> f64 {
-        self.duration
     }
 
     /// `h(τ)`, `h'(s)`, `h''(s)` at time stamp `s` (§2). Outside the motion the derivatives

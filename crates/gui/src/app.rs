@@ -172,7 +172,7 @@ impl GuiApp {
                     matches!(snap.status, Status::Paused | Status::Running),
                     egui::Button::new("Step"),
                 )
-                .on_hover_text("one control period (1 ms)")
+                .on_hover_text(format!("one control period ({} ms)", snap.period * 1e3))
                 .clicked()
             {
                 st.step();
@@ -183,7 +183,7 @@ impl GuiApp {
         });
         ui.horizontal(|ui| {
             ui.label("Speed");
-            let current = snap.settings.speed;
+            let current = snap.speed;
             egui::ComboBox::from_id_salt("speed")
                 .selected_text(state::speed_label(current))
                 .show_ui(ui, |ui| {
@@ -210,7 +210,7 @@ impl GuiApp {
 
         ui.separator();
         ui.heading("Trajectory scaling");
-        let mut scaling = snap.settings.scaling;
+        let mut scaling = snap.settings.scaling_enabled;
         if ui
             .checkbox(&mut scaling, "scaling on")
             .on_hover_text("takes effect at the next control tick")
@@ -279,7 +279,7 @@ impl GuiApp {
         ui.label(
             RichText::new(format!(
                 "in the loop: ωn = {}, ζ = {}",
-                snap.settings.wn, snap.settings.zeta
+                snap.settings.natural_frequency, snap.settings.damping_ratio
             ))
             .weak(),
         );
@@ -480,7 +480,11 @@ impl GuiApp {
             snap.s,
             snap.fs,
             snap.normal_force,
-            if snap.settings.scaling { "ON" } else { "OFF" }
+            if snap.settings.scaling_enabled {
+                "ON"
+            } else {
+                "OFF"
+            }
         );
         ui.painter().text(
             rect.left_top() + egui::vec2(10.0, 8.0),
@@ -518,7 +522,7 @@ impl GuiApp {
                 ui.label(format!("frame cpu {:.1} ms (idle)", self.stats.cpu * 1e3));
             }
             ui.separator();
-            let target = match snap.settings.speed {
+            let target = match snap.speed {
                 Speed::RealTime(f) => format!("target {f}×"),
                 Speed::Max => "target max".into(),
             };

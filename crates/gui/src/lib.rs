@@ -41,17 +41,10 @@ pub struct Options {
     pub speed: Option<sim_thread::Speed>,
 }
 
-/// Builds the scenario the options describe.
-pub fn load_scenario(opts: &Options) -> anyhow::Result<sim::Scenario> {
+/// The scenario the options describe, loaded and validated as the CLI does.
+fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
     // Scenario errors name the file or the --set, the line and the field themselves.
-    let mut scenario = match &opts.scenario {
-        Some(path) => sim::Scenario::from_file(path)?,
-        None => sim::Scenario::seed(),
-    };
-    for set in &opts.sets {
-        scenario.apply_set(set)?;
-    }
-    Ok(scenario)
+    Ok(sim::Scenario::load(opts.scenario.as_deref(), &opts.sets)?)
 }
 
 /// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).
@@ -103,7 +96,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
              libgl1-mesa-dri libegl1 libxkbcommon-x11-0)"
         );
     }
-    let scenario = load_scenario(&opts)?;
+    let scenario = scenario_of(&opts)?;
     let size = opts.size.unwrap_or([1280.0, 800.0]);
     let title = match &opts.scenario {
         Some(p) => format!("safetrack · {}", p.display()),
@@ -209,11 +202,11 @@ mod tests {
             sets: vec!["scaling.enabled=false".into()],
             ..Options::default()
         };
-        assert!(!load_scenario(&opts).unwrap().scaling.enabled);
+        assert!(!scenario_of(&opts).unwrap().scaling.enabled);
         let bad = Options {
             sets: vec!["scaling.nonsense=1".into()],
             ..Options::default()
         };
-        assert!(load_scenario(&bad).is_err());
+        assert!(scenario_of(&bad).is_err());
     }
 }

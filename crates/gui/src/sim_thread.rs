@@ -12,7 +12,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use nalgebra::Vector3;
-use sim::EstimatorKind;
+use sim::{EstimatorKind, LiveSettings};
 
 use crate::scene::{RobotScene, WorldView};
 use crate::scopes::Sample;
@@ -86,20 +86,6 @@ pub fn estimator_label(kind: EstimatorKind) -> &'static str {
     }
 }
 
-/// The loop's live settings, as the loop holds them.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    pub scaling: bool,
-    pub wn: f64,
-    pub zeta: f64,
-    pub tau_low: f64,
-    pub tau_stop: f64,
-    pub estimator: EstimatorKind,
-    /// `None`: the plane follows the scenario (fixed or keyframed).
-    pub plane_offset: Option<f64>,
-    pub speed: Speed,
-}
-
 /// The latest state of the loop, for drawing.
 #[derive(Clone, Debug)]
 pub struct Snapshot {
@@ -111,6 +97,8 @@ pub struct Snapshot {
     pub fs: f64,
     pub normal_force: f64,
     pub duration: f64,
+    /// Control period Δt (s).
+    pub period: f64,
     pub ticks: u64,
     /// Simulated seconds per wall second over the last half second of running.
     pub real_time_factor: f64,
@@ -118,7 +106,8 @@ pub struct Snapshot {
     /// play to pause, finish or the end of a run-until).
     pub last_run_factor: Option<f64>,
     pub world: WorldView,
-    pub settings: Settings,
+    pub settings: LiveSettings,
+    pub speed: Speed,
     pub estimators: Vec<EstimatorKind>,
     pub joint_names: Vec<String>,
     /// What the URDF import found odd but loaded anyway.
@@ -160,8 +149,6 @@ const MAX_PENDING_SAMPLES: usize = 400_000;
 const BATCH_WALL: Duration = Duration::from_millis(8);
 /// Shortest interval between two publications while running.
 const PUBLISH_EVERY: Duration = Duration::from_millis(8);
-/// Joint speed beyond which the state counts as diverged (rad/s or m/s).
-const DIVERGED_SPEED: f64 = 1e4;
 
 impl SimHandle {
     /// Builds the loop from `scenario` and starts the thread (paused at t = 0).
@@ -223,13 +210,13 @@ struct Worker {
     sim: Option<sim::Simulation>,
     data: dynamics::Data,
     robot: Arc<RobotScene>,
-    hand_frame: Option<dynamics::FrameId>,
     joint_names: Vec<String>,
     model_warnings: Vec<String>,
     floor_z: f64,
     plane_anchor: Vector3<f64>,
     /// The last settings the loop held (to restore them into a rebuilt loop).
-    settings: Settings,
+    settings: LiveSettings,
+    speed: Speed,
     status: Status,
     generation: u64,
     stop_at: Option<f64>,
@@ -252,18 +239,18 @@ impl Worker {
         let robot = Arc::new(RobotScene::from_model(model));
         let data = dynamics::Data::new(model);
         let now = Instant::now();
-        let settings = settings_of(&simulation, Speed::RealTime(1.0));
+        let settings = simulation.live_settings();
         let mut worker = Self {
             scenario,
             sim: Some(simulation),
             data,
             robot,
-            hand_frame: None,
             joint_names: Vec::new(),
             model_warnings: Vec::new(),
             floor_z: 0.0,
             plane_anchor: Vector3::zeros(),
             settings,
+            speed: Speed::RealTime(1.0),
             status: Status::Paused,
             generation: 0,
             stop_at: None,
@@ -281,14 +268,13 @@ impl Worker {
         Ok(worker)
     }
 
-    /// After a (new) loop is built: the hand frame, the floor under the robot and the
-    /// anchor of the drawn plane, from the initial configuration.
+    /// After a (new) loop is built: the floor under the robot and the anchor of the drawn
+    /// plane (the sphere at the initial configuration).
     fn take_model_geometry(&mut self) {
         let Some(simulation) = &self.sim else {
             return;
         };
         let model = simulation.model();
-        self.hand_frame = model.frame_id(&self.scenario.contact.frame);
         self.joint_names = model.joint_names().iter().map(|n| n.to_string()).collect();
         self.data = dynamics::Data::new(model);
         dynamics::forward_kinematics(model, &mut self.data, simulation.q());
@@ -297,10 +283,7 @@ impl Worker {
             .lowest_point(&self.data.frame_pose)
             .unwrap_or(0.0)
             .min(0.0);
-        self.plane_anchor = self
-            .hand_frame
-            .map(|f| self.data.frame_pose[f].translation)
-            .unwrap_or_else(|| Vector3::new(0.0, 0.0, 0.5));
+        self.plane_anchor = simulation.record().sphere_centre;
         for w in &self.robot.warnings {
             self.notices.push(Notice::Error(w.clone()));
         }
@@ -393,7 +376,7 @@ impl Worker {
             }
             Command::Reset => self.reset(),
             Command::SetSpeed(speed) => {
-                self.settings.speed = speed;
+                self.speed = speed;
                 self.reanchor(now);
             }
             Command::RunUntil(t) => {
@@ -439,7 +422,7 @@ impl Worker {
                     sim.clear_plane_offset();
                 }
             }
-            Command::Load(path) => match sim::Scenario::from_file(&path) {
+            Command::Load(path) => match sim::Scenario::load(Some(&path), &[]) {
                 Ok(scenario) => {
                     if self.replace_scenario(scenario) {
                         self.notices
@@ -464,8 +447,7 @@ impl Worker {
             Command::Shutdown => {}
         }
         if let Some(sim) = &self.sim {
-            let speed = self.settings.speed;
-            self.settings = settings_of(sim, speed);
+            self.settings = sim.live_settings();
         }
     }
 
@@ -497,14 +479,10 @@ impl Worker {
             (Some(sim), false) => sim.reset(),
             _ => match sim::Simulation::new(&self.scenario) {
                 Ok(mut simulation) => {
-                    let s = &self.settings;
-                    simulation.set_scaling_enabled(s.scaling);
-                    // Both were accepted by the loop before, so they are valid.
-                    let _ = simulation.set_gains(s.wn, s.zeta);
-                    let _ = simulation.set_scaling_thresholds(s.tau_low, s.tau_stop);
-                    simulation.set_estimator(s.estimator);
-                    if let Some(offset) = s.plane_offset {
-                        simulation.set_plane_offset(offset);
+                    // The loop accepted these settings before, so they apply.
+                    if let Err(e) = simulation.apply_live(&self.settings) {
+                        self.notices
+                            .push(Notice::Error(format!("settings not restored: {e}")));
                     }
                     self.sim = Some(simulation);
                 }
@@ -527,13 +505,14 @@ impl Worker {
 
     fn export(&mut self, dir: PathBuf) {
         match &self.sim {
-            Some(simulation) => match simulation.write_outputs(&dir) {
+            Some(simulation) => match report::write_run(&dir, simulation) {
                 Ok(()) => self
                     .notices
                     .push(Notice::Info(format!("run written to {}", dir.display()))),
-                Err(e) => self
-                    .notices
-                    .push(Notice::Error(format!("export failed: {e}"))),
+                Err(e) => self.notices.push(Notice::Error(format!(
+                    "export failed: {:#}",
+                    anyhow::Error::from(e)
+                ))),
             },
             None => self.notices.push(Notice::Error(
                 "nothing to export: the loop stopped on an error; reset first".into(),
@@ -552,7 +531,9 @@ impl Worker {
     }
 
     fn period(&self) -> f64 {
-        self.scenario.controller.period
+        self.sim
+            .as_ref()
+            .map_or(self.scenario.controller.period, |s| s.period())
     }
 
     fn finished(&self) -> bool {
@@ -564,7 +545,7 @@ impl Worker {
         let start = Instant::now();
         let dt = self.period();
         let mut ticked = false;
-        let mut target = match self.settings.speed {
+        let mut target = match self.speed {
             Speed::Max => f64::INFINITY,
             Speed::RealTime(factor) => {
                 let mut due =
@@ -600,7 +581,7 @@ impl Worker {
         self.measure_rtf();
         if !ticked && self.status == Status::Running {
             // Ahead of the wall clock: sleep until the next tick is due.
-            if let Speed::RealTime(factor) = self.settings.speed {
+            if let Speed::RealTime(factor) = self.speed {
                 let ahead = (self.time() + dt - target) / factor.max(1e-3);
                 std::thread::sleep(Duration::from_secs_f64(ahead.clamp(1e-4, 2e-3)));
             }
@@ -635,13 +616,13 @@ impl Worker {
         }));
         match outcome {
             Ok(()) => {
-                let problem = check_state(simulation.record(), simulation.q(), simulation.qdot());
                 self.pending.push(sample_of(simulation.record()));
                 if self.pending.len() > MAX_PENDING_SAMPLES {
                     self.pending.drain(..MAX_PENDING_SAMPLES / 4);
                 }
-                if let Some(problem) = problem {
-                    self.fail(problem);
+                if let Some(diverged) = simulation.diverged() {
+                    let message = diverged.to_string();
+                    self.fail(message);
                 }
             }
             Err(payload) => {
@@ -667,7 +648,7 @@ impl Worker {
     /// The world as the view draws it, from the plant's current state.
     fn world(&mut self) -> WorldView {
         let mut world = WorldView {
-            sphere_radius: self.scenario.contact.radius,
+            sphere_radius: self.sim.as_ref().map_or(0.0, |s| s.sphere().radius),
             floor_z: self.floor_z,
             plane_anchor: self.plane_anchor,
             ..WorldView::default()
@@ -686,12 +667,8 @@ impl Worker {
         let plane = simulation.plane();
         world.plane_point = plane.point;
         world.plane_normal = plane.normal;
-        if let Some(f) = self.hand_frame {
-            let pose = &self.data.frame_pose[f];
-            world.sphere_centre =
-                pose.translation + pose.rotation * Vector3::from(self.scenario.contact.offset);
-        }
         let r = simulation.record();
+        world.sphere_centre = r.sphere_centre;
         world.in_contact = r.in_contact;
         world.contact_point = r.contact_point;
         world.force = r.force;
@@ -715,11 +692,13 @@ impl Worker {
             fs,
             normal_force,
             duration: self.scenario.simulation.duration,
+            period: self.period(),
             ticks: self.sim.as_ref().map_or(0, |s| s.ticks_done() as u64),
             real_time_factor: self.real_time_factor,
             last_run_factor: self.last_run_factor,
             world,
             settings: self.settings.clone(),
+            speed: self.speed,
             estimators: ESTIMATORS.to_vec(),
             joint_names: self.joint_names.clone(),
             model_warnings: self.model_warnings.clone(),
@@ -748,22 +727,6 @@ impl Worker {
     }
 }
 
-/// The loop's live settings, read from the loop itself.
-fn settings_of(sim: &sim::Simulation, speed: Speed) -> Settings {
-    let (wn, zeta) = sim.gains();
-    let (tau_low, tau_stop) = sim.scaling_thresholds();
-    Settings {
-        scaling: sim.scaling_enabled(),
-        wn,
-        zeta,
-        tau_low,
-        tau_stop,
-        estimator: sim.estimator(),
-        plane_offset: sim.plane_offset(),
-        speed,
-    }
-}
-
 fn sample_of(r: &sim::TickRecord) -> Sample {
     Sample {
         t: r.t,
@@ -773,23 +736,4 @@ fn sample_of(r: &sim::TickRecord) -> Sample {
         tau_ext: r.tau_ext.clone(),
         normal_force: r.normal_force,
     }
-}
-
-/// Why the loop must stop after a tick, if it must: a non-finite value in the tick's
-/// record or in the plant's new state, or a joint speed beyond any physical one.
-pub fn check_state(r: &sim::TickRecord, q: &[f64], qdot: &[f64]) -> Option<String> {
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if !finite(q) || !finite(qdot) || !finite(&r.u) || !r.normal_force.is_finite() {
-        return Some(format!(
-            "the state became NaN or infinite after t = {:.3} s",
-            r.t
-        ));
-    }
-    if let Some(v) = qdot.iter().find(|v| v.abs() > DIVERGED_SPEED) {
-        return Some(format!(
-            "the state diverged after t = {:.3} s (a joint speed of {v:.3e})",
-            r.t
-        ));
-    }
-    None
 }

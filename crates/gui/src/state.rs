@@ -50,13 +50,8 @@ pub struct Fields {
     pub thresholds_error: Option<String>,
 }
 
-/// Reads a typed number: finite, and `check` holds.
-pub fn parse_value(
-    name: &str,
-    text: &str,
-    check: fn(f64) -> bool,
-    rule: &str,
-) -> Result<f64, String> {
+/// Reads a typed number (finite).
+pub fn parse_value(name: &str, text: &str) -> Result<f64, String> {
     let trimmed = text.trim();
     let value: f64 = trimmed
         .parse()
@@ -64,33 +59,21 @@ pub fn parse_value(
     if !value.is_finite() {
         return Err(format!("{name}: {trimmed} is not a finite number"));
     }
-    if !check(value) {
-        return Err(format!("{name} must be {rule} (got {value})"));
-    }
     Ok(value)
 }
 
-/// Checks ωn and ζ.
+/// ωn and ζ, checked by the rules the loop applies (`sim::params`).
 pub fn parse_gains(wn: &str, zeta: &str) -> Result<(f64, f64), String> {
-    let wn = parse_value(
-        "ωn",
-        wn,
-        |v| v > 0.0 && v <= 1e4,
-        "positive (rad/s, at most 1e4)",
-    )?;
-    let zeta = parse_value("ζ", zeta, |v| v > 0.0 && v <= 1e3, "positive (at most 1e3)")?;
+    let (wn, zeta) = (parse_value("ωn", wn)?, parse_value("ζ", zeta)?);
+    sim::params::check_gains(wn, zeta).map_err(|e| e.to_string())?;
     Ok((wn, zeta))
 }
 
-/// Checks tau_low and tau_stop (0 <= tau_low < tau_stop).
+/// tau_low and tau_stop, checked by the rules the loop applies (`sim::params`).
 pub fn parse_thresholds(tau_low: &str, tau_stop: &str) -> Result<(f64, f64), String> {
-    let low = parse_value("tau_low", tau_low, |v| v >= 0.0, "zero or positive (N·m)")?;
-    let stop = parse_value("tau_stop", tau_stop, |v| v > 0.0, "positive (N·m)")?;
-    if stop <= low {
-        return Err(format!(
-            "tau_stop ({stop}) must be greater than tau_low ({low})"
-        ));
-    }
+    let low = parse_value("tau_low", tau_low)?;
+    let stop = parse_value("tau_stop", tau_stop)?;
+    sim::params::check_thresholds(low, stop).map_err(|e| e.to_string())?;
     Ok((low, stop))
 }
 
@@ -197,8 +180,8 @@ impl AppState {
     /// Sets the text fields and the slider from the loop's settings.
     pub fn refresh_fields(&mut self) {
         let s = &self.snapshot.settings;
-        self.fields.wn = format!("{}", s.wn);
-        self.fields.zeta = format!("{}", s.zeta);
+        self.fields.wn = format!("{}", s.natural_frequency);
+        self.fields.zeta = format!("{}", s.damping_ratio);
         self.fields.tau_low = format!("{}", s.tau_low);
         self.fields.tau_stop = format!("{}", s.tau_stop);
         self.fields.gains_error = None;

@@ -77,9 +77,11 @@ fn scopes_hold_the_ticks_run() {
 fn the_switch_changes_the_loops_scaling() {
     // Reference: scaling off for the whole run.
     let mut off = seed_state();
-    assert!(off.snapshot.settings.scaling, "the seed scales");
+    assert!(off.snapshot.settings.scaling_enabled, "the seed scales");
     off.set_scaling(false);
-    wait_for(&mut off, "scaling off", |s| !s.snapshot.settings.scaling);
+    wait_for(&mut off, "scaling off", |s| {
+        !s.snapshot.settings.scaling_enabled
+    });
     run_to(&mut off, 3.0);
     assert!(off.scopes.fs.iter().all(|&f| f == 1.0), "off: fs stays 1");
     assert!(off
@@ -100,7 +102,9 @@ fn the_switch_changes_the_loops_scaling() {
         "the hand touches the wall by 1.6 s"
     );
     flipped.set_scaling(true);
-    wait_for(&mut flipped, "scaling on", |s| s.snapshot.settings.scaling);
+    wait_for(&mut flipped, "scaling on", |s| {
+        s.snapshot.settings.scaling_enabled
+    });
     run_to(&mut flipped, 3.0);
     let last = flipped.scopes.len() - 1;
     let min_fs = flipped
@@ -172,8 +176,8 @@ fn invalid_values_are_refused_and_valid_ones_applied() {
     state.fields.tau_stop = "5".into();
     state.submit_thresholds().unwrap();
     wait_for(&mut state, "the new gains", |s| {
-        s.snapshot.settings.wn == 12.0
-            && s.snapshot.settings.zeta == 0.8
+        s.snapshot.settings.natural_frequency == 12.0
+            && s.snapshot.settings.damping_ratio == 0.8
             && s.snapshot.settings.tau_low == 1.0
             && s.snapshot.settings.tau_stop == 5.0
     });
@@ -225,7 +229,7 @@ fn a_diverging_loop_stops_with_a_message_and_resets() {
         s.snapshot.status == Status::Paused
     });
     assert_eq!(state.snapshot.t, 0.0);
-    assert_eq!(state.snapshot.settings.wn, 1e4);
+    assert_eq!(state.snapshot.settings.natural_frequency, 1e4);
 }
 
 #[test]

@@ -126,6 +126,29 @@ fn bad_set_and_missing_file_fail_cleanly_and_keep_existing_outputs() {
 }
 
 #[test]
+fn a_diverging_run_stops_with_one_line_and_a_non_zero_exit() {
+    let tmp = tempfile::tempdir().unwrap();
+    // ωn = 1e4 rad/s cannot be held by a 1 ms zero-order hold: the state blows up within
+    // a few ticks.
+    let out = safetrack(
+        tmp.path(),
+        &[
+            "run",
+            "--set",
+            "controller.natural_frequency=1e4",
+            "--out",
+            "res",
+            "--quiet",
+        ],
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("diverged at t = "), "{err}");
+    assert!(!tmp.path().join("res").exists());
+}
+
+#[test]
 fn run_writes_log_summary_and_plots() {
     let tmp = tempfile::tempdir().unwrap();
     let seed = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/seed.toml");

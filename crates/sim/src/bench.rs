@@ -6,11 +6,11 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use crate::runner::{SimError, Simulation};
 use crate::scenario::Scenario;
+use crate::simulation::{SimError, Simulation};
 
 /// Nanoseconds per call: the best of `passes` passes of `calls` calls each.
-fn best_of(passes: usize, calls: usize, mut f: impl FnMut()) -> f64 {
+pub fn best_of(passes: usize, calls: usize, mut f: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..passes {
         let start = Instant::now();
@@ -63,5 +63,5 @@ pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
 pub fn seed_run_s() -> Result<f64, SimError> {
     let mut sim = Simulation::new(&Scenario::seed())?;
     sim.set_logging(false);
-    Ok(sim.run_to_end(|_, _| {}).wall_time_s)
+    Ok(sim.run_to_end(|_, _| {})?.wall_time_s)
 }

@@ -5,6 +5,8 @@
 use dynamics::{Data, FrameId, Model};
 use nalgebra::Vector3;
 
+use crate::scenario;
+
 /// A plane through `point` with unit `normal` pointing towards the robot (world frame, m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
@@ -12,11 +14,32 @@ pub struct Plane {
     pub normal: Vector3<f64>,
 }
 
+/// The contact sphere: fixed to a frame of the robot (the hand), the one place its
+/// geometry is kept. The plant collides it; the estimator points its force estimate at it;
+/// the record reports its centre, which is what the GUI draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    pub frame: FrameId,
+    /// Centre in the frame (m).
+    pub offset: Vector3<f64>,
+    /// Radius r (m).
+    pub radius: f64,
+}
+
+impl Sphere {
+    /// The sphere `[contact]` describes, on the frame the model resolved its name to.
+    pub fn new(frame: FrameId, spec: &scenario::Contact) -> Self {
+        Self {
+            frame,
+            offset: Vector3::from(spec.offset),
+            radius: spec.radius,
+        }
+    }
+}
+
 /// Parameters of the contact law (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactParams {
-    /// Sphere radius r (m).
-    pub radius: f64,
+pub struct ContactLaw {
     /// Spring constant k (N/m).
     pub stiffness: f64,
     /// Damping c_d (N·s/m).
@@ -60,7 +83,19 @@ impl ContactState {
     };
 }
 
-impl ContactParams {
+impl From<&scenario::Contact> for ContactLaw {
+    fn from(c: &scenario::Contact) -> Self {
+        Self {
+            stiffness: c.stiffness,
+            damping: c.damping,
+            ramp: c.ramp,
+            friction: c.friction,
+            slip_velocity: c.slip_velocity,
+        }
+    }
+}
+
+impl ContactLaw {
     /// The contact force law for penetration `delta` (m) and contact-point velocity `vc`
     /// (m/s): returns (fn, F).
     pub fn force(&self, delta: f64, n: &Vector3<f64>, vc: &Vector3<f64>) -> (f64, Vector3<f64>) {
@@ -76,31 +111,21 @@ impl ContactParams {
     }
 }
 
-/// The sphere fixed to a frame of the robot.
+/// The sphere against a plane, with the law of the force between them.
 #[derive(Clone, Debug)]
 pub struct SpherePlaneContact {
-    pub params: ContactParams,
-    frame: FrameId,
-    /// Sphere centre in the frame (m).
-    offset: Vector3<f64>,
+    pub sphere: Sphere,
+    pub law: ContactLaw,
 }
 
 impl SpherePlaneContact {
-    /// A sphere centred at `offset` (m, in frame `frame`).
-    pub fn new(frame: FrameId, offset: Vector3<f64>, params: ContactParams) -> Self {
-        Self {
-            params,
-            frame,
-            offset,
-        }
+    pub fn new(sphere: Sphere, law: ContactLaw) -> Self {
+        Self { sphere, law }
     }
 
-    pub fn frame(&self) -> FrameId {
-        self.frame
-    }
-
-    /// Evaluates the contact at state (`q` rad, `v` rad/s) against `plane`; when in contact,
-    /// also adds the generalized force `J(pc)ᵀ F` (N·m) into `tau_ext`. Allocation-free.
+    /// Evaluates the contact at state (`q` rad, `v` rad/s) against `plane`; when in contact
+    /// and `tau_ext` is given, also adds the generalized force `J(pc)ᵀ F` (N·m) into it.
+    /// Allocation-free.
     pub fn evaluate(
         &self,
         model: &Model,
@@ -108,15 +133,16 @@ impl SpherePlaneContact {
         q: &[f64],
         v: &[f64],
         plane: &Plane,
-        tau_ext: &mut [f64],
+        tau_ext: Option<&mut [f64]>,
     ) -> ContactState {
-        let pose = dynamics::frame_pose_at(model, data, q, self.frame);
+        let frame = self.sphere.frame;
+        let pose = dynamics::frame_pose_at(model, data, q, frame);
         let n = plane.normal;
-        let r = self.params.radius;
-        let centre = pose.transform_point(&self.offset);
+        let r = self.sphere.radius;
+        let centre = pose.transform_point(&self.sphere.offset);
         let point = centre - n * r;
         let penetration = r - n.dot(&(centre - plane.point));
-        if penetration <= 0.0 || model.frame_body(self.frame).is_none() {
+        if penetration <= 0.0 || model.frame_body(frame).is_none() {
             return ContactState {
                 in_contact: penetration > 0.0,
                 penetration,
@@ -129,18 +155,20 @@ impl SpherePlaneContact {
         // the path to the root (S_j the world-frame joint twist `frame_pose_at` just left in
         // `data.joint_motion`), zero elsewhere. Walking that path once gives both the
         // point velocity and Jᵀ F without forming J or repeating the kinematics.
-        let body = model.frame_body(self.frame).expect("checked above");
+        let body = model.frame_body(frame).expect("checked above");
         let mut vc = Vector3::zeros();
         let mut j = Some(body);
         while let Some(b) = j {
             vc += data.joint_motion[b].point_velocity(&point) * v[b];
             j = model.parent(b);
         }
-        let (normal_force, force) = self.params.force(penetration, &n, &vc);
-        let mut j = Some(body);
-        while let Some(b) = j {
-            tau_ext[b] += data.joint_motion[b].point_velocity(&point).dot(&force);
-            j = model.parent(b);
+        let (normal_force, force) = self.law.force(penetration, &n, &vc);
+        if let Some(tau_ext) = tau_ext {
+            let mut j = Some(body);
+            while let Some(b) = j {
+                tau_ext[b] += data.joint_motion[b].point_velocity(&point).dot(&force);
+                j = model.parent(b);
+            }
         }
         ContactState {
             in_contact: true,
@@ -158,9 +186,8 @@ impl SpherePlaneContact {
 mod tests {
     use super::*;
 
-    fn params() -> ContactParams {
-        ContactParams {
-            radius: 0.03,
+    fn params() -> ContactLaw {
+        ContactLaw {
             stiffness: 1e5,
             damping: 1e3,
             ramp: 1e-3,
@@ -200,12 +227,16 @@ mod tests {
 
     #[test]
     fn generalized_force_matches_jacobian_transpose() {
-        let mut model = dynamics::Model::load("builtin:sawyer").unwrap();
-        model.remove_body("head").unwrap();
+        let model = crate::test_support::sawyer();
         let mut data = Data::new(&model);
         let hand = model.frame_id("right_hand").unwrap();
-        let c = SpherePlaneContact::new(hand, Vector3::zeros(), params());
-        let q = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
+        let sphere = Sphere {
+            frame: hand,
+            offset: Vector3::zeros(),
+            radius: 0.03,
+        };
+        let c = SpherePlaneContact::new(sphere, params());
+        let q = crate::test_support::SEED_Q0;
         let v = [0.1, 0.2, -0.1, 0.3, 0.0, 0.1, 0.2];
         let hand_pos = dynamics::frame_pose_at(&model, &mut data, &q, hand).translation;
         let n = Vector3::new(-1.0, 0.0, 0.0);
@@ -214,7 +245,7 @@ mod tests {
             normal: n,
         };
         let mut tau = [0.0; 7];
-        let s = c.evaluate(&model, &mut data, &q, &v, &plane, &mut tau);
+        let s = c.evaluate(&model, &mut data, &q, &v, &plane, Some(&mut tau));
         assert!(s.in_contact);
         assert!((s.penetration - 1e-3).abs() < 1e-12);
         // Compare with the Jacobian at pc and a finite-difference point velocity.

@@ -1,8 +1,9 @@
 //! Fixed-step integrators for the joint state (q, v) of a fixed-base arm (every joint
 //! coordinate is a plain real, so q ∈ Rⁿ and no manifold update is needed).
 
-/// Which scheme [`Stepper::step`] uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which scheme [`Stepper::step`] uses (`simulation.integrator` in a scenario).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Integrator {
     /// Classic fourth-order Runge-Kutta: four acceleration evaluations per step.
     Rk4,
@@ -32,10 +33,6 @@ impl Stepper {
             ak: [z(), z(), z(), z()],
             vk: [z(), z(), z(), z()],
         }
-    }
-
-    pub fn kind(&self) -> Integrator {
-        self.kind
     }
 
     /// Weight of each acceleration evaluation, in call order, in the step's average

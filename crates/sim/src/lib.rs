@@ -1,5 +1,6 @@
 //! Simulation side of the safe trajectory tracking loop: scenarios, the plant with
-//! sphere-plane contact, the moving obstacle, and the loop that wires one control tick.
+//! sphere-plane contact, the moving obstacle, sensing, estimators, and the loop that wires
+//! one control tick. Writing the results (CSV, plots, tables) is the `report` crate's.
 //!
 //! # Driving the loop
 //!
@@ -10,26 +11,28 @@
 //!     let r = sim.tick();
 //!     println!("{:.3} s  s = {:.3}  fn = {:.1} N", r.t, r.s, r.normal_force);
 //! }
-//! sim.write_outputs(std::path::Path::new("out"))?; // log.csv, summary.json, plots
+//! if let Some(d) = sim.diverged() {
+//!     eprintln!("{d}");
+//! }
 //! # Ok::<(), sim::SimError>(())
 //! ```
 //!
-//! - Scenarios: [`Scenario::seed`], [`Scenario::from_file`], [`Scenario::from_toml_str`],
-//!   [`Scenario::apply_set`] (`"scaling.enabled=false"`, values in TOML syntax),
-//!   [`Scenario::validate`]. Errors are [`ScenarioError`]s, one line each.
+//! - Scenarios: [`Scenario::load`] (file or seed, `--set`s, validated), [`Scenario::seed`],
+//!   [`Scenario::from_file`], [`Scenario::from_toml_str`], [`Scenario::apply_set`]
+//!   (`"scaling.enabled=false"`, values in TOML syntax), [`Scenario::validate`]. Errors are
+//!   [`ScenarioError`]s, one line each.
 //! - [`Simulation::new`] validates, loads the robot and preallocates everything;
 //!   [`Simulation::tick`] runs one control period (allocation-free) and returns its
-//!   [`TickRecord`]; [`Simulation::run_to_end`] runs the rest and returns the [`Summary`];
-//!   [`Simulation::reset`] goes back to t = 0 keeping the live settings.
-//! - Live settings, effective at the next tick: [`Simulation::set_scaling_enabled`],
-//!   [`Simulation::set_gains`], [`Simulation::set_scaling_thresholds`],
-//!   [`Simulation::set_estimator`], [`Simulation::set_plane_offset`] /
-//!   [`Simulation::clear_plane_offset`]; [`Simulation::plane`] is the plane now.
-//! - State: [`Simulation::time`], [`Simulation::finished`], [`Simulation::model`] (the
-//!   plant's robot), [`Simulation::q`], [`Simulation::qdot`], [`Simulation::record`],
+//!   [`TickRecord`]; [`Simulation::run_to_end`] runs the rest and returns the [`Summary`]
+//!   or the [`Diverged`] that stopped it; [`Simulation::reset`] goes back to t = 0 keeping
+//!   the live settings.
+//! - Live settings, effective at the next tick: [`Simulation::live_settings`] /
+//!   [`Simulation::apply_live`] ([`LiveSettings`]), or one at a time
+//!   ([`Simulation::set_scaling_enabled`], [`Simulation::set_gains`], …);
+//!   [`Simulation::plane`] is the plane now.
+//! - State: [`Simulation::time`], [`Simulation::state`], [`Simulation::finished`],
+//!   [`Simulation::model`] (the plant's robot), [`Simulation::q`], [`Simulation::record`],
 //!   [`Simulation::log`], [`Simulation::summary`].
-//! - Outputs: [`Simulation::write_outputs`], [`report::write_comparison`], both written
-//!   through a staging folder so nothing half-written is ever left behind.
 //! - Timings for `safetrack bench`: [`bench::plant_step_ns`], [`bench::control_tick_ns`].
 //!
 //! Units are SI; vectors are world frame; joint vectors follow the model's joint order.
@@ -40,19 +43,42 @@
 
 pub mod bench;
 pub mod contact;
+pub mod estimator;
 pub mod integrator;
+pub mod live;
 pub mod log;
 pub mod noise;
 pub mod obstacle;
 pub mod plant;
-pub mod report;
-pub mod runner;
+pub mod record;
 pub mod scenario;
+pub mod sensing;
+pub mod simulation;
+pub mod stats;
 
-pub use contact::{ContactParams, ContactState, Plane, SpherePlaneContact};
+pub use contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
+/// The rules of the control parameters, shared by every caller that checks one.
+pub use control::params;
+pub use estimator::EstimatorKind;
 pub use integrator::{Integrator, Stepper};
+pub use live::LiveSettings;
 pub use log::Log;
 pub use obstacle::Obstacle;
 pub use plant::{JointFriction, Plant};
-pub use runner::{load_model, SimError, Simulation, Summary, TickRecord};
-pub use scenario::{EstimatorKind, Scenario, ScenarioError};
+pub use record::TickRecord;
+pub use scenario::{Scenario, ScenarioError};
+pub use simulation::{load_model, Diverged, RunState, SimError, Simulation};
+pub use stats::Summary;
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    /// The seed's arm: the built-in Sawyer without its head.
+    pub fn sawyer() -> dynamics::Model {
+        let mut m = dynamics::Model::load("builtin:sawyer").unwrap();
+        m.remove_body("head").unwrap();
+        m
+    }
+
+    /// The seed's start configuration (rad).
+    pub const SEED_Q0: [f64; 7] = crate::scenario::SEED_Q0;
+}

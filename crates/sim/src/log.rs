@@ -1,7 +1,7 @@
 //! The run's time series: one row per logged control tick, columns fixed at construction,
 //! stored row-major in one preallocated buffer so recording a row allocates nothing.
 
-use crate::runner::TickRecord;
+use crate::record::TickRecord;
 
 #[derive(Clone, Debug)]
 pub struct Log {
@@ -38,7 +38,7 @@ pub const SCALAR_COLUMNS: [&str; 24] = [
     "tau_true_norm",
 ];
 
-/// Per-joint column groups, each followed by `_JOINTNAME`: measured position `q` (rad),
+/// Per-joint column groups, each followed by `_JOINTNAME`: true position `q` (rad),
 /// desired position `qd` (rad), torque `u` (N·m), the estimate `tau_ext` the scaling used
 /// (N·m), the seed's estimate `tau_seed = u_{i-1} - τ̂_{i-1}` (N·m, equal to `tau_ext` with
 /// `estimator = "seed"`), and the true external torque `tau_true = J(pc)ᵀ F` (N·m) averaged
@@ -82,11 +82,6 @@ impl Log {
         self.data.len() / self.width()
     }
 
-    /// Rows that fit without reallocating.
-    pub fn capacity_rows(&self) -> usize {
-        self.data.capacity() / self.width()
-    }
-
     pub fn is_empty(&self) -> bool {
         self.data.is_empty()
     }
@@ -119,7 +114,7 @@ impl Log {
         }
     }
 
-    /// Appends one row; allocation-free while within [`Log::capacity_rows`].
+    /// Appends one row; allocation-free while within the rows given to [`Log::new`].
     pub fn record(&mut self, r: &TickRecord) {
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();

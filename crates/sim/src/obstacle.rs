@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::contact::Plane;
+use crate::scenario::ObstacleSpec;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Obstacle {
@@ -30,6 +31,18 @@ impl Obstacle {
             keyframes,
             offset: None,
         }
+    }
+
+    /// The plane `[obstacle]` describes.
+    pub fn from_spec(spec: &ObstacleSpec) -> Self {
+        Self::new(
+            Vector3::from(spec.point),
+            Vector3::from(spec.normal),
+            spec.keyframes
+                .iter()
+                .map(|k| (k.t, Vector3::from(k.point)))
+                .collect(),
+        )
     }
 
     pub fn normal(&self) -> Vector3<f64> {

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use crate::contact::{ContactState, Plane, SpherePlaneContact};
 use crate::integrator::{Integrator, Stepper};
 use crate::obstacle::Obstacle;
+use crate::scenario;
 
 /// Joint friction: viscous `b v` plus regularised Coulomb `fc tanh(v / v_c)` (N·m).
 #[derive(Clone, Debug, PartialEq)]
@@ -21,11 +22,19 @@ pub struct JointFriction {
 }
 
 impl JointFriction {
-    pub fn none(dof: usize) -> Self {
+    /// The friction `[plant]` describes for `dof` joints (empty vectors = none).
+    pub fn new(spec: &scenario::PlantSpec, dof: usize) -> Self {
+        let or_zeros = |v: &Vec<f64>| {
+            if v.is_empty() {
+                vec![0.0; dof]
+            } else {
+                v.clone()
+            }
+        };
         Self {
-            viscous: vec![0.0; dof],
-            coulomb: vec![0.0; dof],
-            coulomb_velocity: 1e-2,
+            viscous: or_zeros(&spec.viscous_friction),
+            coulomb: or_zeros(&spec.coulomb_friction),
+            coulomb_velocity: spec.coulomb_velocity,
         }
     }
 
@@ -51,15 +60,12 @@ pub struct Plant {
     substeps: u32,
     /// Scratch: total joint torque of one stage (N·m).
     tau: Vec<f64>,
-    /// J(pc)ᵀ F at the last sensed state (N·m), the true external joint torque.
-    tau_contact: Vec<f64>,
     /// J(pc)ᵀ F averaged over the last [`Plant::advance`] (stage-weighted) (N·m).
     tau_contact_mean: Vec<f64>,
     /// Contact force averaged the same way (N, world).
     force_mean: Vector3<f64>,
     /// Scratch: J(pc)ᵀ F of one stage (N·m).
     tau_stage: Vec<f64>,
-    sensed: ContactState,
 }
 
 impl Plant {
@@ -86,11 +92,9 @@ impl Plant {
             stepper: Stepper::new(integrator, n),
             substeps: substeps.max(1),
             tau: vec![0.0; n],
-            tau_contact: vec![0.0; n],
             tau_contact_mean: vec![0.0; n],
             tau_stage: vec![0.0; n],
             force_mean: Vector3::zeros(),
-            sensed: ContactState::NONE,
             model,
         }
     }
@@ -100,8 +104,6 @@ impl Plant {
         self.q.copy_from_slice(&self.q_init);
         self.v.fill(0.0);
         self.t = 0.0;
-        self.sensed = ContactState::NONE;
-        self.tau_contact.fill(0.0);
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
     }
@@ -121,14 +123,9 @@ impl Plant {
     pub fn time(&self) -> f64 {
         self.t
     }
+    /// The contact sphere and its law.
     pub fn contact(&self) -> &SpherePlaneContact {
         &self.contact
-    }
-    pub fn integrator(&self) -> Integrator {
-        self.stepper.kind()
-    }
-    pub fn substeps(&self) -> u32 {
-        self.substeps
     }
 
     /// Sets the state directly (tests, benchmarks).
@@ -138,29 +135,11 @@ impl Plant {
         self.t = t;
     }
 
-    /// Evaluates the contact at the current state against `plane` (the sensors' view of
-    /// the world for the log); also computes the true external joint torque `J(pc)ᵀ F`.
-    pub fn sense(&mut self, plane: &Plane) -> &ContactState {
-        self.tau_contact.fill(0.0);
-        self.sensed = self.contact.evaluate(
-            &self.model,
-            &mut self.data,
-            &self.q,
-            &self.v,
-            plane,
-            &mut self.tau_contact,
-        );
-        &self.sensed
-    }
-
-    /// The contact at the last [`Plant::sense`].
-    pub fn sensed_contact(&self) -> &ContactState {
-        &self.sensed
-    }
-
-    /// `J(pc)ᵀ F` at the last [`Plant::sense`] (N·m).
-    pub fn true_external_torque(&self) -> &[f64] {
-        &self.tau_contact
+    /// The contact at the current state against `plane`: what a force sensor on the
+    /// hand would read (for the record; the controller never sees it).
+    pub fn sense(&mut self, plane: &Plane) -> ContactState {
+        self.contact
+            .evaluate(&self.model, &mut self.data, &self.q, &self.v, plane, None)
     }
 
     /// `J(pc)ᵀ F` averaged over the last [`Plant::advance`] (N·m): the external torque that
@@ -232,7 +211,7 @@ impl Plant {
                 }
             }
             tau_stage.fill(0.0);
-            let cs = contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), tau_stage);
+            let cs = contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), Some(tau_stage));
             let w = weights[stage % weights.len()];
             *force_mean += cs.force * w;
             stage += 1;

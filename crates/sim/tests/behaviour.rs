@@ -9,7 +9,7 @@ fn run(sets: &[&str]) -> (Simulation, Summary) {
         sc.apply_set(s).unwrap();
     }
     let mut sim = Simulation::new(&sc).unwrap();
-    let summary = sim.run_to_end(|_, _| {});
+    let summary = sim.run_to_end(|_, _| {}).unwrap();
     (sim, summary)
 }
 
@@ -142,7 +142,7 @@ fn rms_error(sim: &Simulation, a: &str, b: &str, t0: f64, t1: f64) -> (f64, f64)
 fn momentum_observer_tracks_the_true_external_torque_the_seed_estimate_does_not() {
     // Scaling off: the arm presses steadily, the best case for any estimator.
     let (sim, _) = run(&["scaling.enabled=false", "scaling.estimator=momentum"]);
-    assert_eq!(sim.estimator(), EstimatorKind::Momentum);
+    assert_eq!(sim.live_settings().estimator, EstimatorKind::Momentum);
     let (obs_err, scale) = rms_error(&sim, "tau_ext", "tau_true", 2.5, 5.0);
     let (seed_err, _) = rms_error(&sim, "tau_seed", "tau_true", 2.5, 5.0);
     assert!(scale > 5.0, "true external torque is {scale} N·m RMS");
@@ -181,28 +181,14 @@ fn plant_conserves_energy_without_contact_or_torque() {
     sc.apply_set("obstacle.point=[5.0, 0, 0]").unwrap();
     let model = sim::load_model(&sc).unwrap();
     let hand = model.frame_id("right_hand").unwrap();
-    let contact = sim::SpherePlaneContact::new(
-        hand,
-        nalgebra::Vector3::zeros(),
-        sim::ContactParams {
-            radius: 0.03,
-            stiffness: 1e5,
-            damping: 1e3,
-            ramp: 1e-3,
-            friction: 0.5,
-            slip_velocity: 1e-3,
-        },
-    );
-    let obstacle = sim::Obstacle::new(
-        nalgebra::Vector3::new(5.0, 0.0, 0.0),
-        nalgebra::Vector3::new(-1.0, 0.0, 0.0),
-        vec![],
-    );
+    let sphere = sim::Sphere::new(hand, &sc.contact);
+    let contact = sim::SpherePlaneContact::new(sphere, sim::ContactLaw::from(&sc.contact));
+    let obstacle = sim::Obstacle::from_spec(&sc.obstacle);
     let mut plant = sim::Plant::new(
         model,
         &sc.trajectory.q0,
         contact,
-        sim::JointFriction::none(7),
+        sim::JointFriction::new(&sc.plant, 7),
         sim::Integrator::Rk4,
         10,
     );
@@ -238,11 +224,11 @@ fn reset_replays_the_same_run_and_live_setters_take_effect() {
     let mut sc = Scenario::seed();
     sc.apply_set("simulation.duration=2.0").unwrap();
     let mut sim = Simulation::new(&sc).unwrap();
-    let first = sim.run_to_end(|_, _| {});
+    let first = sim.run_to_end(|_, _| {}).unwrap();
     sim.reset();
     assert_eq!(sim.ticks_done(), 0);
     assert!(sim.log().is_empty());
-    let again = sim.run_to_end(|_, _| {});
+    let again = sim.run_to_end(|_, _| {}).unwrap();
     assert_eq!(first.final_time_stamp, again.final_time_stamp);
     assert_eq!(first.peak_contact_force, again.peak_contact_force);
 
@@ -254,9 +240,54 @@ fn reset_replays_the_same_run_and_live_setters_take_effect() {
     assert!(sim.set_gains(-1.0, 1.0).is_err());
     assert!(sim.set_scaling_thresholds(3.0, 1.0).is_err());
     sim.set_gains(12.0, 1.0).unwrap();
-    let s = sim.run_to_end(|_, _| {});
+    let s = sim.run_to_end(|_, _| {}).unwrap();
     assert_eq!(s.first_contact_time, None);
     assert!((sim.record().s - 1.999).abs() < 1e-9);
+}
+
+#[test]
+fn live_settings_apply_whole_or_not_at_all_and_survive_a_rebuild() {
+    let mut sim = Simulation::new(&Scenario::seed()).unwrap();
+    let before = sim.live_settings();
+    assert!(before.scaling_enabled);
+    assert_eq!(before.plane_offset, None);
+    let mut wanted = before.clone();
+    wanted.scaling_enabled = false;
+    wanted.natural_frequency = 12.0;
+    wanted.tau_low = 1.0;
+    wanted.tau_stop = 3.0;
+    wanted.estimator = EstimatorKind::Momentum;
+    wanted.plane_offset = Some(-0.1);
+    // One bad value refuses the whole set: nothing changes.
+    let mut bad = wanted.clone();
+    bad.tau_stop = 0.5;
+    assert!(sim.apply_live(&bad).is_err());
+    assert_eq!(sim.live_settings(), before);
+    sim.apply_live(&wanted).unwrap();
+    assert_eq!(sim.live_settings(), wanted);
+    // A loop rebuilt from the scenario (the GUI after a failure) takes them back.
+    let mut rebuilt = Simulation::new(&Scenario::seed()).unwrap();
+    rebuilt.apply_live(&sim.live_settings()).unwrap();
+    assert_eq!(rebuilt.live_settings(), wanted);
+    assert!((rebuilt.plane().point.x - 0.85).abs() < 1e-12);
+}
+
+#[test]
+fn a_diverging_run_stops_at_the_bad_tick_and_says_why() {
+    let mut sc = Scenario::seed();
+    sc.apply_set("controller.natural_frequency=1e4").unwrap();
+    let mut sim = Simulation::new(&sc).unwrap();
+    let d = sim.run_to_end(|_, _| {}).unwrap_err();
+    assert!(sim.finished());
+    assert!(sim.ticks_done() < sim.total_ticks());
+    assert!(
+        (d.t - (sim.ticks_done() - 1) as f64 * 1e-3).abs() < 1e-12,
+        "{d:?}"
+    );
+    assert!(d.to_string().contains("diverged"), "{d}");
+    let ticks = sim.ticks_done();
+    sim.tick();
+    assert_eq!(sim.ticks_done(), ticks, "a diverged run does not tick on");
 }
 
 #[test]
@@ -282,7 +313,7 @@ fn moving_wall_scenario_lets_the_arm_finish_after_the_wall_leaves() {
     );
     let sc = Scenario::from_file(path).unwrap();
     let mut sim = Simulation::new(&sc).unwrap();
-    let s = sim.run_to_end(|_, _| {});
+    let s = sim.run_to_end(|_, _| {}).unwrap();
     assert!(s.first_contact_time.is_some());
     assert_eq!(s.final_contact_force, 0.0);
     assert!(s.final_joint_error < 1e-3, "{}", s.final_joint_error);
@@ -348,7 +379,7 @@ duration = 1.5
     std::fs::write(&path, scenario).unwrap();
     let sc = Scenario::from_file(&path).unwrap();
     let mut sim = Simulation::new(&sc).unwrap();
-    let s = sim.run_to_end(|_, _| {});
+    let s = sim.run_to_end(|_, _| {}).unwrap();
     assert_eq!(sim.model().dof(), 2);
     assert_eq!(s.joint_names, vec!["shoulder", "elbow"]);
     assert!(s.final_joint_error < 1e-4, "{}", s.final_joint_error);

@@ -77,7 +77,7 @@ fn ticks_allocate_nothing_with_logging_off_and_live_changes() {
     let mut sc = Scenario::seed();
     sc.simulation.duration = 2.0;
     sc.simulation.substeps = 4;
-    sc.simulation.integrator = sim::scenario::IntegratorKind::SemiImplicitEuler;
+    sc.simulation.integrator = sim::Integrator::SemiImplicitEuler;
     sc.sensors.position_noise = 1e-5;
     sc.plant.viscous_friction = vec![0.1; 7];
     let mut sim = Simulation::new(&sc).unwrap();

@@ -2,7 +2,6 @@
 //! 1000 random states (as MuJoCo's `testspeed` reports), printed as one JSON object.
 
 use std::hint::black_box;
-use std::time::Instant;
 
 use anyhow::Result;
 use dynamics::{Data, Model};
@@ -33,18 +32,15 @@ struct States {
     a: Vec<Vec<f64>>,
 }
 
-/// Best-of-`passes` time per call of `f` over all states, in ns.
+/// Best-of-`passes` time per call of `f`, each pass once over all states, in ns.
 fn time_per_call(states: &States, passes: usize, mut f: impl FnMut(&[f64], &[f64], &[f64])) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..passes {
-        let start = Instant::now();
-        for k in 0..states.q.len() {
-            f(&states.q[k], &states.v[k], &states.a[k]);
-        }
-        let ns = start.elapsed().as_nanos() as f64 / states.q.len() as f64;
-        best = best.min(ns);
-    }
-    (best * 10.0).round() / 10.0
+    let n = states.q.len();
+    let mut k = 0;
+    let ns = sim::bench::best_of(passes, n, || {
+        f(&states.q[k], &states.v[k], &states.a[k]);
+        k = if k + 1 == n { 0 } else { k + 1 };
+    });
+    (ns * 10.0).round() / 10.0
 }
 
 pub fn run(args: Args) -> Result<i32> {

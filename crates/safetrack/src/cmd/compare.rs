@@ -3,25 +3,25 @@
 //! all, `safetrack` compares the built-in seed scenario into `./safetrack-out`.
 
 use anyhow::Result;
-use sim::Simulation;
+use sim::{Scenario, Simulation};
 
-use super::run::{load_scenario, out, outln, run_with_progress};
+use super::run::{out, outln, run_with_progress};
 
 /// The same flags as `safetrack run`; `scaling.enabled` is then set by the comparison
 /// itself, once off and once on.
 pub use super::run::Args;
 
 pub fn run(args: Args) -> Result<i32> {
-    let base = load_scenario(args.scenario.as_deref(), &args.set)?;
+    let base = Scenario::load(args.scenario.as_deref(), &args.set)?;
     let mut sims = Vec::with_capacity(2);
     for (enabled, label) in [(false, "scaling off"), (true, "scaling on")] {
         let mut sc = base.clone();
         sc.apply_set(&format!("scaling.enabled={enabled}"))?;
         let mut sim = Simulation::new(&sc)?;
-        run_with_progress(&mut sim, label, args.quiet);
+        run_with_progress(&mut sim, label, args.quiet)?;
         sims.push(sim);
     }
-    let table = sim::report::write_comparison(&args.out, &sims[0], &sims[1])?;
+    let table = report::write_comparison(&args.out, &sims[0], &sims[1])?;
     outln!("Scenario: {}\n", base.source_name());
     out!("{table}");
     outln!(

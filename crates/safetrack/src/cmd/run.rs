@@ -2,7 +2,7 @@
 //! plots into the output folder.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Result;
 
@@ -52,23 +52,11 @@ impl Default for Args {
     }
 }
 
-/// The scenario from `--scenario` (or the seed) with every `--set` applied, validated.
-pub fn load_scenario(path: Option<&Path>, sets: &[String]) -> Result<Scenario> {
-    let mut sc = match path {
-        Some(p) => Scenario::from_file(p)?,
-        None => Scenario::seed(),
-    };
-    for s in sets {
-        sc.apply_set(s)?;
-    }
-    sc.validate()?;
-    Ok(sc)
-}
-
-/// Runs a simulation to its end with a progress bar on a terminal (none otherwise).
-pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Summary {
+/// Runs a simulation to its end with a progress bar on a terminal (none otherwise); a
+/// diverging run is an error naming the time and the quantity.
+pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Result<Summary> {
     if quiet || !std::io::stderr().is_terminal() {
-        return sim.run_to_end(|_, _| {});
+        return Ok(sim.run_to_end(|_, _| {})?);
     }
     let bar = indicatif::ProgressBar::new(sim.total_ticks() as u64);
     bar.set_style(
@@ -79,7 +67,7 @@ pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Summ
     bar.set_prefix(label.to_string());
     let summary = sim.run_to_end(|done, _| bar.set_position(done as u64));
     bar.finish_and_clear();
-    summary
+    Ok(summary?)
 }
 
 pub fn print_summary(s: &Summary) {
@@ -100,15 +88,15 @@ pub fn print_summary(s: &Summary) {
 }
 
 pub fn run(args: Args) -> Result<i32> {
-    let sc = load_scenario(args.scenario.as_deref(), &args.set)?;
+    let sc = Scenario::load(args.scenario.as_deref(), &args.set)?;
     let mut sim = Simulation::new(&sc)?;
     let label = if sc.scaling.enabled {
         "scaling on"
     } else {
         "scaling off"
     };
-    let summary = run_with_progress(&mut sim, label, args.quiet);
-    sim.write_outputs(&args.out)?;
+    let summary = run_with_progress(&mut sim, label, args.quiet)?;
+    report::write_run(&args.out, &sim)?;
     print_summary(&summary);
     outln!("wrote {}", args.out.display());
     Ok(0)

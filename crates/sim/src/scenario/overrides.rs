@@ -1,0 +1,263 @@
+//! `--set FIELD=VALUE` overrides, and where in the source a field came from: every
+//! scenario error names the file and line, or the `--set` that set the field.
+
+use toml::de::{DeTable, DeValue};
+
+use super::{Scenario, ScenarioError};
+
+impl Scenario {
+    /// Applies one override `FIELD=VALUE`, e.g. `scaling.enabled=false` or
+    /// `obstacle.point=[0.8,0,0]`. VALUE is TOML; a bare word is taken as a string
+    /// (`scaling.law=linear`), since shells strip quotes.
+    pub fn apply_set(&mut self, arg: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, message: String| ScenarioError {
+            source_name: format!("--set {arg}"),
+            line: None,
+            field: field.to_string(),
+            message,
+        };
+        let Some((field, value)) = arg.split_once('=') else {
+            return Err(err(
+                "",
+                "expected FIELD=VALUE, e.g. scaling.enabled=false".into(),
+            ));
+        };
+        let field = field.trim();
+        let value = value.trim();
+        let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
+            Ok(mut t) => t.remove("v").expect("key v was just parsed"),
+            Err(e) => {
+                let bare = !value.is_empty()
+                    && value
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || "_-:/.".contains(c));
+                if bare {
+                    toml::Value::String(value.to_string())
+                } else {
+                    return Err(err(
+                        field,
+                        format!("VALUE is not TOML: {}", one_line(e.message())),
+                    ));
+                }
+            }
+        };
+        let mut root = toml::Table::try_from(&*self).expect("a scenario always serialises");
+        let parts: Vec<&str> = field.split('.').collect();
+        let unknown = |table: &toml::Table, depth: usize| {
+            let prefix = parts[..depth].join(".");
+            let known = table
+                .keys()
+                .map(|k| {
+                    if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            err(field, format!("unknown field; known: {known}"))
+        };
+        let mut table = &mut root;
+        let (last, sections) = parts.split_last().expect("split yields one part");
+        for (depth, part) in sections.iter().enumerate() {
+            if !matches!(table.get(*part), Some(toml::Value::Table(_))) {
+                return Err(unknown(table, depth));
+            }
+            let Some(toml::Value::Table(t)) = table.get_mut(*part) else {
+                unreachable!("checked just above")
+            };
+            table = t;
+        }
+        match table.get_mut(*last) {
+            Some(slot) if slot.is_table() => {
+                return Err(err(field, "is a section; set one of its fields".into()));
+            }
+            Some(slot) => *slot = parsed,
+            None => return Err(unknown(table, sections.len())),
+        }
+        let origin = std::mem::take(&mut self.origin);
+        match toml::Value::Table(root).try_into::<Scenario>() {
+            Ok(mut sc) => {
+                sc.origin = origin;
+                sc.origin
+                    .overrides
+                    .push((field.to_string(), arg.to_string()));
+                *self = sc;
+                Ok(())
+            }
+            Err(e) => {
+                self.origin = origin;
+                Err(err(field, one_line(e.message())))
+            }
+        }
+    }
+
+    /// An error about `field`, located in the file (line) or in the `--set` that set it.
+    pub fn error_at(&self, field: &str, message: impl Into<String>) -> ScenarioError {
+        let message = message.into();
+        let top = field.split('[').next().unwrap_or(field);
+        if let Some((_, arg)) = self
+            .origin
+            .overrides
+            .iter()
+            .rev()
+            .find(|(f, _)| f == top || top.starts_with(&format!("{f}.")))
+        {
+            return ScenarioError {
+                source_name: format!("--set {arg}"),
+                line: None,
+                field: field.to_string(),
+                message,
+            };
+        }
+        let line = self
+            .origin
+            .text
+            .as_deref()
+            .and_then(|text| line_of_field(text, field));
+        ScenarioError {
+            source_name: self.origin.name.clone(),
+            line,
+            field: field.to_string(),
+            message,
+        }
+    }
+}
+
+/// Collapses a multi-line parser message to one line.
+pub(super) fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// 1-based line of byte offset `pos`.
+pub(super) fn line_of(text: &str, pos: usize) -> usize {
+    text[..pos.min(text.len())]
+        .bytes()
+        .filter(|b| *b == b'\n')
+        .count()
+        + 1
+}
+
+/// Dotted path of the innermost key whose key or value contains byte offset `pos`.
+pub(super) fn field_at(text: &str, pos: usize) -> Option<String> {
+    let doc = DeTable::parse(text).ok()?;
+    find_in_table(doc.get_ref(), pos)
+}
+
+fn find_in_table(table: &DeTable<'_>, pos: usize) -> Option<String> {
+    // A table opened by a `[header]` has a value span covering only the header, so every
+    // entry is searched, not only the ones whose span contains `pos`.
+    for (k, v) in table.iter() {
+        let here = k.span().contains(&pos) || v.span().contains(&pos);
+        if let Some(inner) = find_in_value(v.get_ref(), pos) {
+            return Some(format!("{}{inner}", k.get_ref()));
+        }
+        if here {
+            return Some(k.get_ref().to_string());
+        }
+    }
+    None
+}
+
+/// The rest of the path (`.key` or `[i]...`) inside a value, if `pos` is inside it.
+fn find_in_value(value: &DeValue<'_>, pos: usize) -> Option<String> {
+    match value {
+        DeValue::Table(t) => find_in_table(t, pos).map(|p| format!(".{p}")),
+        DeValue::Array(a) => {
+            a.iter()
+                .enumerate()
+                .find_map(|(i, e)| match find_in_value(e.get_ref(), pos) {
+                    Some(inner) => Some(format!("[{i}]{inner}")),
+                    None if e.span().contains(&pos) => Some(format!("[{i}]")),
+                    None => None,
+                })
+        }
+        _ => None,
+    }
+}
+
+/// Line of the key of `field` (dotted, with `[i]` indices) in `text`, if present.
+fn line_of_field(text: &str, field: &str) -> Option<usize> {
+    let doc = DeTable::parse(text).ok()?;
+    let mut table = doc.get_ref();
+    let parts: Vec<&str> = field.split('.').collect();
+    let mut line = None;
+    for (n, part) in parts.iter().enumerate() {
+        let (name, index) = match part.split_once('[') {
+            Some((name, rest)) => (name, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (*part, None),
+        };
+        let (k, v) = table.iter().find(|(k, _)| k.get_ref() == name)?;
+        line = Some(line_of(text, k.span().start));
+        let mut value = v;
+        if let (Some(i), DeValue::Array(a)) = (index, v.get_ref()) {
+            value = a.get(i)?;
+            line = Some(line_of(text, value.span().start));
+        }
+        match value.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ if n + 1 < parts.len() => return line,
+            _ => {}
+        }
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::*;
+
+    #[test]
+    fn set_overrides_in_toml_syntax() {
+        let mut sc = Scenario::seed();
+        sc.apply_set("scaling.enabled=false").unwrap();
+        sc.apply_set("obstacle.point=[0.8,0,0]").unwrap();
+        sc.apply_set("scaling.law=linear").unwrap();
+        sc.apply_set("scaling.estimator=\"momentum\"").unwrap();
+        sc.apply_set("simulation.duration = 2").unwrap();
+        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]")
+            .unwrap();
+        assert!(!sc.scaling.enabled);
+        assert_eq!(sc.obstacle.point, [0.8, 0.0, 0.0]);
+        assert_eq!(sc.scaling.estimator, EstimatorKind::Momentum);
+        assert_eq!(sc.simulation.duration, 2.0);
+        assert_eq!(sc.obstacle.keyframes.len(), 1);
+        assert_eq!(sc.source_name(), "builtin:seed");
+    }
+
+    #[test]
+    fn set_errors_name_the_argument() {
+        let mut sc = Scenario::seed();
+        let before = sc.clone();
+        for (arg, needle) in [
+            ("scaling.tau_lo=1", "unknown field"),
+            ("scalin.tau_low=1", "unknown field"),
+            ("scaling.tau_low=[1,", "not TOML"),
+            ("scaling.enabled=3", "invalid type"),
+            ("obstacle.point=[1,2]", "length"),
+            ("scaling", "FIELD=VALUE"),
+            ("scaling=1", "section"),
+        ] {
+            let e = sc.apply_set(arg).unwrap_err();
+            assert!(e.to_string().starts_with(&format!("--set {arg}")), "{e}");
+            assert!(e.to_string().contains(needle), "{arg}: {e}");
+            assert!(!e.to_string().contains('\n'));
+        }
+        assert_eq!(sc, before);
+        sc.apply_set("scaling.tau_stop=1").unwrap();
+        let e = sc.validate().unwrap_err();
+        assert_eq!(e.source_name, "--set scaling.tau_stop=1");
+        assert_eq!(e.field, "scaling.tau_stop");
+    }
+
+    #[test]
+    fn round_trips_through_toml() {
+        let mut sc = Scenario::seed();
+        sc.apply_set("obstacle.keyframes=[{t=1.0, point=[0.7,0,0]}]")
+            .unwrap();
+        let back = Scenario::from_toml_str(&sc.to_toml_string(), "builtin:seed").unwrap();
+        assert_eq!(back.obstacle, sc.obstacle);
+        assert_eq!(back.trajectory, sc.trajectory);
+    }
+}

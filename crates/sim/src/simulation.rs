@@ -1,0 +1,535 @@
+//! The loop. [`Simulation::tick`] wires one control tick in the order of the seed's block
+//! diagram (design.md); `docs/architecture.md` draws it. Every block reads the signals it
+//! is given and returns or writes its own; the one arrow pointing backwards is the delay
+//! `z⁻¹` that carries u and τ̂ of tick i−1 to the estimators of tick i.
+//!
+//! The CLI ([`Simulation::run_to_end`]) and the GUI (calling [`Simulation::tick`] at its
+//! own pace, with [`LiveSettings`]) drive the same function. After [`Simulation::new`] a
+//! tick allocates nothing (the log is preallocated for the whole run).
+
+use std::time::Instant;
+
+use control::ReferenceMode;
+use control::{params, ComputedTorque, Desired, ParamError, Quintic, TimeStamp, TrajectoryScaling};
+use dynamics::Model;
+use nalgebra::Vector3;
+
+use crate::contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
+use crate::estimator::{Delay, Estimator, EstimatorKind};
+use crate::live::LiveSettings;
+use crate::log::Log;
+use crate::obstacle::Obstacle;
+use crate::plant::{JointFriction, Plant};
+use crate::record::TickRecord;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::sensing::Sensing;
+use crate::stats::{Stats, Summary};
+
+/// Errors of building or steering a simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// A scenario field is wrong (names the file or `--set`, the line and the field).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A live parameter change was refused; the old value stays.
+    #[error(transparent)]
+    Parameter(#[from] ParamError),
+    /// The run stopped on a non-finite or diverging state.
+    #[error(transparent)]
+    Diverged(#[from] Diverged),
+}
+
+/// Why a run stopped before its end: at which tick time, and what went wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("the run diverged at t = {t:.3} s: {what}")]
+pub struct Diverged {
+    /// Time of the tick after which the state was found bad (s).
+    pub t: f64,
+    pub what: String,
+}
+
+/// Where a run is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunState {
+    Running,
+    /// The scenario's duration is reached.
+    Finished,
+    Diverged(Diverged),
+}
+
+/// Joint speed beyond which the state counts as diverged (rad/s or m/s): no arm moves a
+/// joint at 10⁴ rad/s; an integrator that blew up passes it within a few steps.
+const DIVERGED_SPEED: f64 = 1e4;
+
+/// The signals the controller side produces in one tick, passed from block to block.
+#[derive(Clone, Debug)]
+struct Signals {
+    /// Desired motion at the time stamp (rad, rad/s, rad/s²).
+    desired: Desired,
+    /// Its free-space torque τ̂ = ID(desired) (N·m).
+    tau_hat: Vec<f64>,
+    /// Commanded torque u (N·m), held over the period.
+    u: Vec<f64>,
+}
+
+/// One simulated run: plant, sensing, estimators, scaling, controller, obstacle and log.
+pub struct Simulation {
+    scenario: Scenario,
+    /// Control period Δt (s): the one copy the loop uses, handed to every block per tick.
+    dt: f64,
+    total_ticks: usize,
+    log_every: usize,
+    logging: bool,
+    tick: usize,
+    state: RunState,
+
+    obstacle: Obstacle,
+    plant: Plant,
+    sensing: Sensing,
+    estimator: Estimator,
+    delay: Delay,
+    scaling: TrajectoryScaling,
+    trajectory: Quintic,
+    reference: ReferenceMode,
+    controller: ComputedTorque,
+    signals: Signals,
+
+    record: TickRecord,
+    log: Log,
+    stats: Stats,
+}
+
+/// Loads the robot a scenario names: the URDF, the removed bodies, gravity. Errors point
+/// at the scenario field.
+pub fn load_model(sc: &Scenario) -> Result<Model, ScenarioError> {
+    let mut model =
+        Model::load(&sc.urdf_location()).map_err(|e| sc.error_at("robot.urdf", e.to_string()))?;
+    for (i, body) in sc.robot.remove_bodies.iter().enumerate() {
+        model
+            .remove_body(body)
+            .map_err(|e| sc.error_at(&format!("robot.remove_bodies[{i}]"), e.message))?;
+    }
+    let g = sc.robot.gravity;
+    model.set_gravity(Vector3::new(g[0], g[1], g[2]));
+    Ok(model)
+}
+
+/// The plant's robot: the model plus the payload of `[plant]`, which the controller and
+/// the estimators do not know about (a model error, as a real hand picking something up).
+fn plant_model(sc: &Scenario, mut model: Model) -> Result<Model, ScenarioError> {
+    let p = &sc.plant;
+    if p.payload_mass > 0.0 {
+        model
+            .add_payload(
+                &sc.contact.frame,
+                "safetrack_payload",
+                p.payload_mass,
+                Vector3::from(p.payload_offset),
+                nalgebra::Matrix3::zeros(),
+            )
+            .map_err(|e| sc.error_at("plant.payload_mass", e.message))?;
+    }
+    Ok(model)
+}
+
+impl Simulation {
+    /// Validates the scenario, loads the robot and preallocates everything the run needs.
+    pub fn new(sc: &Scenario) -> Result<Simulation, SimError> {
+        sc.validate()?;
+        let model = load_model(sc)?;
+        let frame_names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        sc.validate_for_model(model.dof(), &frame_names)?;
+        let n = model.dof();
+        let frame = model
+            .frame_id(&sc.contact.frame)
+            .expect("validate_for_model checked the frame");
+        let sphere = Sphere::new(frame, &sc.contact);
+        let (t, s, c) = (&sc.trajectory, &sc.scaling, &sc.controller);
+
+        let trajectory = Quintic::new(&t.q0, &t.q1, t.t_start, t.duration)?;
+        let scaling = TrajectoryScaling::new(s.law, s.tau_low, s.tau_stop, s.rate, s.enabled)?;
+        // The controller and the estimators own copies of the model: a scenario could give
+        // them a different one than the plant's.
+        let mut controller =
+            ComputedTorque::new(model.clone(), c.natural_frequency, c.damping_ratio)?;
+        controller.set_torque_limits(c.torque_limits);
+        let estimator = Estimator::new(model.clone(), s.estimator, s.observer_gain, sphere)?;
+        let contact = SpherePlaneContact::new(sphere, ContactLaw::from(&sc.contact));
+        let m = &sc.simulation;
+        let plant = Plant::new(
+            plant_model(sc, model)?,
+            &t.q0,
+            contact,
+            JointFriction::new(&sc.plant, n),
+            m.integrator,
+            m.substeps,
+        );
+        let names = plant.model().joint_names();
+        let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
+        let log_every = m.log_every as usize;
+        let log = Log::new(&names, total_ticks.div_ceil(log_every));
+
+        let mut sim = Simulation {
+            scenario: sc.clone(),
+            dt: c.period,
+            total_ticks,
+            log_every,
+            logging: true,
+            tick: 0,
+            state: RunState::Running,
+            obstacle: Obstacle::from_spec(&sc.obstacle),
+            sensing: Sensing::new(&sc.sensors, n),
+            estimator,
+            delay: Delay::new(n),
+            scaling,
+            trajectory,
+            reference: s.reference,
+            controller,
+            signals: Signals {
+                desired: Desired::zeros(n),
+                tau_hat: vec![0.0; n],
+                u: vec![0.0; n],
+            },
+            record: TickRecord::zeros(n),
+            log,
+            stats: Stats::new(n),
+            plant,
+        };
+        sim.set_initial_record();
+        Ok(sim)
+    }
+
+    /// Before tick 0 the record shows where the sphere and the plane start (what a viewer
+    /// draws); every other field is zero.
+    fn set_initial_record(&mut self) {
+        self.record = TickRecord::zeros(self.plant.model().dof());
+        let plane = self.obstacle.plane_at(0.0);
+        let contact = self.plant.sense(&plane);
+        self.record.sphere_centre = contact.centre;
+        self.record.contact_point = contact.point;
+        self.record.plane_point = plane.point;
+        self.record.plane_normal = plane.normal;
+    }
+
+    /// One control period at t_i = i Δt. Returns the record of this tick. Does nothing once
+    /// the run has finished or diverged ([`Simulation::state`]).
+    pub fn tick(&mut self) -> &TickRecord {
+        if self.state != RunState::Running {
+            return &self.record;
+        }
+        let (dt, t) = (self.dt, self.tick as f64 * self.dt);
+        let plane = self.obstacle.plane_at(t);
+        let contact = self.plant.sense(&plane); // the truth, for the record only
+        let meas = self.sensing.measure(self.plant.q(), self.plant.v());
+        let tau_ext = self.estimator.estimate(&meas, &self.delay, dt); // reads z⁻¹
+        let ts = self.scaling.update(tau_ext, dt);
+        let sig = &mut self.signals;
+        let (s, sd, sdd) = (ts.s, ts.s_dot, ts.s_ddot);
+        self.trajectory
+            .desired(s, sd, sdd, self.reference, &mut sig.desired);
+        self.controller
+            .desired_torque(&sig.desired, &mut sig.tau_hat);
+        self.controller
+            .torque(meas.q, meas.qdot, &sig.desired, &mut sig.u);
+        let force_estimate = self.estimator.force(meas.q, &plane);
+        self.snapshot(t, &ts, &plane, &contact, force_estimate);
+        self.plant.advance(&self.signals.u, dt, &self.obstacle);
+        self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
+        self.close_tick();
+        &self.record
+    }
+
+    /// The record of tick i: every signal of the tick, the state before the plant moved.
+    fn snapshot(
+        &mut self,
+        t: f64,
+        ts: &TimeStamp,
+        plane: &Plane,
+        contact: &ContactState,
+        force_estimate: Vector3<f64>,
+    ) {
+        let r = &mut self.record;
+        let sig = &self.signals;
+        r.tick = self.tick;
+        r.t = t;
+        r.s = ts.s;
+        r.fs = ts.fs;
+        r.q.copy_from_slice(self.plant.q());
+        r.qdot.copy_from_slice(self.plant.v());
+        r.q_desired.copy_from_slice(&sig.desired.q);
+        r.qdot_desired.copy_from_slice(&sig.desired.qd);
+        r.qddot_desired.copy_from_slice(&sig.desired.qdd);
+        r.u.copy_from_slice(&sig.u);
+        r.tau_ext.copy_from_slice(self.estimator.tau_ext());
+        r.tau_ext_seed
+            .copy_from_slice(self.estimator.seed_estimate());
+        r.tau_ext_true
+            .copy_from_slice(self.plant.mean_external_torque());
+        r.force_estimate = force_estimate;
+        r.normal_force_estimate = force_estimate.dot(&plane.normal);
+        r.normal_force = contact.normal_force;
+        r.force = contact.force;
+        r.force_mean = self.plant.mean_contact_force();
+        r.contact_point = contact.point;
+        r.sphere_centre = contact.centre;
+        r.plane_point = plane.point;
+        r.plane_normal = plane.normal;
+        r.in_contact = contact.in_contact;
+        r.penetration = contact.penetration;
+    }
+
+    /// Statistics and the log take the record; the plant's new state is checked.
+    fn close_tick(&mut self) {
+        self.stats.observe(&self.record);
+        if self.logging && self.tick.is_multiple_of(self.log_every) {
+            self.log.record(&self.record);
+        }
+        self.tick += 1;
+        if let Some(what) = self.bad_state() {
+            self.state = RunState::Diverged(Diverged {
+                t: self.record.t,
+                what,
+            });
+        } else if self.tick >= self.total_ticks {
+            self.state = RunState::Finished;
+        }
+    }
+
+    /// What is wrong with the plant's state after the last tick, if anything: a
+    /// non-finite value, or a joint speed no arm can have.
+    fn bad_state(&self) -> Option<String> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let (q, v, r) = (self.plant.q(), self.plant.v(), &self.record);
+        if !finite(q) || !finite(v) || !finite(&r.u) || !r.normal_force.is_finite() {
+            return Some("the state became NaN or infinite".into());
+        }
+        v.iter()
+            .find(|v| v.abs() > DIVERGED_SPEED)
+            .map(|v| format!("the state diverged (a joint speed of {v:.3e})"))
+    }
+
+    /// The control part of a tick alone (estimate, scaling, desired motion, τ̂,
+    /// controller) on the last measured state: what `control_tick_ns` times.
+    pub(crate) fn control_only(&mut self) {
+        let meas = self.sensing.last();
+        let tau_ext = self.estimator.estimate(&meas, &self.delay, self.dt);
+        let ts = self.scaling.update(tau_ext, self.dt);
+        let sig = &mut self.signals;
+        let (s, sd, sdd) = (ts.s, ts.s_dot, ts.s_ddot);
+        self.trajectory
+            .desired(s, sd, sdd, self.reference, &mut sig.desired);
+        self.controller
+            .desired_torque(&sig.desired, &mut sig.tau_hat);
+        self.controller
+            .torque(meas.q, meas.qdot, &sig.desired, &mut sig.u);
+    }
+
+    pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
+        (&mut self.plant, &self.obstacle)
+    }
+
+    /// Runs the remaining ticks; `progress(done, total)` is called every 1 % of the run.
+    /// Returns the summary, whose `wall_time_s` is the loop alone, or why the run stopped.
+    pub fn run_to_end(
+        &mut self,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Summary, Diverged> {
+        let chunk = (self.total_ticks / 100).max(1);
+        let start = Instant::now();
+        while self.state == RunState::Running {
+            let end = (self.tick + chunk).min(self.total_ticks);
+            while self.tick < end && self.state == RunState::Running {
+                self.tick();
+            }
+            progress(self.tick, self.total_ticks);
+        }
+        self.stats.wall_time_s += start.elapsed().as_secs_f64();
+        match &self.state {
+            RunState::Diverged(d) => Err(d.clone()),
+            _ => Ok(self.summary()),
+        }
+    }
+
+    /// Back to t = 0 with the scenario's initial state; the log is cleared. Live settings
+    /// are kept.
+    pub fn reset(&mut self) {
+        self.tick = 0;
+        self.state = RunState::Running;
+        self.plant.reset();
+        self.scaling.reset();
+        self.estimator.reset();
+        self.sensing.reset();
+        self.delay.reset();
+        self.log.clear();
+        self.stats.reset();
+        self.set_initial_record();
+    }
+
+    /// The scenario this simulation was built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// Simulated time of the plant (s): `ticks_done() · Δt`.
+    pub fn time(&self) -> f64 {
+        self.plant.time()
+    }
+    /// Control period Δt (s).
+    pub fn period(&self) -> f64 {
+        self.dt
+    }
+    pub fn state(&self) -> &RunState {
+        &self.state
+    }
+    /// Why the run stopped early, if it did.
+    pub fn diverged(&self) -> Option<&Diverged> {
+        match &self.state {
+            RunState::Diverged(d) => Some(d),
+            _ => None,
+        }
+    }
+    /// No tick will run any more: the duration is reached or the run diverged.
+    pub fn finished(&self) -> bool {
+        self.state != RunState::Running
+    }
+    pub fn ticks_done(&self) -> usize {
+        self.tick
+    }
+    pub fn total_ticks(&self) -> usize {
+        self.total_ticks
+    }
+    /// The plant's robot model (for drawing it).
+    pub fn model(&self) -> &Model {
+        self.plant.model()
+    }
+    /// The contact sphere (frame, offset, radius).
+    pub fn sphere(&self) -> &Sphere {
+        &self.plant.contact().sphere
+    }
+    /// The plant's current joint positions (rad) and velocities (rad/s).
+    pub fn q(&self) -> &[f64] {
+        self.plant.q()
+    }
+    pub fn qdot(&self) -> &[f64] {
+        self.plant.v()
+    }
+    /// The record of the last tick (zeros before the first).
+    pub fn record(&self) -> &TickRecord {
+        &self.record
+    }
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+    /// Record into the log (default on). Off, a tick touches no growing storage at all.
+    pub fn set_logging(&mut self, on: bool) {
+        self.logging = on;
+    }
+
+    /// The plane now (at the plant's time), with the live offset if set.
+    pub fn plane(&self) -> Plane {
+        self.obstacle.plane_at(self.plant.time())
+    }
+
+    /// The live settings the loop holds now.
+    pub fn live_settings(&self) -> LiveSettings {
+        let (natural_frequency, damping_ratio) = self.controller.gains();
+        let (tau_low, tau_stop) = self.scaling.thresholds();
+        LiveSettings {
+            scaling_enabled: self.scaling.enabled(),
+            natural_frequency,
+            damping_ratio,
+            tau_low,
+            tau_stop,
+            estimator: self.estimator.kind(),
+            plane_offset: self.obstacle.offset(),
+        }
+    }
+
+    /// Applies every live setting from the next tick on, or none of them: a refused value
+    /// (the rules of `control::params`) leaves the loop as it was.
+    pub fn apply_live(&mut self, s: &LiveSettings) -> Result<(), SimError> {
+        params::check_gains(s.natural_frequency, s.damping_ratio)?;
+        params::check_thresholds(s.tau_low, s.tau_stop)?;
+        if let Some(offset) = s.plane_offset {
+            params::finite("plane_offset", offset)?;
+        }
+        self.set_gains(s.natural_frequency, s.damping_ratio)?;
+        self.set_scaling_thresholds(s.tau_low, s.tau_stop)?;
+        self.set_scaling_enabled(s.scaling_enabled);
+        self.set_estimator(s.estimator);
+        match s.plane_offset {
+            Some(offset) => self.set_plane_offset(offset),
+            None => self.clear_plane_offset(),
+        }
+        Ok(())
+    }
+
+    /// Moves the plane point to the scenario's point plus `metres` along the normal
+    /// (positive = towards the robot) from the next tick on, overriding keyframes.
+    pub fn set_plane_offset(&mut self, metres: f64) {
+        if metres.is_finite() {
+            self.obstacle.set_offset(metres);
+        }
+    }
+    /// Back to the scenario's plane motion (keyframes).
+    pub fn clear_plane_offset(&mut self) {
+        self.obstacle.clear_offset();
+    }
+    pub fn scaling_enabled(&self) -> bool {
+        self.scaling.enabled()
+    }
+    /// Switch trajectory scaling on or off from the next tick on.
+    pub fn set_scaling_enabled(&mut self, on: bool) {
+        self.scaling.set_enabled(on);
+    }
+    /// New controller gains ωn (rad/s), ζ from the next tick on; refused (old gains kept)
+    /// unless both are positive and finite.
+    pub fn set_gains(
+        &mut self,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> Result<(), SimError> {
+        Ok(self
+            .controller
+            .set_gains(natural_frequency, damping_ratio)?)
+    }
+    /// New scaling thresholds (N·m) from the next tick on; refused unless
+    /// `0 <= tau_low < tau_stop`.
+    pub fn set_scaling_thresholds(&mut self, tau_low: f64, tau_stop: f64) -> Result<(), SimError> {
+        Ok(self.scaling.set_thresholds(tau_low, tau_stop)?)
+    }
+    /// Selects the estimator feeding the scaling from the next tick on.
+    pub fn set_estimator(&mut self, estimator: EstimatorKind) {
+        self.estimator.set_kind(estimator);
+    }
+    /// The run's summary so far.
+    pub fn summary(&self) -> Summary {
+        let q1 = &self.scenario.trajectory.q1;
+        let err = self
+            .plant
+            .q()
+            .iter()
+            .zip(q1)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        Summary {
+            peak_contact_force: self.stats.peak_force,
+            final_contact_force: self.record.normal_force,
+            first_contact_time: self.stats.first_contact,
+            final_time_stamp: self.record.s,
+            final_fs: self.record.fs,
+            peak_abs_torque: self.stats.peak_abs_u.clone(),
+            final_joint_error: err,
+            sim_duration: self.tick as f64 * self.dt,
+            ticks: self.tick,
+            wall_time_s: self.stats.wall_time_s,
+            scaling_enabled: self.scaling.enabled(),
+            joint_names: self
+                .model()
+                .joint_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        }
+    }
+}

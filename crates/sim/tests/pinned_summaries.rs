@@ -1,0 +1,56 @@
+//! The shipped scenarios' results, pinned: `summary.json` of each file in `scenarios/`,
+//! every field but `wall_time_s`, must equal the committed one to the last bit (the
+//! fixtures are `summary.json` as written, and `float_roundtrip` reads them back exactly).
+//! A change of behaviour shows here first; refresh a fixture only for a change that is
+//! meant, and say so in the commit.
+//!
+//! Fields added to the summary after a fixture was written are not compared.
+
+use std::path::Path;
+
+use serde_json::Value;
+use sim::{Scenario, Simulation};
+
+const SCENARIOS: [&str; 5] = [
+    "seed",
+    "wall_away",
+    "moving_wall",
+    "pushing_wall",
+    "momentum_observer",
+];
+
+#[test]
+fn every_shipped_scenario_reproduces_its_pinned_summary() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let listed: Vec<String> = std::fs::read_dir(root.join("scenarios"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for name in &listed {
+        assert!(
+            SCENARIOS.contains(&name.as_str()),
+            "scenarios/{name}.toml has no pinned summary"
+        );
+    }
+    let mut differences = Vec::new();
+    for name in SCENARIOS {
+        let sc = Scenario::from_file(root.join(format!("scenarios/{name}.toml"))).unwrap();
+        let mut sim = Simulation::new(&sc).unwrap();
+        sim.set_logging(false);
+        let got = serde_json::to_value(sim.run_to_end(|_, _| {}).unwrap()).unwrap();
+        let path = root.join(format!("crates/sim/tests/fixtures/summaries/{name}.json"));
+        let pinned: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        for (key, want) in pinned.as_object().unwrap() {
+            if key == "wall_time_s" {
+                continue;
+            }
+            let have = got.get(key).unwrap_or(&Value::Null);
+            if have != want {
+                differences.push(format!("{name}: {key} = {have}, pinned {want}"));
+            }
+        }
+    }
+    assert!(differences.is_empty(), "{}", differences.join("\n"));
+}
