@@ -145,7 +145,7 @@ mod tests {
     use super::*;
 
     fn seed() -> Quintic {
-        let q0 = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
+        let q0 = crate::test_support::SEED_Q0;
         Quintic::new(&q0, &[0.0; 7], 0.5, 3.0).unwrap()
     }
 

@@ -54,6 +54,7 @@ pub mod record;
 pub mod scenario;
 pub mod sensing;
 pub mod simulation;
+pub mod stability;
 pub mod stats;
 
 pub use contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};

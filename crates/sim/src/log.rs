@@ -82,6 +82,11 @@ impl Log {
         self.data.len() / self.width()
     }
 
+    /// Rows preallocated: recording more makes the log grow (allocate).
+    pub fn capacity_rows(&self) -> usize {
+        self.data.capacity() / self.width()
+    }
+
     pub fn is_empty(&self) -> bool {
         self.data.is_empty()
     }
@@ -114,7 +119,7 @@ impl Log {
         }
     }
 
-    /// Appends one row; allocation-free while within the rows given to [`Log::new`].
+    /// Appends one row; allocation-free while within [`Log::capacity_rows`].
     pub fn record(&mut self, r: &TickRecord) {
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -23,6 +23,7 @@ use crate::plant::{JointFriction, Plant};
 use crate::record::TickRecord;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensing::Sensing;
+use crate::stability;
 use crate::stats::{Stats, Summary};
 
 /// Errors of building or steering a simulation.
@@ -39,13 +40,15 @@ pub enum SimError {
     Diverged(#[from] Diverged),
 }
 
-/// Why a run stopped before its end: at which tick time, and what went wrong.
+/// Why a run stopped before its end: at which tick time, what went wrong, and the likely
+/// cause read from the scenario's numbers.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("the run diverged at t = {t:.3} s: {what}")]
+#[error("the run diverged at t = {t:.3} s: {what}; {cause}")]
 pub struct Diverged {
     /// Time of the tick after which the state was found bad (s).
     pub t: f64,
     pub what: String,
+    pub cause: String,
 }
 
 /// Where a run is.
@@ -60,6 +63,9 @@ pub enum RunState {
 /// Joint speed beyond which the state counts as diverged (rad/s or m/s): no arm moves a
 /// joint at 10⁴ rad/s; an integrator that blew up passes it within a few steps.
 const DIVERGED_SPEED: f64 = 1e4;
+
+/// Rows of log preallocated at most: 10 s of a 1 ms loop, ~7 MB for a 7-joint arm.
+const LOG_ROWS_PREALLOCATED: usize = 10_000;
 
 /// The signals the controller side produces in one tick, passed from block to block.
 #[derive(Clone, Debug)]
@@ -97,6 +103,8 @@ pub struct Simulation {
     record: TickRecord,
     log: Log,
     stats: Stats,
+    /// What looked wrong in the scenario but runs (see `stability::warnings`).
+    warnings: Vec<String>,
 }
 
 /// Loads the robot a scenario names: the URDF, the removed bodies, gravity. Errors point
@@ -139,6 +147,7 @@ impl Simulation {
         let model = load_model(sc)?;
         let frame_names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
         sc.validate_for_model(model.dof(), &frame_names)?;
+        stability::check_before_run(&model, sc)?;
         let n = model.dof();
         let frame = model
             .frame_id(&sc.contact.frame)
@@ -167,7 +176,10 @@ impl Simulation {
         let names = plant.model().joint_names();
         let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
         let log_every = m.log_every as usize;
-        let log = Log::new(&names, total_ticks.div_ceil(log_every));
+        // Preallocated for the whole run up to a bound; a longer run is streamed by its
+        // driver in chunks of this size (see `run_for`).
+        let rows = total_ticks.div_ceil(log_every).min(LOG_ROWS_PREALLOCATED);
+        let log = Log::new(&names, rows);
 
         let mut sim = Simulation {
             scenario: sc.clone(),
@@ -192,10 +204,12 @@ impl Simulation {
             },
             record: TickRecord::zeros(n),
             log,
-            stats: Stats::new(n),
+            stats: Stats::new(n, (total_ticks - 1) as f64 * c.period),
+            warnings: Vec::new(),
             plant,
         };
         sim.set_initial_record();
+        sim.warnings = stability::warnings(sim.model(), sc, sim.record.penetration);
         Ok(sim)
     }
 
@@ -209,6 +223,7 @@ impl Simulation {
         self.record.contact_point = contact.point;
         self.record.plane_point = plane.point;
         self.record.plane_normal = plane.normal;
+        self.record.penetration = contact.penetration;
     }
 
     /// One control period at t_i = i Δt. Returns the record of this tick. Does nothing once
@@ -289,6 +304,7 @@ impl Simulation {
             self.state = RunState::Diverged(Diverged {
                 t: self.record.t,
                 what,
+                cause: stability::likely_cause(self.plant.model(), &self.scenario),
             });
         } else if self.tick >= self.total_ticks {
             self.state = RunState::Finished;
@@ -328,22 +344,36 @@ impl Simulation {
         (&mut self.plant, &self.obstacle)
     }
 
-    /// Runs the remaining ticks; `progress(done, total)` is called every 1 % of the run.
-    /// Returns the summary, whose `wall_time_s` is the loop alone, or why the run stopped.
+    /// Runs up to `ticks` more ticks (fewer if the run ends or diverges first), timing
+    /// them into `wall_time_s`. A driver that streams the log calls this with at most
+    /// [`Simulation::log_chunk_ticks`] ticks, then drains [`Simulation::log_mut`].
+    pub fn run_for(&mut self, ticks: usize) {
+        let start = Instant::now();
+        let end = self.tick.saturating_add(ticks).min(self.total_ticks);
+        while self.tick < end && self.state == RunState::Running {
+            self.tick();
+        }
+        self.stats.wall_time_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Ticks whose log rows fit in the preallocated log: a driver that empties the log at
+    /// least this often never makes it grow.
+    pub fn log_chunk_ticks(&self) -> usize {
+        self.log.capacity_rows() * self.log_every
+    }
+
+    /// Runs the remaining ticks, keeping every logged row in memory; `progress(done,
+    /// total)` is called every 1 % of the run. Returns the summary, whose `wall_time_s` is
+    /// the loop alone, or why the run stopped.
     pub fn run_to_end(
         &mut self,
         mut progress: impl FnMut(usize, usize),
     ) -> Result<Summary, Diverged> {
         let chunk = (self.total_ticks / 100).max(1);
-        let start = Instant::now();
         while self.state == RunState::Running {
-            let end = (self.tick + chunk).min(self.total_ticks);
-            while self.tick < end && self.state == RunState::Running {
-                self.tick();
-            }
+            self.run_for(chunk);
             progress(self.tick, self.total_ticks);
         }
-        self.stats.wall_time_s += start.elapsed().as_secs_f64();
         match &self.state {
             RunState::Diverged(d) => Err(d.clone()),
             _ => Ok(self.summary()),
@@ -363,6 +393,12 @@ impl Simulation {
         self.log.clear();
         self.stats.reset();
         self.set_initial_record();
+    }
+
+    /// What looked wrong in the scenario but runs, one line each (joint limits, a start in
+    /// penetration).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The scenario this simulation was built from.
@@ -418,6 +454,10 @@ impl Simulation {
     }
     pub fn log(&self) -> &Log {
         &self.log
+    }
+    /// The log, to drain rows already written elsewhere (a streaming driver).
+    pub fn log_mut(&mut self) -> &mut Log {
+        &mut self.log
     }
     /// Record into the log (default on). Off, a tick touches no growing storage at all.
     pub fn set_logging(&mut self, on: bool) {
@@ -512,9 +552,22 @@ impl Simulation {
             .map(|(a, b)| (a - b).powi(2))
             .sum::<f64>()
             .sqrt();
+        let (mean_window, max_window, contact_window) = self.stats.closing_window();
+        let diverged_at = self.diverged().map(|d| d.t);
         Summary {
+            status: if diverged_at.is_some() {
+                "diverged"
+            } else {
+                "ok"
+            },
+            diverged_at,
             peak_contact_force: self.stats.peak_force,
             final_contact_force: self.record.normal_force,
+            mean_contact_force_last_0_5s: mean_window,
+            max_contact_force_last_0_5s: max_window,
+            contact_fraction_last_0_5s: contact_window,
+            contact_onsets: self.stats.contact_onsets(),
+            max_tick_torque_jump: self.stats.max_tick_torque_jump(),
             first_contact_time: self.stats.first_contact,
             final_time_stamp: self.record.s,
             final_fs: self.record.fs,

@@ -5,13 +5,33 @@ use serde::Serialize;
 
 use crate::record::TickRecord;
 
+/// Length of the closing window the sustained-force figures are taken over (s): ISO/TS
+/// 15066 judges quasi-static contact over 0.5 s.
+pub const CLOSING_WINDOW_S: f64 = 0.5;
+
 /// Serialised as `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
+    /// `"ok"` for a run that reached its end (or is still going), `"diverged"` for one
+    /// stopped on a non-finite or diverging state.
+    pub status: &'static str,
+    /// Time of the tick after which the run was found diverged (s).
+    pub diverged_at: Option<f64>,
     /// Largest normal force over all ticks (N).
     pub peak_contact_force: f64,
-    /// Normal force at the last tick (N).
+    /// Normal force at the last tick (N): one sample of a signal that may oscillate; see
+    /// the closing-window figures below.
     pub final_contact_force: f64,
+    /// Mean, largest normal force (N) and share of ticks in contact over the last 0.5 s of
+    /// the run (the sustained contact).
+    pub mean_contact_force_last_0_5s: f64,
+    pub max_contact_force_last_0_5s: f64,
+    pub contact_fraction_last_0_5s: f64,
+    /// Separate touches: ticks in contact that follow a tick apart.
+    pub contact_onsets: usize,
+    /// Largest tick-to-tick change of any joint torque, max_j |u_i − u_{i−1}|, after the
+    /// first contact (N·m): chatter shows here.
+    pub max_tick_torque_jump: f64,
     /// Time of the first tick in contact (s), `None` if never.
     pub first_contact_time: Option<f64>,
     pub final_time_stamp: f64,
@@ -29,7 +49,8 @@ pub struct Summary {
     pub joint_names: Vec<String>,
 }
 
-/// Running statistics over the ticks so far.
+/// Running statistics over the ticks so far, each updated in O(1) per tick with no
+/// allocation, so memory does not grow with the length of the run.
 #[derive(Clone, Debug)]
 pub struct Stats {
     pub peak_force: f64,
@@ -37,23 +58,42 @@ pub struct Stats {
     pub peak_abs_u: Vec<f64>,
     /// Wall-clock time spent in the loop (s).
     pub wall_time_s: f64,
+    /// The closing window starts at this tick time (s): the run's end minus 0.5 s.
+    window_start: f64,
+    window_ticks: usize,
+    window_contact_ticks: usize,
+    window_force_sum: f64,
+    window_force_max: f64,
+    onsets: usize,
+    was_in_contact: bool,
+    /// u of the previous tick (N·m), for the tick-to-tick jump.
+    u_prev: Vec<f64>,
+    max_jump: f64,
 }
 
 impl Stats {
-    pub fn new(dof: usize) -> Self {
+    /// Statistics of a run of `dof` joints whose last tick is at `t_end` (s).
+    pub fn new(dof: usize, t_end: f64) -> Self {
         Self {
             peak_force: 0.0,
             first_contact: None,
             peak_abs_u: vec![0.0; dof],
             wall_time_s: 0.0,
+            window_start: t_end - CLOSING_WINDOW_S,
+            window_ticks: 0,
+            window_contact_ticks: 0,
+            window_force_sum: 0.0,
+            window_force_max: 0.0,
+            onsets: 0,
+            was_in_contact: false,
+            u_prev: vec![0.0; dof],
+            max_jump: 0.0,
         }
     }
 
     pub fn reset(&mut self) {
-        self.peak_force = 0.0;
-        self.first_contact = None;
-        self.peak_abs_u.fill(0.0);
-        self.wall_time_s = 0.0;
+        let (dof, t_end) = (self.u_prev.len(), self.window_start + CLOSING_WINDOW_S);
+        *self = Self::new(dof, t_end);
     }
 
     /// Takes in one tick's record.
@@ -65,5 +105,43 @@ impl Stats {
         for (p, u) in self.peak_abs_u.iter_mut().zip(&r.u) {
             *p = p.max(u.abs());
         }
+        if r.in_contact && !self.was_in_contact {
+            self.onsets += 1;
+        }
+        self.was_in_contact = r.in_contact;
+        if self.first_contact.is_some() && r.tick > 0 {
+            for (u, prev) in r.u.iter().zip(&self.u_prev) {
+                self.max_jump = self.max_jump.max((u - prev).abs());
+            }
+        }
+        self.u_prev.copy_from_slice(&r.u);
+        if r.t >= self.window_start {
+            self.window_ticks += 1;
+            self.window_contact_ticks += usize::from(r.in_contact);
+            self.window_force_sum += r.normal_force;
+            self.window_force_max = self.window_force_max.max(r.normal_force);
+        }
+    }
+
+    /// (mean force N, max force N, contact fraction) over the closing window; zeros
+    /// before the window is reached.
+    pub fn closing_window(&self) -> (f64, f64, f64) {
+        if self.window_ticks == 0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let n = self.window_ticks as f64;
+        (
+            self.window_force_sum / n,
+            self.window_force_max,
+            self.window_contact_ticks as f64 / n,
+        )
+    }
+
+    pub fn contact_onsets(&self) -> usize {
+        self.onsets
+    }
+
+    pub fn max_tick_torque_jump(&self) -> f64 {
+        self.max_jump
     }
 }

@@ -191,6 +191,9 @@ pub struct SimulationSpec {
     pub substeps: u32,
     /// Log every k-th control tick.
     pub log_every: u32,
+    /// Most integrator steps (duration / period × substeps) a run may take: a guard
+    /// against a typo that would compute for hours (about 4 µs per step).
+    pub max_steps: f64,
 }
 
 /// `[plant]`: properties of the simulated robot the controller does not know about.
@@ -298,6 +301,7 @@ impl Default for SimulationSpec {
             integrator: Integrator::Rk4,
             substeps: 10,
             log_every: 1,
+            max_steps: 2e7,
         }
     }
 }

@@ -98,12 +98,15 @@ impl Scenario {
         let mut t_prev = f64::NEG_INFINITY;
         for (i, kf) in o.keyframes.iter().enumerate() {
             let f = format!("obstacle.keyframes[{i}]");
-            finite(&format!("{f}.t"), &[kf.t])?;
+            non_negative(&format!("{f}.t"), kf.t, "s")?;
             finite(&format!("{f}.point"), &kf.point)?;
-            if kf.t < t_prev {
+            if kf.t <= t_prev {
                 return e(
                     &format!("{f}.t"),
-                    format!("keyframe times must not decrease ({} after {t_prev})", kf.t),
+                    format!(
+                        "keyframe times must increase strictly ({} after {t_prev})",
+                        kf.t
+                    ),
                 );
             }
             t_prev = kf.t;
@@ -114,6 +117,7 @@ impl Scenario {
         if m.substeps == 0 {
             return e("simulation.substeps", "must be at least 1".into());
         }
+        positive("simulation.max_steps", m.max_steps, "steps")?;
         if m.log_every == 0 {
             return e("simulation.log_every", "must be at least 1".into());
         }
