@@ -1,17 +1,17 @@
 //! `builtin:sawyer` (the project's own description, models/sawyer.urdf) against Rethink
-//! Robotics' published Sawyer (`../shared/models/sawyer/sawyer.urdf`): with `head` removed
-//! from both, the same joints, limits and frames, and the same dynamics to 1e-12 over random
-//! states.
+//! Robotics' published Sawyer. That file is not in the repository (a fresh clone must pass
+//! its tests), so the reference is what Pinocchio computed on it, committed as fixtures by
+//! `tools/oracle/make_fixtures.py --reference PATH` and re-derived by
+//! `tools/oracle/shared_checks.sh` where the file is at hand:
+//! - `fixtures/reference/sawyer_structure.json`: joints, links, frames and bodies, with and
+//!   without `head`;
+//! - `fixtures/sawyer_no_head.json`: the dynamics at random states, `head` removed.
+//!
+//! Both must agree to 1e-12.
 
 use dynamics::*;
-use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
-use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
-
-const REFERENCE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/models/sawyer/sawyer.urdf"
-);
+use nalgebra::{DMatrix, Matrix3, Matrix6xX, Vector3};
+use serde_json::Value;
 
 const ARM: [&str; 7] = [
     "right_j0", "right_j1", "right_j2", "right_j3", "right_j4", "right_j5", "right_j6",
@@ -21,8 +21,19 @@ const HEAD_SUBTREE: [&str; 3] = ["head", "screen", "head_camera"];
 
 const TOL: f64 = 1e-12;
 
-fn load(spec: &str, remove_head: bool) -> Model {
-    let mut model = Model::load(spec).unwrap_or_else(|e| panic!("loading {spec}: {e}"));
+fn fixture(name: &str) -> Value {
+    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn variant(remove_head: bool) -> Value {
+    let name = if remove_head { "no_head" } else { "full" };
+    fixture("reference/sawyer_structure.json")["variants"][name].clone()
+}
+
+fn load(remove_head: bool) -> Model {
+    let mut model = Model::load("builtin:sawyer").unwrap();
     if remove_head {
         model.remove_body("head").unwrap();
     }
@@ -30,122 +41,444 @@ fn load(spec: &str, remove_head: bool) -> Model {
     model
 }
 
-fn pair() -> (Model, Model) {
-    (load("builtin:sawyer", true), load(REFERENCE, true))
+fn numbers(v: &Value) -> Vec<f64> {
+    let flat: Vec<&Value> = match v.as_array().expect("an array") {
+        rows if rows.iter().all(Value::is_array) => {
+            rows.iter().flat_map(|r| r.as_array().unwrap()).collect()
+        }
+        items => items.iter().collect(),
+    };
+    flat.iter().map(|x| x.as_f64().expect("a number")).collect()
 }
 
-/// |a - b| within TOL, relative to the magnitude once it exceeds 1.
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TOL * a.abs().max(b.abs()).max(1.0)
+fn strings(v: &Value) -> Vec<&str> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_str().expect("a string"))
+        .collect()
 }
 
-fn assert_vec(what: &str, a: &DVector<f64>, b: &DVector<f64>) {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    for i in 0..a.len() {
+fn row_major(m: &Matrix3<f64>) -> Vec<f64> {
+    (0..3)
+        .flat_map(|i| (0..3).map(move |j| m[(i, j)]))
+        .collect()
+}
+
+/// Collects disagreements instead of stopping at the first, so that one run shows them all
+/// and the mutation tests below can ask whether a difference was seen.
+#[derive(Default)]
+struct Check {
+    failures: Vec<String>,
+}
+
+impl Check {
+    fn that(&mut self, ok: bool, what: impl FnOnce() -> String) {
+        if !ok {
+            self.failures.push(what());
+        }
+    }
+
+    /// Element by element, relative to the element's magnitude once it exceeds 1: for
+    /// description figures, which are exact decimals or short products of them.
+    fn each(&mut self, what: &str, ours: &[f64], theirs: &[f64]) {
+        self.near(what, ours, theirs, |a, b| a.abs().max(b.abs()).max(1.0));
+    }
+
+    /// Relative to the quantity's largest magnitude (absolute below 1): for results of the
+    /// algorithms, whose rounding follows the largest terms (Pinocchio and safetrack sum in
+    /// different orders; forward dynamics divides by the mass matrix).
+    fn scaled(&mut self, what: &str, ours: &[f64], theirs: &[f64]) {
+        let scale = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        self.near(what, ours, theirs, |_, _| scale);
+    }
+
+    fn near(&mut self, what: &str, ours: &[f64], theirs: &[f64], scale: impl Fn(f64, f64) -> f64) {
+        if ours.len() != theirs.len() {
+            self.failures.push(format!(
+                "{what}: {} vs {} numbers",
+                ours.len(),
+                theirs.len()
+            ));
+            return;
+        }
+        for (i, (&a, &b)) in ours.iter().zip(theirs).enumerate() {
+            // Written so that NaN fails.
+            if !((a - b).abs() <= TOL * scale(a, b)) {
+                self.failures.push(format!(
+                    "{what}[{i}]: builtin {a} vs reference {b} (diff {:e})",
+                    a - b
+                ));
+            }
+        }
+    }
+
+    fn pose(&mut self, what: &str, ours: &Pose, theirs: &Value) {
+        let rotation = numbers(&theirs["rotation"]);
+        self.each(
+            &format!("{what} rotation"),
+            &row_major(&ours.rotation),
+            &rotation,
+        );
+        let translation = numbers(&theirs["translation"]);
+        self.each(
+            &format!("{what} translation"),
+            ours.translation.as_slice(),
+            &translation,
+        );
+    }
+
+    fn inertia(
+        &mut self,
+        what: &str,
+        mass: f64,
+        com: &Vector3<f64>,
+        i_com: &Matrix3<f64>,
+        theirs: &Value,
+    ) {
+        let m = theirs["mass"].as_f64().unwrap();
+        self.each(&format!("{what} mass"), &[mass], &[m]);
+        self.each(
+            &format!("{what} com"),
+            com.as_slice(),
+            &numbers(&theirs["com"]),
+        );
+        self.each(
+            &format!("{what} inertia"),
+            &row_major(i_com),
+            &numbers(&theirs["inertia"]),
+        );
+    }
+
+    fn assert_none(self, what: &str) {
         assert!(
-            close(a[i], b[i]),
-            "{what}[{i}]: builtin {} vs reference {} (diff {:e})",
-            a[i],
-            b[i],
-            a[i] - b[i]
+            self.failures.is_empty(),
+            "{what}: {} disagreements with the reference (tolerance {TOL:e}):\n{}",
+            self.failures.len(),
+            self.failures.join("\n")
         );
     }
 }
 
-fn assert_mat<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
-    what: &str,
-    a: &nalgebra::Matrix<f64, R, C, S>,
-    b: &nalgebra::Matrix<f64, R, C, S>,
-) {
-    assert_eq!(a.shape(), b.shape(), "{what}: shapes");
-    for i in 0..a.nrows() {
-        for j in 0..a.ncols() {
-            assert!(
-                close(a[(i, j)], b[(i, j)]),
-                "{what}[{i},{j}]: builtin {} vs reference {} (diff {:e})",
-                a[(i, j)],
-                b[(i, j)],
-                a[(i, j)] - b[(i, j)]
-            );
-        }
-    }
+fn body_joint_name(model: &Model, body: Option<usize>) -> Option<&str> {
+    body.map(|b| model.joint(b).name.as_str())
 }
 
-fn random_state(model: &Model, rng: &mut StdRng) -> [Vec<f64>; 4] {
-    let q = model
-        .joints()
-        .map(|j| rng.random_range(j.lower.max(-3.2)..j.upper.min(3.2)))
+/// The description and its compiled bodies against one variant of the structure fixture.
+fn structure_disagreements(ours: &Model, theirs: &Value) -> Vec<String> {
+    let mut c = Check::default();
+    let mut ours_names = ours.joint_names();
+    let mut their_names = strings(&theirs["joint_names"]);
+    ours_names.sort();
+    their_names.sort();
+    c.that(ours_names == their_names, || {
+        format!("moving joints {ours_names:?} vs {their_names:?}")
+    });
+
+    // Joints and links in file order: builtin:sawyer lists them as the reference does.
+    let joints = theirs["joints"].as_array().unwrap();
+    c.that(ours.all_joints().len() == joints.len(), || {
+        format!("{} vs {} joints", ours.all_joints().len(), joints.len())
+    });
+    for (a, b) in ours.all_joints().iter().zip(joints) {
+        let name = b["name"].as_str().unwrap();
+        c.that(a.name == name, || {
+            format!("joint {} where the reference has {name}", a.name)
+        });
+        c.that(a.kind.name() == b["type"], || {
+            format!("joint {name}: {} vs {}", a.kind.name(), b["type"])
+        });
+        c.that(
+            a.parent_link == b["parent"] && a.child_link == b["child"],
+            || {
+                format!(
+                    "joint {name}: {} -> {} vs {} -> {}",
+                    a.parent_link, a.child_link, b["parent"], b["child"]
+                )
+            },
+        );
+        c.pose(&format!("joint {name} origin"), &a.origin, &b["origin"]);
+        if a.kind.is_moving() {
+            c.each(
+                &format!("joint {name} axis"),
+                a.axis.as_slice(),
+                &numbers(&b["axis"]),
+            );
+            let limits = [
+                a.lower, a.upper, a.velocity, a.effort, a.damping, a.friction,
+            ];
+            let expected = [
+                "lower", "upper", "velocity", "effort", "damping", "friction",
+            ]
+            .map(|k| b[k].as_f64().unwrap());
+            // Decimal figures parsed twice: the same doubles, exactly.
+            c.that(limits == expected, || {
+                format!("joint {name} limits {limits:?} vs {expected:?}")
+            });
+        }
+    }
+    let links = theirs["links"].as_array().unwrap();
+    c.that(ours.links().len() == links.len(), || {
+        format!("{} vs {} links", ours.links().len(), links.len())
+    });
+    for (a, b) in ours.links().iter().zip(links) {
+        let name = b["name"].as_str().unwrap();
+        c.that(a.name == name, || {
+            format!("link {} where the reference has {name}", a.name)
+        });
+        match (&a.inertial, b["inertial"].is_null()) {
+            (None, true) => {}
+            (Some(i), false) => {
+                let r = i.origin.rotation;
+                let tensor = r * i.inertia * r.transpose();
+                c.inertia(
+                    &format!("link {name}"),
+                    i.mass,
+                    &i.origin.translation,
+                    &tensor,
+                    &b["inertial"],
+                );
+            }
+            (mine, _) => c.failures.push(format!(
+                "link {name}: inertial {} here, {} in the reference",
+                mine.is_some(),
+                !b["inertial"].is_null()
+            )),
+        }
+    }
+
+    // Frames and bodies: what the algorithms read.
+    let frames = theirs["frames"].as_array().unwrap();
+    c.that(ours.frames().len() == frames.len(), || {
+        format!("{} vs {} frames", ours.frames().len(), frames.len())
+    });
+    for b in frames {
+        let name = b["name"].as_str().unwrap();
+        let Some(f) = ours.frame_id(name) else {
+            c.failures.push(format!("no frame {name}"));
+            continue;
+        };
+        let frame = &ours.frames()[f];
+        let body = body_joint_name(ours, frame.body);
+        c.that(body == b["joint"].as_str(), || {
+            format!(
+                "frame {name} rides on {body:?}, in the reference on {}",
+                b["joint"]
+            )
+        });
+        c.pose(
+            &format!("frame {name} placement"),
+            &frame.placement,
+            &b["placement"],
+        );
+    }
+    let names = ours.joint_names();
+    for b in theirs["bodies"].as_array().unwrap() {
+        let name = b["joint"].as_str().unwrap();
+        let Some(i) = names.iter().position(|n| *n == name) else {
+            c.failures.push(format!("no body for joint {name}"));
+            continue;
+        };
+        let parent = body_joint_name(ours, ours.parent(i));
+        c.that(parent == b["parent"].as_str(), || {
+            format!("body {name}: parent {parent:?} vs {}", b["parent"])
+        });
+        let joint = ours.joint(i);
+        let parent_link = &ours.frames()[ours.frame_id(&joint.parent_link).unwrap()];
+        let placement = parent_link.placement.compose(&joint.origin);
+        c.pose(
+            &format!("body {name} placement"),
+            &placement,
+            &b["placement"],
+        );
+        let inertia = ours.body_inertia(i);
+        c.inertia(
+            &format!("body {name}"),
+            inertia.mass,
+            &inertia.com(),
+            &inertia.i_com(),
+            &b["inertia"],
+        );
+    }
+    c.failures
+}
+
+/// Every algorithm at every state of `fixtures/sawyer_no_head.json`.
+fn dynamics_disagreements(ours: &Model, theirs: &Value) -> Vec<String> {
+    let mut c = Check::default();
+    let n = ours.dof();
+    // A chain: Pinocchio's joint order is the file's, so no mapping is needed.
+    assert_eq!(ours.joint_names(), strings(&theirs["joint_names"]));
+    let hand = ours
+        .frame_id(theirs["jacobian_frame"].as_str().unwrap())
+        .unwrap();
+    let frames: Vec<(&str, FrameId)> = strings(&theirs["frame_names"])
+        .into_iter()
+        .map(|f| {
+            (
+                f,
+                ours.frame_id(f).unwrap_or_else(|| panic!("no frame {f}")),
+            )
+        })
         .collect();
-    let mut vector =
-        |s: f64| -> Vec<f64> { (0..model.dof()).map(|_| rng.random_range(-s..s)).collect() };
-    let v = vector(2.0);
-    let a = vector(4.0);
-    let tau = vector(20.0);
-    [q, v, a, tau]
+    let mut data = Data::new(ours);
+    let mut jac = Matrix6xX::zeros(n);
+    let mat = |m: &DMatrix<f64>| -> Vec<f64> {
+        (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|ij| m[ij])
+            .collect()
+    };
+    for (s, state) in theirs["states"].as_array().unwrap().iter().enumerate() {
+        let [q, v, a, tau] = ["q", "v", "a", "tau"].map(|k| numbers(&state[k]));
+        let mut scaled = |what: &str, ours: &[f64]| {
+            c.scaled(&format!("state {s} {what}"), ours, &numbers(&state[what]));
+        };
+        let id = inverse_dynamics(ours, &mut data, &q, &v, &a, None);
+        scaled("inverse_dynamics", id.as_slice());
+        let m = mass_matrix(ours, &mut data, &q).clone();
+        scaled("mass_matrix", &mat(&m));
+        let g = gravity_torque(ours, &mut data, &q);
+        scaled("gravity_torque", g.as_slice());
+        let vp = velocity_product(ours, &mut data, &q, &v);
+        scaled("velocity_product", vp.as_slice());
+        let cm = coriolis_matrix(ours, &mut data, &q, &v).clone();
+        scaled("coriolis_matrix", &mat(&cm));
+        let fd = forward_dynamics(ours, &mut data, &q, &v, &tau, None);
+        scaled("forward_dynamics", fd.as_slice());
+        let ke = kinetic_energy(ours, &mut data, &q, &v);
+        let pe = potential_energy(ours, &mut data, &q);
+        for (what, value) in [("kinetic_energy", ke), ("potential_energy", pe)] {
+            let expected = state[what].as_f64().unwrap();
+            c.scaled(&format!("state {s} {what}"), &[value], &[expected]);
+        }
+        forward_kinematics(ours, &mut data, &q);
+        for &(name, f) in &frames {
+            let pose = frame_transform(ours, &data, f);
+            let expected = &state["frames"][name];
+            let what = format!("state {s} frame {name}");
+            c.scaled(
+                &format!("{what} rotation"),
+                &row_major(&pose.rotation),
+                &numbers(&expected["rotation"]),
+            );
+            c.scaled(
+                &format!("{what} translation"),
+                pose.translation.as_slice(),
+                &numbers(&expected["translation"]),
+            );
+        }
+        frame_jacobian(ours, &mut data, &q, hand, &Vector3::zeros(), &mut jac);
+        let rows: Vec<f64> = (0..6)
+            .flat_map(|r| (0..n).map(move |k| (r, k)))
+            .map(|rk| jac[rk])
+            .collect();
+        c.scaled(
+            &format!("state {s} jacobian"),
+            &rows,
+            &numbers(&state["jacobian"]),
+        );
+    }
+    c.failures
 }
 
 #[test]
 fn removing_the_head_leaves_the_seven_arm_joints() {
-    for spec in ["builtin:sawyer", REFERENCE] {
-        let full = load(spec, false);
-        assert_eq!(full.dof(), 8, "{spec}: right_j0..right_j6 and head_pan");
-        for name in HEAD_SUBTREE {
-            assert!(full.frame_id(name).is_some(), "{spec}: frame {name}");
-        }
-        let arm = load(spec, true);
-        assert_eq!(arm.joint_names(), ARM, "{spec}");
-        for name in HEAD_SUBTREE {
-            assert!(arm.frame_id(name).is_none(), "{spec}: {name} removed");
-        }
+    let full = load(false);
+    assert_eq!(full.dof(), 8, "right_j0..right_j6 and head_pan");
+    let arm = load(true);
+    assert_eq!(arm.joint_names(), ARM);
+    let frame_names = |v: &Value| -> Vec<String> {
+        v["frames"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let (theirs_full, theirs_arm) = (variant(false), variant(true));
+    assert_eq!(strings(&theirs_full["joint_names"]).len(), 8);
+    let mut theirs_arm_names = strings(&theirs_arm["joint_names"]);
+    theirs_arm_names.sort();
+    assert_eq!(theirs_arm_names, ARM);
+    for name in HEAD_SUBTREE {
+        assert!(full.frame_id(name).is_some(), "builtin: frame {name}");
+        assert!(arm.frame_id(name).is_none(), "builtin: {name} removed");
+        assert!(
+            frame_names(&theirs_full).iter().any(|f| f == name),
+            "reference: frame {name}"
+        );
+        assert!(
+            !frame_names(&theirs_arm).iter().any(|f| f == name),
+            "reference: {name} removed"
+        );
     }
 }
 
 #[test]
-fn joints_links_and_frames_match_the_reference() {
+fn joints_links_frames_and_bodies_match_the_reference() {
     for remove_head in [false, true] {
-        let ours = load("builtin:sawyer", remove_head);
-        let theirs = load(REFERENCE, remove_head);
-        assert_eq!(ours.joint_names(), theirs.joint_names());
-        assert_eq!(ours.all_joints().len(), theirs.all_joints().len());
-        for (a, b) in ours.all_joints().iter().zip(theirs.all_joints()) {
-            assert_eq!(a.name, b.name, "joint order");
-            assert_eq!(a.kind, b.kind, "joint {}", a.name);
-            assert_eq!(a.parent_link, b.parent_link, "joint {}", a.name);
-            assert_eq!(a.child_link, b.child_link, "joint {}", a.name);
-            assert_eq!(a.origin, b.origin, "joint {} origin", a.name);
-            if a.kind.is_moving() {
-                assert_eq!(a.axis, b.axis, "joint {} axis", a.name);
-                assert_eq!(
-                    (a.lower, a.upper, a.velocity, a.effort),
-                    (b.lower, b.upper, b.velocity, b.effort),
-                    "joint {} limits",
-                    a.name
-                );
-                assert_eq!((a.damping, a.friction), (b.damping, b.friction));
-            }
+        Check {
+            failures: structure_disagreements(&load(remove_head), &variant(remove_head)),
         }
-        assert_eq!(ours.links().len(), theirs.links().len());
-        for (a, b) in ours.links().iter().zip(theirs.links()) {
-            assert_eq!(a.name, b.name, "link order");
-            assert_eq!(a.inertial, b.inertial, "link {} inertial", a.name);
-        }
-        let names =
-            |m: &Model| -> Vec<String> { m.frames().iter().map(|f| f.name.clone()).collect() };
-        assert_eq!(names(&ours), names(&theirs));
-        for (a, b) in ours.frames().iter().zip(theirs.frames()) {
-            assert_eq!(a.body, b.body, "frame {} body", a.name);
-            assert_eq!(a.placement, b.placement, "frame {} placement", a.name);
-        }
-        for i in 0..ours.dof() {
-            let (a, b) = (ours.body_inertia(i), theirs.body_inertia(i));
-            assert_eq!(a, b, "merged inertia of body {i}");
-        }
+        .assert_none(if remove_head {
+            "without head"
+        } else {
+            "with head"
+        });
     }
+}
+
+#[test]
+fn dynamics_and_frames_match_the_reference_at_the_fixture_states() {
+    let theirs = fixture("sawyer_no_head.json");
+    let states = theirs["states"].as_array().unwrap();
+    assert!(states.len() >= 20, "{} states", states.len());
+    // The states exercise the dynamics: not a comparison of near-zero torques.
+    let largest_torque = states
+        .iter()
+        .flat_map(|s| numbers(&s["inverse_dynamics"]))
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(largest_torque > 10.0, "largest |tau| {largest_torque}");
+    Check {
+        failures: dynamics_disagreements(&load(true), &theirs),
+    }
+    .assert_none("dynamics without head");
+}
+
+#[test]
+fn the_comparisons_would_catch_a_milligram() {
+    // A 1 mg point mass 5 cm off the wrist flange: far below anything a user would notice,
+    // far above the tolerance.
+    let mut heavier = load(true);
+    let com = Vector3::new(0.05, 0.0, 0.0);
+    heavier
+        .add_payload("right_hand", "probe", 1e-6, com, Matrix3::zeros())
+        .unwrap();
+    let dynamics = dynamics_disagreements(&heavier, &fixture("sawyer_no_head.json"));
+    for what in [
+        "inverse_dynamics",
+        "mass_matrix",
+        "gravity_torque",
+        "forward_dynamics",
+    ] {
+        assert!(
+            dynamics.iter().any(|f| f.contains(what)),
+            "{what}: the milligram went unnoticed"
+        );
+    }
+    let structure = structure_disagreements(&heavier, &variant(true));
+    assert!(
+        structure
+            .iter()
+            .any(|f| f.starts_with("body right_j6 mass")),
+        "body right_j6's mass: the milligram went unnoticed in {structure:?}"
+    );
 }
 
 #[test]
 fn helper_links_keep_the_published_tiny_figures() {
-    let ours = load("builtin:sawyer", false);
+    let ours = load(false);
     for name in ["right_hand", "right_l1_2", "right_l2_2", "right_l4_2"] {
         let link = ours.links().iter().find(|l| l.name == name).unwrap();
         let inertial = link.inertial.expect("helper links have an inertial");
@@ -159,7 +492,7 @@ fn helper_links_keep_the_published_tiny_figures() {
 
 #[test]
 fn builtin_geometry_is_primitive_and_coloured() {
-    let ours = load("builtin:sawyer", false);
+    let ours = load(false);
     assert!(!ours.visuals().is_empty());
     for g in ours.visuals() {
         let frame = &ours.frames()[g.frame].name;
@@ -190,90 +523,4 @@ fn builtin_geometry_is_primitive_and_coloured() {
             "{name} has a red part: {colours:?}"
         );
     }
-    // The reference is drawn with meshes: the two descriptions are not the same file.
-    let theirs = load(REFERENCE, false);
-    assert!(theirs
-        .visuals()
-        .iter()
-        .any(|g| matches!(g.shape, Shape::Mesh { .. })));
-}
-
-#[test]
-fn dynamics_and_frames_match_the_reference_over_random_states() {
-    let (ours, theirs) = pair();
-    let n = ours.dof();
-    let mut d_ours = Data::new(&ours);
-    let mut d_theirs = Data::new(&theirs);
-    let hand = ours.frame_id("right_hand").unwrap();
-    assert_eq!(theirs.frame_id("right_hand"), Some(hand));
-    let mut j_ours = Matrix6xX::zeros(n);
-    let mut j_theirs = Matrix6xX::zeros(n);
-    let mut rng = StdRng::seed_from_u64(0x5a3f_2e11);
-    let mut largest_torque = 0.0f64;
-    for _ in 0..200 {
-        let [q, v, a, tau] = random_state(&ours, &mut rng);
-
-        let id_a = inverse_dynamics(&ours, &mut d_ours, &q, &v, &a, None).clone();
-        let id_b = inverse_dynamics(&theirs, &mut d_theirs, &q, &v, &a, None).clone();
-        assert_vec("inverse_dynamics", &id_a, &id_b);
-        largest_torque = largest_torque.max(id_a.amax());
-
-        let m_a: DMatrix<f64> = mass_matrix(&ours, &mut d_ours, &q).clone();
-        let m_b: DMatrix<f64> = mass_matrix(&theirs, &mut d_theirs, &q).clone();
-        assert_mat("mass_matrix", &m_a, &m_b);
-
-        let g_a = gravity_torque(&ours, &mut d_ours, &q).clone();
-        let g_b = gravity_torque(&theirs, &mut d_theirs, &q).clone();
-        assert_vec("gravity_torque", &g_a, &g_b);
-
-        let c_a = velocity_product(&ours, &mut d_ours, &q, &v).clone();
-        let c_b = velocity_product(&theirs, &mut d_theirs, &q, &v).clone();
-        assert_vec("velocity_product", &c_a, &c_b);
-
-        let cm_a = coriolis_matrix(&ours, &mut d_ours, &q, &v).clone();
-        let cm_b = coriolis_matrix(&theirs, &mut d_theirs, &q, &v).clone();
-        assert_mat("coriolis_matrix", &cm_a, &cm_b);
-
-        let fd_a = forward_dynamics(&ours, &mut d_ours, &q, &v, &tau, None).clone();
-        let fd_b = forward_dynamics(&theirs, &mut d_theirs, &q, &v, &tau, None).clone();
-        assert_vec("forward_dynamics", &fd_a, &fd_b);
-
-        let ke = (
-            kinetic_energy(&ours, &mut d_ours, &q, &v),
-            kinetic_energy(&theirs, &mut d_theirs, &q, &v),
-        );
-        assert!(close(ke.0, ke.1), "kinetic energy {ke:?}");
-        let pe = (
-            potential_energy(&ours, &mut d_ours, &q),
-            potential_energy(&theirs, &mut d_theirs, &q),
-        );
-        assert!(close(pe.0, pe.1), "potential energy {pe:?}");
-
-        forward_kinematics(&ours, &mut d_ours, &q);
-        forward_kinematics(&theirs, &mut d_theirs, &q);
-        for (f, frame) in ours.frames().iter().enumerate() {
-            let g = theirs.frame_id(&frame.name).unwrap();
-            let (pa, pb) = (
-                frame_transform(&ours, &d_ours, f),
-                frame_transform(&theirs, &d_theirs, g),
-            );
-            assert_mat(
-                &format!("{} translation", frame.name),
-                &pa.translation,
-                &pb.translation,
-            );
-            assert_mat(
-                &format!("{} rotation", frame.name),
-                &pa.rotation,
-                &pb.rotation,
-            );
-        }
-
-        let point = Vector3::new(0.01, -0.02, 0.03);
-        frame_jacobian(&ours, &mut d_ours, &q, hand, &point, &mut j_ours);
-        frame_jacobian(&theirs, &mut d_theirs, &q, hand, &point, &mut j_theirs);
-        assert_mat("right_hand jacobian", &j_ours, &j_theirs);
-    }
-    // The states exercised the dynamics (not a trivially zero comparison).
-    assert!(largest_torque > 10.0, "largest |tau| {largest_torque}");
 }

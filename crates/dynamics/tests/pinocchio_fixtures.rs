@@ -4,7 +4,9 @@
 //! model (the head-less reference Sawyer and the test trees in `tests/models/`) ~20 random
 //! states and Pinocchio's rnea, crba, gravity, C(q,v)v, aba, Coriolis matrix, energies,
 //! every link frame's pose and one world-aligned frame Jacobian. Pinocchio orders joints
-//! its own way (children by name), so everything is mapped by joint name.
+//! its own way (children by name), so everything is mapped by joint name. The reference
+//! Sawyer's file is not in the repository (`urdf` is null): its fixture is checked through
+//! the equivalent `builtin:sawyer` (`same_as`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -308,16 +310,17 @@ fn run(specs_of: impl Fn(&Value) -> Vec<String>) {
     );
 }
 
-fn urdf_path(fixture: &Value) -> String {
-    // URDF paths in the fixtures are relative to the repository root.
+/// The fixture's URDF when it is in the repository (paths relative to its root).
+fn urdf_path(fixture: &Value) -> Option<String> {
     let repo = crate_dir().join("../..");
-    let path = Path::new(fixture["urdf"].as_str().unwrap());
-    repo.join(path).display().to_string()
+    let path = Path::new(fixture["urdf"].as_str()?);
+    Some(repo.join(path).display().to_string())
 }
 
 #[test]
 fn dynamics_agree_with_pinocchio_on_every_fixture() {
-    run(|f| vec![urdf_path(f)]);
+    // Every fixture is checked against its own URDF, or an equivalent one.
+    run(|f| urdf_path(f).map_or_else(|| strings(&f["same_as"]), |p| vec![p]));
 }
 
 #[test]
@@ -327,11 +330,27 @@ fn equivalent_descriptions_agree_with_pinocchio_too() {
 }
 
 #[test]
+fn every_fixture_has_a_model_in_the_repository() {
+    for path in fixture_files() {
+        let fixture: Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let specs = urdf_path(&fixture)
+            .into_iter()
+            .chain(strings(&fixture["same_as"]));
+        assert!(
+            specs.count() > 0,
+            "{}: nothing to check it against",
+            path.display()
+        );
+    }
+}
+
+#[test]
 fn the_check_would_catch_a_wrong_model() {
     // The comparison is not vacuous: a 1 % heavier link breaks it.
     let path = crate_dir().join("tests/fixtures/two_arm.json");
     let fixture: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let text = std::fs::read_to_string(urdf_path(&fixture)).unwrap();
+    let text = std::fs::read_to_string(urdf_path(&fixture).unwrap()).unwrap();
     let heavier = text.replacen(r#"<mass value="1.4"/>"#, r#"<mass value="1.414"/>"#, 1);
     assert_ne!(text, heavier);
     let dir = std::env::temp_dir().join(format!("safetrack-oracle-{}", std::process::id()));
