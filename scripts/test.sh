@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test of safetrack on a fresh Debian machine: installs what the tests need
 # (a virtual display and Mesa's software OpenGL for the GUI tests, Pinocchio as an
-# independent oracle for the dynamics), then the Rust tests and the live cross-check.
+# independent oracle for the dynamics), then runs each step below even when an earlier one
+# failed, and ends with the list of the failed steps (exit 1 if any). Reads nothing outside
+# the repository; the checks against the reference Sawyer are tools/oracle/shared_checks.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,12 +24,52 @@ if ! python3 -c "import pinocchio" >/dev/null 2>&1; then
   python3 -m pip install --quiet pin
 fi
 
-echo "== cross-check of 'safetrack dynamics' against Pinocchio"
-cargo build -q --workspace
-SAFETRACK_BIN=target/debug/safetrack python3 tools/oracle/crosscheck.py
+failed=()
+# step NAME COMMAND...: runs it and remembers a failure instead of stopping there.
+step() {
+  local name="$1"
+  shift
+  echo "== $name"
+  "$@" || failed+=("$name")
+}
 
-echo "== benchmarks, run once each as smoke tests"
-cargo test --workspace --benches
+# A fresh clone has nothing beside it, so tracked files must not name the folder that CI
+# and the developers have there (CI's own script and the docs may). scenarios/seed.toml
+# only points a reader at a document in a comment; it is exempt until that comment goes.
+no_path_outside() {
+  if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    echo "not a git checkout: skipped"
+    return 0
+  fi
+  local hits
+  hits="$(git grep -nE '\.\./shared' -- . ':(exclude).ci/' ':(exclude)*.md' \
+    ':(exclude)scenarios/seed.toml' || true)"
+  if [ -n "$hits" ]; then
+    echo "$hits"
+    echo "these tracked files refer to a folder beside the repository"
+    return 1
+  fi
+  echo "no tracked file outside .ci/ and *.md refers to a folder beside the repository"
+}
 
-echo "== cargo test (workspace, under a virtual display for the GUI tests)"
-xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace
+crosscheck() {
+  local target
+  target="$(cargo metadata --format-version 1 --no-deps |
+    python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')" &&
+    cargo build -q --workspace &&
+    SAFETRACK_BIN="$target/debug/safetrack" python3 tools/oracle/crosscheck.py
+}
+
+step "no path outside the repository" no_path_outside
+step "cross-check of 'safetrack dynamics' against Pinocchio (in-repo models)" crosscheck
+step "benchmarks, run once each as smoke tests" cargo test --workspace --benches --no-fail-fast
+# Last, so that cargo test's own summary closes the test output.
+step "cargo test (workspace, under a virtual display for the GUI tests)" \
+  xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --no-fail-fast
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "== test.sh: FAILED:"
+  printf '   %s\n' "${failed[@]}"
+  exit 1
+fi
+echo "== test.sh: every step passed"

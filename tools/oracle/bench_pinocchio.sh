@@ -3,8 +3,8 @@
 #
 #   tools/oracle/bench_pinocchio.sh [URDF [REMOVED_BODY ...]]
 #
-# Defaults: the reference Sawyer (../shared/models/sawyer/sawyer.urdf) with `head`
-# removed. Needs `pip install pin cmeel-eigen` (Pinocchio's and Boost's C++ headers
+# Default: $SAFETRACK_REFERENCE_SAWYER (the reference Sawyer, not in the repository), else
+# models/sawyer.urdf (builtin:sawyer, the same figures), with `head` removed. Needs `pip install pin cmeel-eigen` (Pinocchio's and Boost's C++ headers
 # come in the cmeel wheels that `pin` pulls in, under site-packages/cmeel.prefix;
 # Eigen's headers come in cmeel-eigen). Prints one JSON object on stdout with the keys of
 # `safetrack bench`: rnea_ns, crba_ns, aba_ns, gravity_ns, velocity_product_ns.
@@ -20,9 +20,10 @@ if [ "$#" -gt 0 ]; then
   shift
   removed=("$@")
 else
-  urdf="$repo/../shared/models/sawyer/sawyer.urdf"
+  urdf="${SAFETRACK_REFERENCE_SAWYER:-$repo/models/sawyer.urdf}"
   removed=(head)
 fi
+echo "bench_pinocchio.sh: $urdf without ${removed[*]:-nothing}" >&2
 
 prefix="$("$python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix"))')"
 for need in include/pinocchio include/eigen3 include/boost; do

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Cross-check `safetrack dynamics` against Pinocchio, live.
 
-    python3 tools/oracle/crosscheck.py                    # every model below, 200 states each
+    python3 tools/oracle/crosscheck.py                    # the in-repo models, 200 states each
     python3 tools/oracle/crosscheck.py --urdf PATH [--remove-body NAME]...
 
 Pipes random states as JSON lines into `safetrack dynamics --urdf ... --remove-body ...`,
@@ -10,8 +10,9 @@ gravity torque, velocity product, Coriolis matrix, forward dynamics and the pose
 link frame (joints mapped by name). Prints the largest relative error of each quantity
 and exits non-zero on any disagreement beyond --tol, any error line, or mismatched names.
 
-The binary is --bin, else $SAFETRACK_BIN, else target/release/safetrack (built with
-`cargo build --release -p safetrack` when missing).
+The binary is --bin, else $SAFETRACK_BIN, else release/safetrack in $CARGO_TARGET_DIR or
+target/ (built with `cargo build --release -p safetrack` when missing). The reference
+Sawyer is not in the repository: tools/oracle/shared_checks.sh passes it as --urdf.
 """
 
 from __future__ import annotations
@@ -28,11 +29,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from pinocchio_oracle import GRAVITY, REPO, Oracle, permutation  # noqa: E402
 
-REFERENCE_SAWYER = "../shared/models/sawyer/sawyer.urdf"
-
 # (what the binary loads, what Pinocchio loads, bodies removed); paths from the repo root.
 DEFAULT_MODELS = [
-    (REFERENCE_SAWYER, REFERENCE_SAWYER, ["head"]),
     ("builtin:sawyer", "models/sawyer.urdf", ["head"]),
     ("crates/dynamics/tests/models/two_arm.urdf", None, []),
     ("crates/dynamics/tests/models/prismatic_axes.urdf", None, []),
@@ -59,9 +57,9 @@ def binary(args) -> list[str]:
     path = args.bin or os.environ.get("SAFETRACK_BIN")
     if path:
         return [path]
-    default = REPO / "target/release/safetrack"
+    default = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target")) / "release/safetrack"
     if not default.exists():
-        print("crosscheck: building target/release/safetrack", file=sys.stderr)
+        print(f"crosscheck: building {default}", file=sys.stderr)
         subprocess.run(["cargo", "build", "--release", "-q", "-p", "safetrack"], cwd=REPO,
                        check=True)
     return [str(default)]

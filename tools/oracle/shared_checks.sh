@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The checks that need the reference Sawyer URDF, which is not in the repository (CI has it
+# beside the checkout, a user's clone does not, so scripts/test.sh does without):
+#
+#   tools/oracle/shared_checks.sh [REFERENCE_URDF]    # default: $SAFETRACK_REFERENCE_SAWYER
+#
+# 1. The committed fixtures computed from the reference are what make_fixtures.py computes
+#    from it now (and the in-repo models' fixtures too).
+# 2. Live, against Pinocchio on the reference (head removed): `safetrack dynamics` loading the
+#    reference, and loading builtin:sawyer.
+# Runs every check, then lists the failed ones (exit 1 if any).
+set -euo pipefail
+
+ref="${1:-${SAFETRACK_REFERENCE_SAWYER:-}}"
+if [ -z "$ref" ] || [ ! -f "$ref" ]; then
+  echo "usage: $0 REFERENCE_URDF (or set SAFETRACK_REFERENCE_SAWYER); no file at '${ref}'" >&2
+  exit 2
+fi
+ref="$(realpath "$ref")"
+cd "$(dirname "$0")/../.."
+
+if ! python3 -c "import pinocchio" >/dev/null 2>&1; then
+  echo "== installing Pinocchio (test oracle only)"
+  python3 -m pip install --quiet pin
+fi
+
+failed=()
+step() {
+  local name="$1"
+  shift
+  echo "== $name"
+  "$@" || failed+=("$name")
+}
+
+step "fixtures regenerated from $ref equal the committed ones" \
+  python3 tools/oracle/make_fixtures.py --reference "$ref" --check
+
+target="$(cargo metadata --format-version 1 --no-deps |
+  python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
+bin="$target/debug/safetrack"
+echo "== build safetrack"
+if cargo build -q -p safetrack; then
+  step "cross-check of the reference Sawyer" \
+    python3 tools/oracle/crosscheck.py --bin "$bin" --urdf "$ref" --remove-body head
+  step "cross-check of builtin:sawyer against Pinocchio on the reference" \
+    python3 tools/oracle/crosscheck.py --bin "$bin" --urdf builtin:sawyer --pin-urdf "$ref" \
+    --remove-body head
+else
+  # An older binary may still be there: checking it would prove nothing.
+  failed+=("build safetrack (so no cross-check ran)")
+fi
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "== shared_checks.sh: FAILED:"
+  printf '   %s\n' "${failed[@]}"
+  exit 1
+fi
+echo "== shared_checks.sh: every check passed"
