@@ -103,8 +103,9 @@ impl Check {
             return;
         }
         for (i, (&a, &b)) in ours.iter().zip(theirs).enumerate() {
-            // Written so that NaN fails.
-            if !((a - b).abs() <= TOL * scale(a, b)) {
+            // A NaN on either side compares false, so it fails too.
+            let within = (a - b).abs() <= TOL * scale(a, b);
+            if !within {
                 self.failures.push(format!(
                     "{what}[{i}]: builtin {a} vs reference {b} (diff {:e})",
                     a - b
