@@ -34,16 +34,14 @@ step() {
 }
 
 # A fresh clone has nothing beside it, so tracked files must not name the folder that CI
-# and the developers have there (CI's own script and the docs may). scenarios/seed.toml
-# only points a reader at a document in a comment; it is exempt until that comment goes.
+# and the developers have there (CI's own script and the docs may).
 no_path_outside() {
   if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     echo "not a git checkout: skipped"
     return 0
   fi
   local hits
-  hits="$(git grep -nE '\.\./shared' -- . ':(exclude).ci/' ':(exclude)*.md' \
-    ':(exclude)scenarios/seed.toml' || true)"
+  hits="$(git grep -nE '\.\./shared' -- . ':(exclude).ci/' ':(exclude)*.md' || true)"
   if [ -n "$hits" ]; then
     echo "$hits"
     echo "these tracked files refer to a folder beside the repository"
