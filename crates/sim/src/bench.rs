@@ -56,7 +56,10 @@ pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
 /// torque), in ns.
 pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     let mut sim = pressing()?;
-    Ok(best_of(passes, calls, || sim.control_only()))
+    let dt = sim.period();
+    Ok(best_of(passes, calls, || {
+        sim.control(dt);
+    }))
 }
 
 /// The whole seed run (5 s, scaling on) without logging: `wall_time_s` of the loop.

@@ -235,18 +235,9 @@ impl Simulation {
         let (dt, t) = (self.dt, self.tick as f64 * self.dt);
         let plane = self.obstacle.plane_at(t);
         let contact = self.plant.sense(&plane); // the truth, for the record only
-        let meas = self.sensing.measure(self.plant.q(), self.plant.v());
-        let tau_ext = self.estimator.estimate(&meas, &self.delay, dt); // reads z⁻¹
-        let ts = self.scaling.update(tau_ext, dt);
-        let sig = &mut self.signals;
-        let (s, sd, sdd) = (ts.s, ts.s_dot, ts.s_ddot);
-        self.trajectory
-            .desired(s, sd, sdd, self.reference, &mut sig.desired);
-        self.controller
-            .desired_torque(&sig.desired, &mut sig.tau_hat);
-        self.controller
-            .torque(meas.q, meas.qdot, &sig.desired, &mut sig.u);
-        let force_estimate = self.estimator.force(meas.q, &plane);
+        self.sensing.measure(self.plant.q(), self.plant.v());
+        let ts = self.control(dt); // estimate (reads z⁻¹) → scaling → desired → τ̂, u
+        let force_estimate = self.estimator.force(self.sensing.last().q, &plane);
         self.snapshot(t, &ts, &plane, &contact, force_estimate);
         self.plant.advance(&self.signals.u, dt, &self.obstacle);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
@@ -324,12 +315,14 @@ impl Simulation {
             .map(|v| format!("the state diverged (a joint speed of {v:.3e})"))
     }
 
-    /// The control part of a tick alone (estimate, scaling, desired motion, τ̂,
-    /// controller) on the last measured state: what `control_tick_ns` times.
-    pub(crate) fn control_only(&mut self) {
+    /// The controller side of a tick, on the last measurement: the external-torque
+    /// estimate from it and the delayed signals, the time stamp, the desired motion at it,
+    /// its free-space torque τ̂ and the command u (into `signals`). What `control_tick_ns`
+    /// times.
+    pub(crate) fn control(&mut self, dt: f64) -> TimeStamp {
         let meas = self.sensing.last();
-        let tau_ext = self.estimator.estimate(&meas, &self.delay, self.dt);
-        let ts = self.scaling.update(tau_ext, self.dt);
+        let tau_ext = self.estimator.estimate(&meas, &self.delay, dt);
+        let ts = self.scaling.update(tau_ext, dt);
         let sig = &mut self.signals;
         let (s, sd, sdd) = (ts.s, ts.s_dot, ts.s_ddot);
         self.trajectory
@@ -338,6 +331,7 @@ impl Simulation {
             .desired_torque(&sig.desired, &mut sig.tau_hat);
         self.controller
             .torque(meas.q, meas.qdot, &sig.desired, &mut sig.u);
+        ts
     }
 
     pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
