@@ -106,6 +106,23 @@ impl ComputedTorque {
         }
     }
 
+    /// Gravity compensation with damping, `u = G(q) − D q̇` (N·m), D in N·m·s/rad: the arm
+    /// yields to what pushes it (the `float` reaction). Writes G(q) into `gravity` too.
+    pub fn float_torque(
+        &mut self,
+        q: &[f64],
+        qdot: &[f64],
+        damping: f64,
+        gravity: &mut [f64],
+        u: &mut [f64],
+    ) {
+        let g = dynamics::gravity_torque(&self.model, &mut self.data, q);
+        gravity.copy_from_slice(g.as_slice());
+        for j in 0..u.len() {
+            u[j] = gravity[j] - damping * qdot[j];
+        }
+    }
+
     /// `τ̂ = ID(qd, q̇d, q̈d)`: the torque the desired motion needs in free space, per the
     /// controller's model (N·m), written into `out`.
     pub fn desired_torque(&mut self, desired: &Desired, out: &mut [f64]) {

@@ -11,13 +11,17 @@
 pub mod computed_torque;
 pub mod observer;
 pub mod params;
+pub mod reaction_law;
 pub mod scaling;
+pub mod strategy;
 pub mod trajectory;
 
 pub use computed_torque::ComputedTorque;
 pub use observer::{seed_estimate, MomentumObserver};
 pub use params::ParamError;
+pub use reaction_law::ReactionLaw;
 pub use scaling::{ScalingLaw, TimeStamp, TrajectoryScaling};
+pub use strategy::{Command, Detection, Reaction, Strategy, StrategyParams};
 pub use trajectory::{Desired, Quintic, ReferenceMode};
 
 #[cfg(test)]

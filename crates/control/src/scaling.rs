@@ -3,13 +3,18 @@
 //! estimate grows.
 
 use crate::params::{self, ParamError};
+use crate::reaction_law::{self, ReactionLaw};
 
 /// The law mapping the external-torque magnitude to a target time-stamp rate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ScalingLaw {
-    /// `target = clamp((tau_stop - m) / (tau_stop - tau_low), -1, 1)`, rate limited.
+    /// `target = clamp((tau_stop - m) / (tau_stop - tau_low), -1, 1)`, rate limited
+    /// (scenario.md §4, the reference for comparisons).
     Linear,
+    /// fs follows the linear target through damped second-order dynamics with bounded s̈
+    /// (reaction_law.rs, docs/reaction_law.md): no two-tick cycle in contact.
+    SecondOrder,
 }
 
 /// The time stamp after one tick.
@@ -50,10 +55,14 @@ pub struct TrajectoryScaling {
     /// While disabled `s_i = t_i + offset`: 0 when disabled from the start (so `s_i = t_i`
     /// exactly, as the seed does), otherwise the lag accumulated while enabled.
     offset: f64,
+    /// State of `ScalingLaw::SecondOrder`.
+    reaction: ReactionLaw,
 }
 
 impl TrajectoryScaling {
-    /// A scaling with thresholds `tau_low < tau_stop` (N·m) and `rate` (1/s, > 0).
+    /// A scaling with thresholds `tau_low < tau_stop` (N·m) and `rate` (1/s, > 0); the
+    /// `second_order` law starts with its default ω and ζ
+    /// ([`TrajectoryScaling::set_reaction_dynamics`]).
     pub fn new(
         law: ScalingLaw,
         tau_low: f64,
@@ -63,6 +72,10 @@ impl TrajectoryScaling {
     ) -> Result<Self, ParamError> {
         params::check_thresholds(tau_low, tau_stop)?;
         params::check_rate(rate)?;
+        let reaction = ReactionLaw::new(
+            reaction_law::DEFAULT_BANDWIDTH,
+            reaction_law::DEFAULT_DAMPING,
+        )?;
         Ok(Self {
             law,
             tau_low,
@@ -74,7 +87,24 @@ impl TrajectoryScaling {
             fs: 1.0,
             t_last: 0.0,
             offset: 0.0,
+            reaction,
         })
+    }
+
+    /// ω (rad/s) and ζ of the `second_order` law from the next tick on (checked against
+    /// the period by `reaction_law::check_dynamics` where the period is known); on error
+    /// the old ones stay.
+    pub fn set_reaction_dynamics(
+        &mut self,
+        bandwidth: f64,
+        damping: f64,
+    ) -> Result<(), ParamError> {
+        self.reaction.set_dynamics(bandwidth, damping)
+    }
+
+    /// (ω rad/s, ζ) of the `second_order` law.
+    pub fn reaction_dynamics(&self) -> (f64, f64) {
+        self.reaction.dynamics()
     }
 
     /// Back to tick 0 (`s = 0`, `fs = 1`), keeping the parameters and the enabled flag.
@@ -84,6 +114,7 @@ impl TrajectoryScaling {
         self.fs = 1.0;
         self.t_last = 0.0;
         self.offset = 0.0;
+        self.reaction.reset();
     }
 
     pub fn enabled(&self) -> bool {
@@ -117,21 +148,51 @@ impl TrajectoryScaling {
         Ok(())
     }
 
-    /// Advances one tick of `dt` seconds given the external-torque estimate `tau_ext` (N·m,
-    /// per joint) of this tick; the estimate is ignored at tick 0.
-    pub fn update(&mut self, tau_ext: &[f64], dt: f64) -> TimeStamp {
+    /// Starts tick i: its time, and tick 0's fixed stamp (no estimate yet: `s_0 = 0`,
+    /// `fs_0 = 1`).
+    fn begin_tick(&mut self, dt: f64) -> Option<TimeStamp> {
         let i = self.tick;
         self.tick += 1;
         self.t_last = i as f64 * dt;
-        if i == 0 {
+        (i == 0).then(|| {
             self.s = 0.0;
             self.fs = 1.0;
-            return TimeStamp {
+            TimeStamp {
                 s: 0.0,
                 fs: 1.0,
                 s_dot: 1.0,
                 s_ddot: 0.0,
-            };
+            }
+        })
+    }
+
+    /// fs one rate-limited step towards `target`, s integrated, never below 0.
+    fn step_towards(&mut self, target: f64, dt: f64) -> TimeStamp {
+        let step = self.rate * dt;
+        let fs_prev = self.fs;
+        self.fs = fs_prev + (target - fs_prev).clamp(-step, step);
+        self.s = (self.s + self.fs * dt).max(0.0);
+        TimeStamp {
+            s: self.s,
+            fs: self.fs,
+            s_dot: self.fs,
+            s_ddot: (self.fs - fs_prev) / dt,
+        }
+    }
+
+    /// Advances one tick of `dt` seconds moving fs towards `fs_target` at the rate limit,
+    /// whatever the law and the enabled flag: the time stamp of the discrete reaction
+    /// strategies (stop, reflex, float).
+    pub fn update_towards(&mut self, fs_target: f64, dt: f64) -> TimeStamp {
+        self.begin_tick(dt)
+            .unwrap_or_else(|| self.step_towards(fs_target, dt))
+    }
+
+    /// Advances one tick of `dt` seconds given the external-torque estimate `tau_ext` (N·m,
+    /// per joint) of this tick; the estimate is ignored at tick 0.
+    pub fn update(&mut self, tau_ext: &[f64], dt: f64) -> TimeStamp {
+        if let Some(ts) = self.begin_tick(dt) {
+            return ts;
         }
         if !self.enabled {
             self.fs = 1.0;
@@ -144,18 +205,20 @@ impl TrajectoryScaling {
             };
         }
         let m = tau_ext.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let target = match self.law {
-            ScalingLaw::Linear => linear_target(m, self.tau_low, self.tau_stop),
-        };
-        let step = self.rate * dt;
-        let fs_prev = self.fs;
-        self.fs = fs_prev + (target - fs_prev).clamp(-step, step);
-        self.s = (self.s + self.fs * dt).max(0.0);
-        TimeStamp {
-            s: self.s,
-            fs: self.fs,
-            s_dot: self.fs,
-            s_ddot: (self.fs - fs_prev) / dt,
+        let target = linear_target(m, self.tau_low, self.tau_stop);
+        match self.law {
+            ScalingLaw::Linear => self.step_towards(target, dt),
+            ScalingLaw::SecondOrder => {
+                let fs_prev = self.fs;
+                self.fs = self.reaction.update(target, fs_prev, self.rate, dt);
+                self.s = (self.s + self.fs * dt).max(0.0);
+                TimeStamp {
+                    s: self.s,
+                    fs: self.fs,
+                    s_dot: self.fs,
+                    s_ddot: (self.fs - fs_prev) / dt,
+                }
+            }
         }
     }
 }

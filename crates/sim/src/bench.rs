@@ -56,9 +56,9 @@ pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
 /// torque), in ns.
 pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     let mut sim = pressing()?;
-    let dt = sim.period();
+    let (dt, t) = (sim.period(), sim.time());
     Ok(best_of(passes, calls, || {
-        sim.control(dt);
+        sim.control(dt, t);
     }))
 }
 

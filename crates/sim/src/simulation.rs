@@ -10,7 +10,10 @@
 use std::time::Instant;
 
 use control::ReferenceMode;
-use control::{params, ComputedTorque, Desired, ParamError, Quintic, TimeStamp, TrajectoryScaling};
+use control::{
+    params, Command, ComputedTorque, Desired, ParamError, Quintic, Reaction, Strategy, TimeStamp,
+    TrajectoryScaling,
+};
 use dynamics::Model;
 use nalgebra::Vector3;
 
@@ -76,6 +79,10 @@ struct Signals {
     tau_hat: Vec<f64>,
     /// Commanded torque u (N·m), held over the period.
     u: Vec<f64>,
+    /// Where a reaction that ended holds the arm (rad; zero velocity and acceleration),
+    /// taken from the measurement when the hold begins.
+    hold: Desired,
+    holding: bool,
 }
 
 /// One simulated run: plant, sensing, estimators, scaling, controller, obstacle and log.
@@ -95,6 +102,7 @@ pub struct Simulation {
     estimator: Estimator,
     delay: Delay,
     scaling: TrajectoryScaling,
+    reaction: Reaction,
     trajectory: Quintic,
     reference: ReferenceMode,
     controller: ComputedTorque,
@@ -156,7 +164,9 @@ impl Simulation {
         let (t, s, c) = (&sc.trajectory, &sc.scaling, &sc.controller);
 
         let trajectory = Quintic::new(&t.q0, &t.q1, t.t_start, t.duration)?;
-        let scaling = TrajectoryScaling::new(s.law, s.tau_low, s.tau_stop, s.rate, s.enabled)?;
+        let mut scaling = TrajectoryScaling::new(s.law, s.tau_low, s.tau_stop, s.rate, s.enabled)?;
+        scaling.set_reaction_dynamics(s.bandwidth, s.damping)?;
+        let reaction = Reaction::new(sc.reaction.strategy, sc.reaction.params())?;
         // The controller and the estimators own copies of the model: a scenario could give
         // them a different one than the plant's.
         let mut controller =
@@ -194,6 +204,7 @@ impl Simulation {
             estimator,
             delay: Delay::new(n),
             scaling,
+            reaction,
             trajectory,
             reference: s.reference,
             controller,
@@ -201,6 +212,8 @@ impl Simulation {
                 desired: Desired::zeros(n),
                 tau_hat: vec![0.0; n],
                 u: vec![0.0; n],
+                hold: Desired::zeros(n),
+                holding: false,
             },
             record: TickRecord::zeros(n),
             log,
@@ -236,7 +249,7 @@ impl Simulation {
         let plane = self.obstacle.plane_at(t);
         let contact = self.plant.sense(&plane); // the truth, for the record only
         self.sensing.measure(self.plant.q(), self.plant.v());
-        let ts = self.control(dt); // estimate (reads z⁻¹) → scaling → desired → τ̂, u
+        let ts = self.control(dt, t); // estimate (reads z⁻¹) → reaction → desired → τ̂, u
         let force_estimate = self.estimator.force(self.sensing.last().q, &plane);
         self.snapshot(t, &ts, &plane, &contact, force_estimate);
         self.plant.advance(&self.signals.u, dt, &self.obstacle);
@@ -262,9 +275,10 @@ impl Simulation {
         r.fs = ts.fs;
         r.q.copy_from_slice(self.plant.q());
         r.qdot.copy_from_slice(self.plant.v());
-        r.q_desired.copy_from_slice(&sig.desired.q);
-        r.qdot_desired.copy_from_slice(&sig.desired.qd);
-        r.qddot_desired.copy_from_slice(&sig.desired.qdd);
+        let desired = if sig.holding { &sig.hold } else { &sig.desired };
+        r.q_desired.copy_from_slice(&desired.q);
+        r.qdot_desired.copy_from_slice(&desired.qd);
+        r.qddot_desired.copy_from_slice(&desired.qdd);
         r.u.copy_from_slice(&sig.u);
         r.tau_ext.copy_from_slice(self.estimator.tau_ext());
         r.tau_ext_seed
@@ -315,22 +329,47 @@ impl Simulation {
             .map(|v| format!("the state diverged (a joint speed of {v:.3e})"))
     }
 
-    /// The controller side of a tick, on the last measurement: the external-torque
-    /// estimate from it and the delayed signals, the time stamp, the desired motion at it,
-    /// its free-space torque τ̂ and the command u (into `signals`). What `control_tick_ns`
-    /// times.
-    pub(crate) fn control(&mut self, dt: f64) -> TimeStamp {
+    /// The controller side of tick i at `t` (s), on the last measurement: the
+    /// external-torque estimate from it and the delayed signals, the reaction (the scaling
+    /// law, or a discrete strategy once a collision is detected) and its time stamp, the
+    /// desired motion, its free-space torque τ̂ and the command u (into `signals`). What
+    /// `control_tick_ns` times.
+    pub(crate) fn control(&mut self, dt: f64, t: f64) -> TimeStamp {
         let meas = self.sensing.last();
         let tau_ext = self.estimator.estimate(&meas, &self.delay, dt);
-        let ts = self.scaling.update(tau_ext, dt);
+        let command = self.reaction.update(tau_ext, t);
+        let ts = match command {
+            Command::Track { .. } if self.reaction.strategy() == Strategy::Scaling => {
+                self.scaling.update(tau_ext, dt)
+            }
+            Command::Track { fs_target } => self.scaling.update_towards(fs_target, dt),
+            Command::Float { .. } | Command::Hold => self.scaling.update_towards(0.0, dt),
+        };
         let sig = &mut self.signals;
         let (s, sd, sdd) = (ts.s, ts.s_dot, ts.s_ddot);
         self.trajectory
             .desired(s, sd, sdd, self.reference, &mut sig.desired);
-        self.controller
-            .desired_torque(&sig.desired, &mut sig.tau_hat);
-        self.controller
-            .torque(meas.q, meas.qdot, &sig.desired, &mut sig.u);
+        if command == Command::Hold && !sig.holding {
+            sig.hold.q.copy_from_slice(meas.q);
+            sig.holding = true;
+        }
+        let desired = if sig.holding { &sig.hold } else { &sig.desired };
+        match command {
+            // τ̂ is then the model's torque for holding still where the arm is, G(q̃): the
+            // seed's estimate u − τ̂ = −D q̃̇ falls once the arm has yielded.
+            Command::Float { damping } => self.controller.float_torque(
+                meas.q,
+                meas.qdot,
+                damping,
+                &mut sig.tau_hat,
+                &mut sig.u,
+            ),
+            _ => {
+                self.controller.desired_torque(desired, &mut sig.tau_hat);
+                self.controller
+                    .torque(meas.q, meas.qdot, desired, &mut sig.u);
+            }
+        }
         ts
     }
 
@@ -384,6 +423,8 @@ impl Simulation {
         self.estimator.reset();
         self.sensing.reset();
         self.delay.reset();
+        self.reaction.reset();
+        self.signals.holding = false;
         self.log.clear();
         self.stats.reset();
         self.set_initial_record();

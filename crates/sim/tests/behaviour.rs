@@ -321,11 +321,17 @@ fn moving_wall_scenario_lets_the_arm_finish_after_the_wall_leaves() {
 
 #[test]
 fn seed_reference_mode_and_semi_implicit_euler_also_keep_the_force_small() {
-    for set in [
-        "scaling.reference=seed",
-        "simulation.integrator=semi_implicit_euler",
+    // The seed reference ignores ṡ, so its estimate has none of the damping the scaled
+    // reference's has: the second_order law needs bandwidth >= 40 rad/s with it and the
+    // default 10 rad/s leaves a slow oscillation of s (docs/reaction_law.md). The seed's
+    // own law, linear, is its pair.
+    for sets in [
+        &["scaling.reference=seed", "scaling.law=linear"][..],
+        &["scaling.reference=seed", "scaling.bandwidth=40"][..],
+        &["simulation.integrator=semi_implicit_euler"][..],
     ] {
-        let (_, s) = run(&[set]);
+        let set = sets.join(" ");
+        let (_, s) = run(sets);
         assert!(
             s.final_contact_force < 20.0,
             "{set}: final {}",

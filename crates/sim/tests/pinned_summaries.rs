@@ -4,7 +4,10 @@
 //! A change of behaviour shows here first; refresh a fixture only for a change that is
 //! meant, and say so in the commit.
 //!
-//! Fields added to the summary after a fixture was written are not compared.
+//! `fixtures/summaries/linear/` holds the results from before the `second_order` law became
+//! the default (issue 9), each scenario run with `scaling.law = "linear"`: the seed's law
+//! must keep giving them to the last bit. Fields added to the summary after a fixture was
+//! written are not compared.
 
 use std::path::Path;
 
@@ -21,6 +24,15 @@ const SCENARIOS: [&str; 5] = [
 
 #[test]
 fn every_shipped_scenario_reproduces_its_pinned_summary() {
+    compare_with_pins("", &[]);
+}
+
+#[test]
+fn the_linear_law_reproduces_the_results_from_before_the_second_order_law() {
+    compare_with_pins("linear/", &["scaling.law=linear"]);
+}
+
+fn compare_with_pins(folder: &str, sets: &[&str]) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let listed: Vec<String> = std::fs::read_dir(root.join("scenarios"))
         .unwrap()
@@ -36,11 +48,16 @@ fn every_shipped_scenario_reproduces_its_pinned_summary() {
     }
     let mut differences = Vec::new();
     for name in SCENARIOS {
-        let sc = Scenario::from_file(root.join(format!("scenarios/{name}.toml"))).unwrap();
+        let mut sc = Scenario::from_file(root.join(format!("scenarios/{name}.toml"))).unwrap();
+        for set in sets {
+            sc.apply_set(set).unwrap();
+        }
         let mut sim = Simulation::new(&sc).unwrap();
         sim.set_logging(false);
         let got = serde_json::to_value(sim.run_to_end(|_, _| {}).unwrap()).unwrap();
-        let path = root.join(format!("crates/sim/tests/fixtures/summaries/{name}.json"));
+        let path = root.join(format!(
+            "crates/sim/tests/fixtures/summaries/{folder}{name}.json"
+        ));
         let pinned: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         for (key, want) in pinned.as_object().unwrap() {
             if key == "wall_time_s" {

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use control::{ReferenceMode, ScalingLaw};
+use control::{Detection, ReferenceMode, ScalingLaw, Strategy};
 
 pub use crate::estimator::EstimatorKind;
 use crate::integrator::Integrator;
@@ -56,6 +56,7 @@ pub struct Scenario {
     pub trajectory: Trajectory,
     pub controller: Controller,
     pub scaling: Scaling,
+    pub reaction: ReactionSpec,
     pub contact: Contact,
     pub obstacle: ObstacleSpec,
     pub simulation: SimulationSpec,
@@ -122,9 +123,15 @@ pub struct Controller {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scaling {
+    /// Trajectory scaling on (with `reaction.strategy = "scaling"`); off, s = t.
     pub enabled: bool,
+    /// `"second_order"`: fs follows the linear target through second-order dynamics with
+    /// bounded s̈ (docs/reaction_law.md); `"linear"`: fs = target at once, rate limited (the
+    /// seed's law).
     pub law: ScalingLaw,
+    /// `"seed"`: u_{i−1} − ID(desired at i−1); `"momentum"`: the momentum observer.
     pub estimator: EstimatorKind,
+    /// `"scaled"`: q̇d = q'(s) ṡ, q̈d = q''(s) ṡ² + q'(s) s̈; `"seed"`: q̇d = q'(s), q̈d = q''(s).
     pub reference: ReferenceMode,
     /// Below this estimate magnitude (N·m) the motion runs at nominal speed.
     pub tau_low: f64,
@@ -134,6 +141,29 @@ pub struct Scaling {
     pub rate: f64,
     /// Momentum observer gain K (1/s), used when `estimator = "momentum"`.
     pub observer_gain: f64,
+    /// Natural frequency ω (rad/s) of the `second_order` law's time-stamp dynamics.
+    pub bandwidth: f64,
+    /// Damping ratio ζ (dimensionless) of the `second_order` law's time-stamp dynamics.
+    pub damping: f64,
+}
+
+/// `[reaction]`: what the arm does once a collision is detected (the survey's reaction
+/// strategies; control/src/strategy.rs).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReactionSpec {
+    /// `"scaling"` (the `[scaling]` law, continuous), `"stop"`, `"reflex"` or `"float"`.
+    pub strategy: Strategy,
+    /// `"norm"`: detect on ‖τ̂ext‖; `"per_joint"`: on the largest |τ̂ext_j|.
+    pub detection: Detection,
+    /// Collision detected above this estimate magnitude (N·m).
+    pub threshold: f64,
+    /// Detection over below this magnitude (N·m); `float` then holds.
+    pub release: f64,
+    /// How long `reflex` runs the path back (s).
+    pub reflex_time: f64,
+    /// D of `float`'s u = G(q) − D q̇ (N·m·s/rad).
+    pub float_damping: f64,
 }
 
 /// `[contact]`: the sphere on the hand (scenario.md §6).
@@ -261,13 +291,40 @@ impl Default for Scaling {
     fn default() -> Self {
         Self {
             enabled: true,
-            law: ScalingLaw::Linear,
+            law: ScalingLaw::SecondOrder,
             estimator: EstimatorKind::Seed,
             reference: ReferenceMode::Scaled,
             tau_low: 2.0,
             tau_stop: 6.0,
             rate: 20.0,
             observer_gain: 50.0,
+            bandwidth: control::reaction_law::DEFAULT_BANDWIDTH,
+            damping: control::reaction_law::DEFAULT_DAMPING,
+        }
+    }
+}
+impl ReactionSpec {
+    /// The parameters of the detection and the discrete strategies.
+    pub fn params(&self) -> control::StrategyParams {
+        control::StrategyParams {
+            detection: self.detection,
+            threshold: self.threshold,
+            release: self.release,
+            reflex_time: self.reflex_time,
+            float_damping: self.float_damping,
+        }
+    }
+}
+
+impl Default for ReactionSpec {
+    fn default() -> Self {
+        Self {
+            strategy: Strategy::Scaling,
+            detection: Detection::Norm,
+            threshold: 6.0,
+            release: 2.0,
+            reflex_time: 0.3,
+            float_damping: 5.0,
         }
     }
 }
@@ -332,6 +389,7 @@ impl Default for Scenario {
             trajectory: Trajectory::default(),
             controller: Controller::default(),
             scaling: Scaling::default(),
+            reaction: ReactionSpec::default(),
             contact: Contact::default(),
             obstacle: ObstacleSpec::default(),
             simulation: SimulationSpec::default(),

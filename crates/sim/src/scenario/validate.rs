@@ -69,6 +69,11 @@ impl Scenario {
             "scaling",
             params::check_observer_gain(s.observer_gain, c.period),
         )?;
+        rule(
+            "scaling",
+            control::reaction_law::check_dynamics(s.bandwidth, s.damping, c.period),
+        )?;
+        rule("reaction", self.reaction.params().check())?;
 
         let k = &self.contact;
         if k.frame.trim().is_empty() {
