@@ -23,6 +23,8 @@ pub struct ComputedTorque {
     limits: Option<Vec<f64>>,
     /// Reference acceleration scratch (rad/s²).
     a_ref: Vec<f64>,
+    /// Zero joint velocities, for torques at rest.
+    zeros: Vec<f64>,
 }
 
 impl ComputedTorque {
@@ -45,6 +47,7 @@ impl ComputedTorque {
             kd: 2.0 * damping_ratio * natural_frequency,
             limits: None,
             a_ref: vec![0.0; n],
+            zeros: vec![0.0; n],
         })
     }
 
@@ -106,8 +109,10 @@ impl ComputedTorque {
         }
     }
 
-    /// Gravity compensation with damping, `u = G(q) − D q̇` (N·m), D in N·m·s/rad: the arm
-    /// yields to what pushes it (the `float` reaction). Writes G(q) into `gravity` too.
+    /// Gravity compensation with damping, `u = G(q) − M(q) D q̇` (N·m), D in 1/s: the arm
+    /// yields to what pushes it (the `float` reaction), each joint's motion damped with
+    /// time constant 1/D whatever its inertia (a plain `D q̇` in N·m·s/rad would be unstable
+    /// under the 1 ms hold on the light wrist joints). Writes G(q) into `gravity` too.
     pub fn float_torque(
         &mut self,
         q: &[f64],
@@ -116,11 +121,21 @@ impl ComputedTorque {
         gravity: &mut [f64],
         u: &mut [f64],
     ) {
+        for j in 0..self.a_ref.len() {
+            self.a_ref[j] = -damping * qdot[j];
+        }
+        // ID at zero velocity is M a + G: no Coriolis term, the damping alone.
+        let tau = dynamics::inverse_dynamics(
+            &self.model,
+            &mut self.data,
+            q,
+            &self.zeros,
+            &self.a_ref,
+            None,
+        );
+        u.copy_from_slice(tau.as_slice());
         let g = dynamics::gravity_torque(&self.model, &mut self.data, q);
         gravity.copy_from_slice(g.as_slice());
-        for j in 0..u.len() {
-            u[j] = gravity[j] - damping * qdot[j];
-        }
     }
 
     /// `τ̂ = ID(qd, q̇d, q̈d)`: the torque the desired motion needs in free space, per the

@@ -47,7 +47,7 @@ pub struct StrategyParams {
     pub release: f64,
     /// How long `reflex` runs the path back (s).
     pub reflex_time: f64,
-    /// D of `float` (N·m·s/rad).
+    /// D of `float` (1/s): each joint's motion decays with time constant 1/D.
     pub float_damping: f64,
 }
 
@@ -63,7 +63,7 @@ impl StrategyParams {
             });
         }
         params::positive("reflex_time", self.reflex_time, "s")?;
-        params::non_negative("float_damping", self.float_damping, "N·m·s/rad")
+        params::non_negative("float_damping", self.float_damping, "1/s")
     }
 }
 
@@ -72,7 +72,7 @@ impl StrategyParams {
 pub enum Command {
     /// Track the path, the time-stamp rate moving towards `fs_target` at the rate limit.
     Track { fs_target: f64 },
-    /// `u = G(q) − D q̇`: the arm yields.
+    /// `u = G(q) − M(q) D q̇` (D in 1/s): the arm yields.
     Float { damping: f64 },
     /// Hold the configuration the arm had when the float ended.
     Hold,

@@ -603,6 +603,8 @@ impl Simulation {
             contact_fraction_last_0_5s: contact_window,
             contact_onsets: self.stats.contact_onsets(),
             max_tick_torque_jump: self.stats.max_tick_torque_jump(),
+            first_reaction_time: self.stats.first_reaction_time(),
+            still_from: self.stats.still_from(self.dt),
             first_contact_time: self.stats.first_contact,
             final_time_stamp: self.record.s,
             final_fs: self.record.fs,

@@ -32,6 +32,11 @@ pub struct Summary {
     /// Largest tick-to-tick change of any joint torque, max_j |u_i − u_{i−1}|, after the
     /// first contact (N·m): chatter shows here.
     pub max_tick_torque_jump: f64,
+    /// First tick at which the reaction slowed the motion (fs < 1) (s), `None` if never.
+    pub first_reaction_time: Option<f64>,
+    /// From this time on (s) every joint speed stayed below 10⁻³ rad/s to the end of the
+    /// run; `None` if the arm still moves at the end.
+    pub still_from: Option<f64>,
     /// Time of the first tick in contact (s), `None` if never.
     pub first_contact_time: Option<f64>,
     pub final_time_stamp: f64,
@@ -69,7 +74,15 @@ pub struct Stats {
     /// u of the previous tick (N·m), for the tick-to-tick jump.
     u_prev: Vec<f64>,
     max_jump: f64,
+    first_reaction: Option<f64>,
+    /// Time of the last tick with a joint speed above [`STILL_SPEED`] (s), and of the last
+    /// tick seen.
+    last_moving: Option<f64>,
+    last_t: f64,
 }
+
+/// Joint speed below which the arm counts as standing still (rad/s).
+pub const STILL_SPEED: f64 = 1e-3;
 
 impl Stats {
     /// Statistics of a run of `dof` joints whose last tick is at `t_end` (s).
@@ -88,6 +101,9 @@ impl Stats {
             was_in_contact: false,
             u_prev: vec![0.0; dof],
             max_jump: 0.0,
+            first_reaction: None,
+            last_moving: None,
+            last_t: 0.0,
         }
     }
 
@@ -115,6 +131,13 @@ impl Stats {
             }
         }
         self.u_prev.copy_from_slice(&r.u);
+        if r.fs < 1.0 && self.first_reaction.is_none() {
+            self.first_reaction = Some(r.t);
+        }
+        if r.qdot.iter().any(|v| v.abs() > STILL_SPEED) {
+            self.last_moving = Some(r.t);
+        }
+        self.last_t = r.t;
         if r.t >= self.window_start {
             self.window_ticks += 1;
             self.window_contact_ticks += usize::from(r.in_contact);
@@ -143,5 +166,18 @@ impl Stats {
 
     pub fn max_tick_torque_jump(&self) -> f64 {
         self.max_jump
+    }
+
+    pub fn first_reaction_time(&self) -> Option<f64> {
+        self.first_reaction
+    }
+
+    /// The first tick after the last one that moved, if the arm was still at the end.
+    pub fn still_from(&self, dt: f64) -> Option<f64> {
+        match self.last_moving {
+            None => Some(0.0),
+            Some(t) if t < self.last_t => Some(t + dt),
+            Some(_) => None,
+        }
     }
 }

@@ -162,7 +162,7 @@ pub struct ReactionSpec {
     pub release: f64,
     /// How long `reflex` runs the path back (s).
     pub reflex_time: f64,
-    /// D of `float`'s u = G(q) − D q̇ (N·m·s/rad).
+    /// D of `float`'s u = G(q) − M(q) D q̇ (1/s).
     pub float_damping: f64,
 }
 
@@ -324,7 +324,7 @@ impl Default for ReactionSpec {
             threshold: 6.0,
             release: 2.0,
             reflex_time: 0.3,
-            float_damping: 5.0,
+            float_damping: 20.0,
         }
     }
 }
