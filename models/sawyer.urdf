@@ -13,9 +13,18 @@
   order) and every frame are the same. Removing the `head` body (and with it `screen`
   and `head_camera`) leaves the 7-DOF arm right_j0 ... right_j6.
 
-  Helper links (right_l1_2, right_hand, ...) keep the published tiny figures:
-  mass 1e-8 kg with all six inertia entries 1e-8, which is not a physical inertia;
-  their effect on the dynamics is negligible.
+  Helper links right_hand, right_l1_2, right_l2_2 and right_l4_2: the published
+  figures (mass 1e-8 kg, all six inertia entries 1e-8 kg·m²) are no rigid body's
+  inertia (principal moments 3e-8, 0, 0 break the triangle inequality), which the
+  loader warns about. Here they have ixx = iyy = izz = 1e-8 kg·m² and no products of
+  inertia (like the torso's helper links), and the products they lost, 1e-8 kg·m²
+  each (rotated into the parent's frame for right_hand, whose joint turns 90° about
+  z), are added to the link each one is fixed to: right_l1, right_l2, right_l4 and
+  right_l6 have ixy, ixz and iyz 1e-8 off the published figures (right_l6's diagonal
+  also moves by 7e-15, as the joint's 1.570796 rad is not exactly 90°). Fixed links are
+  merged into the body they ride on, and a tensor moved between two links about their
+  own centres of mass changes neither the body's mass nor its centre of mass, so the
+  merged bodies, and all the dynamics, are the published ones (to rounding).
 
   Colours: red arm links, dark grey joint housings, base and pedestal.
 -->
@@ -221,7 +230,7 @@
       <origin xyz="-0.0030849 -0.026811 0.092521" rpy="0 0 0"/>
       <mass value="4.505"/>
       <inertia ixx="0.022398" iyy="0.014613" izz="0.017295"
-               ixy="-0.00023986" ixz="-0.00029362" iyz="-0.0060875"/>
+               ixy="-0.00023985" ixz="-0.00029361" iyz="-0.00608749"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.03" rpy="0 0 0"/>
@@ -258,7 +267,7 @@
       <origin xyz="-0.00016044 -0.014967 0.13582" rpy="0 0 0"/>
       <mass value="1.745"/>
       <inertia ixx="0.025506" iyy="0.0253" izz="0.0034179"
-               ixy="4.4101e-06" ixz="1.4955e-05" iyz="-0.0033204"/>
+               ixy="4.4201e-06" ixz="1.4965e-05" iyz="-0.00332039"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.125" rpy="0 0 0"/>
@@ -322,7 +331,7 @@
       <origin xyz="-0.0018844 0.0069001 0.1341" rpy="0 0 0"/>
       <mass value="1.1136"/>
       <inertia ixx="0.013557" iyy="0.013555" izz="0.0013658"
-               ixy="1.8109e-05" ixz="0.00013523" iyz="0.0010561"/>
+               ixy="1.8119e-05" ixz="0.00013524" iyz="0.00105611"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.1375" rpy="0 0 0"/>
@@ -428,8 +437,10 @@
     <inertial>
       <origin xyz="-8.0726e-06 0.0085838 -0.0049566" rpy="0 0 0"/>
       <mass value="0.3292"/>
-      <inertia ixx="0.00031105" iyy="0.00021549" izz="0.00035976"
-               ixy="1.4771e-06" ixz="-3.7074e-07" iyz="-8.4533e-06"/>
+      <!-- The published tensor plus right_hand's products of inertia, rotated by that
+           joint's 90° about z (see the note at the top); digits as computed. -->
+      <inertia ixx="0.0003110499999934641" iyy="0.0002154900000065359" izz="0.00035976"
+               ixy="1.4671000000000022e-06" ixz="-3.807399967320505e-07" iyz="-8.443299996732051e-06"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -455,7 +466,7 @@
     <inertial>
       <origin xyz="1e-08 1e-08 1e-08" rpy="0 0 0"/>
       <mass value="1e-08"/>
-      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="1e-08" ixz="1e-08" iyz="1e-08"/>
+      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="0" ixz="0" iyz="0"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.005" rpy="0 0 0"/>
@@ -470,13 +481,13 @@
     <origin xyz="0 0 0.0245" rpy="0 0 1.570796"/>
   </joint>
 
-  <!-- =================== Helper links (published 1e-8 figures) ============ -->
+  <!-- ====== Helper links (mass 1e-8 kg; see the note at the top) ========== -->
 
   <link name="right_l1_2">
     <inertial>
       <origin xyz="1e-08 1e-08 1e-08" rpy="0 0 0"/>
       <mass value="1e-08"/>
-      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="1e-08" ixz="1e-08" iyz="1e-08"/>
+      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
 
@@ -490,7 +501,7 @@
     <inertial>
       <origin xyz="1e-08 1e-08 1e-08" rpy="0 0 0"/>
       <mass value="1e-08"/>
-      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="1e-08" ixz="1e-08" iyz="1e-08"/>
+      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
 
@@ -504,7 +515,7 @@
     <inertial>
       <origin xyz="1e-08 1e-08 1e-08" rpy="0 0 0"/>
       <mass value="1e-08"/>
-      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="1e-08" ixz="1e-08" iyz="1e-08"/>
+      <inertia ixx="1e-08" iyy="1e-08" izz="1e-08" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
 

@@ -218,9 +218,10 @@ fn helper_link_inertia_loads_with_a_warning() {
     let m = Model::from_urdf_str(&text, "helper.urdf", None).unwrap();
     assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
     assert!(m.warnings[0].contains("link \"b\""), "{:?}", m.warnings);
-    // The built-in Sawyer has four such links and says so in one line.
+    assert!(m.warnings[0].contains("triangle inequality"), "{:?}", m.warnings);
+    // The built-in Sawyer's helper links have valid tiny inertias: it loads silently.
     let sawyer = Model::load("builtin:sawyer").unwrap();
-    assert_eq!(sawyer.warnings.len(), 1, "{:?}", sawyer.warnings);
+    assert!(sawyer.warnings.is_empty(), "{:?}", sawyer.warnings);
 }
 
 #[test]

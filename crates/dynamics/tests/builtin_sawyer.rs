@@ -21,6 +21,15 @@ const HEAD_SUBTREE: [&str; 3] = ["head", "screen", "head_camera"];
 
 const TOL: f64 = 1e-12;
 
+/// Helper links whose products of inertia moved to the link they are fixed to, so that
+/// their inertia is a rigid body's (models/sawyer.urdf says how).
+const MOVED_PRODUCTS: [(&str, &str); 4] = [
+    ("right_hand", "right_l6"),
+    ("right_l1_2", "right_l1"),
+    ("right_l2_2", "right_l2"),
+    ("right_l4_2", "right_l4"),
+];
+
 fn load(spec: &str, remove_head: bool) -> Model {
     let mut model = Model::load(spec).unwrap_or_else(|e| panic!("loading {spec}: {e}"));
     if remove_head {
@@ -127,7 +136,22 @@ fn joints_links_and_frames_match_the_reference() {
         assert_eq!(ours.links().len(), theirs.links().len());
         for (a, b) in ours.links().iter().zip(theirs.links()) {
             assert_eq!(a.name, b.name, "link order");
-            assert_eq!(a.inertial, b.inertial, "link {} inertial", a.name);
+            if MOVED_PRODUCTS
+                .iter()
+                .any(|(h, p)| a.name == *h || a.name == *p)
+            {
+                // Products of inertia moved from a helper link to its parent (see
+                // models/sawyer.urdf): same mass and centre of mass, tensor 1e-8 off.
+                let (x, y) = (a.inertial.unwrap(), b.inertial.unwrap());
+                assert_eq!((x.mass, x.origin), (y.mass, y.origin), "link {}", a.name);
+                assert!(
+                    (x.inertia - y.inertia).amax() <= 1.0001e-8,
+                    "link {}",
+                    a.name
+                );
+            } else {
+                assert_eq!(a.inertial, b.inertial, "link {} inertial", a.name);
+            }
         }
         let names =
             |m: &Model| -> Vec<String> { m.frames().iter().map(|f| f.name.clone()).collect() };
@@ -138,21 +162,25 @@ fn joints_links_and_frames_match_the_reference() {
         }
         for i in 0..ours.dof() {
             let (a, b) = (ours.body_inertia(i), theirs.body_inertia(i));
-            assert_eq!(a, b, "merged inertia of body {i}");
+            assert!(close(a.mass, b.mass), "mass of body {i}");
+            assert_mat(&format!("body {i} first moment"), &a.h, &b.h);
+            assert_mat(&format!("body {i} rotational inertia"), &a.i_o, &b.i_o);
         }
     }
 }
 
 #[test]
-fn helper_links_keep_the_published_tiny_figures() {
+fn helper_links_have_tiny_valid_inertias() {
     let ours = load("builtin:sawyer", false);
-    for name in ["right_hand", "right_l1_2", "right_l2_2", "right_l4_2"] {
+    assert!(ours.warnings.is_empty(), "{:?}", ours.warnings);
+    for (name, _) in MOVED_PRODUCTS {
         let link = ours.links().iter().find(|l| l.name == name).unwrap();
         let inertial = link.inertial.expect("helper links have an inertial");
         assert_eq!(inertial.mass, 1e-8, "{name}");
-        assert!(
-            inertial.inertia.iter().all(|&x| x == 1e-8),
-            "{name}: all six inertia entries 1e-8"
+        assert_eq!(
+            inertial.inertia,
+            nalgebra::Matrix3::from_diagonal_element(1e-8),
+            "{name}: principal moments 1e-8 kg·m²"
         );
     }
 }
