@@ -24,6 +24,7 @@ mod model;
 mod rnea;
 pub mod spatial;
 mod urdf;
+mod urdf_scan;
 
 pub use aba::{forward_dynamics, forward_dynamics_from_placements};
 pub use coriolis::coriolis_matrix;
@@ -38,17 +39,27 @@ pub use model::{
 };
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
+pub use urdf::MAX_URDF_BYTES;
 
 /// Up to three names closest to `name` (edit distance), for "did you mean" hints.
 pub fn nearest_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<String> {
-    let mut scored: Vec<(usize, &str)> = candidates.map(|c| (edit_distance(name, c), c)).collect();
+    let len = name.chars().count();
+    // Typos of long names are not worth a quadratic edit distance.
+    if len > 256 {
+        return Vec::new();
+    }
+    let limit = (len / 2).max(2);
+    // The distance is at least the difference in length: skip hopeless candidates cheaply.
+    let mut scored: Vec<(usize, &str)> = candidates
+        .filter(|c| c.len() <= 4 * (len + limit) && c.chars().count().abs_diff(len) <= limit)
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .collect();
     scored.sort();
-    let limit = (name.chars().count() / 2).max(2);
     scored
         .into_iter()
-        .filter(|(d, _)| *d <= limit)
         .take(3)
-        .map(|(_, c)| format!("\"{c}\""))
+        .map(|(_, c)| format!("\"{}\"", error::clip(c)))
         .collect()
 }
 

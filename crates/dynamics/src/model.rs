@@ -5,11 +5,12 @@
 //! moving joint. Links behind fixed joints become frames on the body they ride on, and their
 //! masses are merged into that body, so fixed joints cost nothing at run time.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{ErrorKind, ModelError};
+use crate::error::{clip, name_list, ErrorKind, ModelError};
 use crate::spatial::{Inertia, Pose};
 
 /// Index of a frame in [`Model::frames`].
@@ -198,22 +199,26 @@ impl Model {
     /// Orders the described tree (root first, depth-first, children in file order) and
     /// rebuilds the compiled view.
     fn compile(&mut self) -> Result<(), ModelError> {
-        let link_index = |name: &str| self.links.iter().position(|l| l.name == name);
-        // Names must be unique: a frame lookup by name would otherwise be ambiguous.
+        // Names must be unique: a frame lookup by name would otherwise be ambiguous. Hash
+        // maps keep loading linear in the size of the tree (files of 10^5 links exist only
+        // as attacks, but must not take minutes).
+        let mut by_name: HashMap<&str, usize> = HashMap::with_capacity(self.links.len());
         for (i, l) in self.links.iter().enumerate() {
-            if self.links[..i].iter().any(|o| o.name == l.name) {
+            if by_name.insert(l.name.as_str(), i).is_some() {
                 return Err(self.err(
                     ErrorKind::Duplicate,
-                    format!("link \"{}\"", l.name),
+                    format!("link \"{}\"", clip(&l.name)),
                     "two links have this name".into(),
                 ));
             }
         }
-        for (i, j) in self.joints.iter().enumerate() {
-            if self.joints[..i].iter().any(|o| o.name == j.name) {
+        let link_index = |name: &str| by_name.get(name).copied();
+        let mut joint_names: HashMap<&str, ()> = HashMap::with_capacity(self.joints.len());
+        for j in &self.joints {
+            if joint_names.insert(j.name.as_str(), ()).is_some() {
                 return Err(self.err(
                     ErrorKind::Duplicate,
-                    format!("joint \"{}\"", j.name),
+                    format!("joint \"{}\"", clip(&j.name)),
                     "two joints have this name".into(),
                 ));
             }
@@ -221,19 +226,19 @@ impl Model {
         let mut parent_joint: Vec<Option<usize>> = vec![None; self.links.len()];
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.links.len()];
         for (ji, j) in self.joints.iter().enumerate() {
-            let element = format!("joint \"{}\"", j.name);
+            let element = format!("joint \"{}\"", clip(&j.name));
             let p = link_index(&j.parent_link).ok_or_else(|| {
                 self.err(
                     ErrorKind::MissingLink,
                     element.clone(),
-                    format!("parent link \"{}\" does not exist", j.parent_link),
+                    format!("parent link \"{}\" does not exist", clip(&j.parent_link)),
                 )
             })?;
             let c = link_index(&j.child_link).ok_or_else(|| {
                 self.err(
                     ErrorKind::MissingLink,
                     element.clone(),
-                    format!("child link \"{}\" does not exist", j.child_link),
+                    format!("child link \"{}\" does not exist", clip(&j.child_link)),
                 )
             })?;
             if let Some(other) = parent_joint[c] {
@@ -242,7 +247,8 @@ impl Model {
                     element,
                     format!(
                         "link \"{}\" is already the child of joint \"{}\"; a link has one parent",
-                        j.child_link, self.joints[other].name
+                        clip(&j.child_link),
+                        clip(&self.joints[other].name)
                     ),
                 ));
             }
@@ -265,14 +271,11 @@ impl Model {
             }
             1 => {}
             _ => {
-                let names: Vec<&str> = roots.iter().map(|&l| self.links[l].name.as_str()).collect();
+                let names = name_list(roots.iter().map(|&l| self.links[l].name.as_str()));
                 return Err(self.err(
                     ErrorKind::TwoRoots,
                     "robot".into(),
-                    format!(
-                        "more than one root link ({}); connect them with joints",
-                        names.join(", ")
-                    ),
+                    format!("more than one root link ({names}); connect them with joints"),
                 ));
             }
         }
@@ -332,14 +335,15 @@ impl Model {
             }
         }
         if frame_of_link.contains(&usize::MAX) {
-            let lost: Vec<&str> = (0..self.links.len())
-                .filter(|&l| frame_of_link[l] == usize::MAX)
-                .map(|l| self.links[l].name.as_str())
-                .collect();
+            let lost = name_list(
+                (0..self.links.len())
+                    .filter(|&l| frame_of_link[l] == usize::MAX)
+                    .map(|l| self.links[l].name.as_str()),
+            );
             return Err(self.err(
                 ErrorKind::Cycle,
                 "robot".into(),
-                format!("links {} form a cycle", lost.join(", ")),
+                format!("links {lost} form a cycle"),
             ));
         }
 
@@ -447,40 +451,33 @@ impl Model {
             };
             return Err(self.err(
                 ErrorKind::UnknownBody,
-                format!("remove_body(\"{name}\")"),
+                format!("remove_body(\"{}\")", clip(name)),
                 format!("the robot has no link of this name{hint}"),
             ));
         };
         if start == self.root_link() {
             return Err(self.err(
                 ErrorKind::UnknownBody,
-                format!("remove_body(\"{name}\")"),
+                format!("remove_body(\"{}\")", clip(name)),
                 "this is the root link; removing it would leave no robot".into(),
             ));
         }
-        let mut doomed = vec![false; self.links.len()];
-        doomed[start] = true;
-        // Joints are not ordered, so sweep until no new descendant appears.
-        loop {
-            let mut grew = false;
-            for j in &self.joints {
-                let p = self.links.iter().position(|l| l.name == j.parent_link);
-                let c = self.links.iter().position(|l| l.name == j.child_link);
-                if let (Some(p), Some(c)) = (p, c) {
-                    if doomed[p] && !doomed[c] {
-                        doomed[c] = true;
-                        grew = true;
-                    }
-                }
-            }
-            if !grew {
-                break;
+        // The subtree, walked through a parent -> children map (linear in the tree size;
+        // the tree is valid, compile() checked it, so the walk ends).
+        let mut children: HashMap<&str, Vec<&str>> = HashMap::new();
+        for j in &self.joints {
+            children
+                .entry(j.parent_link.as_str())
+                .or_default()
+                .push(j.child_link.as_str());
+        }
+        let mut gone: std::collections::HashSet<String> = std::collections::HashSet::new();
+        let mut todo = vec![self.links[start].name.as_str()];
+        while let Some(link) = todo.pop() {
+            if gone.insert(link.to_string()) {
+                todo.extend(children.get(link).into_iter().flatten());
             }
         }
-        let gone: Vec<String> = (0..self.links.len())
-            .filter(|&l| doomed[l])
-            .map(|l| self.links[l].name.clone())
-            .collect();
         self.links.retain(|l| !gone.contains(&l.name));
         self.joints.retain(|j| !gone.contains(&j.child_link));
         self.compile()
@@ -505,14 +502,15 @@ impl Model {
         com: Vector3<f64>,
         inertia: Matrix3<f64>,
     ) -> Result<FrameId, ModelError> {
-        let element = format!("payload \"{name}\"");
+        let element = format!("payload \"{}\"", clip(name));
         if !self.links.iter().any(|l| l.name == link) {
             let near = crate::nearest_names(link, self.links.iter().map(|l| l.name.as_str()));
             return Err(self.err(
                 ErrorKind::UnknownBody,
                 element,
                 format!(
-                    "the robot has no link \"{link}\" to carry it (nearest: {})",
+                    "the robot has no link \"{}\" to carry it (nearest: {})",
+                    clip(link),
                     near.join(", ")
                 ),
             ));
@@ -570,7 +568,7 @@ impl Model {
                     "has {} entries, the robot has {} joints ({})",
                     values.len(),
                     self.dof(),
-                    self.joint_names().join(", ")
+                    name_list(self.joints().map(|j| j.name.as_str()))
                 ),
             ));
         }
@@ -580,7 +578,7 @@ impl Model {
                 what.to_string(),
                 format!(
                     "entry {i} (joint \"{}\") is {}, not a finite number",
-                    self.joint(i).name,
+                    clip(&self.joint(i).name),
                     values[i]
                 ),
             ));

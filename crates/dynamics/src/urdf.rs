@@ -6,9 +6,15 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use crate::error::{ErrorKind, ModelError};
+use std::io::Read;
+
+use crate::error::{clip, clip_quotes, name_list, ErrorKind, ModelError};
 use crate::model::{Inertial, JointInfo, JointKind, LinkInfo, Model, Shape};
 use crate::spatial::Pose;
+use crate::urdf_scan;
+
+/// Largest URDF accepted, in bytes (64 MiB; the Sawyer is 19 KB).
+pub const MAX_URDF_BYTES: u64 = urdf_scan::MAX_BYTES;
 
 /// The project's own Sawyer description (primitive shapes), embedded in the binary.
 const BUILTIN_SAWYER: &str = include_str!("../../../models/sawyer.urdf");
@@ -19,10 +25,13 @@ impl Model {
         match spec.strip_prefix("builtin:") {
             Some("sawyer") => Model::from_urdf_str(BUILTIN_SAWYER, "builtin:sawyer", None),
             Some(other) => Err(ModelError::new(
-                ErrorKind::Io,
-                spec,
+                ErrorKind::NoBuiltin,
+                clip(spec),
                 "robot",
-                format!("no built-in robot \"{other}\"; the built-in robots are: sawyer"),
+                format!(
+                    "no built-in robot \"{}\"; the built-in robots are: sawyer",
+                    clip(other)
+                ),
             )),
             None => Model::from_urdf_file(spec),
         }
@@ -33,17 +42,32 @@ impl Model {
         Model::load(spec)
     }
 
+    /// Reads a URDF file. Only regular files are opened (the type is checked before
+    /// opening, so a FIFO or `/dev/zero` neither blocks nor streams forever), and at most
+    /// [`MAX_URDF_BYTES`] of them.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model, ModelError> {
         let path = path.as_ref();
+        // Paths are shown whole (the OS caps them at 4 KB): a cut one would not say which.
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            ModelError::new(
-                ErrorKind::Io,
-                &source,
-                "file",
-                format!("cannot read it: {e}"),
-            )
-        })?;
+        let meta =
+            std::fs::metadata(path).map_err(|e| ModelError::io(&source, "cannot read it", e))?;
+        check_regular_file(&meta, &source)?;
+        if meta.len() > MAX_URDF_BYTES {
+            return Err(too_large(&source, meta.len()));
+        }
+        let file =
+            std::fs::File::open(path).map_err(|e| ModelError::io(&source, "cannot read it", e))?;
+        // The path may have been replaced between the two calls: check what was opened.
+        let meta = file
+            .metadata()
+            .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
+        check_regular_file(&meta, &source)?;
+        // `take` bounds the read even if the file grows meanwhile (or lies about its size,
+        // as files under /proc do).
+        let mut bytes = Vec::with_capacity(meta.len() as usize);
+        file.take(MAX_URDF_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
         let base_dir = path.parent().map(|p| {
             if p.as_os_str().is_empty() {
                 Path::new(".").to_path_buf()
@@ -51,10 +75,35 @@ impl Model {
                 p.to_path_buf()
             }
         });
-        Model::from_urdf_str(&text, &source, base_dir)
+        Model::from_urdf_bytes(bytes, &source, base_dir)
     }
 
-    /// Parses URDF text; `source_name` names it in messages.
+    /// Parses URDF bytes (UTF-8 text); `source_name` names them in messages. The checks and
+    /// caps are those of [`Model::from_urdf_str`].
+    pub fn from_urdf_bytes(
+        bytes: Vec<u8>,
+        source_name: &str,
+        base_dir: Option<std::path::PathBuf>,
+    ) -> Result<Model, ModelError> {
+        if bytes.len() as u64 > MAX_URDF_BYTES {
+            return Err(too_large(source_name, bytes.len() as u64));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
+            ModelError::new(
+                ErrorKind::Xml,
+                source_name,
+                "file",
+                format!("is not UTF-8 text (invalid byte at offset {at}, line {line})"),
+            )
+        })?;
+        Model::from_urdf_str(&text, source_name, base_dir)
+    }
+
+    /// Parses URDF text; `source_name` names it in messages. Refuses text over
+    /// [`MAX_URDF_BYTES`], nested deeper than 256 elements or with more than 100 000
+    /// elements (see `urdf_scan` for why), before urdf-rs reads it.
     pub fn from_urdf_str(
         text: &str,
         source_name: &str,
@@ -63,6 +112,9 @@ impl Model {
         let err = |kind, element: &str, message: String| {
             ModelError::new(kind, source_name, element, message)
         };
+        if text.len() as u64 > MAX_URDF_BYTES {
+            return Err(too_large(source_name, text.len() as u64));
+        }
         let trimmed = text.trim_start_matches('\u{feff}').trim_start();
         if !trimmed.starts_with('<') {
             return Err(err(
@@ -71,13 +123,7 @@ impl Model {
                 "is not XML (a URDF starts with '<?xml' or '<robot')".into(),
             ));
         }
-        if !has_robot_element(trimmed) {
-            return Err(err(
-                ErrorKind::NoRobot,
-                "file",
-                "has no <robot> element; a URDF describes one robot in <robot name=\"...\">".into(),
-            ));
-        }
+        urdf_scan::scan(trimmed, source_name)?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| {
             let msg = e.to_string();
             if let Some(kind) = unknown_joint_type(&msg) {
@@ -85,14 +131,15 @@ impl Model {
                     ErrorKind::UnsupportedJoint,
                     "joint",
                     format!(
-                        "unknown joint type \"{kind}\" (known: revolute, continuous, prismatic, fixed)"
+                        "unknown joint type \"{}\" (known: revolute, continuous, prismatic, fixed)",
+                        clip(&kind)
                     ),
                 )
             } else {
                 err(
                     ErrorKind::Xml,
                     "file",
-                    format!("is not a valid URDF: {}", msg.lines().next().unwrap_or("")),
+                    format!("is not a valid URDF: {}", clip_quotes(&msg)),
                 )
             }
         })?;
@@ -108,7 +155,7 @@ impl Model {
         let mut odd_inertia = Vec::new();
         let mut links = Vec::with_capacity(robot.links.len());
         for l in &robot.links {
-            let element = format!("link \"{}\"", l.name);
+            let element = format!("link \"{}\"", clip(&l.name));
             let inertial = convert_inertial(&l.inertial, &element, source_name, &mut odd_inertia)?;
             let visuals = l
                 .visual
@@ -141,14 +188,14 @@ impl Model {
             1 => warnings.push(format!("{source_name}: {}; loaded as given", odd_inertia[0])),
             n => warnings.push(format!(
                 "{source_name}: {n} links have an inertia no rigid body can have ({}; first: {}); loaded as given (harmless when tiny, like helper links of 1e-8 kg)",
-                odd_inertia.iter().map(|o| o.split(':').next().unwrap_or("")).collect::<Vec<_>>().join(", "),
+                name_list(odd_inertia.iter().map(|o| o.split(':').next().unwrap_or(""))),
                 odd_inertia[0].split_once(": ").map_or("", |(_, d)| d)
             )),
         }
 
         let mut joints = Vec::with_capacity(robot.joints.len());
         for j in &robot.joints {
-            let element = format!("joint \"{}\"", j.name);
+            let element = format!("joint \"{}\"", clip(&j.name));
             let kind = match j.joint_type {
                 urdf_rs::JointType::Revolute => JointKind::Revolute,
                 urdf_rs::JointType::Continuous => JointKind::Continuous,
@@ -204,25 +251,16 @@ impl Model {
                     "origin is not finite".into(),
                 ));
             }
-            let continuous = kind == JointKind::Continuous;
-            let (lower, upper) =
-                if continuous || j.limit.lower >= j.limit.upper && j.limit.lower == 0.0 {
-                    // URDF writes absent limits as 0 0 for revolute joints of old files; treat an
-                    // empty range as "no position limit" rather than locking the joint.
-                    (f64::NEG_INFINITY, f64::INFINITY)
-                } else {
-                    (j.limit.lower, j.limit.upper)
-                };
-            let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+            let limits = convert_limits(j, kind, &element, source_name)?;
             joints.push(JointInfo {
                 name: j.name.clone(),
                 kind,
-                lower,
-                upper,
-                velocity: positive_or_inf(j.limit.velocity),
-                effort: positive_or_inf(j.limit.effort),
-                damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
-                friction: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
+                lower: limits[0],
+                upper: limits[1],
+                velocity: limits[2],
+                effort: limits[3],
+                damping: limits[4],
+                friction: limits[5],
                 axis,
                 origin,
                 parent_link: j.parent.link.clone(),
@@ -241,25 +279,57 @@ impl Model {
     }
 }
 
-fn has_robot_element(text: &str) -> bool {
-    // Skip comments so that "<!-- <robot> -->" does not count.
-    let mut rest = text;
-    while let Some(i) = rest.find('<') {
-        rest = &rest[i..];
-        if let Some(after) = rest.strip_prefix("<!--") {
-            match after.find("-->") {
-                Some(e) => rest = &after[e + 3..],
-                None => return false,
-            }
-            continue;
+/// `[lower, upper, velocity, effort, damping, friction]` of a joint. The scan before
+/// urdf-rs refused non-finite numbers written in the file; infinities here are URDF 1.2's
+/// "no limit" for an omitted attribute.
+fn convert_limits(
+    j: &urdf_rs::Joint,
+    kind: JointKind,
+    element: &str,
+    source: &str,
+) -> Result<[f64; 6], ModelError> {
+    let bad = |message: String| ModelError::new(ErrorKind::BadLimit, source, element, message);
+    let l = &j.limit;
+    // NaN cannot come from the file (the scan refuses it), but the checks below must not
+    // let one through whatever its origin: every comparison is written to fail on NaN.
+    let (lower, upper) = if kind == JointKind::Continuous || (l.lower == 0.0 && l.upper == 0.0) {
+        // Continuous joints have no position limit, and old files write an absent limit
+        // as lower = upper = 0: treat that as "no limit" rather than locking the joint.
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else if l.lower <= l.upper {
+        (l.lower, l.upper)
+    } else {
+        return Err(bad(format!(
+            "<limit> lower {} is above upper {}; the range must be lower <= upper",
+            l.lower, l.upper
+        )));
+    };
+    // A joint without <limit> reads as all zeros (urdf-rs' default); 0 means "no limit"
+    // here, as before.
+    let rate = |name: &str, v: f64, unit: &str| {
+        if v >= 0.0 {
+            Ok(if v > 0.0 { v } else { f64::INFINITY })
+        } else {
+            Err(bad(format!(
+                "<limit> {name} is {v} {unit}; it cannot be negative"
+            )))
         }
-        if let Some(after) = rest.strip_prefix("<robot") {
-            let next = after.chars().next();
-            return matches!(next, Some(c) if c.is_whitespace() || c == '>' || c == '/');
+    };
+    let linear = kind == JointKind::Prismatic;
+    let velocity = rate("velocity", l.velocity, if linear { "m/s" } else { "rad/s" })?;
+    let effort = rate("effort", l.effort, if linear { "N" } else { "N·m" })?;
+    let (damping, friction) = j
+        .dynamics
+        .as_ref()
+        .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+    for (name, v) in [("damping", damping), ("friction", friction)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad(format!(
+                "<dynamics> {name} is {v}; it must be a finite number >= 0 (a negative one would feed energy in)"
+            )));
         }
-        rest = &rest[1..];
     }
-    false
+    Ok([lower, upper, velocity, effort, damping, friction])
 }
 
 fn unknown_joint_type(msg: &str) -> Option<String> {
@@ -371,4 +441,57 @@ fn convert_inertial(
         origin: o,
         inertia: tensor,
     }))
+}
+
+fn too_large(source: &str, bytes: u64) -> ModelError {
+    ModelError::new(
+        ErrorKind::TooLarge,
+        source,
+        "file",
+        format!(
+            "is {:.1} MB; the loader reads URDF files of up to {} MB",
+            bytes as f64 / 1e6,
+            MAX_URDF_BYTES >> 20
+        ),
+    )
+}
+
+/// Refuses directories, devices, FIFOs and sockets by their type, before any read.
+fn check_regular_file(meta: &std::fs::Metadata, source: &str) -> Result<(), ModelError> {
+    let t = meta.file_type();
+    if t.is_file() {
+        return Ok(());
+    }
+    let what = if t.is_dir() {
+        "a directory"
+    } else {
+        special_file_kind(&t)
+    };
+    Err(ModelError::new(
+        ErrorKind::NotAFile,
+        source,
+        "file",
+        format!("is {what}, not a regular file; give the path of a .urdf file"),
+    ))
+}
+
+#[cfg(unix)]
+fn special_file_kind(t: &std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if t.is_fifo() {
+        "a FIFO (named pipe)"
+    } else if t.is_char_device() {
+        "a character device"
+    } else if t.is_block_device() {
+        "a block device"
+    } else if t.is_socket() {
+        "a socket"
+    } else {
+        "a special file"
+    }
+}
+
+#[cfg(not(unix))]
+fn special_file_kind(_: &std::fs::FileType) -> &'static str {
+    "a special file"
 }

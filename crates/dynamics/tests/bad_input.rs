@@ -218,7 +218,11 @@ fn helper_link_inertia_loads_with_a_warning() {
     let m = Model::from_urdf_str(&text, "helper.urdf", None).unwrap();
     assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
     assert!(m.warnings[0].contains("link \"b\""), "{:?}", m.warnings);
-    assert!(m.warnings[0].contains("triangle inequality"), "{:?}", m.warnings);
+    assert!(
+        m.warnings[0].contains("triangle inequality"),
+        "{:?}",
+        m.warnings
+    );
     // The built-in Sawyer's helper links have valid tiny inertias: it loads silently.
     let sawyer = Model::load("builtin:sawyer").unwrap();
     assert!(sawyer.warnings.is_empty(), "{:?}", sawyer.warnings);
@@ -363,4 +367,356 @@ fn payloads_add_mass_where_asked_and_refuse_bad_input() {
             nalgebra::Matrix3::zeros()
         )
         .is_err());
+}
+
+// ---- Files that are not URDF files, and input sized to exhaust the loader ----
+
+/// A fresh directory for one test's files.
+fn scratch(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("safetrack-bad-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Loads `path` on another thread, failing the test (instead of hanging it) if that
+/// takes more than 10 s.
+fn load_within_10s(path: &std::path::Path) -> Result<Model, dynamics::ModelError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let path = path.to_path_buf();
+    std::thread::spawn(move || tx.send(Model::from_urdf_file(&path)).ok());
+    rx.recv_timeout(std::time::Duration::from_secs(10))
+        .expect("loading blocked")
+}
+
+#[test]
+fn paths_that_are_not_regular_files_are_refused_without_opening_them() {
+    let dir = scratch("special");
+    let e = load_within_10s(&dir).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NotAFile, "{e}");
+    assert!(e.to_string().contains("is a directory"), "{e}");
+
+    // Opening a FIFO for reading blocks until a writer comes: the type is checked first.
+    let fifo = dir.join("robot.urdf");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo {}", fifo.display());
+    let e = load_within_10s(&fifo).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NotAFile, "{e}");
+    let line = e.to_string();
+    assert!(
+        line.starts_with(&format!("{}: file: ", fifo.display())),
+        "{line}"
+    );
+    assert!(line.contains("FIFO"), "{line}");
+
+    // An endless device is never read.
+    let e = load_within_10s(std::path::Path::new("/dev/zero")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NotAFile, "{e}");
+    assert!(e.to_string().contains("character device"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn files_over_64_mb_are_refused_before_reading() {
+    let dir = scratch("size");
+    let big = dir.join("big.urdf");
+    // Sparse: the size is there, the disk blocks are not.
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(dynamics::MAX_URDF_BYTES + 1).unwrap();
+    let e = load_within_10s(&big).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e}");
+    assert!(e.to_string().contains("up to 64 MB"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+    // The same cap for text handed over directly (the fuzz target's way in).
+    let bytes = vec![b' '; dynamics::MAX_URDF_BYTES as usize + 1];
+    let e = Model::from_urdf_bytes(bytes, "big.urdf", None).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e}");
+}
+
+#[test]
+fn deep_nesting_is_refused_before_the_parser_recurses() {
+    // 12 000 nested unknown elements overflowed the stack inside urdf-rs.
+    let deep = robot(&format!(
+        r#"<link name="a"/>{}{}"#,
+        "<x>".repeat(12_000),
+        "</x>".repeat(12_000)
+    ));
+    check(
+        &deep,
+        ErrorKind::TooLarge,
+        &["file", "nest more than 256 levels"],
+    );
+    // Just under the cap loads, even on a thread with a small (1 MiB) stack.
+    let ok = robot(&format!(
+        r#"<link name="a"/>{}{}"#,
+        "<x>".repeat(250),
+        "</x>".repeat(250)
+    ));
+    let loaded = std::thread::Builder::new()
+        .stack_size(1 << 20)
+        .spawn(move || Model::from_urdf_str(&ok, "ok.urdf", None).map(|m| m.dof()))
+        .unwrap()
+        .join()
+        .expect("no stack overflow");
+    assert_eq!(loaded, Ok(0));
+}
+
+#[test]
+fn element_count_is_capped_so_memory_stays_bounded() {
+    // urdf-rs' XML tree costs ~1.2 KB per element: 50 MB of <visual> took 3.1 GB.
+    let visual = r#"<visual><geometry><box size="1 1 1"/></geometry></visual>"#;
+    let many = robot(&format!(
+        r#"<link name="a">{}</link>"#,
+        visual.repeat(40_000)
+    ));
+    check(&many, ErrorKind::TooLarge, &["more than 100000 elements"]);
+    let fine = robot(&format!(
+        r#"<link name="a">{}</link>"#,
+        visual.repeat(10_000)
+    ));
+    let m = Model::from_urdf_str(&fine, "fine.urdf", None).unwrap();
+    assert_eq!(m.visuals().len(), 10_000);
+    let attrs: String = (0..410_000).map(|i| format!(" a{i}=\"\"")).collect();
+    check(
+        &robot(&format!("<link name=\"a\"{attrs}/>")),
+        ErrorKind::TooLarge,
+        &["more than 400000 attributes"],
+    );
+}
+
+fn limited(limit: &str, dynamics: &str) -> String {
+    two_links(&format!(
+        r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit {limit}/>{dynamics}</joint>"#
+    ))
+}
+
+#[test]
+fn joint_limits_must_be_finite_ordered_and_not_negative() {
+    let l = |rest: &str| limited(rest, "");
+    check(
+        &l(r#"lower="1" upper="-1" effort="1" velocity="1""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "lower 1 is above upper -1"],
+    );
+    // 0 and -1 used to read as "no limit" (the old files' absent 0 0).
+    check(
+        &l(r#"lower="0" upper="-1" effort="1" velocity="1""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "lower 0 is above upper -1"],
+    );
+    check(
+        &l(r#"lower="-1" upper="1" effort="nan" velocity="1""#),
+        ErrorKind::BadLimit,
+        &[
+            "joint \"j\"",
+            "<limit> effort is \"nan\"; it must be a finite number",
+        ],
+    );
+    check(
+        &l(r#"lower="-1" upper="1" effort="1" velocity="Infinity""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "velocity is \"Infinity\""],
+    );
+    check(
+        &l(r#"lower="-inf" upper="1" effort="1" velocity="1""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "lower is \"-inf\""],
+    );
+    check(
+        &l(r#"lower="-1" upper="1" effort="1" velocity="-2""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "velocity is -2 rad/s; it cannot be negative"],
+    );
+    let d = |attrs: &str| {
+        limited(
+            r#"effort="1" velocity="1""#,
+            &format!("<dynamics {attrs}/>"),
+        )
+    };
+    check(
+        &d(r#"damping="NaN""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "damping is \"NaN\""],
+    );
+    check(
+        &d(r#"damping="0.1" friction="-0.5""#),
+        ErrorKind::BadLimit,
+        &["joint \"j\"", "friction is -0.5"],
+    );
+    // What stays valid: 0 0 (no position limit), and URDF 1.2's omitted limits (urdf-rs
+    // fills in infinities, which mean "no limit").
+    let m = Model::from_urdf_str(
+        &l(r#"lower="0" upper="0" effort="0" velocity="1""#),
+        "ok.urdf",
+        None,
+    )
+    .unwrap();
+    let j = m.joint(0);
+    assert_eq!(
+        (j.lower, j.upper, j.effort),
+        (f64::NEG_INFINITY, f64::INFINITY, f64::INFINITY)
+    );
+    let v12 = l(r#"lower="-1""#).replace("<robot name", "<robot version=\"1.2\" name");
+    let m = Model::from_urdf_str(&v12, "ok.urdf", None).unwrap();
+    let j = m.joint(0);
+    assert_eq!(
+        (j.lower, j.upper, j.velocity),
+        (-1.0, f64::INFINITY, f64::INFINITY)
+    );
+}
+
+#[test]
+fn links_and_joints_need_names() {
+    let joint = r#"<joint name="" type="fixed"><parent link="a"/><child link="b"/></joint>"#;
+    check(
+        &two_links(joint),
+        ErrorKind::NoName,
+        &["joint #1 (line 3)", "has an empty name"],
+    );
+    let joint = r#"<joint name="  " type="fixed"><parent link="a"/><child link="b"/></joint>"#;
+    check(
+        &two_links(joint),
+        ErrorKind::NoName,
+        &["joint #1", "empty name"],
+    );
+    check(
+        &robot(&format!(r#"<link name="a"/><link>{LINK}</link>"#)),
+        ErrorKind::NoName,
+        &["link #2", "has no name"],
+    );
+}
+
+#[test]
+fn one_robot_per_file_and_nothing_else() {
+    let one = two_links(&revolute("0 0 1"));
+    check(
+        &format!("{one}\n{one}"),
+        ErrorKind::Xml,
+        &["file", "second top-level element <robot> (line 6)"],
+    );
+    check(
+        &format!("{one}\nrobot: done"),
+        ErrorKind::Xml,
+        &["text outside the <robot> element (line 5)"],
+    );
+    check(
+        r#"<robot name="t"><link name="a">"#,
+        ErrorKind::Xml,
+        &["not a valid URDF"],
+    );
+}
+
+#[test]
+fn numbers_that_are_not_numbers() {
+    // urdf-rs drops what it cannot parse from a vector: "0 ${a} 1" read as 0 1 (then an
+    // error), "0 zz 0 1" as 0 0 1 (silently).
+    check(
+        &two_links(&revolute("0 zz 0 1")),
+        ErrorKind::BadNumber,
+        &[
+            "joint \"j\"",
+            "<axis> xyz \"0 zz 0 1\": \"zz\" is not a number",
+        ],
+    );
+    let xacro = two_links(&revolute("0 0 1"))
+        .replace("<axis", r#"<origin xyz="0 ${reach} 0" rpy="0 0 0"/><axis"#);
+    check(
+        &xacro,
+        ErrorKind::BadNumber,
+        &["<origin> xyz", "\"${reach}\" is not a number"],
+    );
+    let colour = robot(
+        r#"<link name="a"><visual><geometry><sphere radius="1"/></geometry><material name="m"><color rgba="1 0 0"/></material></visual></link>"#,
+    );
+    check(
+        &colour,
+        ErrorKind::BadNumber,
+        &[
+            "link \"a\"",
+            "<color> rgba \"1 0 0\" has 3 numbers; it needs 4",
+        ],
+    );
+    let heavy = robot(
+        r#"<link name="a"/><link name="b"><inertial><mass value="heavy"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    );
+    check(
+        &heavy,
+        ErrorKind::BadNumber,
+        &["link \"b\"", "<mass> value is \"heavy\", not a number"],
+    );
+    let nan_shape = robot(
+        r#"<link name="a"><collision><geometry><cylinder radius="nan" length="1"/></geometry></collision></link>"#,
+    );
+    check(
+        &nan_shape,
+        ErrorKind::BadNumber,
+        &["link \"a\"", "<cylinder> radius is \"nan\""],
+    );
+}
+
+#[test]
+fn long_bad_values_are_cut_in_messages() {
+    let long = "x".repeat(100_000);
+    let short = |text: &str, needle: &str| {
+        let line = load_err(text).to_string();
+        assert!(line.len() < 400, "{} chars: {}…", line.len(), &line[..200]);
+        assert!(line.contains('…') && line.contains(needle), "{line}");
+    };
+    // Our own messages, and urdf-rs' (an unknown geometry, quoted by serde).
+    short(&two_links(&revolute(&long)), "is not a number");
+    let numbers = vec!["1"; 50_000].join(" ");
+    short(
+        &robot(&format!(
+            r#"<link name="a"><visual><geometry><box size="{numbers}"/></geometry></visual></link>"#
+        )),
+        "has 50000 numbers; it needs 3",
+    );
+    short(
+        &robot(&format!(
+            r#"<link name="a"><visual><geometry><{long}/></geometry></visual></link>"#
+        )),
+        "not a valid URDF",
+    );
+    short(
+        &robot(&format!(r#"<link name="{long}"/><link name="{long}"/>"#)),
+        "two links have this name",
+    );
+    short(
+        &two_links(&format!(
+            r#"<joint name="j" type="{long}"><parent link="a"/><child link="b"/></joint>"#
+        )),
+        "unknown joint type",
+    );
+}
+
+#[test]
+fn io_errors_keep_their_source_and_builtins_have_their_own_kind() {
+    let e = Model::load("/no/such/robot.urdf").unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+    let source = std::error::Error::source(&e).expect("the io::Error is the source");
+    let io = source.downcast_ref::<std::io::Error>().unwrap();
+    assert_eq!(io.kind(), std::io::ErrorKind::NotFound);
+    let line = e.to_string();
+    assert!(line.contains("cannot read it: No such file"), "{line}");
+    assert!(!line.contains('\n'));
+
+    let e = Model::load("builtin:pr2").unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NoBuiltin);
+    assert!(std::error::Error::source(&e).is_none());
+    assert_eq!(
+        e.to_string(),
+        "builtin:pr2: robot: no built-in robot \"pr2\"; the built-in robots are: sawyer"
+    );
+}
+
+#[test]
+fn text_that_is_not_utf8() {
+    let mut bytes = two_links(&revolute("0 0 1")).into_bytes();
+    bytes.insert(60, 0xff);
+    let e = Model::from_urdf_bytes(bytes, "latin1.urdf", None).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Xml);
+    assert!(
+        e.to_string()
+            .contains("is not UTF-8 text (invalid byte at offset 60, line 3)"),
+        "{e}"
+    );
 }

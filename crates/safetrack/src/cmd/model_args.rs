@@ -20,9 +20,12 @@ pub struct ModelArgs {
 impl ModelArgs {
     /// Loads and edits the model; load warnings go to stderr.
     pub fn load(&self) -> Result<Model> {
-        let mut model = Model::load(&self.urdf)?;
+        // A ModelError's Display is the whole line (the I/O reason included); anyhow's
+        // "{:#}" would print its `source` a second time, so pass the text only.
+        let one_line = |e: dynamics::ModelError| anyhow::Error::msg(e.to_string());
+        let mut model = Model::load(&self.urdf).map_err(one_line)?;
         for name in &self.remove_body {
-            model.remove_body(name)?;
+            model.remove_body(name).map_err(one_line)?;
         }
         if let Some(g) = &self.gravity {
             model.set_gravity(parse_vec3(g).with_context(|| format!("--gravity {g}"))?);
