@@ -19,6 +19,7 @@ mod data;
 mod energy;
 mod error;
 mod jacobian;
+pub mod jsonl;
 mod kinematics;
 mod model;
 mod rnea;

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-fn safetrack(args: &[&str], stdin: &str) -> (i32, String, String) {
+fn safetrack(args: &[&str], stdin: impl AsRef<[u8]>) -> (i32, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_safetrack"))
         .args(args)
         .stdin(Stdio::piped())
@@ -16,7 +16,7 @@ fn safetrack(args: &[&str], stdin: &str) -> (i32, String, String) {
         .stdin
         .take()
         .unwrap()
-        .write_all(stdin.as_bytes())
+        .write_all(stdin.as_ref())
         .unwrap();
     let out = child.wait_with_output().unwrap();
     (
@@ -105,6 +105,16 @@ fn bad_models_get_one_line_and_a_nonzero_exit() {
     std::fs::create_dir_all(&dir).unwrap();
     let not_xml = dir.join("not_xml.urdf");
     std::fs::write(&not_xml, "hello").unwrap();
+    let deep = dir.join("deep.urdf");
+    let nested = format!("{}{}", "<x>".repeat(12_000), "</x>".repeat(12_000));
+    std::fs::write(
+        &deep,
+        format!("<robot name=\"r\"><link name=\"a\"/>{nested}</robot>"),
+    )
+    .unwrap();
+    let fifo = dir.join("fifo.urdf");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
             vec!["--urdf".into(), "/no/such.urdf".into()],
@@ -117,6 +127,22 @@ fn bad_models_get_one_line_and_a_nonzero_exit() {
         (
             vec!["--remove-body".into(), "hed".into()],
             "did you mean \"head\"",
+        ),
+        (
+            vec!["--urdf".into(), "/dev/zero".into()],
+            "/dev/zero: file: is a character device, not a regular file",
+        ),
+        (
+            vec!["--urdf".into(), fifo.display().to_string()],
+            "is a FIFO (named pipe), not a regular file",
+        ),
+        (
+            vec!["--urdf".into(), deep.display().to_string()],
+            "nest more than 256 levels",
+        ),
+        (
+            vec!["--urdf".into(), "builtin:pr2".into()],
+            "no built-in robot \"pr2\"",
         ),
         (
             vec!["--gravity".into(), "1,2".into()],
@@ -133,6 +159,8 @@ fn bad_models_get_one_line_and_a_nonzero_exit() {
         let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
         assert_eq!(errors.len(), 1, "{err}");
         assert!(errors[0].contains(needle), "{err}");
+        // One reason, said once (an I/O error's text is not repeated from its source).
+        assert!(errors[0].matches("No such file").count() <= 1, "{err}");
         assert!(!err.contains("panicked"), "{err}");
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -167,4 +195,75 @@ fn bench_prints_every_timing() {
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key} in {out}");
     }
+}
+
+#[test]
+fn help_shows_the_input_format_with_an_example() {
+    let (code, out, _) = safetrack(&["dynamics", "--help"], "");
+    assert_eq!(code, 0);
+    for needle in [
+        "{\"q\": [...], \"v\": [...], \"a\": [...], \"tau\": [...]}",
+        "echo '{\"q\": [0, -1.18, 0, 2.18, 0, -1.0008, 3.3161]}' | safetrack dynamics --remove-body head",
+        "blank lines are skipped",
+        "not UTF-8",
+        "not finite",
+    ] {
+        assert!(out.contains(needle), "--help lacks {needle:?}:\n{out}");
+    }
+    let (code, out, _) = safetrack(&["dynamics", "-h"], "");
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("--help shows the format and an example"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bad_bytes_overflow_and_blank_lines_are_answered_line_by_line() {
+    let big = "[1e308, 1e308, 1e308, 1e308, 1e308, 1e308, 1e308]";
+    let mut input = Vec::new();
+    input.extend_from_slice(format!("{{\"q\": {Q0}}}\n\n   \n").as_bytes());
+    input.extend_from_slice(format!("{{\"q\": {Q0}, \"v\": {big}}}\n").as_bytes());
+    input.extend_from_slice(b"{\"q\": [\xff\xfe]}\n");
+    input.extend_from_slice(format!("{{\"q\": {Q0}}}\r\n").as_bytes());
+    let (code, out, err) = safetrack(&["dynamics", "--remove-body", "head"], &input);
+    assert_eq!(code, 1, "{err}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("each answer is JSON"))
+        .collect();
+    // Lines 2 and 3 are blank: no answer, but they count.
+    assert_eq!(lines.len(), 4, "{out}");
+    assert!(lines[0]["error"].is_null());
+    let e = lines[1]["error"].as_str().unwrap();
+    assert!(e.starts_with("line 4: result is not finite ("), "{e}");
+    assert!(!out.contains("null"), "no null in place of a number: {out}");
+    let e = lines[2]["error"].as_str().unwrap();
+    assert_eq!(e, "line 5: is not UTF-8 text (invalid byte at column 8)");
+    assert_eq!(
+        lines[3]["joint_names"].as_array().unwrap().len(),
+        7,
+        "after the bad lines"
+    );
+}
+
+#[test]
+fn wrong_length_names_the_joints_and_how_to_drop_the_head() {
+    let (code, out, _) = safetrack(&["dynamics"], format!("{{\"q\": {Q0}}}\n"));
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let e = v["error"].as_str().unwrap();
+    assert!(
+        e.starts_with(
+            "line 1: \"q\" has 7 entries, the robot has 8 joints (right_j0, head_pan, right_j1,"
+        ),
+        "{e}"
+    );
+    assert!(
+        e.contains("--remove-body head for the seed's 7-joint arm"),
+        "{e}"
+    );
+    // Without the head the same mistake gets no hint about it.
+    let (_, out, _) = safetrack(&["dynamics", "--remove-body", "head"], "{\"q\": [0, 0]}\n");
+    assert!(!out.contains("--remove-body"), "{out}");
 }

@@ -1,22 +1,39 @@
 //! `safetrack dynamics`: JSON lines in, JSON lines out, for scripting and cross-checking
-//! against other libraries.
+//! against other libraries. The per-line work is `dynamics::jsonl::evaluate_line` (shared
+//! with the fuzz target); this file reads the lines and numbers the errors.
 
 use std::io::{BufRead, Write};
 
 use anyhow::Result;
+use dynamics::jsonl::{evaluate_line, LineError};
 use dynamics::{Data, Model};
-use serde_json::{json, Map, Value};
+use serde_json::json;
 
 use super::model_args::ModelArgs;
 
+/// Longest input line answered (bytes); a state of a 7-joint arm is ~200 bytes.
+const MAX_LINE_BYTES: usize = 1 << 20;
+
+// The subcommand's doc comment in main.rs sets `about` and (being one paragraph) clears
+// `long_about`, after this struct's attributes are applied; `after_long_help` survives.
 #[derive(clap::Args, Debug)]
 #[command(
-    about = "Evaluate rigid-body dynamics for JSON-lines states read on stdin",
-    long_about = "Reads one JSON object per line on stdin, {\"q\": [...], \"v\": [...], \"a\": [...], \"tau\": [...]} \
-(all but q optional, default zero), and writes one JSON line per input line with joint_names, \
-inverse_dynamics, mass_matrix, gravity_torque, velocity_product, coriolis_matrix, forward_dynamics \
-and the world pose of every frame. A bad line is answered by {\"error\": \"line N: ...\"}; the exit \
-status is 1 if any line failed."
+    after_help = "Input: one JSON object {\"q\": [...], ...} per line on stdin; --help shows the format and an example.",
+    after_long_help = "\
+Input, one JSON object per line on stdin (joint order, SI units: rad or m, rad/s or m/s, \
+rad/s² or m/s², N·m or N; all but q optional, default zero):
+  {\"q\": [...], \"v\": [...], \"a\": [...], \"tau\": [...]}
+Output, one JSON line per input line: joint_names, inverse_dynamics, mass_matrix, \
+gravity_torque, velocity_product, coriolis_matrix, forward_dynamics, and frames (the world \
+pose, translation and rotation matrix, of every frame).
+
+A bad line (not UTF-8, not JSON, wrong vector length, or a result that is not finite) is \
+answered in place by {\"error\": \"line N: ...\"} and the lines after it are still answered; \
+blank lines are skipped (no answer); the exit status is 1 if any line failed.
+
+Example (builtin:sawyer has 8 joints, head_pan second; --remove-body head leaves the \
+7-joint arm right_j0..right_j6):
+  echo '{\"q\": [0, -1.18, 0, 2.18, 0, -1.0008, 3.3161]}' | safetrack dynamics --remove-body head"
 )]
 pub struct Args {
     #[command(flatten)]
@@ -40,16 +57,25 @@ pub fn run(args: Args) -> Result<i32> {
     let mut data = Data::new(&model);
     let mut failed = false;
     let stdin = std::io::stdin();
-    for (i, line) in stdin.lock().lines().enumerate() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let answer = match evaluate(&model, &mut data, &line) {
-            Ok(v) => v,
+    let mut input = stdin.lock();
+    let mut line = Vec::new();
+    let mut number = 0usize;
+    while let Some(complete) = read_line(&mut input, &mut line, MAX_LINE_BYTES)? {
+        number += 1;
+        let answer = if complete {
+            evaluate_line(&model, &mut data, &line).map_err(|e| with_hint(&model, e))
+        } else {
+            Err(format!(
+                "is longer than {} MiB; skipped",
+                MAX_LINE_BYTES >> 20
+            ))
+        };
+        let answer = match answer {
+            Ok(Some(v)) => v,
+            Ok(None) => continue,
             Err(msg) => {
                 failed = true;
-                json!({"error": format!("line {}: {msg}", i + 1)})
+                json!({"error": format!("line {number}: {msg}")})
             }
         };
         writeln!(out, "{answer}")?;
@@ -58,78 +84,80 @@ pub fn run(args: Args) -> Result<i32> {
     Ok(if failed { 1 } else { 0 })
 }
 
-fn vector(model: &Model, obj: &Map<String, Value>, key: &str) -> Result<Vec<f64>, String> {
-    let Some(value) = obj.get(key) else {
-        if key == "q" {
-            return Err("missing \"q\"".into());
-        }
-        return Ok(vec![0.0; model.dof()]);
-    };
-    let items = value
-        .as_array()
-        .ok_or_else(|| format!("\"{key}\" must be an array of numbers"))?;
-    let mut out = Vec::with_capacity(items.len());
-    for (j, item) in items.iter().enumerate() {
-        // JSON has no NaN; accept the strings "NaN"/"inf" only to reject them clearly.
-        match item.as_f64() {
-            Some(x) => out.push(x),
-            None => return Err(format!("\"{key}\"[{j}] is {item}, not a number")),
-        }
+/// The message, plus for the built-in Sawyer with its head how to get the 7-joint arm.
+fn with_hint(model: &Model, e: LineError) -> String {
+    let head_on =
+        model.source_name == "builtin:sawyer" && model.joint_names().contains(&"head_pan");
+    match e {
+        LineError::WrongLength { message, .. } if head_on => format!(
+            "{message}; builtin:sawyer has the head joint head_pan second: add --remove-body head for the seed's 7-joint arm right_j0..right_j6"
+        ),
+        e => e.to_string(),
     }
-    model
-        .check_vector(key, &out)
-        .map_err(|e| format!("\"{key}\" {}", e.message))?;
-    Ok(out)
 }
 
-fn rows(m: &nalgebra::DMatrix<f64>) -> Value {
-    Value::Array(
-        m.row_iter()
-            .map(|r| Value::Array(r.iter().map(|&x| json!(x)).collect()))
-            .collect(),
-    )
-}
-
-fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, String> {
-    let value: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
-    let obj = value.as_object().ok_or("expected a JSON object")?;
-    for key in obj.keys() {
-        if !["q", "v", "a", "tau"].contains(&key.as_str()) {
-            return Err(format!("unknown key \"{key}\" (known: q, v, a, tau)"));
+/// Reads one line into `line` (without "\n" or "\r\n"). `None` at the end of input;
+/// `Some(false)` if the line is longer than `max` bytes, in which case the rest of it is
+/// read and dropped, so memory stays bounded whatever the input.
+fn read_line(input: &mut impl BufRead, line: &mut Vec<u8>, max: usize) -> Result<Option<bool>> {
+    line.clear();
+    let mut any = false;
+    let mut complete = true;
+    loop {
+        let buf = match input.fill_buf() {
+            Ok(buf) => buf,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e.into()),
+        };
+        if buf.is_empty() {
+            break;
+        }
+        any = true;
+        let (chunk, done) = match buf.iter().position(|&b| b == b'\n') {
+            Some(i) => (&buf[..i], i + 1),
+            None => (buf, buf.len()),
+        };
+        if complete && line.len() + chunk.len() <= max {
+            line.extend_from_slice(chunk);
+        } else {
+            complete = false;
+            line.clear();
+        }
+        let newline = done > chunk.len();
+        input.consume(done);
+        if newline {
+            break;
         }
     }
-    let q = vector(model, obj, "q")?;
-    let v = vector(model, obj, "v")?;
-    let a = vector(model, obj, "a")?;
-    let tau = vector(model, obj, "tau")?;
-    let as_list = |d: &nalgebra::DVector<f64>| d.iter().copied().collect::<Vec<f64>>();
-    let id = as_list(dynamics::inverse_dynamics(model, data, &q, &v, &a, None));
-    let m = rows(dynamics::mass_matrix(model, data, &q));
-    let g = as_list(dynamics::gravity_torque(model, data, &q));
-    let vp = as_list(dynamics::velocity_product(model, data, &q, &v));
-    let c = rows(dynamics::coriolis_matrix(model, data, &q, &v));
-    let fd = as_list(dynamics::forward_dynamics(model, data, &q, &v, &tau, None));
-    dynamics::forward_kinematics(model, data, &q);
-    let mut frames = Map::new();
-    for (f, frame) in model.frames().iter().enumerate() {
-        let pose = dynamics::frame_transform(model, data, f);
-        let r = pose.rotation;
-        frames.insert(
-            frame.name.clone(),
-            json!({
-                "translation": [pose.translation.x, pose.translation.y, pose.translation.z],
-                "rotation": [[r[(0,0)], r[(0,1)], r[(0,2)]], [r[(1,0)], r[(1,1)], r[(1,2)]], [r[(2,0)], r[(2,1)], r[(2,2)]]],
-            }),
+    if !any {
+        return Ok(None);
+    }
+    if line.last() == Some(&b'\r') {
+        line.pop();
+    }
+    Ok(Some(complete))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::read_line;
+
+    #[test]
+    fn lines_split_on_newlines_and_long_ones_are_dropped() {
+        let mut input = std::io::BufReader::with_capacity(4, &b"ab\r\n\ncdefghij\nk"[..]);
+        let mut line = Vec::new();
+        let mut got = Vec::new();
+        while let Some(complete) = read_line(&mut input, &mut line, 5).unwrap() {
+            got.push((String::from_utf8(line.clone()).unwrap(), complete));
+        }
+        assert_eq!(
+            got,
+            [
+                ("ab".to_string(), true),
+                (String::new(), true),
+                (String::new(), false),
+                ("k".to_string(), true)
+            ]
         );
     }
-    Ok(json!({
-        "joint_names": model.joint_names(),
-        "inverse_dynamics": id,
-        "mass_matrix": m,
-        "gravity_torque": g,
-        "velocity_product": vp,
-        "coriolis_matrix": c,
-        "forward_dynamics": fd,
-        "frames": frames,
-    }))
 }
