@@ -36,7 +36,8 @@ pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
 pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
 pub use model::{
-    Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, NO_PARENT,
+    Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
+    NO_PARENT,
 };
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};

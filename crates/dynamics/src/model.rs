@@ -16,6 +16,11 @@ use crate::spatial::{Inertia, Pose};
 /// Index of a frame in [`Model::frames`].
 pub type FrameId = usize;
 
+/// Most moving joints a model may have. [`crate::Data`] holds two dof × dof matrices and
+/// the Coriolis matrix costs O(dof³): at 1024 joints that is 16 MB and about a second, while
+/// the 2 MB of URDF that describe 25 000 joints would otherwise ask for 10 GB.
+pub const MAX_DOF: usize = 1024;
+
 /// Marks "no parent" (the body hangs from the fixed base) in [`Model::parents`].
 pub const NO_PARENT: usize = usize::MAX;
 
@@ -199,6 +204,14 @@ impl Model {
     /// Orders the described tree (root first, depth-first, children in file order) and
     /// rebuilds the compiled view.
     fn compile(&mut self) -> Result<(), ModelError> {
+        let dof = self.joints.iter().filter(|j| j.kind.is_moving()).count();
+        if dof > MAX_DOF {
+            return Err(self.err(
+                ErrorKind::TooLarge,
+                "robot".into(),
+                format!("has {dof} moving joints; safetrack handles up to {MAX_DOF}"),
+            ));
+        }
         // Names must be unique: a frame lookup by name would otherwise be ambiguous. Hash
         // maps keep loading linear in the size of the tree (files of 10^5 links exist only
         // as attacks, but must not take minutes).

@@ -402,7 +402,7 @@ impl Scan<'_> {
         for token in value.split_whitespace() {
             count += 1;
             let Ok(x) = token.parse::<f64>() else {
-                return Err(fail(if attr.count == 1 {
+                return Err(fail(if attr.count == 1 || token == value.trim() {
                     format!("{} is \"{shown}\", not a number", attr.name)
                 } else {
                     format!(
@@ -413,10 +413,16 @@ impl Scan<'_> {
                 }));
             };
             if attr.finite && !x.is_finite() {
-                return Err(fail(format!(
-                    "{} is \"{shown}\"; it must be a finite number",
-                    attr.name
-                )));
+                return Err(fail(if attr.count == 1 {
+                    format!("{} is \"{shown}\"; it must be a finite number", attr.name)
+                } else {
+                    format!(
+                        "{} \"{shown}\": \"{}\" is not finite; all {} numbers must be",
+                        attr.name,
+                        clip(token),
+                        attr.count
+                    )
+                }));
             }
         }
         if count != attr.count {

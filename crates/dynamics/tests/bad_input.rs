@@ -483,6 +483,24 @@ fn element_count_is_capped_so_memory_stays_bounded() {
     );
 }
 
+#[test]
+fn more_moving_joints_than_the_cap_are_refused() {
+    // A 260 KB chain of 1025 joints: fine as a file, but Data would hold two
+    // 1025 × 1025 matrices; 25 000 joints would ask for 10 GB.
+    let mut body = String::from(r#"<link name="l0"/>"#);
+    for i in 1..=dynamics::MAX_DOF + 1 {
+        body.push_str(&format!(
+            r#"<link name="l{i}">{LINK}</link><joint name="j{i}" type="continuous"><parent link="l{}"/><child link="l{i}"/><axis xyz="0 0 1"/></joint>"#,
+            i - 1
+        ));
+    }
+    check(
+        &robot(&body),
+        ErrorKind::TooLarge,
+        &["robot", "1025 moving joints", "up to 1024"],
+    );
+}
+
 fn limited(limit: &str, dynamics: &str) -> String {
     two_links(&format!(
         r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit {limit}/>{dynamics}</joint>"#
@@ -651,6 +669,16 @@ fn numbers_that_are_not_numbers() {
         ErrorKind::BadNumber,
         &["link \"a\"", "<cylinder> radius is \"nan\""],
     );
+    let inf_origin =
+        two_links(&revolute("0 0 1")).replace("<axis", r#"<origin xyz="0 inf 0"/><axis"#);
+    check(
+        &inf_origin,
+        ErrorKind::BadNumber,
+        &[
+            "joint \"j\"",
+            "<origin> xyz \"0 inf 0\": \"inf\" is not finite; all 3 numbers must be",
+        ],
+    );
 }
 
 #[test]
@@ -662,7 +690,7 @@ fn long_bad_values_are_cut_in_messages() {
         assert!(line.contains('…') && line.contains(needle), "{line}");
     };
     // Our own messages, and urdf-rs' (an unknown geometry, quoted by serde).
-    short(&two_links(&revolute(&long)), "is not a number");
+    short(&two_links(&revolute(&long)), "\", not a number");
     let numbers = vec!["1"; 50_000].join(" ");
     short(
         &robot(&format!(
