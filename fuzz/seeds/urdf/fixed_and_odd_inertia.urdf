@@ -1,0 +1,1 @@
+<robot name="t"><!-- helper --><link name="a"/><link name="b"><inertial><mass value="1e-8"/><inertia ixx="1e-8" ixy="1e-8" ixz="1e-8" iyy="1e-8" iyz="1e-8" izz="1e-8"/></inertial></link><joint name="f" type="fixed"><parent link="a"/><child link="b"/></joint><gazebo reference="b"><x>1</x></gazebo></robot>

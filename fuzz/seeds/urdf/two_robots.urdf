@@ -1,0 +1,1 @@
+<robot name="a"><link name="x"/></robot><robot name="b"><link name="y"/></robot>

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Runs each cargo-fuzz target (fuzz/) for a bounded time and exits non-zero if any found a
+# crash: a panic, an input slower than FUZZ_TIMEOUT s (a hang) or one needing more than
+# FUZZ_RSS_MB of memory. libFuzzer leaves such an input in fuzz/artifacts/TARGET/; make it
+# a regression test in crates/dynamics/tests/bad_input.rs.
+#
+#   FUZZ_SECONDS    time per target, s (default 60)
+#   FUZZ_TARGETS    targets to run (default: every target, `cargo fuzz list`)
+#   FUZZ_SANITIZER  none (default: the code is safe Rust) or address, for cargo fuzz -s
+#   FUZZ_TIMEOUT    slowest input allowed, s (default 10)
+#   FUZZ_RSS_MB     memory allowed, MB (default 2048)
+#
+# The seed corpus: fuzz/seeds/TARGET plus, for urdf, the URDF files of the repository.
+# What libFuzzer adds goes to a scratch corpus (fuzz/corpus/TARGET, not committed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds="${FUZZ_SECONDS:-60}"
+sanitizer="${FUZZ_SANITIZER:-none}"
+timeout_s="${FUZZ_TIMEOUT:-10}"
+rss_mb="${FUZZ_RSS_MB:-2048}"
+
+if ! cargo fuzz --version >/dev/null 2>&1; then
+  echo "== installing cargo-fuzz"
+  cargo install --locked cargo-fuzz
+fi
+# cargo-fuzz passes -Z flags (sanitizer coverage); RUSTC_BOOTSTRAP lets a stable compiler
+# take them, so no nightly toolchain is needed.
+export RUSTC_BOOTSTRAP=1
+
+targets="${FUZZ_TARGETS:-$(cd fuzz && cargo fuzz list)}"
+failed=()
+for target in $targets; do
+  corpus="fuzz/corpus/$target"
+  mkdir -p "$corpus"
+  cp -n fuzz/seeds/"$target"/* "$corpus"/ 2>/dev/null || true
+  if [ "$target" = urdf ]; then
+    cp -n models/*.urdf crates/dynamics/tests/models/*.urdf "$corpus"/
+  fi
+  log="$(mktemp)"
+  echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
+  status=0
+  (cd fuzz && cargo fuzz run -s "$sanitizer" "$target" "../$corpus" -- \
+    -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" \
+    -max_len=65536 -print_final_stats=1) >"$log" 2>&1 || status=$?
+  # The counts: executions, time, peak memory.
+  grep -E '^Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
+  if [ "$status" -ne 0 ]; then
+    echo "!! $target failed (exit $status):"
+    grep -E 'panicked|ERROR|SUMMARY|Test unit written|timeout|out-of-memory' "$log" | head -20 || tail -40 "$log"
+    failed+=("$target")
+  fi
+  rm -f "$log"
+done
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: crash in ${failed[*]}; inputs in fuzz/artifacts/"
+  exit 1
+fi
+echo "fuzz: no crash"
