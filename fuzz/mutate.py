@@ -40,7 +40,12 @@ JOINT_TYPES = ["revolute", "continuous", "prismatic", "fixed", "floating", "plan
                "ball", "", "REVOLUTE"]
 
 
-def mutate_urdf(text: str, rng: random.Random) -> bytes:
+URDF_MUTATIONS = ['bad number', 'token inserted', 'line deleted', 'line duplicated', 'cut', 'joint type', 'lower/upper swapped', 'name changed', 'robot twice', 'deep nesting', 'many elements', 'closing tags dropped', 'tag renamed', 'long value', 'bytes flipped', 'junk spliced']
+JSON_MUTATIONS = ['number replaced', 'entry dropped', 'cut', 'key renamed', 'deep array', 'overflow', 'nested junk key', 'length changed', 'bytes flipped', 'byte spliced']
+
+
+def mutate_urdf(text: str, rng: random.Random) -> tuple[bytes, str]:
+    """A mutant and the name of the mutation."""
     attrs = list(re.finditer(r'(\w+)="([^"]*)"', text))
     choice = rng.randrange(16)
     if choice == 0 and attrs:  # a value replaced by a bad number
@@ -101,10 +106,10 @@ def mutate_urdf(text: str, rng: random.Random) -> bytes:
     elif choice == 15:  # junk spliced in
         i = rng.randrange(len(data))
         data = data[:i] + rng.choice([b"\xff\xfe", b"<", b">", b"&", b"<!--", b"]]>", b"\0", b"<?x ?>", b"&#0;"]) + data[i:]
-    return data
+    return data, URDF_MUTATIONS[choice]
 
 
-def mutate_json(line: str, rng: random.Random) -> bytes:
+def mutate_json(line: str, rng: random.Random) -> tuple[bytes, str]:
     choice = rng.randrange(10)
     if choice == 0:
         nums = list(re.finditer(r"-?\d+(\.\d+)?", line))
@@ -135,7 +140,7 @@ def mutate_json(line: str, rng: random.Random) -> bytes:
     elif choice == 9:
         i = rng.randrange(len(data))
         data = data[:i] + rng.choice([b"\xff", b"\xc3", b"\r", b"\0", b"\t"]) + data[i:]
-    return data
+    return data, JSON_MUTATIONS[choice]
 
 
 def blank(segment: bytes) -> bool:
@@ -195,11 +200,12 @@ def main():
     counts = {"clean error": 0, "accepted": 0, "crash": 0, "hang": 0}
     problems = []
     messages = []
+    accepted = {}  # mutation -> how many of its mutants were accepted
     seeds = [p.read_text() for p in URDF_SEEDS]
     with tempfile.TemporaryDirectory() as tmp:
         path = pathlib.Path(tmp) / "mutant.urdf"
         for k in range(args.urdf):
-            data = mutate_urdf(rng.choice(seeds), rng)
+            data, label = mutate_urdf(rng.choice(seeds), rng)
             path.write_bytes(data)
             what = f"urdf #{k}"
             p = run([args.bin, "dynamics", "--urdf", str(path), "--info"], b"", args.timeout)
@@ -220,11 +226,13 @@ def main():
                     bad, _ = check_answers(q.stdout, 1, what)
                     outcome, detail = ("crash", bad) if bad else ("accepted", None)
             counts[outcome] += 1
+            if outcome == "accepted":
+                accepted["urdf: " + label] = accepted.get("urdf: " + label, 0) + 1
             if detail:
                 problems.append(detail)
                 (pathlib.Path(tmp).parent / f"safetrack-mutant-{k}.urdf").write_bytes(data)
         for k in range(args.json):
-            data = mutate_json(rng.choice(JSON_SEEDS), rng)
+            data, label = mutate_json(rng.choice(JSON_SEEDS), rng)
             what = f"json #{k}"
             # The mutant between two good lines: it is answered in place, the next one too.
             stdin = JSON_SEEDS[0].encode() + b"\n" + data + b"\n" + JSON_SEEDS[1].encode() + b"\n"
@@ -241,6 +249,8 @@ def main():
                     outcome = "clean error" if errors else "accepted"
                     messages += [f"{what}: {l}" for l in p.stdout.decode().splitlines() if '"error"' in l]
             counts[outcome] += 1
+            if outcome == "accepted":
+                accepted["json: " + label] = accepted.get("json: " + label, 0) + 1
             if detail:
                 problems.append(detail + f" input {data[:120]!r}")
     if args.messages:
@@ -249,6 +259,7 @@ def main():
     print(f"inputs tried: {total} ({args.urdf} URDF files, {args.json} JSON lines)")
     for name, n in counts.items():
         print(f"  {name:<12} {n}")
+    print("  accepted, by mutation: " + ", ".join(f"{k} {n}" for k, n in sorted(accepted.items())))
     for p in problems[:20]:
         print("  !", p)
     return 1 if counts["crash"] or counts["hang"] else 0

@@ -2,11 +2,10 @@
 //! everything the dynamics rely on and naming the element at fault when something is wrong.
 
 use std::collections::HashMap;
+use std::io::Read;
 use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
-
-use std::io::Read;
 
 use crate::error::{clip, clip_quotes, name_list, ErrorKind, ModelError};
 use crate::model::{Inertial, JointInfo, JointKind, LinkInfo, Model, Shape};
@@ -57,14 +56,16 @@ impl Model {
         }
         let file =
             std::fs::File::open(path).map_err(|e| ModelError::io(&source, "cannot read it", e))?;
-        // The path may have been replaced between the two calls: check what was opened.
+        // The path may have been replaced between the two calls: check what was opened. (A
+        // FIFO swapped in within that window would still block the open itself; std has no
+        // portable non-blocking open, and the window is two system calls wide.)
         let meta = file
             .metadata()
             .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
         check_regular_file(&meta, &source)?;
         // `take` bounds the read even if the file grows meanwhile (or lies about its size,
         // as files under /proc do).
-        let mut bytes = Vec::with_capacity(meta.len() as usize);
+        let mut bytes = Vec::with_capacity(meta.len().min(MAX_URDF_BYTES + 1) as usize);
         file.take(MAX_URDF_BYTES + 1)
             .read_to_end(&mut bytes)
             .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
