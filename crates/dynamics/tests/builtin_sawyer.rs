@@ -21,6 +21,17 @@ const HEAD_SUBTREE: [&str; 3] = ["head", "screen", "head_camera"];
 
 const TOL: f64 = 1e-12;
 
+/// Helper links whose products of inertia moved to the link they are fixed to, so that
+/// their inertia is a rigid body's (models/sawyer.urdf says how): their and their parents'
+/// tensors are 1e-8 kg·m² off the published ones, while the merged bodies, and so every
+/// dynamics quantity, stay the reference's to TOL.
+const MOVED_PRODUCTS: [(&str, &str); 4] = [
+    ("right_hand", "right_l6"),
+    ("right_l1_2", "right_l1"),
+    ("right_l2_2", "right_l2"),
+    ("right_l4_2", "right_l4"),
+];
+
 fn fixture(name: &str) -> Value {
     let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
@@ -232,13 +243,35 @@ fn structure_disagreements(ours: &Model, theirs: &Value) -> Vec<String> {
             (Some(i), false) => {
                 let r = i.origin.rotation;
                 let tensor = r * i.inertia * r.transpose();
-                c.inertia(
-                    &format!("link {name}"),
-                    i.mass,
-                    &i.origin.translation,
-                    &tensor,
-                    &b["inertial"],
-                );
+                let moved = MOVED_PRODUCTS.iter().any(|(h, p)| name == *h || name == *p);
+                if moved {
+                    let theirs = &b["inertial"];
+                    c.each(
+                        &format!("link {name} mass"),
+                        &[i.mass],
+                        &[theirs["mass"].as_f64().unwrap()],
+                    );
+                    c.each(
+                        &format!("link {name} com"),
+                        i.origin.translation.as_slice(),
+                        &numbers(&theirs["com"]),
+                    );
+                    let off = row_major(&tensor)
+                        .iter()
+                        .zip(numbers(&theirs["inertia"]))
+                        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                    c.that(off <= 1.0001e-8, || {
+                        format!("link {name}: inertia {off:e} kg·m² off, more than the 1e-8 moved")
+                    });
+                } else {
+                    c.inertia(
+                        &format!("link {name}"),
+                        i.mass,
+                        &i.origin.translation,
+                        &tensor,
+                        &b["inertial"],
+                    );
+                }
             }
             (mine, _) => c.failures.push(format!(
                 "link {name}: inertial {} here, {} in the reference",
@@ -478,15 +511,17 @@ fn the_comparisons_would_catch_a_milligram() {
 }
 
 #[test]
-fn helper_links_keep_the_published_tiny_figures() {
+fn helper_links_have_tiny_valid_inertias() {
     let ours = load(false);
-    for name in ["right_hand", "right_l1_2", "right_l2_2", "right_l4_2"] {
+    assert!(ours.warnings.is_empty(), "{:?}", ours.warnings);
+    for (name, _) in MOVED_PRODUCTS {
         let link = ours.links().iter().find(|l| l.name == name).unwrap();
         let inertial = link.inertial.expect("helper links have an inertial");
         assert_eq!(inertial.mass, 1e-8, "{name}");
-        assert!(
-            inertial.inertia.iter().all(|&x| x == 1e-8),
-            "{name}: all six inertia entries 1e-8"
+        assert_eq!(
+            inertial.inertia,
+            nalgebra::Matrix3::from_diagonal_element(1e-8),
+            "{name}: principal moments 1e-8 kg·m²"
         );
     }
 }
