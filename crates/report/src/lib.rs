@@ -1,20 +1,29 @@
 //! A run's outputs: `log.csv`, `summary.json`, the effective `scenario.toml`, and plots in
 //! PNG and SVG (joint torques, contact force, time stamp and fs, desired vs actual joints);
-//! for a comparison of two runs, overlay plots and a Markdown table. The CLI's `run` and
-//! `compare` and the GUI's export all write through [`write_run`] / [`write_comparison`].
+//! for a comparison of two runs, overlay plots and a Markdown table.
 //!
-//! Everything is written into a staging folder beside the output folder and moved into
-//! place only when complete, so a failure never leaves half-written files behind.
+//! - The CLI streams: [`stream_run`] drives a [`Simulation`] to its end writing `log.csv`
+//!   row by row, so memory stays the same whatever the duration; the plots are drawn from
+//!   a bounded min–max decimated [`Trace`] (every sample's envelope, no peak dropped).
+//! - The GUI exports the log it holds in memory with [`write_run`].
+//!
+//! Everything is written into a [`Staging`] folder on the output's filesystem and moved
+//! into place only when complete (see `staging.rs`); a diverged run is written too, its
+//! summary saying `"status": "diverged"`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use sim::{Log, Scenario, Simulation, Summary};
 
+mod decimate;
 mod plots;
+mod staging;
 mod table;
 
+pub use decimate::{Trace, MAX_BUCKETS};
 use plots::{save_plot, Plot, Run};
+pub use staging::{write_atomically, Staging};
 pub use table::comparison_table;
 
 /// Writing an output failed; the path says which file or folder, the source why (print
@@ -42,8 +51,30 @@ pub enum ReportError {
     /// plotters reports its drawing errors as text only.
     #[error("{}: cannot draw the plot: {message}", path.display())]
     Plot { path: PathBuf, message: String },
-    #[error("{}: exists and is not a folder", path.display())]
+    #[error("{}: exists and is not a folder; nothing was moved into the output", path.display())]
     NotAFolder { path: PathBuf },
+    #[error("{}: is a folder where the run writes a file; nothing was moved into the output", path.display())]
+    NotAFile { path: PathBuf },
+    #[error(
+        "cannot move {} to {}{}",
+        from.display(),
+        to.display(),
+        if *copying { " (copying it across filesystems)" } else { "" }
+    )]
+    Move {
+        from: PathBuf,
+        to: PathBuf,
+        copying: bool,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error(
+        "{}: is the input scenario and the run would write {} over it; refused, nothing \
+         was run or written (the input is never overwritten): choose another --out",
+        input.display(),
+        output.display()
+    )]
+    WouldOverwriteInput { input: PathBuf, output: PathBuf },
 }
 
 impl ReportError {
@@ -71,72 +102,148 @@ impl ReportError {
             message: message.to_string(),
         }
     }
-}
-
-/// Writes into a fresh staging folder with `fill`, then moves every entry into `out`
-/// (created if missing; existing entries of the same name are replaced). On error the
-/// staging folder is removed and `out` is untouched.
-pub fn write_atomically(
-    out: &Path,
-    fill: impl FnOnce(&Path) -> Result<(), ReportError>,
-) -> Result<(), ReportError> {
-    if out.exists() && !out.is_dir() {
-        return Err(ReportError::NotAFolder {
-            path: out.to_path_buf(),
-        });
-    }
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    fs::create_dir_all(&parent).map_err(|e| ReportError::io(&parent, e))?;
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    let staging = parent.join(format!(".{name}.partial-{}-{stamp}", std::process::id()));
-    fs::create_dir(&staging).map_err(|e| ReportError::io(&staging, e))?;
-    let result = fill(&staging).and_then(|()| move_into(&staging, out));
-    let _ = fs::remove_dir_all(&staging);
-    result
-}
-
-fn move_into(staging: &Path, out: &Path) -> Result<(), ReportError> {
-    if !out.exists() {
-        return fs::rename(staging, out).map_err(|e| ReportError::io(out, e));
-    }
-    let entries = fs::read_dir(staging).map_err(|e| ReportError::io(staging, e))?;
-    for entry in entries {
-        let entry = entry.map_err(|e| ReportError::io(staging, e))?;
-        let target = out.join(entry.file_name());
-        if target.is_dir() {
-            fs::remove_dir_all(&target).map_err(|e| ReportError::io(&target, e))?;
+    pub(crate) fn moving(from: &Path, to: &Path, copying: bool, source: std::io::Error) -> Self {
+        Self::Move {
+            from: from.to_path_buf(),
+            to: to.to_path_buf(),
+            copying,
+            source,
         }
-        fs::rename(entry.path(), &target).map_err(|e| ReportError::io(&target, e))?;
+    }
+}
+
+/// The plots of one run, and the overlays of a comparison.
+const RUN_PLOTS: [Plot; 4] = [
+    Plot::JointTorques,
+    Plot::ContactForce,
+    Plot::TimeStamp,
+    Plot::Joints,
+];
+const OVERLAY_PLOTS: [Plot; 3] = [Plot::ContactForce, Plot::TimeStamp, Plot::JointTorques];
+
+/// The run folders of a comparison, scaling off then on.
+pub const COMPARISON_RUNS: [&str; 2] = ["scaling_off", "scaling_on"];
+
+/// What an output folder holds: one run, or a comparison of two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    Run,
+    Comparison,
+}
+
+impl Layout {
+    /// Every file written, relative to the output folder.
+    pub fn files(self) -> Vec<PathBuf> {
+        let run: Vec<String> = ["log.csv", "summary.json", "scenario.toml"]
+            .into_iter()
+            .map(String::from)
+            .chain(RUN_PLOTS.iter().flat_map(|p| plot_files(p.file_name())))
+            .collect();
+        match self {
+            Layout::Run => run.into_iter().map(PathBuf::from).collect(),
+            Layout::Comparison => COMPARISON_RUNS
+                .iter()
+                .flat_map(|d| run.iter().map(move |f| Path::new(d).join(f)))
+                .chain(
+                    OVERLAY_PLOTS
+                        .iter()
+                        .flat_map(|p| plot_files(&format!("compare_{}", p.file_name())))
+                        .chain(["comparison.md".to_string()])
+                        .map(PathBuf::from),
+                )
+                .collect(),
+        }
+    }
+}
+
+fn plot_files(name: &str) -> [String; 2] {
+    [format!("{name}.png"), format!("{name}.svg")]
+}
+
+/// Refuses an output folder where the run would write over its own input file (say
+/// `--scenario D/scenario.toml --out D`): checked before running, so nothing is written.
+pub fn check_input_kept(input: &Path, out: &Path, layout: Layout) -> Result<(), ReportError> {
+    for file in layout.files() {
+        let output = out.join(file);
+        if same_file(input, &output) {
+            return Err(ReportError::WouldOverwriteInput {
+                input: input.to_path_buf(),
+                output,
+            });
+        }
     }
     Ok(())
 }
 
-/// Writes one run's outputs into `dir` (atomically, see [`write_atomically`]).
+/// Both paths name one existing file (through links, `..` or another spelling).
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (fs::metadata(a), fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (ma, mb);
+        fs::canonicalize(a).ok() == fs::canonicalize(b).ok()
+    }
+}
+
+/// Writes one run held in memory (the GUI's) into `dir`, atomically.
 pub fn write_run(dir: &Path, sim: &Simulation) -> Result<(), ReportError> {
-    let summary = sim.summary();
     write_atomically(dir, |stage| {
-        write_run_files(stage, sim.scenario(), sim.log(), &summary)
+        let path = stage.join("log.csv");
+        let mut csv = CsvLog::create(&path, sim.log())?;
+        csv.append(sim.log())?;
+        csv.finish()?;
+        let trace = Trace::from_log(sim.log());
+        write_run_rest(stage, sim.scenario(), &sim.summary(), &trace)
     })
 }
 
-/// The files of one run, written directly into `dir` (which must exist).
-pub fn write_run_files(
+/// Runs `sim` to its end, or until it diverges, writing its outputs into `dir` (a
+/// folder that exists, usually a [`Staging`] one): `log.csv` row by row as the run goes,
+/// the log drained after every chunk of ticks so it never grows; then the summary, the
+/// effective scenario and the plots. `progress(done, total)` is called about every 1 %.
+/// Returns the decimated trace, for overlays.
+pub fn stream_run(
+    dir: &Path,
+    sim: &mut Simulation,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Trace, ReportError> {
+    let path = dir.join("log.csv");
+    let mut csv = CsvLog::create(&path, sim.log())?;
+    let mut trace = Trace::like(sim.log());
+    // At most the ticks whose rows fit in the preallocated log, so it never reallocates.
+    let step = sim
+        .log_chunk_ticks()
+        .min(sim.total_ticks().div_ceil(100))
+        .max(1);
+    loop {
+        csv.append(sim.log())?;
+        trace.extend(sim.log());
+        sim.log_mut().clear();
+        if sim.finished() {
+            break;
+        }
+        sim.run_for(step);
+        progress(sim.ticks_done(), sim.total_ticks());
+    }
+    csv.finish()?;
+    write_run_rest(dir, sim.scenario(), &sim.summary(), &trace)?;
+    Ok(trace)
+}
+
+/// Everything of one run but its log: summary, effective scenario, plots.
+fn write_run_rest(
     dir: &Path,
     scenario: &Scenario,
-    log: &Log,
     summary: &Summary,
+    trace: &Trace,
 ) -> Result<(), ReportError> {
-    write_csv(&dir.join("log.csv"), log)?;
     let json = serde_json::to_string_pretty(summary).expect("a summary serialises");
     let path = dir.join("summary.json");
     fs::write(&path, json + "\n").map_err(|e| ReportError::io(&path, e))?;
@@ -147,70 +254,152 @@ pub fn write_run_files(
         scenario.to_toml_string()
     );
     fs::write(&path, text).map_err(|e| ReportError::io(&path, e))?;
-    let runs = [Run { label: "", log }];
-    for plot in [
-        Plot::JointTorques,
-        Plot::ContactForce,
-        Plot::TimeStamp,
-        Plot::Joints,
-    ] {
+    let runs = [Run { label: "", trace }];
+    for plot in RUN_PLOTS {
         save_plot(dir, plot.file_name(), &plot.panels(&runs))?;
     }
     Ok(())
 }
 
-/// `log.csv`: a header of column names, one row per logged tick.
-pub fn write_csv(path: &Path, log: &Log) -> Result<(), ReportError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| ReportError::csv(path, e))?;
-    w.write_record(log.columns())
-        .map_err(|e| ReportError::csv(path, e))?;
-    for i in 0..log.rows() {
-        w.serialize(log.row(i))
-            .map_err(|e| ReportError::csv(path, e))?;
+/// The comparison's own files in `dir`, beside the two runs already written into its
+/// [`COMPARISON_RUNS`] subfolders: overlay plots and `comparison.md`. Returns the table.
+pub fn write_comparison_files(
+    dir: &Path,
+    scenario_name: &str,
+    off: (&Summary, &Trace),
+    on: (&Summary, &Trace),
+) -> Result<String, ReportError> {
+    let table = comparison_table(off.0, on.0);
+    let runs = [
+        Run {
+            label: "scaling off",
+            trace: off.1,
+        },
+        Run {
+            label: "scaling on",
+            trace: on.1,
+        },
+    ];
+    for plot in OVERLAY_PLOTS {
+        save_plot(
+            dir,
+            &format!("compare_{}", plot.file_name()),
+            &plot.panels(&runs),
+        )?;
     }
-    w.flush().map_err(|e| ReportError::io(path, e))
+    let md = format!(
+        "# Scaling off vs on\n\nScenario: `{scenario_name}`. Overlay plots: \
+         `compare_contact_force`, `compare_time_stamp`, `compare_joint_torques` (PNG and \
+         SVG); each run's log, summary and plots are in `scaling_off/` and \
+         `scaling_on/`.\n\n{table}"
+    );
+    let path = dir.join("comparison.md");
+    fs::write(&path, md).map_err(|e| ReportError::io(&path, e))?;
+    Ok(table)
 }
 
-/// Writes a comparison into `dir` (atomically): `scaling_off/` and `scaling_on/` with each
-/// run's outputs, overlay plots and `comparison.md`. Returns the table.
-pub fn write_comparison(
-    dir: &Path,
-    off: &Simulation,
-    on: &Simulation,
-) -> Result<String, ReportError> {
-    let (s_off, s_on) = (off.summary(), on.summary());
-    let table = comparison_table(&s_off, &s_on);
-    write_atomically(dir, |stage| {
-        for (name, sim, summary) in [("scaling_off", off, &s_off), ("scaling_on", on, &s_on)] {
-            let sub = stage.join(name);
-            fs::create_dir(&sub).map_err(|e| ReportError::io(&sub, e))?;
-            write_run_files(&sub, sim.scenario(), sim.log(), summary)?;
+/// `log.csv` written as it goes: a header of column names, then one row per logged tick.
+struct CsvLog {
+    writer: csv::Writer<fs::File>,
+    path: PathBuf,
+}
+
+impl CsvLog {
+    fn create(path: &Path, log: &Log) -> Result<Self, ReportError> {
+        let mut writer = csv::WriterBuilder::new()
+            .buffer_capacity(1 << 16)
+            .from_path(path)
+            .map_err(|e| ReportError::csv(path, e))?;
+        writer
+            .write_record(log.columns())
+            .map_err(|e| ReportError::csv(path, e))?;
+        Ok(Self {
+            writer,
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn append(&mut self, log: &Log) -> Result<(), ReportError> {
+        for i in 0..log.rows() {
+            self.writer
+                .serialize(log.row(i))
+                .map_err(|e| ReportError::csv(&self.path, e))?;
         }
-        let runs = [
-            Run {
-                label: "scaling off",
-                log: off.log(),
-            },
-            Run {
-                label: "scaling on",
-                log: on.log(),
-            },
-        ];
-        for plot in [Plot::ContactForce, Plot::TimeStamp, Plot::JointTorques] {
-            save_plot(
-                stage,
-                &format!("compare_{}", plot.file_name()),
-                &plot.panels(&runs),
-            )?;
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<(), ReportError> {
+        self.writer
+            .flush()
+            .map_err(|e| ReportError::io(&self.path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn short_run(duration: f64) -> Simulation {
+        let mut sc = Scenario::seed();
+        sc.apply_set(&format!("simulation.duration={duration}"))
+            .unwrap();
+        sc.apply_set("simulation.substeps=1").unwrap();
+        Simulation::new(&sc).unwrap()
+    }
+
+    #[test]
+    fn streaming_writes_every_row_without_growing_the_log() {
+        let tmp = tempfile::tempdir().unwrap();
+        let mut sim = short_run(25.0); // 25 000 rows, 2.5 times the preallocated log
+        let capacity = sim.log().capacity_rows();
+        assert!(capacity * 2 < sim.total_ticks());
+        let mut calls = 0;
+        let trace = stream_run(tmp.path(), &mut sim, |_, _| calls += 1).unwrap();
+        assert_eq!(sim.log().capacity_rows(), capacity, "the log grew");
+        assert!(sim.log().is_empty());
+        assert!((50..=101).contains(&calls), "{calls} progress calls");
+        assert_eq!(trace.rows(), 25_000);
+        let csv = fs::read_to_string(tmp.path().join("log.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 25_001);
+        let last = csv.lines().last().unwrap();
+        let t: f64 = last.split(',').next().unwrap().parse().unwrap();
+        assert!((t - 24.999).abs() < 1e-9, "last row at t = {t}");
+        let summary = fs::read_to_string(tmp.path().join("summary.json")).unwrap();
+        assert!(summary.contains("\"status\": \"ok\""), "{summary}");
+        for f in Layout::Run.files() {
+            assert!(tmp.path().join(&f).is_file(), "{} missing", f.display());
         }
-        let md = format!(
-            "# Scaling off vs on\n\nScenario: `{}`. Overlay plots: `compare_contact_force`, \
-             `compare_time_stamp`, `compare_joint_torques` (PNG and SVG); each run's log, \
-             summary and plots are in `scaling_off/` and `scaling_on/`.\n\n{table}",
-            on.scenario().source_name()
-        );
-        let path = stage.join("comparison.md");
-        fs::write(&path, md).map_err(|e| ReportError::io(&path, e))
-    })?;
-    Ok(table)
+    }
+
+    #[test]
+    fn the_streamed_log_matches_the_in_memory_one() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+        fs::create_dir(&a).unwrap();
+        let mut streamed = short_run(0.7);
+        stream_run(&a, &mut streamed, |_, _| {}).unwrap();
+        let mut held = short_run(0.7);
+        held.run_to_end(|_, _| {}).unwrap();
+        write_run(&b, &held).unwrap();
+        let read = |d: &Path| fs::read_to_string(d.join("log.csv")).unwrap();
+        assert_eq!(read(&a), read(&b));
+    }
+
+    #[test]
+    fn the_input_is_recognised_under_another_spelling() {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path().join("d");
+        fs::create_dir_all(d.join("scaling_on")).unwrap();
+        fs::write(d.join("scenario.toml"), "").unwrap();
+        fs::write(d.join("scaling_on/scenario.toml"), "").unwrap();
+        fs::write(d.join("other.toml"), "").unwrap();
+        let input = d.join("scaling_on/../scenario.toml");
+        let err = check_input_kept(&input, &d, Layout::Run).unwrap_err();
+        assert!(err.to_string().contains("never overwritten"), "{err}");
+        assert!(check_input_kept(&input, &d, Layout::Comparison).is_ok());
+        let input = d.join("scaling_on/scenario.toml");
+        assert!(check_input_kept(&input, &d, Layout::Comparison).is_err());
+        assert!(check_input_kept(&d.join("other.toml"), &d, Layout::Run).is_ok());
+        assert!(check_input_kept(&input, &tmp.path().join("new"), Layout::Run).is_ok());
+    }
 }

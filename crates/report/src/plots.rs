@@ -5,16 +5,14 @@ use std::fs;
 use std::path::Path;
 use std::sync::OnceLock;
 
+use crate::{ReportError, Trace};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use sim::Log;
 
-use crate::ReportError;
-
-/// One run's log with the label it gets in a legend (empty for a single run).
+/// One run's decimated log with the label it gets in a legend (empty for a single run).
 pub(crate) struct Run<'a> {
     pub label: &'a str,
-    pub log: &'a Log,
+    pub trace: &'a Trace,
 }
 
 struct Series {
@@ -49,12 +47,9 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(127, 127, 127),
 ];
 
-/// Points of column `name` against time.
-fn xy(log: &Log, name: &str) -> Vec<(f64, f64)> {
-    match (log.column_index("t"), log.column_index(name)) {
-        (Some(t), Some(c)) => log.column(t).zip(log.column(c)).collect(),
-        _ => Vec::new(),
-    }
+/// Points of column `name` against time: the min–max envelope, drawn as one line.
+fn xy(trace: &Trace, name: &str) -> Vec<(f64, f64)> {
+    trace.points(name)
 }
 
 impl Plot {
@@ -68,7 +63,7 @@ impl Plot {
     }
 
     pub fn panels(self, runs: &[Run]) -> Vec<Panel> {
-        let joints = runs[0].log.joint_names();
+        let joints = runs[0].trace.joint_names();
         let single = runs.len() == 1;
         // In a comparison the run picks the colour; alone, the joint does.
         let colour = |run: usize, joint: usize| {
@@ -98,7 +93,7 @@ impl Plot {
                         label: label(r, if single { "fn" } else { "" }),
                         color: PALETTE[k % 8],
                         width: 2,
-                        points: xy(r.log, "normal_force"),
+                        points: xy(r.trace, "normal_force"),
                     })
                     .collect(),
             }],
@@ -113,13 +108,13 @@ impl Plot {
                             label: label(r, "s"),
                             color: PALETTE[k % 8],
                             width: 2,
-                            points: xy(r.log, "s"),
+                            points: xy(r.trace, "s"),
                         })
                         .chain(single.then(|| Series {
                             label: "t".into(),
                             color: PALETTE[7],
                             width: 1,
-                            points: xy(runs[0].log, "t"),
+                            points: xy(runs[0].trace, "t"),
                         }))
                         .collect(),
                 },
@@ -133,7 +128,7 @@ impl Plot {
                             label: label(r, "fs"),
                             color: PALETTE[k % 8],
                             width: 2,
-                            points: xy(r.log, "fs"),
+                            points: xy(r.trace, "fs"),
                         })
                         .collect(),
                 },
@@ -148,7 +143,7 @@ impl Plot {
                         label: name.clone(),
                         color: colour(0, j),
                         width: 1,
-                        points: xy(runs[0].log, &format!("u_{name}")),
+                        points: xy(runs[0].trace, &format!("u_{name}")),
                     })
                     .collect(),
             }],
@@ -164,7 +159,7 @@ impl Plot {
                             label: label(r, ""),
                             color: colour(k, 0),
                             width: 1,
-                            points: xy(r.log, &format!("u_{name}")),
+                            points: xy(r.trace, &format!("u_{name}")),
                         })
                         .collect(),
                 })
@@ -180,13 +175,13 @@ impl Plot {
                             label: "qd (desired)".into(),
                             color: PALETTE[7],
                             width: 1,
-                            points: xy(runs[0].log, &format!("qd_{name}")),
+                            points: xy(runs[0].trace, &format!("qd_{name}")),
                         },
                         Series {
                             label: "q (actual)".into(),
                             color: colour(0, j),
                             width: 2,
-                            points: xy(runs[0].log, &format!("q_{name}")),
+                            points: xy(runs[0].trace, &format!("q_{name}")),
                         },
                     ],
                 })

@@ -12,6 +12,10 @@ fn safetrack(cwd: &Path, args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 fn entries(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -126,7 +130,7 @@ fn bad_set_and_missing_file_fail_cleanly_and_keep_existing_outputs() {
 }
 
 #[test]
-fn a_diverging_run_stops_with_one_line_and_a_non_zero_exit() {
+fn a_diverging_run_is_written_then_reported_with_one_line_and_exit_1() {
     let tmp = tempfile::tempdir().unwrap();
     // ωn = 1e4 rad/s cannot be held by a 1 ms zero-order hold: the state blows up within
     // a few ticks.
@@ -141,11 +145,75 @@ fn a_diverging_run_stops_with_one_line_and_a_non_zero_exit() {
             "--quiet",
         ],
     );
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("diverged at t = "), "{err}");
-    assert!(!tmp.path().join("res").exists());
+    assert!(err.contains("res"), "{err}");
+    let dir = tmp.path().join("res");
+    assert_eq!(entries(tmp.path()), vec!["res"], "staging left behind");
+    for f in [
+        "summary.json",
+        "log.csv",
+        "scenario.toml",
+        "joint_torques.png",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing: {:?}", entries(&dir));
+    }
+    let summary = read_json(&dir.join("summary.json"));
+    assert_eq!(summary["status"], "diverged");
+    let at = summary["diverged_at"].as_f64().unwrap();
+    assert!(at > 0.0 && at < 0.1, "{at}");
+    // Every tick up to the bad one is in the log, the bad one last.
+    let ticks = summary["ticks"].as_u64().unwrap() as usize;
+    let csv = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+    assert_eq!(csv.lines().count(), ticks + 1);
+    let last_t: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((last_t - at).abs() < 1e-9, "{last_t} vs {at}");
+}
+
+#[test]
+fn a_diverging_comparison_writes_both_runs_and_names_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = safetrack(
+        tmp.path(),
+        &[
+            "compare",
+            "--set",
+            "controller.natural_frequency=1e4",
+            "--out",
+            "cmp",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("scaling off: the run diverged at t = ")
+            && err.contains("scaling on: the run diverged at t = "),
+        "{err}"
+    );
+    let dir = tmp.path().join("cmp");
+    for run in ["scaling_off", "scaling_on"] {
+        assert_eq!(
+            read_json(&dir.join(run).join("summary.json"))["status"],
+            "diverged"
+        );
+    }
+    let md = std::fs::read_to_string(dir.join("comparison.md")).unwrap();
+    assert!(
+        md.contains("| status ") && md.contains("diverged at"),
+        "{md}"
+    );
+    assert!(dir.join("compare_contact_force.png").is_file());
 }
 
 #[test]
@@ -171,6 +239,15 @@ fn run_writes_log_summary_and_plots() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for part in [
+        "final ",
+        "N over the last 0.5 s",
+        " contact onsets",
+        "max tick torque jump ",
+    ] {
+        assert!(stdout.contains(part), "{part:?} missing from {stdout}");
+    }
     let dir = tmp.path().join("res");
     let mut want = vec!["log.csv", "summary.json", "scenario.toml"];
     for p in ["joint_torques", "contact_force", "time_stamp", "joints"] {
@@ -193,9 +270,14 @@ fn run_writes_log_summary_and_plots() {
         "sim_duration",
         "ticks",
         "wall_time_s",
+        "mean_contact_force_last_0_5s",
+        "contact_onsets",
+        "max_tick_torque_jump",
     ] {
         assert!(summary.get(key).is_some(), "summary lacks {key}");
     }
+    assert_eq!(summary["status"], "ok");
+    assert!(summary["diverged_at"].is_null());
     assert_eq!(summary["ticks"], 1600);
     assert!(summary["first_contact_time"].as_f64().unwrap() > 1.3);
     assert_eq!(summary["peak_abs_torque"].as_array().unwrap().len(), 7);
@@ -249,7 +331,14 @@ fn no_arguments_compares_the_seed_into_safetrack_out() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(stdout.contains("| peak contact force (N)"), "{stdout}");
+    for row in [
+        "| peak contact force (N)",
+        "| mean contact force, last 0.5 s (N)",
+        "| contact onsets",
+        "| max tick torque jump (N·m)",
+    ] {
+        assert!(stdout.contains(row), "{row} missing from {stdout}");
+    }
     let dir = tmp.path().join("safetrack-out");
     let names = entries(&dir);
     for want in [
@@ -274,4 +363,308 @@ fn no_arguments_compares_the_seed_into_safetrack_out() {
     .unwrap();
     assert!(on["final_contact_force"].as_f64().unwrap() < 20.0);
     assert!(off["final_contact_force"].as_f64().unwrap() > 80.0);
+}
+
+/// A short run's flags: 0.3 s of the seed, no progress bar.
+const SHORT: [&str; 3] = ["--set", "simulation.duration=0.3", "--quiet"];
+
+fn short(cwd: &Path, args: &[&str]) -> Output {
+    let all: Vec<&str> = args.iter().chain(&SHORT).copied().collect();
+    let out = safetrack(cwd, &all);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn compare_replaces_only_the_files_it_writes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path().join("D");
+    std::fs::create_dir_all(d.join("scaling_off/mine")).unwrap();
+    std::fs::write(d.join("scaling_off/notes.txt"), "my notes").unwrap();
+    std::fs::write(d.join("scaling_off/mine/data.txt"), "kept").unwrap();
+    std::fs::write(d.join("scaling_off/log.csv"), "an old log").unwrap();
+    std::fs::write(d.join("notes.txt"), "top notes").unwrap();
+    short(tmp.path(), &["compare", "--out", "D"]);
+    let read = |p: &str| std::fs::read_to_string(d.join(p)).unwrap();
+    assert_eq!(read("scaling_off/notes.txt"), "my notes");
+    assert_eq!(read("scaling_off/mine/data.txt"), "kept");
+    assert_eq!(read("notes.txt"), "top notes");
+    assert!(read("scaling_off/log.csv").starts_with("t,s,fs,"));
+    assert_eq!(read("scaling_off/log.csv").lines().count(), 301);
+    assert!(d.join("scaling_on/summary.json").is_file());
+    assert!(d.join("comparison.md").is_file());
+    assert!(
+        !entries(&d).iter().any(|n| n.starts_with('.')),
+        "{:?}",
+        entries(&d)
+    );
+    assert_eq!(entries(tmp.path()), vec!["D"]);
+}
+
+#[test]
+fn the_input_scenario_is_never_overwritten() {
+    let tmp = tempfile::tempdir().unwrap();
+    short(tmp.path(), &["run", "--out", "D"]);
+    short(tmp.path(), &["compare", "--out", "C"]);
+    let cases: [(&str, &[&str], &str); 4] = [
+        ("D/scenario.toml", &["run", "--out", "D"], "D"),
+        ("./D/../D/scenario.toml", &["run", "--out", "D/"], "D"),
+        (
+            "C/scaling_on/scenario.toml",
+            &["compare", "--out", "C"],
+            "C",
+        ),
+        (
+            "C/scaling_off/scenario.toml",
+            &["compare", "--out", "C"],
+            "C",
+        ),
+    ];
+    for (input, args, dir) in cases {
+        // Marked, so a rewrite (even to equal text) shows.
+        let path = tmp.path().join(input);
+        let text = std::fs::read_to_string(&path).unwrap() + "# marked\n";
+        std::fs::write(&path, &text).unwrap();
+        let before = entries(&tmp.path().join(dir));
+        let mut all = vec![args[0], "--scenario", input];
+        all.extend_from_slice(&args[1..]);
+        let out = safetrack(tmp.path(), &all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{input}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains(input) && err.contains("never overwritten"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text, "{input}");
+        assert_eq!(entries(&tmp.path().join(dir)), before);
+        assert_eq!(entries(tmp.path()), vec!["C", "D"], "staging left behind");
+    }
+    // A scenario kept in the output folder under another name is read, and kept.
+    std::fs::copy(
+        tmp.path().join("D/scenario.toml"),
+        tmp.path().join("D/mine.toml"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(tmp.path().join("D/mine.toml")).unwrap();
+    short(
+        tmp.path(),
+        &["run", "--scenario", "D/mine.toml", "--out", "D"],
+    );
+    let mine = std::fs::read_to_string(tmp.path().join("D/mine.toml")).unwrap();
+    assert_eq!(mine, text);
+}
+
+/// Staging folders of output `name` in `dir`.
+fn stagings(dir: &Path, name: &str) -> Vec<String> {
+    let prefix = format!(".{name}.partial-");
+    entries(dir)
+        .into_iter()
+        .filter(|n| n.starts_with(&prefix))
+        .collect()
+}
+
+#[test]
+fn a_killed_run_leaves_staging_that_the_next_run_removes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let res = tmp.path().join("res");
+    std::fs::create_dir(&res).unwrap();
+    std::fs::write(res.join("notes.txt"), "mine").unwrap();
+    // Long enough to be caught running.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_safetrack"))
+        .args([
+            "run",
+            "--set",
+            "simulation.duration=600",
+            "--out",
+            "res",
+            "--quiet",
+        ])
+        .current_dir(tmp.path())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    // The output folder exists, so its staging is inside it (same filesystem).
+    while stagings(&res, "res").is_empty() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no staging folder seen"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let left = stagings(&res, "res");
+    assert!(left[0].contains(&format!("-{}-", child.id())), "{left:?}");
+    assert!(stagings(tmp.path(), "res").is_empty());
+    child.kill().unwrap(); // SIGKILL: no clean-up runs
+    child.wait().unwrap();
+    assert_eq!(stagings(&res, "res"), left);
+    // One beside the folder too, from a run that had to create it; and one of a process
+    // alive (this test), which must stay.
+    let beside = tmp.path().join(".res.partial-4999999-1");
+    std::fs::create_dir(&beside).unwrap();
+    std::fs::write(beside.join("log.csv"), "x").unwrap();
+    let alive = format!(".res.partial-{}-1", std::process::id());
+    std::fs::create_dir(tmp.path().join(&alive)).unwrap();
+
+    short(tmp.path(), &["run", "--out", "res"]);
+    assert_eq!(stagings(&res, "res"), Vec::<String>::new());
+    assert_eq!(stagings(tmp.path(), "res"), vec![alive]);
+    assert_eq!(
+        std::fs::read_to_string(res.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(res.join("summary.json").is_file());
+}
+
+/// A tmpfs mounted at `path`, unmounted when dropped; `None` (with the reason printed) if
+/// this machine does not let us mount.
+struct Tmpfs(std::path::PathBuf);
+
+impl Tmpfs {
+    fn mount(path: &Path) -> Option<Tmpfs> {
+        std::fs::create_dir_all(path).unwrap();
+        let out = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", "size=64m", "tmpfs"])
+            .arg(path)
+            .output();
+        match out {
+            Ok(o) if o.status.success() => Some(Tmpfs(path.to_path_buf())),
+            Ok(o) => {
+                println!(
+                    "skipped: cannot mount a tmpfs at {}: {}",
+                    path.display(),
+                    String::from_utf8_lossy(&o.stderr).trim()
+                );
+                None
+            }
+            Err(e) => {
+                println!("skipped: cannot run mount: {e}");
+                None
+            }
+        }
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+#[test]
+fn an_output_folder_that_is_a_mount_point_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let Some(_mnt) = Tmpfs::mount(&tmp.path().join("mnt")) else {
+        return;
+    };
+    std::fs::write(tmp.path().join("mnt/notes.txt"), "mine").unwrap();
+    short(tmp.path(), &["run", "--out", "mnt"]);
+    assert!(tmp.path().join("mnt/summary.json").is_file());
+    assert_eq!(
+        std::fs::read_to_string(tmp.path().join("mnt/notes.txt")).unwrap(),
+        "mine"
+    );
+    assert_eq!(
+        stagings(&tmp.path().join("mnt"), "mnt"),
+        Vec::<String>::new()
+    );
+
+    // A run folder of a comparison that is a mount point: reached by copying.
+    let Some(_sub) = Tmpfs::mount(&tmp.path().join("cmp/scaling_on")) else {
+        return;
+    };
+    std::fs::write(tmp.path().join("cmp/scaling_on/notes.txt"), "mine").unwrap();
+    short(tmp.path(), &["compare", "--out", "cmp"]);
+    let on = tmp.path().join("cmp/scaling_on");
+    assert_eq!(read_json(&on.join("summary.json"))["scaling_enabled"], true);
+    assert_eq!(
+        std::fs::read_to_string(on.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(
+        !entries(&on).iter().any(|n| n.starts_with('.')),
+        "{:?}",
+        entries(&on)
+    );
+}
+
+#[test]
+fn run_and_compare_have_their_own_default_folders() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = short(tmp.path(), &["run"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote safetrack-run"));
+    assert_eq!(entries(tmp.path()), vec!["safetrack-run"]);
+    short(tmp.path(), &["compare"]);
+    assert_eq!(entries(tmp.path()), vec!["safetrack-out", "safetrack-run"]);
+    assert!(tmp.path().join("safetrack-run/summary.json").is_file());
+    assert!(tmp
+        .path()
+        .join("safetrack-out/scaling_on/summary.json")
+        .is_file());
+}
+
+/// Peak resident memory so far of process `pid` (kB), from /proc; `None` once it exited.
+#[cfg(target_os = "linux")]
+fn vm_hwm_kb(pid: u32) -> Option<u64> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_long_run_streams_its_log_in_bounded_memory() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 300 s logged at every tick: 300 000 rows, 160 MB if the log were held in memory.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_safetrack"))
+        .args([
+            "run",
+            "--set",
+            "simulation.duration=300",
+            "--set",
+            "simulation.substeps=1",
+            "--set",
+            "simulation.log_every=1",
+            "--out",
+            "res",
+            "--quiet",
+        ])
+        .current_dir(tmp.path())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut peak_kb = 0;
+    let status = loop {
+        if let Some(kb) = vm_hwm_kb(child.id()) {
+            peak_kb = peak_kb.max(kb);
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    assert!(status.success());
+    println!("peak RSS of a 300 s run: {} MB", peak_kb / 1024);
+    assert!(peak_kb > 1024, "VmHWM never read");
+    assert!(peak_kb < 100 * 1024, "peak RSS {} MB", peak_kb / 1024);
+    let dir = tmp.path().join("res");
+    assert_eq!(read_json(&dir.join("summary.json"))["ticks"], 300_000);
+    // Every row is on disk: count lines without holding the 350 MB file.
+    let mut file = std::io::BufReader::new(std::fs::File::open(dir.join("log.csv")).unwrap());
+    let (mut lines, mut last) = (0usize, String::new());
+    let mut line = String::new();
+    while std::io::BufRead::read_line(&mut file, &mut line).unwrap() > 0 {
+        lines += 1;
+        std::mem::swap(&mut last, &mut line);
+        line.clear();
+    }
+    assert_eq!(lines, 300_001);
+    let t: f64 = last.split(',').next().unwrap().parse().unwrap();
+    assert!((t - 299.999).abs() < 1e-6, "last row at t = {t}");
+    assert!(dir.join("contact_force.png").is_file());
 }

@@ -1,8 +1,10 @@
 //! `safetrack run`: one scenario, headless; writes log.csv, summary.json, scenario.toml and
-//! plots into the output folder.
+//! plots into the output folder (`./safetrack-run` by default). The log is streamed to
+//! disk as the run goes, so memory does not grow with the duration. A diverging run is
+//! written too (its summary says so), then reported on stderr with exit code 1.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
@@ -20,11 +22,16 @@ macro_rules! out {
         let _ = write!(std::io::stdout(), $($arg)*);
     }};
 }
+use report::{Layout, Staging, Trace};
 use sim::{Scenario, Simulation, Summary};
 pub(crate) use {out, outln};
 
-#[derive(clap::Args, Debug, Clone)]
-pub struct Args {
+/// Exit code of a run that diverged (its outputs are written); 2 is for bad input.
+pub const EXIT_DIVERGED: i32 = 1;
+
+/// The flags `run` and `compare` share: which scenario, and how to show progress.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Input {
     /// Scenario file (TOML). Without it, the built-in seed scenario.
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
@@ -32,31 +39,43 @@ pub struct Args {
     /// `--set scaling.enabled=false` or `--set obstacle.point=[0.8,0,0]`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// Output folder (created; files of the same name are replaced).
-    #[arg(long, value_name = "DIR", default_value = "safetrack-out")]
-    pub out: PathBuf,
     /// No progress bar, even on a terminal.
     #[arg(long)]
     pub quiet: bool,
 }
 
-impl Default for Args {
-    /// The bare `safetrack`: the built-in seed scenario into `./safetrack-out`.
-    fn default() -> Self {
-        Self {
-            scenario: None,
-            set: Vec::new(),
-            out: PathBuf::from("safetrack-out"),
-            quiet: false,
+impl Input {
+    /// The scenario with the overrides applied; refused if the output folder `out` would
+    /// receive a file over the scenario file itself.
+    pub fn load(&self, out: &Path, layout: Layout) -> Result<Scenario> {
+        let sc = Scenario::load(self.scenario.as_deref(), &self.set)?;
+        if let Some(input) = &self.scenario {
+            report::check_input_kept(input, out, layout)?;
         }
+        Ok(sc)
     }
 }
 
-/// Runs a simulation to its end with a progress bar on a terminal (none otherwise); a
-/// diverging run is an error naming the time and the quantity.
-pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Result<Summary> {
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    #[command(flatten)]
+    pub input: Input,
+    /// Output folder (created). Files the run writes replace those of the same name;
+    /// anything else in it is kept.
+    #[arg(long, value_name = "DIR", default_value = "safetrack-run")]
+    pub out: PathBuf,
+}
+
+/// Streams a simulation to its end (or its divergence) into `dir` with a progress bar
+/// on a terminal (none otherwise); returns the decimated trace for overlays.
+pub fn stream_with_progress(
+    dir: &Path,
+    sim: &mut Simulation,
+    label: &str,
+    quiet: bool,
+) -> Result<Trace> {
     if quiet || !std::io::stderr().is_terminal() {
-        return Ok(sim.run_to_end(|_, _| {})?);
+        return Ok(report::stream_run(dir, sim, |_, _| {})?);
     }
     let bar = indicatif::ProgressBar::new(sim.total_ticks() as u64);
     bar.set_style(
@@ -65,9 +84,9 @@ pub fn run_with_progress(sim: &mut Simulation, label: &str, quiet: bool) -> Resu
             .progress_chars("=> "),
     );
     bar.set_prefix(label.to_string());
-    let summary = sim.run_to_end(|done, _| bar.set_position(done as u64));
+    let trace = report::stream_run(dir, sim, |done, _| bar.set_position(done as u64));
     bar.finish_and_clear();
-    Ok(summary?)
+    Ok(trace?)
 }
 
 pub fn print_summary(s: &Summary) {
@@ -75,10 +94,14 @@ pub fn print_summary(s: &Summary) {
         .first_contact_time
         .map_or("none".to_string(), |t| format!("{t:.3} s"));
     outln!(
-        "peak contact force {:.1} N, final {:.1} N, first contact {first}, final time stamp {:.3} s (fs {:.3}), \
-         final joint error {:.4} rad, {} ticks in {:.3} s",
+        "peak contact force {:.1} N, final {:.1} N (mean {:.1} N over the last 0.5 s), \
+         first contact {first}, {} contact onsets, max tick torque jump {:.2} N·m, \
+         final time stamp {:.3} s (fs {:.3}), final joint error {:.4} rad, {} ticks in {:.3} s",
         s.peak_contact_force,
         s.final_contact_force,
+        s.mean_contact_force_last_0_5s,
+        s.contact_onsets,
+        s.max_tick_torque_jump,
         s.final_time_stamp,
         s.final_fs,
         s.final_joint_error,
@@ -88,16 +111,24 @@ pub fn print_summary(s: &Summary) {
 }
 
 pub fn run(args: Args) -> Result<i32> {
-    let sc = Scenario::load(args.scenario.as_deref(), &args.set)?;
+    let sc = args.input.load(&args.out, Layout::Run)?;
     let mut sim = Simulation::new(&sc)?;
     let label = if sc.scaling.enabled {
         "scaling on"
     } else {
         "scaling off"
     };
-    let summary = run_with_progress(&mut sim, label, args.quiet)?;
-    report::write_run(&args.out, &sim)?;
-    print_summary(&summary);
+    let staging = Staging::new(&args.out)?;
+    stream_with_progress(staging.path(), &mut sim, label, args.input.quiet)?;
+    staging.commit()?;
+    print_summary(&sim.summary());
     outln!("wrote {}", args.out.display());
+    if let Some(d) = sim.diverged() {
+        eprintln!(
+            "error: {d} (written to {} with \"status\": \"diverged\")",
+            args.out.display()
+        );
+        return Ok(EXIT_DIVERGED);
+    }
     Ok(0)
 }
