@@ -37,6 +37,9 @@ for target in $targets; do
   if [ "$target" = urdf ]; then
     cp -n models/*.urdf crates/dynamics/tests/models/*.urdf "$corpus"/
   fi
+  if [ "$target" = scenario ]; then
+    cp -n scenarios/*.toml "$corpus"/
+  fi
   log="$(mktemp)"
   echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
   status=0

@@ -4,9 +4,11 @@
 //! A change of behaviour shows here first; refresh a fixture only for a change that is
 //! meant, and say so in the commit.
 //!
-//! `fixtures/summaries/linear/` holds the results from before the `second_order` law became
-//! the default (issue 9), each scenario run with `scaling.law = "linear"`: the seed's law
-//! must keep giving them to the last bit. Fields added to the summary after a fixture was
+//! `fixtures/summaries/linear/` holds each scenario run with `scaling.law = "linear"`, the
+//! seed's law: when the `second_order` law became the default (issue 9) these were still
+//! the results from before it to the last bit, and the law must keep giving them. (Both
+//! sets were refreshed once since, when the built-in Sawyer's helper links got valid
+//! inertias: the merged bodies moved in the last bits.) Fields added to the summary after a fixture was
 //! written are not compared.
 
 use std::path::Path;

@@ -20,16 +20,11 @@ use sim::Scenario;
 const REGENERATE: &str =
     "SAFETRACK_WRITE_REFERENCE=1 cargo test -p safetrack-sim --test scenario_reference";
 
-/// Fields that had no `///` comment when this test was written; their meaning comes from
-/// their enum's variants (or nowhere, for `scaling.enabled`). The list may only shrink: a
-/// field added to it, or one that gains a comment and stays listed, fails the test.
-const KNOWN_UNDOCUMENTED: [&str; 5] = [
-    "scaling.enabled",
-    "scaling.law",
-    "scaling.estimator",
-    "scaling.reference",
-    "simulation.integrator",
-];
+/// Fields that had no `///` comment when this test was written; the reference lists their
+/// enum's values (with the variants' comments) in place of a meaning. The list may only
+/// shrink: a field missing from it fails the test, and so does one listed that has gained
+/// a comment.
+const KNOWN_UNDOCUMENTED: &[&str] = &["simulation.integrator"];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

@@ -45,7 +45,10 @@ fn stop_brings_the_time_stamp_to_rest_at_the_rate_limit_and_holds() {
                 assert_eq!(st[i], s.final_time_stamp);
             }
         }
-        assert!(s.final_joint_error > 0.1, "{arm}: the task is not completed");
+        assert!(
+            s.final_joint_error > 0.1,
+            "{arm}: the task is not completed"
+        );
     }
 }
 
@@ -61,7 +64,10 @@ fn reflex_retreats_along_the_path_and_leaves_the_contact() {
         // Backwards for reflex_time (0.3 s) once fs has turned, then held.
         assert!(at(t0 + 0.3) < at(t0 + 0.1), "{arm}: s did not run back");
         assert_eq!(s.mean_contact_force_last_0_5s, 0.0, "{arm}: {s:?}");
-        assert!(s.still_from.is_some(), "{arm}: the arm still moves at the end");
+        assert!(
+            s.still_from.is_some(),
+            "{arm}: the arm still moves at the end"
+        );
         assert_eq!(s.contact_onsets, 1, "{arm}");
     }
 }
@@ -75,7 +81,10 @@ fn float_yields_to_the_contact_then_holds_with_either_estimator() {
             assert_eq!(s.status, "ok");
             assert!(detection_delay(&s) < 0.02, "{arm} {estimator}");
             // The arm gives way: nothing presses at the end, and it has come to rest.
-            assert!(s.mean_contact_force_last_0_5s < 1.0, "{arm} {estimator}: {s:?}");
+            assert!(
+                s.mean_contact_force_last_0_5s < 1.0,
+                "{arm} {estimator}: {s:?}"
+            );
             assert!(s.still_from.is_some(), "{arm} {estimator}: still moving");
         }
     }

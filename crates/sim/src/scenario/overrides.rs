@@ -10,11 +10,12 @@ impl Scenario {
     /// `obstacle.point=[0.8,0,0]`. VALUE is TOML; a bare word is taken as a string
     /// (`scaling.law=linear`), since shells strip quotes.
     pub fn apply_set(&mut self, arg: &str) -> Result<(), ScenarioError> {
+        let shown = shown(arg);
         let err = |field: &str, message: String| ScenarioError {
-            source_name: format!("--set {arg}"),
+            source_name: format!("--set {shown}"),
             line: None,
-            field: field.to_string(),
-            message,
+            field: self::shown(field),
+            message: escape_controls(&message),
         };
         let Some((field, value)) = arg.split_once('=') else {
             return Err(err(
@@ -80,9 +81,7 @@ impl Scenario {
         match toml::Value::Table(root).try_into::<Scenario>() {
             Ok(mut sc) => {
                 sc.origin = origin;
-                sc.origin
-                    .overrides
-                    .push((field.to_string(), arg.to_string()));
+                sc.origin.overrides.push((field.to_string(), shown.clone()));
                 *self = sc;
                 Ok(())
             }
@@ -126,6 +125,32 @@ impl Scenario {
 }
 
 /// Collapses a multi-line parser message to one line.
+/// An argument as an error message shows it: on one line (control characters escaped) and
+/// at most 60 characters, so a pasted file or a stray newline cannot flood or split it.
+fn shown(arg: &str) -> String {
+    const MAX: usize = 60;
+    let escaped = escape_controls(arg);
+    if escaped.chars().count() <= MAX {
+        escaped
+    } else {
+        let cut: String = escaped.chars().take(MAX).collect();
+        format!("{cut}…")
+    }
+}
+
+/// Control characters (newlines, escapes) written as `\n`, `\u{1b}`; the rest as is.
+fn escape_controls(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 pub(super) fn one_line(message: &str) -> String {
     message.split_whitespace().collect::<Vec<_>>().join(" ")
 }
@@ -249,6 +274,22 @@ mod tests {
         let e = sc.validate().unwrap_err();
         assert_eq!(e.source_name, "--set scaling.tau_stop=1");
         assert_eq!(e.field, "scaling.tau_stop");
+    }
+
+    /// Found by the scenario fuzz target: a `--set` holding a newline split the message.
+    #[test]
+    fn a_set_with_control_characters_or_a_huge_value_stays_one_short_line() {
+        let mut sc = Scenario::seed();
+        for arg in [
+            "sau_low = 1.0\n",
+            "obstacle.po]\ntau_low = 1.0\n=0",
+            "scaling.tau_low=\"\u{1b}[2J\"\n",
+            &"x".repeat(100_000),
+        ] {
+            let e = sc.apply_set(arg).unwrap_err().to_string();
+            assert!(!e.contains('\n') && !e.contains('\u{1b}'), "{e:?}");
+            assert!(e.len() < 400, "{} bytes", e.len());
+        }
     }
 
     #[test]
