@@ -121,17 +121,14 @@ const RUN_PLOTS: [Plot; 4] = [
 ];
 const OVERLAY_PLOTS: [Plot; 3] = [Plot::ContactForce, Plot::TimeStamp, Plot::JointTorques];
 
-/// The run folders of a comparison, scaling off then on.
-pub const COMPARISON_RUNS: [&str; 2] = ["scaling_off", "scaling_on"];
-
-/// What an output folder holds: one run, or a comparison of two.
+/// What an output folder holds: one run, or a comparison of runs in these subfolders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Layout {
+pub enum Layout<'a> {
     Run,
-    Comparison,
+    Comparison(&'a [&'a str]),
 }
 
-impl Layout {
+impl Layout<'_> {
     /// Every file written, relative to the output folder.
     pub fn files(self) -> Vec<PathBuf> {
         let run: Vec<String> = ["log.csv", "summary.json", "scenario.toml"]
@@ -141,7 +138,7 @@ impl Layout {
             .collect();
         match self {
             Layout::Run => run.into_iter().map(PathBuf::from).collect(),
-            Layout::Comparison => COMPARISON_RUNS
+            Layout::Comparison(folders) => folders
                 .iter()
                 .flat_map(|d| run.iter().map(move |f| Path::new(d).join(f)))
                 .chain(
@@ -261,37 +258,48 @@ fn write_run_rest(
     Ok(())
 }
 
-/// The comparison's own files in `dir`, beside the two runs already written into its
-/// [`COMPARISON_RUNS`] subfolders: overlay plots and `comparison.md`. Returns the table.
+/// One run of a comparison: its label (a table column, a legend entry), its summary and
+/// the decimated signals its plots are drawn from.
+pub struct ComparedRun<'a> {
+    pub label: &'a str,
+    pub summary: &'a Summary,
+    pub trace: &'a Trace,
+}
+
+/// The comparison's own files beside the runs' subfolders (`folders`, in the order of
+/// `runs`): overlay plots and `comparison.md` titled `title`. Returns the table.
 pub fn write_comparison_files(
     dir: &Path,
     scenario_name: &str,
-    off: (&Summary, &Trace),
-    on: (&Summary, &Trace),
+    title: &str,
+    runs: &[ComparedRun],
+    folders: &[&str],
 ) -> Result<String, ReportError> {
-    let table = comparison_table(off.0, on.0);
-    let runs = [
-        Run {
-            label: "scaling off",
-            trace: off.1,
-        },
-        Run {
-            label: "scaling on",
-            trace: on.1,
-        },
-    ];
+    let columns: Vec<(&str, &Summary)> = runs.iter().map(|r| (r.label, r.summary)).collect();
+    let table = comparison_table(&columns);
+    let plotted: Vec<Run> = runs
+        .iter()
+        .map(|r| Run {
+            label: r.label,
+            trace: r.trace,
+        })
+        .collect();
     for plot in OVERLAY_PLOTS {
         save_plot(
             dir,
             &format!("compare_{}", plot.file_name()),
-            &plot.panels(&runs),
+            &plot.panels(&plotted),
         )?;
     }
+    let listed: Vec<String> = folders.iter().map(|f| format!("`{f}/`")).collect();
     let md = format!(
-        "# Scaling off vs on\n\nScenario: `{scenario_name}`. Overlay plots: \
+        "# {title}\n\nScenario: `{scenario_name}`. Overlay plots: \
          `compare_contact_force`, `compare_time_stamp`, `compare_joint_torques` (PNG and \
-         SVG); each run's log, summary and plots are in `scaling_off/` and \
-         `scaling_on/`.\n\n{table}"
+         SVG); each run's log, summary and plots are in {}. Detection delay is first contact \
+         to the first tick that slowed the motion; \"still from\" the time after which every \
+         joint stayed below 1e-3 rad/s; the task is completed when the arm ends within \
+         0.01 rad of its goal.\n\n{table}",
+        listed.join(", ")
     );
     let path = dir.join("comparison.md");
     fs::write(&path, md).map_err(|e| ReportError::io(&path, e))?;
@@ -396,9 +404,19 @@ mod tests {
         let input = d.join("scaling_on/../scenario.toml");
         let err = check_input_kept(&input, &d, Layout::Run).unwrap_err();
         assert!(err.to_string().contains("never overwritten"), "{err}");
-        assert!(check_input_kept(&input, &d, Layout::Comparison).is_ok());
+        assert!(check_input_kept(
+            &input,
+            &d,
+            Layout::Comparison(&["scaling_off", "scaling_on"])
+        )
+        .is_ok());
         let input = d.join("scaling_on/scenario.toml");
-        assert!(check_input_kept(&input, &d, Layout::Comparison).is_err());
+        assert!(check_input_kept(
+            &input,
+            &d,
+            Layout::Comparison(&["scaling_off", "scaling_on"])
+        )
+        .is_err());
         assert!(check_input_kept(&d.join("other.toml"), &d, Layout::Run).is_ok());
         assert!(check_input_kept(&input, &tmp.path().join("new"), Layout::Run).is_ok());
     }

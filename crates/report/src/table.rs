@@ -1,113 +1,122 @@
-//! The comparison table of two runs (Markdown, also printed on the terminal).
+//! The comparison table of runs side by side (Markdown, also printed on the terminal).
 
 use sim::Summary;
 
-/// Markdown table comparing two summaries (scaling off vs on).
-pub fn comparison_table(off: &Summary, on: &Summary) -> String {
-    let opt = |v: Option<f64>| v.map_or("none".to_string(), |t| format!("{t:.3}"));
-    let peak = |s: &Summary| s.peak_abs_torque.iter().cloned().fold(0.0, f64::max);
+/// Final joint error below which the task counts as completed (rad): the seed's free
+/// motion ends 1e-4 rad from its goal.
+pub const TASK_DONE_RAD: f64 = 1e-2;
+
+/// Markdown table comparing runs side by side, one column a run (its label, its summary).
+pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
+    let opt = |v: Option<f64>, scale: f64, digits: usize| {
+        v.map_or("none".to_string(), |t| format!("{:.*}", digits, t * scale))
+    };
     let status = |s: &Summary| match s.diverged_at {
         Some(t) => format!("diverged at {t:.3} s"),
         None => s.status.to_string(),
     };
-    let diverged = off.diverged_at.is_some() || on.diverged_at.is_some();
-    let mut rows: Vec<(&str, String, String)> = Vec::new();
-    if diverged {
-        rows.push(("status", status(off), status(on)));
+    // First contact to the first tick that slowed the motion.
+    let delay = |s: &Summary| match (s.first_contact_time, s.first_reaction_time) {
+        (Some(c), Some(r)) => format!("{:.0}", (r - c) * 1e3),
+        (Some(_), None) => "no reaction".into(),
+        (None, _) => "no contact".into(),
+    };
+    type Cell = fn(&Summary) -> String;
+    type Row<'a> = (&'a str, Box<dyn Fn(&Summary) -> String>);
+    let mut rows: Vec<Row> = Vec::new();
+    if runs.iter().any(|(_, s)| s.diverged_at.is_some()) {
+        rows.push(("status", Box::new(status)));
     }
-    rows.extend([
-        (
-            "peak contact force (N)",
-            format!("{:.1}", off.peak_contact_force),
-            format!("{:.1}", on.peak_contact_force),
-        ),
-        (
-            "final contact force (N)",
-            format!("{:.1}", off.final_contact_force),
-            format!("{:.1}", on.final_contact_force),
-        ),
+    let cells: [(&str, Cell); 13] = [
+        ("peak contact force (N)", |s| {
+            format!("{:.1}", s.peak_contact_force)
+        }),
+        ("final contact force (N)", |s| {
+            format!("{:.1}", s.final_contact_force)
+        }),
         // The final force is one sample of a signal that may oscillate in contact.
-        (
-            "mean contact force, last 0.5 s (N)",
-            format!("{:.1}", off.mean_contact_force_last_0_5s),
-            format!("{:.1}", on.mean_contact_force_last_0_5s),
-        ),
-        (
-            "contact onsets",
-            off.contact_onsets.to_string(),
-            on.contact_onsets.to_string(),
-        ),
-        (
-            "max tick torque jump (N·m)",
-            format!("{:.2}", off.max_tick_torque_jump),
-            format!("{:.2}", on.max_tick_torque_jump),
-        ),
-        (
-            "first contact time (s)",
-            opt(off.first_contact_time),
-            opt(on.first_contact_time),
-        ),
-        (
-            "final time stamp (s)",
-            format!("{:.3}", off.final_time_stamp),
-            format!("{:.3}", on.final_time_stamp),
-        ),
-        (
-            "final fs",
-            format!("{:.3}", off.final_fs),
-            format!("{:.3}", on.final_fs),
-        ),
-        (
-            "largest peak abs torque (N·m)",
-            format!("{:.2}", peak(off)),
-            format!("{:.2}", peak(on)),
-        ),
-        (
-            "final joint error ‖q − q1‖ (rad)",
-            format!("{:.4}", off.final_joint_error),
-            format!("{:.4}", on.final_joint_error),
-        ),
-        (
-            "simulated time (s)",
-            format!("{:.3}", off.sim_duration),
-            format!("{:.3}", on.sim_duration),
-        ),
-        (
-            "wall time of the loop (s)",
-            format!("{:.3}", off.wall_time_s),
-            format!("{:.3}", on.wall_time_s),
-        ),
-    ]);
-    let w0 = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
-    let w1 = rows
+        ("mean contact force, last 0.5 s (N)", |s| {
+            format!("{:.1}", s.mean_contact_force_last_0_5s)
+        }),
+        ("contact onsets", |s| s.contact_onsets.to_string()),
+        ("max tick torque jump (N·m)", |s| {
+            format!("{:.2}", s.max_tick_torque_jump)
+        }),
+        ("first contact time (s)", |s| {
+            s.first_contact_time
+                .map_or("none".into(), |t| format!("{t:.3}"))
+        }),
+        ("final time stamp (s)", |s| {
+            format!("{:.3}", s.final_time_stamp)
+        }),
+        ("final fs", |s| format!("{:.3}", s.final_fs)),
+        ("largest peak abs torque (N·m)", |s| {
+            format!(
+                "{:.2}",
+                s.peak_abs_torque.iter().cloned().fold(0.0, f64::max)
+            )
+        }),
+        ("final joint error ‖q − q1‖ (rad)", |s| {
+            format!("{:.4}", s.final_joint_error)
+        }),
+        ("task completed", |s| {
+            if s.final_joint_error < TASK_DONE_RAD {
+                "yes"
+            } else {
+                "no"
+            }
+            .into()
+        }),
+        ("simulated time (s)", |s| format!("{:.3}", s.sim_duration)),
+        ("wall time of the loop (s)", |s| {
+            format!("{:.3}", s.wall_time_s)
+        }),
+    ];
+    for (name, cell) in cells {
+        rows.push((name, Box::new(cell)));
+        if name == "max tick torque jump (N·m)" {
+            rows.push(("detection delay (ms)", Box::new(delay)));
+            rows.push((
+                "still from (s)",
+                Box::new(move |s: &Summary| opt(s.still_from, 1.0, 3)),
+            ));
+        }
+    }
+    let table: Vec<Vec<String>> = rows
         .iter()
-        .map(|r| r.1.chars().count())
-        .max()
-        .unwrap_or(0)
-        .max("scaling off".len());
-    let w2 = rows
-        .iter()
-        .map(|r| r.2.chars().count())
-        .max()
-        .unwrap_or(0)
-        .max("scaling on".len());
+        .map(|(name, cell)| {
+            std::iter::once(name.to_string())
+                .chain(runs.iter().map(|(_, s)| cell(s)))
+                .collect()
+        })
+        .collect();
+    let header: Vec<String> = std::iter::once(String::new())
+        .chain(runs.iter().map(|(label, _)| label.to_string()))
+        .collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| {
+            table
+                .iter()
+                .chain(std::iter::once(&header))
+                .map(|r| r[c].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
     let pad = |s: &str, w: usize| format!("{s}{}", " ".repeat(w.saturating_sub(s.chars().count())));
-    let mut t = format!(
-        "| {} | {} | {} |\n|{}|{}|{}|\n",
-        pad("", w0),
-        pad("scaling off", w1),
-        pad("scaling on", w2),
-        "-".repeat(w0 + 2),
-        "-".repeat(w1 + 2),
-        "-".repeat(w2 + 2)
-    );
-    for (name, a, b) in rows {
-        t.push_str(&format!(
-            "| {} | {} | {} |\n",
-            pad(name, w0),
-            pad(&a, w1),
-            pad(&b, w2)
-        ));
+    let line = |cells: &[String]| {
+        let inner: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!(" {} ", pad(c, *w)))
+            .collect();
+        format!("|{}|\n", inner.join("|"))
+    };
+    let mut t = line(&header);
+    let rule: Vec<String> = widths.iter().map(|w| "-".repeat(w + 2)).collect();
+    t.push_str(&format!("|{}|\n", rule.join("|")));
+    for r in &table {
+        t.push_str(&line(r));
     }
     t
 }
@@ -148,7 +157,7 @@ mod tests {
         on.mean_contact_force_last_0_5s = 17.96;
         on.contact_onsets = 1;
         on.max_tick_torque_jump = 0.5;
-        let t = comparison_table(&off, &on);
+        let t = comparison_table(&[("scaling off", &off), ("scaling on", &on)]);
         assert_eq!(
             row(&t, "mean contact force, last 0.5 s (N)")[1..],
             ["88.8", "18.0"]
@@ -171,11 +180,32 @@ mod tests {
     }
 
     #[test]
+    fn many_runs_get_a_column_each_with_delay_stillness_and_completion() {
+        let mut fast = summary();
+        fast.first_reaction_time = Some(1.455);
+        fast.still_from = Some(2.4);
+        fast.final_joint_error = 1e-4;
+        let idle = Summary {
+            first_contact_time: None,
+            ..summary()
+        };
+        let t = comparison_table(&[("a", &summary()), ("b", &fast), ("c", &idle)]);
+        assert_eq!(
+            row(&t, "detection delay (ms)")[1..],
+            ["no reaction", "5", "no contact"]
+        );
+        assert_eq!(row(&t, "still from (s)")[1..], ["none", "2.400", "none"]);
+        assert_eq!(row(&t, "task completed")[1..], ["no", "yes", "no"]);
+        let widths: Vec<usize> = t.lines().map(|l| l.chars().count()).collect();
+        assert!(widths.iter().all(|&w| w == widths[0]), "{t}");
+    }
+
+    #[test]
     fn a_diverged_run_is_named_in_a_status_row() {
         let mut on = summary();
         on.status = "diverged";
         on.diverged_at = Some(0.012);
-        let t = comparison_table(&summary(), &on);
+        let t = comparison_table(&[("scaling off", &summary()), ("scaling on", &on)]);
         assert_eq!(row(&t, "status")[1..], ["ok", "diverged at 0.012 s"]);
     }
 }

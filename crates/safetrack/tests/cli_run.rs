@@ -668,3 +668,75 @@ fn a_long_run_streams_its_log_in_bounded_memory() {
     assert!((t - 299.999).abs() < 1e-6, "last row at t = {t}");
     assert!(dir.join("contact_force.png").is_file());
 }
+
+#[test]
+fn compare_strategies_puts_each_reaction_in_a_column_and_a_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = safetrack(
+        tmp.path(),
+        &[
+            "compare",
+            "--strategies",
+            "stop,reflex,float",
+            "--set",
+            "simulation.duration=2.5",
+            "--out",
+            "cmp",
+            "--quiet",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let header = stdout.lines().find(|l| l.contains("| stop")).unwrap();
+    let columns: Vec<&str> = header
+        .split('|')
+        .map(str::trim)
+        .filter(|c| !c.is_empty())
+        .collect();
+    assert_eq!(columns, ["stop", "reflex", "float"]);
+    for row in [
+        "detection delay (ms)",
+        "still from (s)",
+        "task completed",
+        "contact onsets",
+    ] {
+        assert!(stdout.contains(row), "no row {row}:\n{stdout}");
+    }
+    let dir = tmp.path().join("cmp");
+    for f in ["stop", "reflex", "float"] {
+        assert!(
+            dir.join(f).join("summary.json").is_file(),
+            "{f}/summary.json"
+        );
+    }
+    assert!(!dir.join("scaling_off").exists());
+    let md = std::fs::read_to_string(dir.join("comparison.md")).unwrap();
+    assert!(
+        md.starts_with("# Reactions compared: stop · reflex · float"),
+        "{md}"
+    );
+    // Each folder ran its own strategy: the reflex ran the path back, the stop did not.
+    let summary = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(f).join("summary.json")).unwrap())
+            .unwrap()
+    };
+    let stamp = |f: &str| summary(f)["final_time_stamp"].as_f64().unwrap();
+    assert!(stamp("reflex") < stamp("stop") - 0.1);
+
+    let bad = safetrack(
+        tmp.path(),
+        &["compare", "--strategies", "stop,halt", "--out", "x"],
+    );
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("unknown reaction \"halt\"") && err.contains("reflex"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("x").exists());
+}

@@ -79,6 +79,8 @@ pub struct Stats {
     /// tick seen.
     last_moving: Option<f64>,
     last_t: f64,
+    /// At least one tick was taken in.
+    observed: bool,
 }
 
 /// Joint speed below which the arm counts as standing still (rad/s).
@@ -104,6 +106,7 @@ impl Stats {
             first_reaction: None,
             last_moving: None,
             last_t: 0.0,
+            observed: false,
         }
     }
 
@@ -138,6 +141,7 @@ impl Stats {
             self.last_moving = Some(r.t);
         }
         self.last_t = r.t;
+        self.observed = true;
         if r.t >= self.window_start {
             self.window_ticks += 1;
             self.window_contact_ticks += usize::from(r.in_contact);
@@ -175,7 +179,8 @@ impl Stats {
     /// The first tick after the last one that moved, if the arm was still at the end.
     pub fn still_from(&self, dt: f64) -> Option<f64> {
         match self.last_moving {
-            None => Some(0.0),
+            None if self.observed => Some(0.0),
+            None => None,
             Some(t) if t < self.last_t => Some(t + dt),
             Some(_) => None,
         }
