@@ -24,8 +24,15 @@ pub fn best_of(passes: usize, calls: usize, mut f: impl FnMut()) -> f64 {
 
 /// A seed simulation (scaling off) run to t = 2 s, where the hand presses on the wall.
 fn pressing() -> Result<Simulation, SimError> {
+    pressing_with(&["scaling.enabled=false"])
+}
+
+/// The seed with `sets` applied, run to t = 2 s (in contact, the reaction engaged).
+fn pressing_with(sets: &[&str]) -> Result<Simulation, SimError> {
     let mut sc = Scenario::seed();
-    sc.scaling.enabled = false;
+    for set in sets {
+        sc.apply_set(set)?;
+    }
     let mut sim = Simulation::new(&sc)?;
     sim.set_logging(false);
     while sim.time() < 2.0 {
@@ -60,6 +67,33 @@ pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     Ok(best_of(passes, calls, || {
         sim.control(dt, t);
     }))
+}
+
+/// The control part of one tick with each reaction, in ns: the laws `linear` and
+/// `second_order`, and the strategies `stop`, `reflex`, `float` once they have engaged.
+pub fn control_tick_by_reaction_ns(
+    passes: usize,
+    calls: usize,
+) -> Result<Vec<(&'static str, f64)>, SimError> {
+    let cases: [(&str, &[&str]); 5] = [
+        ("linear", &["scaling.law=linear"]),
+        ("second_order", &["scaling.law=second_order"]),
+        ("stop", &["reaction.strategy=stop"]),
+        ("reflex", &["reaction.strategy=reflex"]),
+        ("float", &["reaction.strategy=float"]),
+    ];
+    let mut out = Vec::with_capacity(cases.len());
+    for (name, sets) in cases {
+        let mut sim = pressing_with(sets)?;
+        let (dt, t) = (sim.period(), sim.time());
+        out.push((
+            name,
+            best_of(passes, calls, || {
+                sim.control(dt, t);
+            }),
+        ));
+    }
+    Ok(out)
 }
 
 /// The whole seed run (5 s, scaling on) without logging: `wall_time_s` of the loop.

@@ -116,6 +116,9 @@ pub fn run(args: Args) -> Result<i32> {
         "control_tick_ns",
         round(sim::bench::control_tick_ns(passes, 2000)?),
     );
+    for (reaction, ns) in sim::bench::control_tick_by_reaction_ns(passes, 2000)? {
+        put(&format!("control_tick_{reaction}_ns"), round(ns));
+    }
     println!("{}", Value::Object(out));
     Ok(0)
 }
