@@ -740,3 +740,28 @@ fn compare_strategies_puts_each_reaction_in_a_column_and_a_folder() {
     );
     assert!(!tmp.path().join("x").exists());
 }
+
+#[test]
+fn odd_values_are_warned_about_on_stderr_and_the_run_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = safetrack(
+        tmp.path(),
+        &[
+            "run",
+            "--set",
+            "trajectory.q1=[0, 0, 0, 4.0, 0, 0, 0]",
+            "--set",
+            "simulation.duration=0.2",
+            "--out",
+            "res",
+            "--quiet",
+        ],
+    );
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("warning: ") && l.contains("right_j3")),
+        "{err}"
+    );
+}

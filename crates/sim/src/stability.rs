@@ -197,6 +197,23 @@ pub fn likely_cause(model: &Model, sc: &Scenario) -> String {
         }
     }
     let wn_dt = c.natural_frequency * c.period;
+    let kd_dt = 2.0 * c.damping_ratio * wn_dt;
+    if kd_dt > 1.0 && wn_dt <= 0.2 {
+        return format!(
+            "likely cause: the controller's Kd × period = 2 ζ ωn Δt = {kd_dt:.3e} (ζ = \
+             controller.damping_ratio = {}): the damping term overshoots within one {:.1} ms \
+             hold; keep 2 ζ ωn Δt below 1",
+            c.damping_ratio,
+            c.period * 1e3
+        );
+    }
+    if sc.contact.friction > 10.0 {
+        return format!(
+            "likely cause: contact.friction μ = {:e}: a friction force that large is stiffer \
+             than the integrator step can follow (no material has μ above a few)",
+            sc.contact.friction
+        );
+    }
     if wn_dt > 0.2 {
         return format!(
             "likely cause: controller.natural_frequency × period = {wn_dt:.3}: a {:.1} ms \

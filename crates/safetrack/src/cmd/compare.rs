@@ -132,6 +132,14 @@ pub fn run(args: Args) -> Result<i32> {
         }
         sims.push(Simulation::new(&sc)?);
     }
+    // The reactions share the robot, the path and the obstacle: say each warning once.
+    let mut warned: Vec<&String> = Vec::new();
+    for w in sims.iter().flat_map(Simulation::warnings) {
+        if !warned.contains(&w) {
+            eprintln!("warning: {w}");
+            warned.push(w);
+        }
+    }
     let staging = Staging::new(&args.out)?;
     let mut traces = Vec::with_capacity(sims.len());
     for (sim, r) in sims.iter_mut().zip(&reactions) {

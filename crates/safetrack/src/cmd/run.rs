@@ -113,6 +113,9 @@ pub fn print_summary(s: &Summary) {
 pub fn run(args: Args) -> Result<i32> {
     let sc = args.input.load(&args.out, Layout::Run)?;
     let mut sim = Simulation::new(&sc)?;
+    for w in sim.warnings() {
+        eprintln!("warning: {w}");
+    }
     let label = if sc.scaling.enabled {
         "scaling on"
     } else {
