@@ -131,7 +131,7 @@ pub enum Layout<'a> {
 impl Layout<'_> {
     /// Every file written, relative to the output folder.
     pub fn files(self) -> Vec<PathBuf> {
-        let run: Vec<String> = ["log.csv", "summary.json", "scenario.toml"]
+        let run: Vec<String> = ["log.csv", "log.units.json", "summary.json", "scenario.toml"]
             .into_iter()
             .map(String::from)
             .chain(RUN_PLOTS.iter().flat_map(|p| plot_files(p.file_name())))
@@ -313,7 +313,17 @@ struct CsvLog {
 }
 
 impl CsvLog {
+    /// Also writes `log.units.json` beside it, `{column: unit}` for every column, so the
+    /// CSV itself stays a plain header plus rows.
     fn create(path: &Path, log: &Log) -> Result<Self, ReportError> {
+        let units: serde_json::Map<String, serde_json::Value> = log
+            .column_units()
+            .into_iter()
+            .map(|(c, u)| (c.to_string(), serde_json::Value::from(u)))
+            .collect();
+        let units_path = path.with_file_name("log.units.json");
+        let json = serde_json::to_string_pretty(&units).expect("a map serialises") + "\n";
+        fs::write(&units_path, json).map_err(|e| ReportError::io(&units_path, e))?;
         let mut writer = csv::WriterBuilder::new()
             .buffer_capacity(1 << 16)
             .from_path(path)

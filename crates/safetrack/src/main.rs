@@ -13,6 +13,9 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// No progress bar, even on a terminal (also after a subcommand).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -34,11 +37,21 @@ fn main() {
     let result = match cli.command {
         Some(Command::Dynamics(args)) => cmd::dynamics::run(args),
         Some(Command::Bench(args)) => cmd::bench::run(args),
-        Some(Command::Run(args)) => cmd::run::run(args),
-        Some(Command::Compare(args)) => cmd::compare::run(args),
+        Some(Command::Run(mut args)) => {
+            args.input.quiet = cli.quiet;
+            cmd::run::run(args)
+        }
+        Some(Command::Compare(mut args)) => {
+            args.input.quiet = cli.quiet;
+            cmd::compare::run(args)
+        }
         Some(Command::Gui(args)) => cmd::gui::run(args),
         // No subcommand: the seed's whole demonstration, scaling off vs on.
-        None => cmd::compare::run(cmd::compare::Args::default()),
+        None => {
+            let mut args = cmd::compare::Args::default();
+            args.input.quiet = cli.quiet;
+            cmd::compare::run(args)
+        }
     };
     match result {
         Ok(code) => std::process::exit(code),

@@ -249,7 +249,7 @@ fn run_writes_log_summary_and_plots() {
         assert!(stdout.contains(part), "{part:?} missing from {stdout}");
     }
     let dir = tmp.path().join("res");
-    let mut want = vec!["log.csv", "summary.json", "scenario.toml"];
+    let mut want = vec!["log.csv", "log.units.json", "summary.json", "scenario.toml"];
     for p in ["joint_torques", "contact_force", "time_stamp", "joints"] {
         want.push(Box::leak(format!("{p}.png").into_boxed_str()));
         want.push(Box::leak(format!("{p}.svg").into_boxed_str()));
@@ -283,6 +283,25 @@ fn run_writes_log_summary_and_plots() {
     assert_eq!(summary["peak_abs_torque"].as_array().unwrap().len(), 7);
     let csv = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     let header = csv.lines().next().unwrap();
+    // Every column and every summary key has its unit.
+    let units: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("log.units.json")).unwrap())
+            .unwrap();
+    for col in header.split(',') {
+        assert!(units[col].is_string(), "log.units.json lacks {col}");
+    }
+    assert_eq!(units.as_object().unwrap().len(), header.split(',').count());
+    assert_eq!(units["normal_force"], "N");
+    assert_eq!(units["u_right_j3"], "N·m");
+    for key in summary.as_object().unwrap().keys() {
+        if key != "units" {
+            assert!(
+                summary["units"][key].is_string(),
+                "summary units lack {key}"
+            );
+        }
+    }
+    assert_eq!(summary["units"]["mean_contact_force_last_0_5s"], "N");
     for col in [
         "t",
         "s",
@@ -764,4 +783,34 @@ fn odd_values_are_warned_about_on_stderr_and_the_run_goes_on() {
             .any(|l| l.starts_with("warning: ") && l.contains("right_j3")),
         "{err}"
     );
+}
+
+#[test]
+fn quiet_is_a_global_flag() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [
+        &[
+            "--quiet",
+            "run",
+            "--set",
+            "simulation.duration=0.05",
+            "--out",
+            "a",
+        ][..],
+        &[
+            "run",
+            "--set",
+            "simulation.duration=0.05",
+            "--out",
+            "b",
+            "--quiet",
+        ][..],
+    ] {
+        let out = safetrack(tmp.path(), args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }

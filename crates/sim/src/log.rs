@@ -10,6 +10,17 @@ pub struct Log {
     data: Vec<f64>,
 }
 
+/// The unit of each scalar column, in [`SCALAR_COLUMNS`] order (`"1"` for a ratio or a
+/// flag).
+const SCALAR_UNITS: [&str; 24] = [
+    "s", "s", "1", "1", "m", "N", "N", "N", "N", "N", "N", "N", "m", "m", "m", "m", "m", "m", "N",
+    "N", "N", "N", "N·m", "N·m",
+];
+
+/// The unit of each per-joint group, in [`JOINT_GROUPS`] order (revolute joints; a
+/// prismatic joint's are m and N).
+const GROUP_UNITS: [&str; 6] = ["rad", "rad", "N·m", "N·m", "N·m", "N·m"];
+
 /// Columns before the per-joint ones, in order.
 pub const SCALAR_COLUMNS: [&str; 24] = [
     "t",
@@ -68,6 +79,18 @@ impl Log {
 
     pub fn columns(&self) -> &[String] {
         &self.columns
+    }
+
+    /// (column, unit) for every column, in order: what `log.units.json` holds.
+    pub fn column_units(&self) -> Vec<(&str, &'static str)> {
+        let per_joint = GROUP_UNITS
+            .iter()
+            .flat_map(|u| std::iter::repeat_n(*u, self.joint_names.len()));
+        self.columns
+            .iter()
+            .map(String::as_str)
+            .zip(SCALAR_UNITS.iter().copied().chain(per_joint))
+            .collect()
     }
 
     pub fn joint_names(&self) -> &[String] {

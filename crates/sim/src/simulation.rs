@@ -620,6 +620,7 @@ impl Simulation {
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
+            units: crate::stats::summary_units(),
         }
     }
 }

@@ -1,6 +1,8 @@
 //! What a run reports (scenario.md §8): statistics gathered over every tick (not only the
 //! logged ones) and the summary written as `summary.json`.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
 use crate::record::TickRecord;
@@ -52,6 +54,38 @@ pub struct Summary {
     pub wall_time_s: f64,
     pub scaling_enabled: bool,
     pub joint_names: Vec<String>,
+    /// The unit of every other key (`"1"` for a count or a ratio, `"-"` for text and flags).
+    pub units: BTreeMap<&'static str, &'static str>,
+}
+
+/// The unit of each key of `summary.json`.
+pub const SUMMARY_UNITS: [(&str, &str); 21] = [
+    ("status", "-"),
+    ("diverged_at", "s"),
+    ("peak_contact_force", "N"),
+    ("final_contact_force", "N"),
+    ("mean_contact_force_last_0_5s", "N"),
+    ("max_contact_force_last_0_5s", "N"),
+    ("contact_fraction_last_0_5s", "1"),
+    ("contact_onsets", "1"),
+    ("max_tick_torque_jump", "N·m"),
+    ("first_reaction_time", "s"),
+    ("still_from", "s"),
+    ("first_contact_time", "s"),
+    ("final_time_stamp", "s"),
+    ("final_fs", "1"),
+    ("peak_abs_torque", "N·m"),
+    ("final_joint_error", "rad"),
+    ("sim_duration", "s"),
+    ("ticks", "1"),
+    ("wall_time_s", "s"),
+    ("scaling_enabled", "-"),
+    ("joint_names", "-"),
+];
+
+/// [`SUMMARY_UNITS`] as the map a summary carries.
+pub fn summary_units() -> BTreeMap<&'static str, &'static str> {
+    SUMMARY_UNITS.into_iter().collect()
 }
 
 /// Running statistics over the ticks so far, each updated in O(1) per tick with no

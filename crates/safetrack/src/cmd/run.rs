@@ -39,8 +39,8 @@ pub struct Input {
     /// `--set scaling.enabled=false` or `--set obstacle.point=[0.8,0,0]`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// No progress bar, even on a terminal.
-    #[arg(long)]
+    /// No progress bar, even on a terminal (`--quiet`, a global flag: set by `main`).
+    #[arg(skip)]
     pub quiet: bool,
 }
 
