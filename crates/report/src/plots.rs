@@ -19,8 +19,9 @@ struct Series {
     label: String,
     color: RGBColor,
     width: u32,
-    /// Drawn in dashes (an overlay's alternate runs, a reference line on top of another).
-    dashed: bool,
+    /// Drawn in dashes (an overlay's alternate runs, a reference line on top of another):
+    /// pixels on, pixels off, and how far into that period the line starts.
+    dashed: Option<Dash>,
     points: Vec<(f64, f64)>,
 }
 
@@ -79,7 +80,7 @@ impl Plot {
         // drawn first, later ones narrower and every other one dashed, so a run that
         // coincides with an earlier one leaves that one visible around and between it.
         let width = |run: usize, alone: u32| if single { alone } else { overlay_width(run) };
-        let dashed = |run: usize| !single && run % 2 == 1;
+        let dashed = |run: usize| (!single).then(|| overlay_dash(run)).flatten();
         let label = |run: &Run, what: &str| {
             if run.label.is_empty() {
                 what.to_string()
@@ -123,7 +124,7 @@ impl Plot {
                             label: "t".into(),
                             color: RGBColor(40, 40, 40),
                             width: 1,
-                            dashed: true,
+                            dashed: Some(DASHES[0]),
                             points: xy(runs[0].trace, "t"),
                         }))
                         .collect(),
@@ -154,7 +155,7 @@ impl Plot {
                         label: name.clone(),
                         color: colour(0, j),
                         width: 1,
-                        dashed: false,
+                        dashed: None,
                         points: xy(runs[0].trace, &format!("u_{name}")),
                     })
                     .collect(),
@@ -188,14 +189,14 @@ impl Plot {
                             label: "qd (desired)".into(),
                             color: PALETTE[7],
                             width: 3,
-                            dashed: false,
+                            dashed: None,
                             points: xy(runs[0].trace, &format!("qd_{name}")),
                         },
                         Series {
                             label: "q (actual)".into(),
                             color: colour(0, j),
                             width: 1,
-                            dashed: false,
+                            dashed: None,
                             points: xy(runs[0].trace, &format!("q_{name}")),
                         },
                     ],
@@ -284,8 +285,38 @@ const TITLE_SIZE: u32 = 20;
 const LABEL_SIZE: u32 = 13;
 /// Pixels of the legend's line sample, and the gap before its text.
 const SAMPLE: i32 = 24;
-/// Dashes: pixels drawn, then pixels left blank.
-const DASH: (f64, f64) = (7.0, 4.0);
+/// A dash pattern in pixels: drawn, left blank, and the phase the line starts at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Dash {
+    on: f64,
+    off: f64,
+    phase: f64,
+}
+
+/// The dashes of overlay runs 1, 3, 5, ...: each unlike the others, so two dashed runs
+/// that coincide still show both (dots in a long dash's gaps).
+const DASHES: [Dash; 3] = [
+    Dash {
+        on: 7.0,
+        off: 4.0,
+        phase: 0.0,
+    },
+    Dash {
+        on: 2.0,
+        off: 3.0,
+        phase: 0.0,
+    },
+    Dash {
+        on: 10.0,
+        off: 6.0,
+        phase: 5.0,
+    },
+];
+
+/// An overlay run's dashes: every other run, from the second, is dashed.
+fn overlay_dash(run: usize) -> Option<Dash> {
+    (run % 2 == 1).then(|| DASHES[(run / 2) % DASHES.len()])
+}
 /// Ticks per axis, about.
 const TICKS: usize = 8;
 
@@ -604,18 +635,18 @@ fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<((f64, f64), (f
 }
 
 /// A polyline split into its dashes, by length along it.
-fn dashes(line: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
-    let period = DASH.0 + DASH.1;
+fn dashes(line: &[(f64, f64)], dash: Dash) -> Vec<Vec<(f64, f64)>> {
+    let period = dash.on + dash.off;
     let mut out = Vec::new();
     let mut cur: Vec<(f64, f64)> = Vec::new();
-    let mut s = 0.0f64; // position within the period
+    let mut s = dash.phase.rem_euclid(period); // position within the period
     for w in line.windows(2) {
         let (a, b) = (w[0], w[1]);
         let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
         let mut done = 0.0;
         while done < len {
-            let on = s < DASH.0;
-            let left = if on { DASH.0 - s } else { period - s };
+            let on = s < dash.on;
+            let left = if on { dash.on - s } else { period - s };
             let step = left.min(len - done);
             let p = |d: f64| (a.0 + (b.0 - a.0) * d / len, a.1 + (b.1 - a.1) * d / len);
             if on {
@@ -626,7 +657,7 @@ fn dashes(line: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
             }
             done += step;
             s += step;
-            if s >= DASH.0 && on && !cur.is_empty() {
+            if s >= dash.on && on && !cur.is_empty() {
                 out.push(std::mem::take(&mut cur));
             }
             if s >= period {
@@ -680,10 +711,9 @@ fn stroke<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let lines = if s.dashed {
-        dashes(line)
-    } else {
-        vec![line.to_vec()]
+    let lines = match s.dashed {
+        Some(dash) => dashes(line, dash),
+        None => vec![line.to_vec()],
     };
     let w = s.width.max(1) as i32;
     // A bitmap's thick line: one-pixel lines side by side (a w×w square of offsets).
@@ -781,12 +811,17 @@ mod tests {
 
     #[test]
     fn dashes_alternate_along_the_line() {
-        let d = dashes(&[(0.0, 0.0), (100.0, 0.0)]);
-        let period = DASH.0 + DASH.1;
+        let dash = DASHES[0];
+        let d = dashes(&[(0.0, 0.0), (100.0, 0.0)], dash);
+        let period = dash.on + dash.off;
         assert_eq!(d.len(), (100.0 / period).ceil() as usize);
-        for dash in &d {
-            let len = dash.last().unwrap().0 - dash[0].0;
-            assert!(len <= DASH.0 + 1e-9, "{len}");
+        for piece in &d {
+            let len = piece.last().unwrap().0 - piece[0].0;
+            assert!(len <= dash.on + 1e-9, "{len}");
         }
+        // Overlay runs get different patterns.
+        let patterns: Vec<Option<Dash>> = (0..6).map(overlay_dash).collect();
+        assert_eq!(patterns.iter().filter(|p| p.is_some()).count(), 3);
+        assert!(patterns[1] != patterns[3] && patterns[3] != patterns[5]);
     }
 }
