@@ -3,21 +3,26 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use sim::{EstimatorKind, Scenario, Simulation};
 
 struct Counting;
 
-static COUNT: AtomicUsize = AtomicUsize::new(0);
 thread_local! {
     static ARMED: Cell<bool> = const { Cell::new(false) };
+    // Per thread as well: the tests run in parallel, and one test's allocations must not
+    // land in another's count.
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count_one() {
+    COUNT.with(|c| c.set(c.get() + 1));
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if ARMED.with(Cell::get) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
+            count_one();
         }
         unsafe { System.alloc(layout) }
     }
@@ -26,7 +31,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if ARMED.with(Cell::get) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
+            count_one();
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -37,11 +42,11 @@ static GLOBAL: Counting = Counting;
 
 /// Allocations made by `f` on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
-    let before = COUNT.load(Ordering::Relaxed);
+    let before = COUNT.with(Cell::get);
     ARMED.with(|a| a.set(true));
     f();
     ARMED.with(|a| a.set(false));
-    COUNT.load(Ordering::Relaxed) - before
+    COUNT.with(Cell::get) - before
 }
 
 #[test]
@@ -69,6 +74,32 @@ fn ticks_allocate_nothing_with_logging_into_preallocated_storage() {
         );
         assert_eq!(sim.log().rows(), 2000);
         assert!(sim.summary().first_contact_time.is_some());
+    }
+}
+
+#[test]
+fn every_reaction_ticks_without_allocating() {
+    for sets in [
+        &["scaling.law=linear"][..],
+        &["scaling.law=second_order"][..],
+        &["reaction.strategy=stop"][..],
+        &["reaction.strategy=reflex"][..],
+        &["reaction.strategy=float", "scaling.estimator=momentum"][..],
+        &["reaction.strategy=float", "reaction.detection=per_joint"][..],
+    ] {
+        let mut sc = Scenario::seed();
+        for s in sets {
+            sc.apply_set(s).unwrap();
+        }
+        sc.simulation.duration = 2.5; // through the impact, the reaction and the hold
+        let mut sim = Simulation::new(&sc).unwrap();
+        let n = allocations(|| {
+            while !sim.finished() {
+                sim.tick();
+            }
+        });
+        assert_eq!(n, 0, "{sets:?}: {n} allocations");
+        assert!(sim.summary().first_reaction_time.is_some(), "{sets:?}");
     }
 }
 

@@ -24,7 +24,7 @@ const REGENERATE: &str =
 /// enum's values (with the variants' comments) in place of a meaning. The list may only
 /// shrink: a field missing from it fails the test, and so does one listed that has gained
 /// a comment.
-const KNOWN_UNDOCUMENTED: &[&str] = &["simulation.integrator"];
+const KNOWN_UNDOCUMENTED: &[&str] = &[];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

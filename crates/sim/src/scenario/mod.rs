@@ -216,6 +216,8 @@ pub struct ObstacleSpec {
 pub struct SimulationSpec {
     /// Simulated time (s).
     pub duration: f64,
+    /// `"rk4"` (classic Runge–Kutta, the contact evaluated at all four stages) or
+    /// `"semi_implicit_euler"` (symplectic: v first, then q).
     pub integrator: Integrator,
     /// Integrator steps per control period.
     pub substeps: u32,
