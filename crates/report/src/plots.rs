@@ -558,7 +558,11 @@ where
             ay + (y - y0) / (y1 - y0) * (by - ay),
         )
     };
-    for s in &panel.series {
+    // Widest first, dashed after solid: a narrower or dashed line lies on top of any it
+    // coincides with, which shows around it or between its dashes.
+    let mut order: Vec<&Series> = panel.series.iter().collect();
+    order.sort_by_key(|s| (std::cmp::Reverse(s.width), s.dashed.is_some()));
+    for s in order {
         let px: Vec<(f64, f64)> = s
             .points
             .iter()
