@@ -186,11 +186,11 @@ impl Plot {
                     y_label: "rad".into(),
                     series: vec![
                         Series {
-                            label: "qd (desired)".into(),
+                            label: "q_des (desired)".into(),
                             color: PALETTE[7],
                             width: 3,
                             dashed: None,
-                            points: xy(runs[0].trace, &format!("qd_{name}")),
+                            points: xy(runs[0].trace, &format!("q_des_{name}")),
                         },
                         Series {
                             label: "q (actual)".into(),

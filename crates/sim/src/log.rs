@@ -19,7 +19,7 @@ const SCALAR_UNITS: [&str; 24] = [
 
 /// The unit of each per-joint group, in [`JOINT_GROUPS`] order (revolute joints; a
 /// prismatic joint's are m and N).
-const GROUP_UNITS: [&str; 6] = ["rad", "rad", "N·m", "N·m", "N·m", "N·m"];
+const GROUP_UNITS: [&str; 8] = ["rad", "rad", "rad/s", "rad/s²", "N·m", "N·m", "N·m", "N·m"];
 
 /// Columns before the per-joint ones, in order.
 pub const SCALAR_COLUMNS: [&str; 24] = [
@@ -49,8 +49,9 @@ pub const SCALAR_COLUMNS: [&str; 24] = [
     "tau_true_norm",
 ];
 
-/// Per-joint column groups, each followed by `_JOINTNAME`: true position `q` (rad),
-/// desired position `qd` (rad), torque `u` (N·m), the estimate `tau_ext` the scaling used
+/// Per-joint column groups, each followed by `_JOINTNAME`: true position `q` (rad), the
+/// desired position, velocity and acceleration `q_des` (rad), `qdot_des` (rad/s),
+/// `qddot_des` (rad/s²), torque `u` (N·m), the estimate `tau_ext` the scaling used
 /// (N·m), the seed's estimate `tau_seed = u_{i-1} - τ̂_{i-1}` (N·m, equal to `tau_ext` with
 /// `estimator = "seed"`), and the true external torque `tau_true = J(pc)ᵀ F` (N·m) averaged
 /// over the period that ended at `t` (the period the estimators saw).
@@ -58,7 +59,16 @@ pub const SCALAR_COLUMNS: [&str; 24] = [
 /// Scalar columns: `force_*` is the contact force sampled at `t`; `mean_force_*` is its
 /// average over the period that ended at `t` (stick-phase friction can change within one
 /// integrator step, so the sample alone may alias it).
-pub const JOINT_GROUPS: [&str; 6] = ["q", "qd", "u", "tau_ext", "tau_seed", "tau_true"];
+pub const JOINT_GROUPS: [&str; 8] = [
+    "q",
+    "q_des",
+    "qdot_des",
+    "qddot_des",
+    "u",
+    "tau_ext",
+    "tau_seed",
+    "tau_true",
+];
 
 impl Log {
     /// An empty log for these joints with room for `rows` rows.
@@ -167,6 +177,8 @@ impl Log {
         for group in [
             &r.q,
             &r.q_desired,
+            &r.qdot_desired,
+            &r.qddot_desired,
             &r.u,
             &r.tau_ext,
             &r.tau_ext_seed,

@@ -40,7 +40,7 @@ fn free_motion_tracks_with_tiny_error() {
     let mut worst: f64 = 0.0;
     for j in log.joint_names() {
         let q = log.series(&format!("q_{j}"));
-        let qd = log.series(&format!("qd_{j}"));
+        let qd = log.series(&format!("q_des_{j}"));
         for (a, b) in q.iter().zip(&qd) {
             worst = worst.max((a - b).abs());
         }
