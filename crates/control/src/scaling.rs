@@ -166,11 +166,17 @@ impl TrajectoryScaling {
         })
     }
 
-    /// fs one rate-limited step towards `target`, s integrated, never below 0.
+    /// fs one rate-limited step towards `target`.
     fn step_towards(&mut self, target: f64, dt: f64) -> TimeStamp {
         let step = self.rate * dt;
+        let fs = self.fs + (target - self.fs).clamp(-step, step);
+        self.advance_to(fs, dt)
+    }
+
+    /// The new rate `fs` for this tick: s integrated (never below 0), s̈ its change.
+    fn advance_to(&mut self, fs: f64, dt: f64) -> TimeStamp {
         let fs_prev = self.fs;
-        self.fs = fs_prev + (target - fs_prev).clamp(-step, step);
+        self.fs = fs;
         self.s = (self.s + self.fs * dt).max(0.0);
         TimeStamp {
             s: self.s,
@@ -209,15 +215,8 @@ impl TrajectoryScaling {
         match self.law {
             ScalingLaw::Linear => self.step_towards(target, dt),
             ScalingLaw::SecondOrder => {
-                let fs_prev = self.fs;
-                self.fs = self.reaction.update(target, fs_prev, self.rate, dt);
-                self.s = (self.s + self.fs * dt).max(0.0);
-                TimeStamp {
-                    s: self.s,
-                    fs: self.fs,
-                    s_dot: self.fs,
-                    s_ddot: (self.fs - fs_prev) / dt,
-                }
+                let fs = self.reaction.update(target, self.fs, self.rate, dt);
+                self.advance_to(fs, dt)
             }
         }
     }
