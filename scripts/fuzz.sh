@@ -9,6 +9,8 @@
 #   FUZZ_SANITIZER  none (default: the code is safe Rust) or address, for cargo fuzz -s
 #   FUZZ_TIMEOUT    slowest input allowed, s (default 10)
 #   FUZZ_RSS_MB     memory allowed, MB (default 2048)
+#   FUZZ_SEED       libFuzzer's seed (default 1: CI explores the same inputs every run, so a
+#                   green run stays green until the code changes; 0 for a random one)
 #
 # The seed corpus: fuzz/seeds/TARGET plus, for urdf, the URDF files of the repository.
 # What libFuzzer adds goes to a scratch corpus (fuzz/corpus/TARGET, not committed).
@@ -19,6 +21,7 @@ seconds="${FUZZ_SECONDS:-60}"
 sanitizer="${FUZZ_SANITIZER:-none}"
 timeout_s="${FUZZ_TIMEOUT:-10}"
 rss_mb="${FUZZ_RSS_MB:-2048}"
+seed="${FUZZ_SEED:-1}"
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
   echo "== installing cargo-fuzz"
@@ -44,7 +47,7 @@ for target in $targets; do
   echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
   status=0
   (cd fuzz && cargo fuzz run -s "$sanitizer" "$target" "../$corpus" -- \
-    -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" \
+    -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" -seed="$seed" \
     -max_len=65536 -print_final_stats=1) >"$log" 2>&1 || status=$?
   # The counts: executions, time, peak memory.
   grep -E '^Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true

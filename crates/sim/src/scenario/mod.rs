@@ -18,7 +18,7 @@ use crate::integrator::Integrator;
 mod overrides;
 mod validate;
 
-use overrides::{field_at, line_of, one_line};
+use overrides::{escape_controls, field_at, line_of, one_line};
 
 /// The seed scenario, every default spelled out (embedded so it works from any folder).
 pub const SEED_TOML: &str = include_str!("../../../../scenarios/seed.toml");
@@ -36,15 +36,17 @@ pub struct ScenarioError {
 }
 
 impl fmt::Display for ScenarioError {
+    /// One line whatever the parts hold: a user's value quoted in a message (a frame name
+    /// with a newline in it, say) has its control characters escaped.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.source_name)?;
+        write!(f, "{}", escape_controls(&self.source_name))?;
         if let Some(line) = self.line {
             write!(f, ":{line}")?;
         }
         if !self.field.is_empty() {
-            write!(f, ": {}", self.field)?;
+            write!(f, ": {}", escape_controls(&self.field))?;
         }
-        write!(f, ": {}", self.message)
+        write!(f, ": {}", escape_controls(&self.message))
     }
 }
 

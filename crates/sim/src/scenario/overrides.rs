@@ -139,7 +139,7 @@ fn shown(arg: &str) -> String {
 }
 
 /// Control characters (newlines, escapes) written as `\n`, `\u{1b}`; the rest as is.
-fn escape_controls(text: &str) -> String {
+pub(super) fn escape_controls(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         if c.is_control() {
@@ -290,6 +290,16 @@ mod tests {
             assert!(!e.contains('\n') && !e.contains('\u{1b}'), "{e:?}");
             assert!(e.len() < 400, "{} bytes", e.len());
         }
+    }
+
+    /// Found by the scenario fuzz target in CI: a frame name holding a newline (a TOML
+    /// escape) was quoted raw in the validation error.
+    #[test]
+    fn values_quoted_in_any_error_stay_on_one_line() {
+        let sc = Scenario::from_toml_str("[contact]\nframe = \"right_h\\nd\"\n", "x.toml").unwrap();
+        let e = sc.validate_for_model(7, &["right_hand"]).unwrap_err().to_string();
+        assert!(!e.contains('\n'), "{e:?}");
+        assert!(e.contains("right_h\\nd"), "{e}");
     }
 
     #[test]
