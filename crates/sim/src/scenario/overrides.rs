@@ -297,7 +297,10 @@ mod tests {
     #[test]
     fn values_quoted_in_any_error_stay_on_one_line() {
         let sc = Scenario::from_toml_str("[contact]\nframe = \"right_h\\nd\"\n", "x.toml").unwrap();
-        let e = sc.validate_for_model(7, &["right_hand"]).unwrap_err().to_string();
+        let e = sc
+            .validate_for_model(7, &["right_hand"])
+            .unwrap_err()
+            .to_string();
         assert!(!e.contains('\n'), "{e:?}");
         assert!(e.contains("right_h\\nd"), "{e}");
     }
