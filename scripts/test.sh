@@ -19,19 +19,9 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need_apt[@]}" >/dev/null
 fi
-if ! python3 -c "import pinocchio" >/dev/null 2>&1; then
-  echo "== installing Pinocchio (test oracle only)"
-  python3 -m pip install --quiet pin
-fi
+source "scripts/steps.sh"
+ensure_pinocchio
 
-failed=()
-# step NAME COMMAND...: runs it and remembers a failure instead of stopping there.
-step() {
-  local name="$1"
-  shift
-  echo "== $name"
-  "$@" || failed+=("$name")
-}
 
 # A fresh clone has nothing beside it, so tracked files must not name the folder that CI
 # and the developers have there (CI's own script and the docs may).
@@ -65,9 +55,4 @@ step "benchmarks, run once each as smoke tests" cargo test --workspace --benches
 step "cargo test (workspace, under a virtual display for the GUI tests)" \
   xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --no-fail-fast
 
-if [ ${#failed[@]} -gt 0 ]; then
-  echo "== test.sh: FAILED:"
-  printf '   %s\n' "${failed[@]}"
-  exit 1
-fi
-echo "== test.sh: every step passed"
+finish test.sh

@@ -19,18 +19,9 @@ fi
 ref="$(realpath "$ref")"
 cd "$(dirname "$0")/../.."
 
-if ! python3 -c "import pinocchio" >/dev/null 2>&1; then
-  echo "== installing Pinocchio (test oracle only)"
-  python3 -m pip install --quiet pin
-fi
+source "scripts/steps.sh"
+ensure_pinocchio
 
-failed=()
-step() {
-  local name="$1"
-  shift
-  echo "== $name"
-  "$@" || failed+=("$name")
-}
 
 step "fixtures regenerated from $ref equal the committed ones" \
   python3 tools/oracle/make_fixtures.py --reference "$ref" --check
@@ -50,9 +41,4 @@ else
   failed+=("build safetrack (so no cross-check ran)")
 fi
 
-if [ ${#failed[@]} -gt 0 ]; then
-  echo "== shared_checks.sh: FAILED:"
-  printf '   %s\n' "${failed[@]}"
-  exit 1
-fi
-echo "== shared_checks.sh: every check passed"
+finish shared_checks.sh
