@@ -50,7 +50,9 @@ crosscheck() {
 
 step "no path outside the repository" no_path_outside
 step "cross-check of 'safetrack dynamics' against Pinocchio (in-repo models)" crosscheck
+step "a real one-node Slurm runs scripts/sweep.sbatch as a 4-task array; the merge equals a local sweep" scripts/slurm_check.sh
 step "benchmarks, run once each as smoke tests" cargo test --workspace --benches --no-fail-fast
+step "python package" scripts/python_check.sh
 # Last, so that cargo test's own summary closes the test output.
 step "cargo test (workspace, under a virtual display for the GUI tests)" \
   xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --no-fail-fast

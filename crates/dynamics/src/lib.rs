@@ -21,6 +21,7 @@ mod error;
 mod jacobian;
 pub mod jsonl;
 mod kinematics;
+mod mesh_path;
 mod model;
 mod rnea;
 pub mod spatial;
@@ -35,13 +36,14 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
 pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
+pub use mesh_path::resolve_mesh_path;
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,
 };
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
-pub use urdf::MAX_URDF_BYTES;
+pub use urdf::{builtin_urdf, MAX_URDF_BYTES};
 
 /// Up to three names closest to `name` (edit distance), for "did you mean" hints.
 pub fn nearest_names<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<String> {

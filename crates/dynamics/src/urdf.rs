@@ -18,6 +18,15 @@ pub const MAX_URDF_BYTES: u64 = urdf_scan::MAX_BYTES;
 /// The project's own Sawyer description (primitive shapes), embedded in the binary.
 const BUILTIN_SAWYER: &str = include_str!("../../../models/sawyer.urdf");
 
+/// The URDF text of `builtin:NAME` (`"sawyer"`), for tools that load the same robot
+/// elsewhere (the Python bindings' tests hand it to Pinocchio).
+pub fn builtin_urdf(name: &str) -> Option<&'static str> {
+    match name {
+        "sawyer" => Some(BUILTIN_SAWYER),
+        _ => None,
+    }
+}
+
 impl Model {
     /// Loads `builtin:sawyer` or a URDF file path.
     pub fn load(spec: &str) -> Result<Model, ModelError> {

@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 use std::io::{Read, Seek};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -297,42 +297,8 @@ pub fn read_stl<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Resu
     Ok(mesh)
 }
 
-/// Resolves a URDF mesh file name: `package://pkg/rest` is looked up by searching upward
-/// from the URDF's folder for a folder named `pkg` (the URDF's own folder counts);
-/// `file://` and absolute paths are taken as they are; relative paths are relative to the
-/// URDF's folder. Returns `None` when no existing file matches.
-pub fn resolve_mesh_path(filename: &str, urdf_dir: Option<&Path>) -> Option<PathBuf> {
-    if let Some(rest) = filename.strip_prefix("package://") {
-        let (package, inner) = rest.split_once('/')?;
-        let mut dir = urdf_dir?.to_path_buf();
-        if let Ok(abs) = dir.canonicalize() {
-            dir = abs;
-        }
-        let mut cursor: Option<&Path> = Some(&dir);
-        while let Some(d) = cursor {
-            if d.file_name().is_some_and(|n| n == package) {
-                let candidate = d.join(inner);
-                if candidate.is_file() {
-                    return Some(candidate);
-                }
-            }
-            let candidate = d.join(package).join(inner);
-            if candidate.is_file() {
-                return Some(candidate);
-            }
-            cursor = d.parent();
-        }
-        return None;
-    }
-    let plain = filename.strip_prefix("file://").unwrap_or(filename);
-    let path = Path::new(plain);
-    let candidate = if path.is_absolute() {
-        path.to_path_buf()
-    } else {
-        urdf_dir?.join(path)
-    };
-    candidate.is_file().then_some(candidate)
-}
+/// The one rule for where a URDF's mesh file is, shared with the collision shapes.
+pub use dynamics::resolve_mesh_path;
 
 /// A mesh shared between the scene description and the renderer.
 pub type SharedMesh = Arc<CpuMesh>;

@@ -7,6 +7,9 @@
 //!   a bounded min–max decimated [`Trace`] (every sample's envelope, no peak dropped).
 //! - The GUI exports the log it holds in memory with [`write_run`].
 //!
+//! - A comparison of reactions (`safetrack compare`, the Python `compare`):
+//!   [`compare::Comparison`].
+//!
 //! Everything is written into a [`Staging`] folder on the output's filesystem and moved
 //! into place only when complete (see `staging.rs`); a diverged run is written too, its
 //! summary saying `"status": "diverged"`.
@@ -16,6 +19,7 @@ use std::path::{Path, PathBuf};
 
 use sim::{Log, Scenario, Simulation, Summary};
 
+pub mod compare;
 mod decimate;
 mod plots;
 mod staging;

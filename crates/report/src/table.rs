@@ -22,10 +22,10 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
         (None, _) => "no contact".into(),
     };
     type Cell = fn(&Summary) -> String;
-    type Row<'a> = (&'a str, Box<dyn Fn(&Summary) -> String>);
+    type Row = (String, Box<dyn Fn(&Summary) -> String>);
     let mut rows: Vec<Row> = Vec::new();
     if runs.iter().any(|(_, s)| s.diverged_at.is_some()) {
-        rows.push(("status", Box::new(status)));
+        rows.push(("status".into(), Box::new(status)));
     }
     let cells: [(&str, Cell); 13] = [
         ("peak contact force (N)", |s| {
@@ -73,14 +73,56 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
         }),
     ];
     for (name, cell) in cells {
-        rows.push((name, Box::new(cell)));
+        rows.push((name.into(), Box::new(cell)));
         if name == "max tick torque jump (N·m)" {
-            rows.push(("detection delay (ms)", Box::new(delay)));
+            rows.push(("detection delay (ms)".into(), Box::new(delay)));
             rows.push((
-                "still from (s)",
+                "still from (s)".into(),
                 Box::new(move |s: &Summary| opt(s.still_from, 1.0, 3)),
             ));
         }
+    }
+    // The ISO/TS 15066 verdict, a pair of rows per obstacle (matched by name across runs).
+    let names: Vec<String> = runs
+        .first()
+        .map(|(_, s)| s.obstacles.iter().map(|o| o.name.clone()).collect())
+        .unwrap_or_default();
+    for name in names {
+        let find = move |s: &Summary| s.obstacles.iter().find(|o| o.name == name).cloned();
+        let f2 = find.clone();
+        let label = |v: &sim::iso::Verdict| format!("{} ({})", v.name, v.region);
+        let first = runs
+            .first()
+            .and_then(|(_, s)| find(s))
+            .expect("named from the first run");
+        rows.push((
+            format!("{}: peak / max 0.5 s mean force (N)", label(&first)),
+            Box::new(move |s: &Summary| {
+                find(s).map_or("-".into(), |v| {
+                    format!("{:.1} / {:.1}", v.peak_force, v.max_mean_force_0_5s)
+                })
+            }),
+        ));
+        rows.push((
+            format!("{}: ISO/TS 15066", label(&first)),
+            Box::new(move |s: &Summary| {
+                f2(s).map_or("-".into(), |v| match (v.verdict, v.quasi_static_margin) {
+                    ("no_limit", _) => "no limit (object)".into(),
+                    (verdict, Some(q)) => format!(
+                        "{verdict} (margins {:.0} / {:.0} N)",
+                        v.transient_margin.unwrap_or(0.0),
+                        q
+                    ),
+                    (verdict, None) => verdict.into(),
+                })
+            }),
+        ));
+    }
+    if runs.iter().any(|(_, s)| s.isolation_agreement.is_some()) {
+        rows.push((
+            "contact link isolated right (share of contact ticks)".into(),
+            Box::new(move |s: &Summary| opt(s.isolation_agreement, 100.0, 1) + " %"),
+        ));
     }
     let table: Vec<Vec<String>> = rows
         .iter()

@@ -30,6 +30,9 @@ enum Command {
     Compare(cmd::compare::Args),
     /// Open the interactive simulator (or, with --screenshot, save one frame of a run).
     Gui(cmd::gui::Args),
+    /// Run every case of a sweep file on all cores into one table (or one shard of it);
+    /// `sweep merge DIR` joins a cluster's shards.
+    Sweep(cmd::sweep::Args),
 }
 
 fn main() {
@@ -46,6 +49,10 @@ fn main() {
             cmd::compare::run(args)
         }
         Some(Command::Gui(args)) => cmd::gui::run(args),
+        Some(Command::Sweep(mut args)) => {
+            args.quiet = cli.quiet;
+            cmd::sweep::run(args)
+        }
         // No subcommand: the seed's whole demonstration, scaling off vs on.
         None => {
             let mut args = cmd::compare::Args::default();

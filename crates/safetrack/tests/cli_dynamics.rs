@@ -191,6 +191,7 @@ fn bench_prints_every_timing() {
         "fk_ns",
         "jacobian_ns",
         "plant_step_ns",
+        "plant_step_all_links_ns",
         "control_tick_ns",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key} in {out}");

@@ -11,6 +11,16 @@ fn loop_parts(c: &mut Criterion) {
             std::time::Duration::from_nanos((ns * iters as f64) as u64)
         })
     });
+    // Issue 10's target: at most twice the seed's sphere-plane step.
+    c.bench_function(
+        "plant_step_all_links (every link vs 3 obstacles, one pressed)",
+        |b| {
+            b.iter_custom(|iters| {
+                let ns = sim::bench::plant_step_all_links_ns(1, iters.max(1) as usize).unwrap();
+                std::time::Duration::from_nanos((ns * iters as f64) as u64)
+            })
+        },
+    );
     c.bench_function("control_tick", |b| {
         b.iter_custom(|iters| {
             let ns = sim::bench::control_tick_ns(1, iters.max(1) as usize).unwrap();

@@ -48,12 +48,68 @@ pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     let (plant, obstacle) = sim.plant_and_obstacle();
     let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
     assert!(
-        plant.sense(&obstacle.plane_at(t)).in_contact,
+        plant.sense(&obstacle.plane_at(t), t).in_contact,
         "the benchmark state is in contact"
     );
     let h = 1e-4;
     Ok(best_of(passes, calls, || {
         // Same contact state every call, so every call costs the same.
+        plant.set_state(&q, &v, t);
+        plant.step(black_box(&u), h, obstacle);
+    }))
+}
+
+/// Whole-arm contact for `plant_step_all_links_ns`: the seed arm's every collision shape
+/// against three obstacles: a person's forearm the elbow presses on (as
+/// `scenarios/forearm.toml`), a table under the wrist's path, a sphere out of reach.
+const ALL_LINKS: &str = r#"
+[scaling]
+enabled = false
+[obstacle]
+enabled = false
+[[obstacles]]
+name = "forearm"
+shape = "capsule"
+radius = 0.04
+length = 0.3
+position = [0.45, 0.15, 0.55]
+rpy = [1.5707963267948966, 0.0, 0.0]
+region = "lower_arm"
+[[obstacles]]
+name = "table"
+shape = "box"
+size = [0.8, 1.0, 0.1]
+position = [0.8, 0.0, 0.0]
+[[obstacles]]
+name = "far"
+shape = "sphere"
+radius = 0.1
+position = [0.0, 1.5, 1.0]
+"#;
+
+/// One plant step as [`plant_step_ns`] with every link's collision shapes against three
+/// obstacles, one pressed on (in ns).
+pub fn plant_step_all_links_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
+    let sc = Scenario::from_toml_str(ALL_LINKS, "bench:all_links")?;
+    let mut sim = Simulation::new(&sc)?;
+    sim.set_logging(false);
+    while sim.time() < 2.0 {
+        sim.tick();
+    }
+    let u = sim.record().u.clone();
+    let (plant, obstacle) = sim.plant_and_obstacle();
+    let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
+    plant.sense(&obstacle.plane_at(t), t);
+    assert!(
+        !plant
+            .world()
+            .expect("whole-arm contact")
+            .contacts()
+            .is_empty(),
+        "the benchmark state is in contact"
+    );
+    let h = 1e-4;
+    Ok(best_of(passes, calls, || {
         plant.set_state(&q, &v, t);
         plant.step(black_box(&u), h, obstacle);
     }))

@@ -7,6 +7,7 @@ use dynamics::{Data, Model};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::collision::CollisionWorld;
 use crate::contact::{Plane, Sphere};
 use crate::sensing::Measured;
 
@@ -60,7 +61,14 @@ pub struct Estimator {
     /// The estimate of this tick that feeds the reaction (N·m).
     tau_ext: Vec<f64>,
     jac: Matrix6xX<f64>,
+    /// The geometry the identification points F̂ with (whole-arm contact), and the
+    /// isolation threshold (N·m).
+    world: Option<CollisionWorld>,
+    isolation_threshold: f64,
 }
+
+/// How far from an obstacle (m) the isolated link's nearest point is still looked for.
+const IDENTIFICATION_REACH: f64 = 0.5;
 
 impl Estimator {
     /// Estimators on `model` (the controller's), feeding `kind`; F̂ is taken at `sphere`.
@@ -80,7 +88,126 @@ impl Estimator {
             seed: vec![0.0; n],
             tau_ext: vec![0.0; n],
             jac: Matrix6xX::zeros(n),
+            world: None,
+            isolation_threshold: f64::INFINITY,
         })
+    }
+
+    /// Isolation above `threshold` (N·m); F̂ pointed through `world`'s geometry when given.
+    pub fn set_isolation(&mut self, threshold: f64, world: Option<CollisionWorld>) {
+        self.isolation_threshold = threshold;
+        self.world = world;
+    }
+
+    /// The estimator's copy of the whole-arm geometry (moved with the plant's obstacles).
+    pub fn world_mut(&mut self) -> Option<&mut CollisionWorld> {
+        self.world.as_mut()
+    }
+
+    /// The survey's isolation rule: the most distal joint whose momentum-observer residual
+    /// exceeds the threshold, since a force on link k gives no residual beyond joint k. The
+    /// observer, not the seed's estimate, because the seed's mixes in the tracking error of
+    /// every joint. `None` below the threshold everywhere. Joints are in depth-first order,
+    /// so on a chain the most distal is the largest index.
+    pub fn threshold_link(&self) -> Option<usize> {
+        self.observer
+            .estimate()
+            .iter()
+            .rposition(|t| t.abs() > self.isolation_threshold)
+    }
+
+    /// Isolation and identification of this tick at the measured `q`, time `t` (s):
+    /// (the threshold rule's link, the isolated link, F̂ there (N, world)).
+    ///
+    /// Without whole-arm contact the link is the threshold rule's and F̂ is taken at the
+    /// hand sphere facing `plane`. With it, the threshold rule gives the most proximal link
+    /// the residual allows; a force on a more distal link whose line passes through the
+    /// axes of the joints between (a push across the forearm, through its roll axis) leaves
+    /// the same residual pattern. So each candidate, that link and every link beyond it
+    /// with a shape within reach of an obstacle, is tried with its point nearest an
+    /// obstacle: F̂ by least squares through its Jacobian there, and the candidate whose
+    /// `Jᵀ F̂` best reproduces the residual on every joint is the one isolated.
+    pub fn identify(
+        &mut self,
+        q: &[f64],
+        plane: &Plane,
+        t: f64,
+    ) -> (Option<usize>, Option<usize>, Vector3<f64>) {
+        let first = self.threshold_link();
+        if self.world.is_none() {
+            return (first, first, self.force(q, plane));
+        }
+        let Some(k) = first else {
+            return (None, None, Vector3::zeros());
+        };
+        dynamics::frame_pose_at(&self.model, &mut self.data, q, 0);
+        let world = self.world.as_mut().expect("checked above");
+        world.place_obstacles(t);
+        world.place_links(&self.data);
+        let mut best = (k, Vector3::zeros(), f64::INFINITY);
+        for b in k..self.model.dof() {
+            if !self.descends_from(b, k) {
+                continue;
+            }
+            let Some(point) = self
+                .world
+                .as_ref()
+                .and_then(|w| w.nearest_point(b, IDENTIFICATION_REACH))
+            else {
+                continue;
+            };
+            let (f, err) = self.fit(b, &point);
+            if err < best.2 {
+                best = (b, f, err);
+            }
+        }
+        if best.2.is_infinite() {
+            // No shape of those links is near an obstacle: F̂ at the rule's link's origin.
+            let origin = self.data.body_pose[k].translation;
+            best = (k, self.fit(k, &origin).0, 0.0);
+        }
+        (first, Some(best.0), best.1)
+    }
+
+    /// Whether body `b` is `k` or beyond it in the tree.
+    fn descends_from(&self, b: usize, k: usize) -> bool {
+        let mut j = Some(b);
+        while let Some(x) = j {
+            if x == k {
+                return true;
+            }
+            j = self.model.parent(x);
+        }
+        false
+    }
+
+    /// `F̂ = (J Jᵀ)⁺ J r` (N, world) for a force on body `body` at `point` (m, world), J the
+    /// linear Jacobian there at the bodies placed in `data`, r the observer's residual; and
+    /// how far `Jᵀ F̂` is from r over every joint (N·m).
+    fn fit(&self, body: usize, point: &Vector3<f64>) -> (Vector3<f64>, f64) {
+        let r = self.observer.estimate();
+        let mut jjt = Matrix3::zeros();
+        let mut jr = Vector3::zeros();
+        let mut j = Some(body);
+        while let Some(b) = j {
+            let col = self.data.joint_motion[b].point_velocity(point);
+            jjt += col * col.transpose();
+            jr += col * r[b];
+            j = self.model.parent(b);
+        }
+        // Near the base J has rank < 3: the pseudo-inverse gives the least-norm force.
+        let f = nalgebra::SVD::new(jjt, true, true)
+            .pseudo_inverse(1e-9)
+            .map(|p| p * jr)
+            .unwrap_or_else(|_| Vector3::zeros());
+        let mut err2: f64 = r.iter().map(|x| x * x).sum();
+        let mut j = Some(body);
+        while let Some(b) = j {
+            let fitted = self.data.joint_motion[b].point_velocity(point).dot(&f);
+            err2 += (fitted - r[b]).powi(2) - r[b] * r[b];
+            j = self.model.parent(b);
+        }
+        (f, err2.max(0.0).sqrt())
     }
 
     pub fn kind(&self) -> EstimatorKind {
@@ -105,9 +232,14 @@ impl Estimator {
     /// (see [`Estimator::seed_estimate`]).
     pub fn estimate(&mut self, meas: &Measured, delay: &Delay, dt: f64) -> &[f64] {
         control::seed_estimate(&delay.u, &delay.tau_hat, &mut self.seed);
+        // Isolation reads the observer whatever feeds the reaction, so with whole-arm
+        // contact it runs every tick.
+        if self.kind == EstimatorKind::Momentum || self.world.is_some() {
+            self.observer.update(meas.q, meas.qdot, &delay.u, dt);
+        }
         let used = match self.kind {
             EstimatorKind::Seed => &self.seed,
-            EstimatorKind::Momentum => self.observer.update(meas.q, meas.qdot, &delay.u, dt),
+            EstimatorKind::Momentum => self.observer.estimate(),
         };
         self.tau_ext.copy_from_slice(used);
         &self.tau_ext

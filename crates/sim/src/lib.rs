@@ -42,9 +42,11 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bench;
+pub mod collision;
 pub mod contact;
 pub mod estimator;
 pub mod integrator;
+pub mod iso;
 pub mod live;
 pub mod log;
 pub mod noise;

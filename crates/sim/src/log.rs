@@ -7,8 +7,15 @@ use crate::record::TickRecord;
 pub struct Log {
     columns: Vec<String>,
     joint_names: Vec<String>,
+    obstacle_names: Vec<String>,
     data: Vec<f64>,
 }
+
+/// Columns after the per-joint ones: the true and the estimated (isolated) contact link,
+/// as the index of the joint that moves it (−1 for none), then `force_OBSTACLE` for each
+/// obstacle judged (the `[obstacle]` plane, `wall`, first when there is one): the contact
+/// force on it averaged over the period that ended at `t` (N).
+pub const CONTACT_LINK_COLUMNS: [&str; 2] = ["contact_link", "contact_link_estimate"];
 
 /// The unit of each scalar column, in [`SCALAR_COLUMNS`] order (`"1"` for a ratio or a
 /// flag).
@@ -71,20 +78,33 @@ pub const JOINT_GROUPS: [&str; 8] = [
 ];
 
 impl Log {
-    /// An empty log for these joints with room for `rows` rows.
+    /// An empty log for these joints with room for `rows` rows, no obstacle judged.
     pub fn new(joint_names: &[&str], rows: usize) -> Self {
+        Self::with_obstacles(joint_names, &[], rows)
+    }
+
+    /// An empty log for these joints and the obstacles judged, with room for `rows` rows.
+    pub fn with_obstacles(joint_names: &[&str], obstacle_names: &[&str], rows: usize) -> Self {
         let mut columns: Vec<String> = SCALAR_COLUMNS.iter().map(|c| c.to_string()).collect();
         for g in JOINT_GROUPS {
             for j in joint_names {
                 columns.push(format!("{g}_{j}"));
             }
         }
+        columns.extend(CONTACT_LINK_COLUMNS.iter().map(|c| c.to_string()));
+        columns.extend(obstacle_names.iter().map(|o| format!("force_{o}")));
         let width = columns.len();
         Self {
             columns,
             joint_names: joint_names.iter().map(|j| j.to_string()).collect(),
+            obstacle_names: obstacle_names.iter().map(|o| o.to_string()).collect(),
             data: Vec::with_capacity(rows * width),
         }
+    }
+
+    /// The obstacles judged, in the order of their `force_*` columns.
+    pub fn obstacle_names(&self) -> &[String] {
+        &self.obstacle_names
     }
 
     pub fn columns(&self) -> &[String] {
@@ -96,10 +116,13 @@ impl Log {
         let per_joint = GROUP_UNITS
             .iter()
             .flat_map(|u| std::iter::repeat_n(*u, self.joint_names.len()));
+        let tail = ["1", "1"]
+            .into_iter()
+            .chain(std::iter::repeat_n("N", self.obstacle_names.len()));
         self.columns
             .iter()
             .map(String::as_str)
-            .zip(SCALAR_UNITS.iter().copied().chain(per_joint))
+            .zip(SCALAR_UNITS.iter().copied().chain(per_joint).chain(tail))
             .collect()
     }
 
@@ -185,6 +208,14 @@ impl Log {
             &r.tau_ext_true,
         ] {
             self.data.extend_from_slice(group);
+        }
+        let link = |l: Option<usize>| l.map_or(-1.0, |b| b as f64);
+        self.data
+            .extend_from_slice(&[link(r.contact_link), link(r.contact_link_estimate)]);
+        // One value per obstacle this log was made for, whatever the record holds.
+        for i in 0..self.obstacle_names.len() {
+            self.data
+                .push(r.obstacle_force.get(i).copied().unwrap_or(0.0));
         }
     }
 }

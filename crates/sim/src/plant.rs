@@ -5,6 +5,7 @@
 use dynamics::{Data, Model};
 use nalgebra::Vector3;
 
+use crate::collision::CollisionWorld;
 use crate::contact::{ContactState, Plane, SpherePlaneContact};
 use crate::integrator::{Integrator, Stepper};
 use crate::obstacle::Obstacle;
@@ -66,6 +67,12 @@ pub struct Plant {
     force_mean: Vector3<f64>,
     /// Scratch: J(pc)ᵀ F of one stage (N·m).
     tau_stage: Vec<f64>,
+    /// The hand sphere touches the `[obstacle]` plane (the seed's contact).
+    plane_on: bool,
+    /// Whole-arm contact, when the scenario has obstacles or self-collision.
+    world: Option<CollisionWorld>,
+    /// Force on each of the world's obstacles averaged like `force_mean` (N, world).
+    obstacle_force_mean: Vec<Vector3<f64>>,
 }
 
 impl Plant {
@@ -95,8 +102,41 @@ impl Plant {
             tau_contact_mean: vec![0.0; n],
             tau_stage: vec![0.0; n],
             force_mean: Vector3::zeros(),
+            plane_on: true,
+            world: None,
+            obstacle_force_mean: Vec::new(),
             model,
         }
+    }
+
+    /// Adds whole-arm contact against `world`'s obstacles; `plane_on` keeps (or removes)
+    /// the hand sphere's plane.
+    pub fn set_world(&mut self, world: Option<CollisionWorld>, plane_on: bool) {
+        self.obstacle_force_mean =
+            vec![Vector3::zeros(); world.as_ref().map_or(0, |w| w.obstacles.len())];
+        self.world = world;
+        self.plane_on = plane_on;
+    }
+
+    /// The whole-arm contact world (its contacts are those of the last [`Plant::sense`]
+    /// or integrator stage).
+    pub fn world(&self) -> Option<&CollisionWorld> {
+        self.world.as_ref()
+    }
+
+    pub fn world_mut(&mut self) -> Option<&mut CollisionWorld> {
+        self.world.as_mut()
+    }
+
+    /// Whether the hand sphere's plane is on.
+    pub fn plane_on(&self) -> bool {
+        self.plane_on
+    }
+
+    /// The force on each world obstacle averaged over the last [`Plant::advance`] like
+    /// [`Plant::mean_contact_force`] (N, world, as it acts on the links).
+    pub fn mean_obstacle_forces(&self) -> &[Vector3<f64>] {
+        &self.obstacle_force_mean
     }
 
     /// Back to rest at the initial configuration, time 0.
@@ -135,11 +175,25 @@ impl Plant {
         self.t = t;
     }
 
-    /// The contact at the current state against `plane`: what a force sensor on the
-    /// hand would read (for the record; the controller never sees it).
-    pub fn sense(&mut self, plane: &Plane) -> ContactState {
-        self.contact
-            .evaluate(&self.model, &mut self.data, &self.q, &self.v, plane, None)
+    /// The contact at the current state (time `t`, s) against `plane`: what a force
+    /// sensor on the hand would read (for the record; the controller never sees it). The
+    /// whole-arm contacts at this state are then in [`Plant::world`].
+    pub fn sense(&mut self, plane: &Plane, t: f64) -> ContactState {
+        let Self {
+            model,
+            data,
+            q,
+            v,
+            contact,
+            plane_on,
+            world,
+            ..
+        } = self;
+        let cs = contact_stage(contact, *plane_on, model, data, q, v, plane, None);
+        if let Some(w) = world {
+            w.evaluate(model, data, v, t, None);
+        }
+        cs
     }
 
     /// `J(pc)ᵀ F` averaged over the last [`Plant::advance`] (N·m): the external torque that
@@ -163,6 +217,7 @@ impl Plant {
         let t0 = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
+        self.obstacle_force_mean.fill(Vector3::zeros());
         for k in 0..self.substeps {
             self.step_from(t0 + f64::from(k) * h, u, h, obstacle);
         }
@@ -171,6 +226,9 @@ impl Plant {
             *t *= scale;
         }
         self.force_mean *= scale;
+        for f in &mut self.obstacle_force_mean {
+            *f *= scale;
+        }
         self.t = t0 + dt;
     }
 
@@ -180,6 +238,7 @@ impl Plant {
         let t = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
+        self.obstacle_force_mean.fill(Vector3::zeros());
         self.step_from(t, u, h, obstacle);
         self.t = t + h;
     }
@@ -198,6 +257,9 @@ impl Plant {
             tau_stage,
             tau_contact_mean,
             force_mean,
+            plane_on,
+            world,
+            obstacle_force_mean,
             ..
         } = self;
         let weights = stepper.stage_weights();
@@ -211,15 +273,31 @@ impl Plant {
                 }
             }
             tau_stage.fill(0.0);
-            let cs = contact.evaluate(model, data, qs, vs, &obstacle.plane_at(ts), Some(tau_stage));
+            let plane = obstacle.plane_at(ts);
+            let cs = contact_stage(
+                contact,
+                *plane_on,
+                model,
+                data,
+                qs,
+                vs,
+                &plane,
+                Some(tau_stage),
+            );
             let w = weights[stage % weights.len()];
             *force_mean += cs.force * w;
+            if let Some(world) = world.as_mut() {
+                world.evaluate(model, data, vs, ts, Some(tau_stage));
+                for (m, f) in obstacle_force_mean.iter_mut().zip(world.obstacle_forces()) {
+                    *m += f * w;
+                }
+            }
             stage += 1;
             for j in 0..tau.len() {
                 tau[j] += tau_stage[j];
                 tau_contact_mean[j] += w * tau_stage[j];
             }
-            // `contact.evaluate` has just computed the body placements at qs.
+            // `contact_stage` has just computed the body placements at qs.
             let a = dynamics::forward_dynamics_from_placements(model, data, vs, tau, None);
             acc.copy_from_slice(a.as_slice());
         });
@@ -229,5 +307,27 @@ impl Plant {
     pub fn energy(&mut self) -> f64 {
         dynamics::kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)
             + dynamics::potential_energy(&self.model, &mut self.data, &self.q)
+    }
+}
+
+/// The hand sphere against the plane when it is on; either way the bodies are left placed
+/// at `q` (with their world joint twists) in `data`, as the forward dynamics and the
+/// whole-arm contacts expect.
+#[allow(clippy::too_many_arguments)]
+fn contact_stage(
+    contact: &SpherePlaneContact,
+    plane_on: bool,
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    plane: &Plane,
+    tau: Option<&mut [f64]>,
+) -> ContactState {
+    if plane_on {
+        contact.evaluate(model, data, q, v, plane, tau)
+    } else {
+        dynamics::frame_pose_at(model, data, q, contact.sphere.frame);
+        ContactState::NONE
     }
 }

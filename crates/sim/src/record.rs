@@ -2,6 +2,9 @@
 
 use nalgebra::Vector3;
 
+use crate::contact::ContactState;
+use crate::plant::Plant;
+
 /// Everything that happened in one control tick `i`, at time `t_i = i Δt`: the loop's
 /// output, written once per tick and read by the log, the statistics and the GUI; no
 /// block reads it back. Joint vectors are in model joint order; 3-vectors are world frame.
@@ -53,10 +56,25 @@ pub struct TickRecord {
     pub in_contact: bool,
     /// Penetration δ (m), negative when apart.
     pub penetration: f64,
+    /// The link in contact (the index of the joint moving it) at t_i: the one carrying the
+    /// largest normal force; `None` when nothing touches a moving link.
+    pub contact_link: Option<usize>,
+    /// The link the estimator isolates (`Estimator::identify`): the threshold rule's,
+    /// refined by the geometry with whole-arm contact.
+    pub contact_link_estimate: Option<usize>,
+    /// The survey's threshold rule alone: the most distal joint whose momentum-observer
+    /// residual exceeds `collision.isolation_threshold`.
+    pub contact_link_threshold: Option<usize>,
+    /// Force on each obstacle judged (`wall` first when the plane is on) over the period
+    /// that ended at t_i (N).
+    pub obstacle_force: Vec<f64>,
+    /// Whole-arm contact points at t_i (world frame), for viewers.
+    pub contacts: Vec<crate::collision::ContactPoint>,
 }
 
 impl TickRecord {
-    pub(crate) fn zeros(dof: usize) -> Self {
+    /// Zeros, with room for `obstacles` forces and `contacts` contact points.
+    pub(crate) fn with_room(dof: usize, obstacles: usize, contacts: usize) -> Self {
         let z = || vec![0.0; dof];
         Self {
             tick: 0,
@@ -83,6 +101,67 @@ impl TickRecord {
             plane_normal: Vector3::zeros(),
             in_contact: false,
             penetration: f64::NEG_INFINITY,
+            contact_link: None,
+            contact_link_estimate: None,
+            contact_link_threshold: None,
+            obstacle_force: vec![0.0; obstacles],
+            contacts: Vec::with_capacity(contacts),
+        }
+    }
+}
+
+impl TickRecord {
+    /// Back to zeros with the same room (allocates: for resets, not for ticks).
+    pub(crate) fn clear(&mut self) {
+        *self = Self::with_room(
+            self.q.len(),
+            self.obstacle_force.len(),
+            self.contacts.capacity(),
+        );
+    }
+
+    /// Adds the whole-arm contacts of the plant's last [`Plant::sense`] to the hand
+    /// sphere's figures already in the record (normal force, force, in contact, depth), names
+    /// the link in contact, and takes each judged obstacle's force over the period.
+    pub(crate) fn take_whole_arm(&mut self, hand: &ContactState, plant: &Plant) {
+        let model = plant.model();
+        let mut best = 0.0;
+        self.contact_link = None;
+        if hand.in_contact {
+            best = hand.normal_force;
+            self.contact_link = model.frame_body(plant.contact().sphere.frame);
+        }
+        self.contacts.clear();
+        let mut k = 0;
+        if plant.plane_on() {
+            self.obstacle_force[0] = plant.mean_contact_force().norm();
+            k = 1;
+        }
+        let Some(world) = plant.world() else {
+            return;
+        };
+        for c in world.contacts() {
+            self.normal_force += c.normal_force;
+            self.force += c.force;
+            self.in_contact = true;
+            if c.depth > self.penetration {
+                self.penetration = c.depth;
+                self.contact_point = c.point;
+            }
+            let body = world.links[c.link].body;
+            if body.is_some() && c.normal_force > best {
+                best = c.normal_force;
+                self.contact_link = body;
+            }
+            if self.contacts.len() < self.contacts.capacity() {
+                self.contacts.push(*c);
+            }
+        }
+        for (slot, f) in self.obstacle_force[k..]
+            .iter_mut()
+            .zip(plant.mean_obstacle_forces())
+        {
+            *slot = f.norm();
         }
     }
 }

@@ -17,6 +17,7 @@ use control::{
 use dynamics::Model;
 use nalgebra::Vector3;
 
+use crate::collision::CollisionWorld;
 use crate::contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
 use crate::estimator::{Delay, Estimator, EstimatorKind};
 use crate::live::LiveSettings;
@@ -172,10 +173,15 @@ impl Simulation {
         let mut controller =
             ComputedTorque::new(model.clone(), c.natural_frequency, c.damping_ratio)?;
         controller.set_torque_limits(c.torque_limits);
-        let estimator = Estimator::new(model.clone(), s.estimator, s.observer_gain, sphere)?;
+        let mut estimator = Estimator::new(model.clone(), s.estimator, s.observer_gain, sphere)?;
+        let world = match sc.whole_arm_contact() {
+            true => Some(CollisionWorld::new(&model, sc, &t.q0)?),
+            false => None,
+        };
+        estimator.set_isolation(sc.collision.isolation_threshold, world.clone());
         let contact = SpherePlaneContact::new(sphere, ContactLaw::from(&sc.contact));
         let m = &sc.simulation;
-        let plant = Plant::new(
+        let mut plant = Plant::new(
             plant_model(sc, model)?,
             &t.q0,
             contact,
@@ -183,13 +189,17 @@ impl Simulation {
             m.integrator,
             m.substeps,
         );
+        let contact_room = world.as_ref().map_or(0, |w| w.contacts_capacity());
+        plant.set_world(world, sc.obstacle.enabled);
+        let judged = crate::stats::judged_obstacles(sc);
         let names = plant.model().joint_names();
         let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
         let log_every = m.log_every as usize;
         // Preallocated for the whole run up to a bound; a longer run is streamed by its
         // driver in chunks of this size (see `run_for`).
         let rows = total_ticks.div_ceil(log_every).min(LOG_ROWS_PREALLOCATED);
-        let log = Log::new(&names, rows);
+        let judged_names: Vec<&str> = judged.iter().map(|(n, _)| n.as_str()).collect();
+        let log = Log::with_obstacles(&names, &judged_names, rows);
 
         let mut sim = Simulation {
             scenario: sc.clone(),
@@ -215,9 +225,12 @@ impl Simulation {
                 hold: Desired::zeros(n),
                 holding: false,
             },
-            record: TickRecord::zeros(n),
+            record: TickRecord::with_room(n, judged.len(), contact_room),
             log,
-            stats: Stats::new(n, (total_ticks - 1) as f64 * c.period),
+            stats: Stats::new(n, (total_ticks - 1) as f64 * c.period).with_obstacles(
+                &judged,
+                (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
+            ),
             warnings: Vec::new(),
             plant,
         };
@@ -229,14 +242,15 @@ impl Simulation {
     /// Before tick 0 the record shows where the sphere and the plane start (what a viewer
     /// draws); every other field is zero.
     fn set_initial_record(&mut self) {
-        self.record = TickRecord::zeros(self.plant.model().dof());
+        self.record.clear();
         let plane = self.obstacle.plane_at(0.0);
-        let contact = self.plant.sense(&plane);
+        let contact = self.plant.sense(&plane, 0.0);
         self.record.sphere_centre = contact.centre;
         self.record.contact_point = contact.point;
         self.record.plane_point = plane.point;
         self.record.plane_normal = plane.normal;
         self.record.penetration = contact.penetration;
+        self.record.take_whole_arm(&contact, &self.plant);
     }
 
     /// One control period at t_i = i Δt. Returns the record of this tick. Does nothing once
@@ -247,11 +261,11 @@ impl Simulation {
         }
         let (dt, t) = (self.dt, self.tick as f64 * self.dt);
         let plane = self.obstacle.plane_at(t);
-        let contact = self.plant.sense(&plane); // the truth, for the record only
+        let contact = self.plant.sense(&plane, t); // the truth, for the record only
         self.sensing.measure(self.plant.q(), self.plant.v());
         let ts = self.control(dt, t); // estimate (reads z⁻¹) → reaction → desired → τ̂, u
-        let force_estimate = self.estimator.force(self.sensing.last().q, &plane);
-        self.snapshot(t, &ts, &plane, &contact, force_estimate);
+        let isolated = self.estimator.identify(self.sensing.last().q, &plane, t); // links, F̂
+        self.snapshot(t, &ts, &plane, &contact, isolated);
         self.plant.advance(&self.signals.u, dt, &self.obstacle);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
         self.close_tick();
@@ -265,7 +279,11 @@ impl Simulation {
         ts: &TimeStamp,
         plane: &Plane,
         contact: &ContactState,
-        force_estimate: Vector3<f64>,
+        (threshold_link, isolated_link, force_estimate): (
+            Option<usize>,
+            Option<usize>,
+            Vector3<f64>,
+        ),
     ) {
         let r = &mut self.record;
         let sig = &self.signals;
@@ -296,6 +314,9 @@ impl Simulation {
         r.plane_normal = plane.normal;
         r.in_contact = contact.in_contact;
         r.penetration = contact.penetration;
+        r.contact_link_threshold = threshold_link;
+        r.contact_link_estimate = isolated_link;
+        r.take_whole_arm(contact, &self.plant);
     }
 
     /// Statistics and the log take the record; the plant's new state is checked.
@@ -545,6 +566,34 @@ impl Simulation {
             self.obstacle.set_offset(metres);
         }
     }
+    /// The whole-arm contact world, when the scenario has `[[obstacles]]` or
+    /// self-collision: its link shapes and obstacles (posed at the last tick) and the
+    /// contact points there. `None` for the seed's sphere-plane contact alone.
+    pub fn collision_world(&self) -> Option<&CollisionWorld> {
+        self.plant.world()
+    }
+
+    /// Moves `[[obstacles]]` entry `index` to its pose at t = 0 displaced by `offset` (m,
+    /// world) from the next tick on, overriding its keyframes (the GUI's slider); `None`
+    /// returns it to its scripted motion. Ignored for an index out of range or a
+    /// non-finite offset.
+    pub fn set_obstacle_offset(&mut self, index: usize, offset: Option<Vector3<f64>>) {
+        if offset.is_some_and(|o| !o.iter().all(|x| x.is_finite())) {
+            return;
+        }
+        for world in [self.plant.world_mut(), self.estimator.world_mut()]
+            .into_iter()
+            .flatten()
+        {
+            if let Some(o) = world.obstacles.get_mut(index) {
+                match offset {
+                    Some(off) => o.motion.set_offset(off),
+                    None => o.motion.clear_offset(),
+                }
+            }
+        }
+    }
+
     /// Back to the scenario's plane motion (keyframes).
     pub fn clear_plane_offset(&mut self) {
         self.obstacle.clear_offset();
@@ -589,6 +638,9 @@ impl Simulation {
             .sqrt();
         let (mean_window, max_window, contact_window) = self.stats.closing_window();
         let diverged_at = self.diverged().map(|d| d.t);
+        let (obstacles, iso_verdict) = self.stats.verdicts();
+        let (isolation_contact_ticks, isolation_agreement, isolation_agreement_threshold_rule) =
+            self.stats.isolation();
         Summary {
             status: if diverged_at.is_some() {
                 "diverged"
@@ -620,6 +672,11 @@ impl Simulation {
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
+            obstacles,
+            iso_verdict,
+            isolation_contact_ticks,
+            isolation_agreement,
+            isolation_agreement_threshold_rule,
             units: crate::stats::summary_units(),
         }
     }

@@ -5,7 +5,21 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::iso::{self, ObstacleForces, Region, Verdict};
 use crate::record::TickRecord;
+use crate::scenario::{Scenario, LEGACY_WALL_NAME};
+
+/// The obstacles a run is judged on, in the order of the record's `obstacle_force`: the
+/// `[obstacle]` plane (`wall`) when it is on, then the `[[obstacles]]`.
+pub fn judged_obstacles(sc: &Scenario) -> Vec<(String, Region)> {
+    let wall = sc
+        .obstacle
+        .enabled
+        .then(|| (LEGACY_WALL_NAME.to_string(), sc.obstacle.region));
+    wall.into_iter()
+        .chain(sc.obstacles.iter().map(|o| (o.name.clone(), o.region)))
+        .collect()
+}
 
 /// Length of the closing window the sustained-force figures are taken over (s): ISO/TS
 /// 15066 judges quasi-static contact over 0.5 s.
@@ -54,12 +68,25 @@ pub struct Summary {
     pub wall_time_s: f64,
     pub scaling_enabled: bool,
     pub joint_names: Vec<String>,
+    /// ISO/TS 15066 verdict of each obstacle (`wall` first when the plane is on): peak
+    /// (transient) force, largest 0.5 s mean (quasi-static) force, both limits (N), the
+    /// margins (N) and `pass` / `fail` / `no_limit`. Pressure limits are not judged (a
+    /// contact point has no area).
+    pub obstacles: Vec<Verdict>,
+    /// `fail` if any obstacle fails, `pass` if any body region was judged, else `no_limit`.
+    pub iso_verdict: &'static str,
+    /// Ticks a moving link was in contact, and the share of them where the isolated link
+    /// was the true one (`None` without contact).
+    pub isolation_contact_ticks: usize,
+    pub isolation_agreement: Option<f64>,
+    /// The same share for the survey's threshold rule alone (no geometry).
+    pub isolation_agreement_threshold_rule: Option<f64>,
     /// The unit of every other key (`"1"` for a count or a ratio, `"-"` for text and flags).
     pub units: BTreeMap<&'static str, &'static str>,
 }
 
 /// The unit of each key of `summary.json`.
-pub const SUMMARY_UNITS: [(&str, &str); 21] = [
+pub const SUMMARY_UNITS: [(&str, &str); 26] = [
     ("status", "-"),
     ("diverged_at", "s"),
     ("peak_contact_force", "N"),
@@ -81,6 +108,11 @@ pub const SUMMARY_UNITS: [(&str, &str); 21] = [
     ("wall_time_s", "s"),
     ("scaling_enabled", "-"),
     ("joint_names", "-"),
+    ("obstacles", "N"),
+    ("iso_verdict", "-"),
+    ("isolation_contact_ticks", "1"),
+    ("isolation_agreement", "1"),
+    ("isolation_agreement_threshold_rule", "1"),
 ];
 
 /// [`SUMMARY_UNITS`] as the map a summary carries.
@@ -115,6 +147,11 @@ pub struct Stats {
     last_t: f64,
     /// At least one tick was taken in.
     observed: bool,
+    /// One per judged obstacle, in the record's order.
+    obstacles: Vec<ObstacleForces>,
+    isolation_ticks: usize,
+    isolation_agree: usize,
+    isolation_agree_threshold: usize,
 }
 
 /// Joint speed below which the arm counts as standing still (rad/s).
@@ -141,17 +178,61 @@ impl Stats {
             last_moving: None,
             last_t: 0.0,
             observed: false,
+            obstacles: Vec::new(),
+            isolation_ticks: 0,
+            isolation_agree: 0,
+            isolation_agree_threshold: 0,
         }
+    }
+
+    /// Judges these obstacles, over sliding windows of `window_ticks` periods (0.5 s).
+    pub fn with_obstacles(mut self, judged: &[(String, Region)], window_ticks: usize) -> Self {
+        self.obstacles = judged
+            .iter()
+            .map(|(n, r)| ObstacleForces::new(n, *r, window_ticks))
+            .collect();
+        self
     }
 
     pub fn reset(&mut self) {
         let (dof, t_end) = (self.u_prev.len(), self.window_start + CLOSING_WINDOW_S);
+        let mut obstacles = std::mem::take(&mut self.obstacles);
+        obstacles.iter_mut().for_each(ObstacleForces::reset);
         *self = Self::new(dof, t_end);
+        self.obstacles = obstacles;
+    }
+
+    /// The verdict of every judged obstacle, and of the run.
+    pub fn verdicts(&self) -> (Vec<Verdict>, &'static str) {
+        let v: Vec<Verdict> = self.obstacles.iter().map(ObstacleForces::verdict).collect();
+        let overall = iso::overall(&v);
+        (v, overall)
+    }
+
+    /// (contact ticks of a moving link, share where isolation named it, share where the
+    /// threshold rule alone did).
+    pub fn isolation(&self) -> (usize, Option<f64>, Option<f64>) {
+        let share =
+            |n: usize| (self.isolation_ticks > 0).then(|| n as f64 / self.isolation_ticks as f64);
+        (
+            self.isolation_ticks,
+            share(self.isolation_agree),
+            share(self.isolation_agree_threshold),
+        )
     }
 
     /// Takes in one tick's record.
     pub fn observe(&mut self, r: &TickRecord) {
         self.peak_force = self.peak_force.max(r.normal_force);
+        for (o, f) in self.obstacles.iter_mut().zip(&r.obstacle_force) {
+            o.observe(*f);
+        }
+        if r.contact_link.is_some() {
+            self.isolation_ticks += 1;
+            self.isolation_agree += usize::from(r.contact_link == r.contact_link_estimate);
+            self.isolation_agree_threshold +=
+                usize::from(r.contact_link == r.contact_link_threshold);
+        }
         if r.in_contact && self.first_contact.is_none() {
             self.first_contact = Some(r.t);
         }

@@ -78,6 +78,29 @@ fn ticks_allocate_nothing_with_logging_into_preallocated_storage() {
 }
 
 #[test]
+fn whole_arm_contact_ticks_without_allocating() {
+    // Every shipped whole-arm scenario: capsule, boxes on a table, a moving sphere, each
+    // against every link's collision shapes, and self-collision on top.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    for name in ["forearm.toml", "box_on_table.toml", "hand_into_wrist.toml"] {
+        let mut sc = Scenario::load(Some(&root.join(name)), &[]).unwrap();
+        sc.collision.self_collision = true;
+        sc.simulation.duration = 3.0;
+        let mut sim = Simulation::new(&sc).unwrap();
+        let n = allocations(|| {
+            while !sim.finished() {
+                sim.tick();
+            }
+        });
+        assert_eq!(n, 0, "{name}: {n} allocations");
+        assert!(
+            sim.summary().first_contact_time.is_some(),
+            "{name}: no contact"
+        );
+    }
+}
+
+#[test]
 fn every_reaction_ticks_without_allocating() {
     for sets in [
         &["scaling.law=linear"][..],

@@ -16,12 +16,16 @@ use std::path::Path;
 use serde_json::Value;
 use sim::{Scenario, Simulation};
 
-const SCENARIOS: [&str; 5] = [
+const SCENARIOS: [&str; 8] = [
     "seed",
     "wall_away",
     "moving_wall",
     "pushing_wall",
     "momentum_observer",
+    // Whole-arm contact (issue 10), pinned from their first run.
+    "forearm",
+    "box_on_table",
+    "hand_into_wrist",
 ];
 
 #[test]

@@ -150,10 +150,12 @@ fn parse_enums(text: &str, into: &mut BTreeMap<String, Vec<Variant>>) {
         };
         // The attributes above the enum decide how variants are spelled.
         let mut snake = false;
+        let mut untagged = false;
         let mut k = i;
         while k > 0 && (lines[k - 1].starts_with("#[") || doc_line(lines[k - 1]).is_some()) {
             k -= 1;
             snake |= lines[k].contains("rename_all = \"snake_case\"");
+            untagged |= lines[k].contains("untagged");
         }
         let mut variants = Vec::new();
         let mut doc: Vec<String> = Vec::new();
@@ -182,7 +184,11 @@ fn parse_enums(text: &str, into: &mut BTreeMap<String, Vec<Variant>>) {
             }
             i += 1;
         }
-        into.insert(name.to_string(), variants);
+        // An untagged enum is spelled by its contents (a word or a list), not its variants'
+        // names: its field's comment says what it takes.
+        if !untagged {
+            into.insert(name.to_string(), variants);
+        }
     }
 }
 
@@ -298,8 +304,10 @@ struct Rendered {
 }
 
 fn render() -> Rendered {
-    let schema_path = root().join("crates/sim/src/scenario/mod.rs");
-    let schema = std::fs::read_to_string(&schema_path).unwrap();
+    // The schema: the sections of mod.rs and the whole-arm contact ones of collision.rs.
+    let schema = ["mod.rs", "collision.rs"]
+        .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
+        .join("\n");
     let structs = parse_structs(&schema);
     let enums = all_enums();
     let defaults = toml::Table::try_from(Scenario::default()).unwrap();
@@ -330,9 +338,17 @@ fn render() -> Rendered {
             .get(base_type(&section.ty))
             .unwrap_or_else(|| panic!("no struct {} in mod.rs", section.ty));
         let table = defaults.get(&section.name).and_then(|v| v.as_table());
+        // A list of tables (`[[obstacles]]`): each entry a table of these fields, none by
+        // default.
+        let listed_tables = section.ty.starts_with("Vec<");
+        let (open, close) = if listed_tables {
+            ("[[", "]]")
+        } else {
+            ("[", "]")
+        };
         let _ = writeln!(
             md,
-            "\n## [{}]\n\n{}\n\n| field | unit | default | meaning |\n| --- | --- | --- | --- |",
+            "\n## {open}{}{close}\n\n{}\n\n| field | unit | default | meaning |\n| --- | --- | --- | --- |",
             section.name,
             section_title(&st.doc)
         );
@@ -341,9 +357,11 @@ fn render() -> Rendered {
             if f.doc.is_empty() {
                 undocumented.push(path.clone());
             }
-            let default = table
-                .and_then(|t| t.get(&f.name))
-                .map_or("none".to_string(), |v| format!("`{v}`"));
+            let default = match table.and_then(|t| t.get(&f.name)) {
+                Some(v) => format!("`{v}`"),
+                None if listed_tables && !f.ty.starts_with("Option<") => "see meaning".into(),
+                None => "none".to_string(),
+            };
             let mut meaning = f.doc.clone();
             // The enum's values, unless the field's comment already names each of them.
             let listed = |vs: &[Variant]| {
@@ -461,7 +479,9 @@ fn every_field_has_a_doc_comment() {
 
 #[test]
 fn the_parser_finds_what_the_schema_has() {
-    let schema = std::fs::read_to_string(root().join("crates/sim/src/scenario/mod.rs")).unwrap();
+    let schema = ["mod.rs", "collision.rs"]
+        .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
+        .join("\n");
     let structs = parse_structs(&schema);
     // The sections are those `Scenario` serialises, in the same number.
     let defaults = toml::Table::try_from(Scenario::default()).unwrap();

@@ -112,6 +112,11 @@ pub fn run(args: Args) -> Result<i32> {
         "plant_step_ns",
         round(sim::bench::plant_step_ns(passes, 2000)?),
     );
+    // Whole-arm contact: every link's shapes against three obstacles, one pressed on.
+    put(
+        "plant_step_all_links_ns",
+        round(sim::bench::plant_step_all_links_ns(passes, 2000)?),
+    );
     put(
         "control_tick_ns",
         round(sim::bench::control_tick_ns(passes, 2000)?),

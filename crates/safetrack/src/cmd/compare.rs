@@ -8,8 +8,8 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use report::{ComparedRun, Layout, Staging};
-use sim::Simulation;
+use report::compare::{self, Comparison, DEFAULT_STRATEGIES};
+use report::Layout;
 
 use super::run::{out, outln, stream_with_progress, Input, EXIT_DIVERGED};
 
@@ -29,85 +29,6 @@ pub struct Args {
     pub strategies: Vec<String>,
 }
 
-/// What the bare `safetrack` and a plain `compare` show.
-const DEFAULT_STRATEGIES: [&str; 3] = ["off", "scaling", "linear"];
-
-/// One reaction of the comparison: its name on the command line, its column label, its
-/// run folder and the fields it sets.
-struct Reaction {
-    name: &'static str,
-    label: &'static str,
-    folder: &'static str,
-    sets: &'static [&'static str],
-}
-
-const REACTIONS: [Reaction; 6] = [
-    Reaction {
-        name: "off",
-        label: "scaling off",
-        folder: "scaling_off",
-        sets: &["reaction.strategy=scaling", "scaling.enabled=false"],
-    },
-    Reaction {
-        name: "scaling",
-        label: "scaling on",
-        folder: "scaling_on",
-        sets: &["reaction.strategy=scaling", "scaling.enabled=true"],
-    },
-    Reaction {
-        name: "linear",
-        label: "scaling on, linear",
-        folder: "scaling_linear",
-        sets: &[
-            "reaction.strategy=scaling",
-            "scaling.enabled=true",
-            "scaling.law=linear",
-        ],
-    },
-    Reaction {
-        name: "stop",
-        label: "stop",
-        folder: "stop",
-        sets: &["reaction.strategy=stop"],
-    },
-    Reaction {
-        name: "reflex",
-        label: "reflex",
-        folder: "reflex",
-        sets: &["reaction.strategy=reflex"],
-    },
-    Reaction {
-        name: "float",
-        label: "float",
-        folder: "float",
-        sets: &["reaction.strategy=float"],
-    },
-];
-
-/// The reactions `--strategies` names, in its order; an unknown or repeated name is one
-/// clear line.
-fn chosen(names: &[String]) -> Result<Vec<&'static Reaction>> {
-    let mut out: Vec<&'static Reaction> = Vec::new();
-    for name in names {
-        let name = name.trim();
-        let Some(r) = REACTIONS.iter().find(|r| r.name == name) else {
-            let known: Vec<&str> = REACTIONS.iter().map(|r| r.name).collect();
-            anyhow::bail!(
-                "--strategies: unknown reaction \"{name}\"; choose from {}",
-                known.join(", ")
-            );
-        };
-        if out.iter().any(|o| o.name == r.name) {
-            anyhow::bail!("--strategies: \"{name}\" is named twice");
-        }
-        out.push(r);
-    }
-    if out.is_empty() {
-        anyhow::bail!("--strategies: name at least one reaction");
-    }
-    Ok(out)
-}
-
 impl Default for Args {
     /// The bare `safetrack`: the built-in seed scenario into `./safetrack-out`.
     fn default() -> Self {
@@ -120,53 +41,18 @@ impl Default for Args {
 }
 
 pub fn run(args: Args) -> Result<i32> {
-    let reactions = chosen(&args.strategies)?;
+    let reactions =
+        compare::chosen(&args.strategies).map_err(|e| anyhow::anyhow!("--strategies: {e}"))?;
     let folders: Vec<&str> = reactions.iter().map(|r| r.folder).collect();
     let base = args.input.load(&args.out, Layout::Comparison(&folders))?;
-    // All built before anything is written: a scenario refused writes nothing.
-    let mut sims = Vec::with_capacity(reactions.len());
-    for r in &reactions {
-        let mut sc = base.clone();
-        for set in r.sets {
-            sc.apply_set(set)?;
-        }
-        sims.push(Simulation::new(&sc)?);
+    let mut cmp = Comparison::new(&base, reactions)?;
+    for w in cmp.warnings() {
+        eprintln!("warning: {w}");
     }
-    // The reactions share the robot, the path and the obstacle: say each warning once.
-    let mut warned: Vec<&String> = Vec::new();
-    for w in sims.iter().flat_map(Simulation::warnings) {
-        if !warned.contains(&w) {
-            eprintln!("warning: {w}");
-            warned.push(w);
-        }
-    }
-    let staging = Staging::new(&args.out)?;
-    let mut traces = Vec::with_capacity(sims.len());
-    for (sim, r) in sims.iter_mut().zip(&reactions) {
-        let dir = staging.subfolder(r.folder)?;
-        traces.push(stream_with_progress(&dir, sim, r.label, args.input.quiet)?);
-    }
-    let summaries: Vec<sim::Summary> = sims.iter().map(Simulation::summary).collect();
-    let runs: Vec<ComparedRun> = reactions
-        .iter()
-        .zip(&summaries)
-        .zip(&traces)
-        .map(|((r, summary), trace)| ComparedRun {
-            label: r.label,
-            summary,
-            trace,
-        })
-        .collect();
-    let labels: Vec<&str> = reactions.iter().map(|r| r.label).collect();
-    let title = format!("Reactions compared: {}", labels.join(" · "));
-    let table = report::write_comparison_files(
-        staging.path(),
-        base.source_name(),
-        &title,
-        &runs,
-        &folders,
-    )?;
-    staging.commit()?;
+    let quiet = args.input.quiet;
+    let table = cmp.write(&args.out, |dir, sim, label| {
+        stream_with_progress(dir, sim, label, quiet)
+    })?;
     outln!("Scenario: {}\n", base.source_name());
     out!("{table}");
     outln!(
@@ -174,11 +60,7 @@ pub fn run(args: Args) -> Result<i32> {
         args.out.display(),
         folders.join("/, ")
     );
-    let diverged: Vec<String> = sims
-        .iter()
-        .zip(&labels)
-        .filter_map(|(sim, label)| sim.diverged().map(|d| format!("{label}: {d}")))
-        .collect();
+    let diverged = cmp.diverged();
     if !diverged.is_empty() {
         eprintln!(
             "error: {} (every run written to {} with its status)",

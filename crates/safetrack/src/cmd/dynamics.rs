@@ -38,7 +38,9 @@ Example (builtin:sawyer has 8 joints, head_pan second; --remove-body head leaves
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Print {"dof", "joint_names", "frames"} and exit.
+    /// Print {"dof", "joint_names", "frames", "collision_shapes", "self_collision_excluded"}
+    /// (link pairs adjacent in the tree or overlapping at q = 0, left out of
+    /// self-collision) and exit.
     #[arg(long)]
     pub info: bool,
 }
@@ -49,8 +51,22 @@ pub fn run(args: Args) -> Result<i32> {
     let mut out = stdout.lock();
     if args.info {
         let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-        let info =
-            json!({"dof": model.dof(), "joint_names": model.joint_names(), "frames": frames});
+        // Self-collision leaves out the pairs the model touches by construction, judged at
+        // q = 0 here (a scenario judges them at its q0).
+        let mut world = sim::collision::CollisionWorld::of_links(&model)
+            .map_err(|m| anyhow::anyhow!("{}: {m}", model.source_name))?;
+        let excluded: Vec<_> = world
+            .excluded_pairs(&model, &vec![0.0; model.dof()])
+            .into_iter()
+            .map(|e| json!({"links": [e.a, e.b], "reason": e.reason}))
+            .collect();
+        let info = json!({
+            "dof": model.dof(),
+            "joint_names": model.joint_names(),
+            "frames": frames,
+            "collision_shapes": world.links.len(),
+            "self_collision_excluded": excluded,
+        });
         writeln!(out, "{info}")?;
         return Ok(0);
     }

@@ -4,3 +4,4 @@ pub mod dynamics;
 pub mod gui;
 pub mod model_args;
 pub mod run;
+pub mod sweep;

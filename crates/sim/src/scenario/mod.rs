@@ -15,8 +15,15 @@ use control::{Detection, ReferenceMode, ScalingLaw, Strategy};
 pub use crate::estimator::EstimatorKind;
 use crate::integrator::Integrator;
 
+mod collision;
 mod overrides;
 mod validate;
+
+pub use crate::iso::Region;
+pub use collision::{CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe, ShapeKind};
+
+/// The name the `[obstacle]` plane goes by in verdicts, tables and the GUI.
+pub const LEGACY_WALL_NAME: &str = "wall";
 
 use overrides::{escape_controls, field_at, line_of, one_line};
 
@@ -64,6 +71,10 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     pub plant: PlantSpec,
     pub sensors: Sensors,
+    pub collision: CollisionSpec,
+    /// `[[obstacles]]`: shaped obstacles every selected link collides with (kept last: a
+    /// TOML array of tables follows the plain tables).
+    pub obstacles: Vec<ObstacleBodySpec>,
     /// Where the values came from, for error messages and relative paths.
     #[serde(skip)]
     origin: Origin,
@@ -204,6 +215,11 @@ pub struct Keyframe {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObstacleSpec {
+    /// The plane is there (the hand sphere of `[contact]` touches it); `false` leaves only
+    /// the `[[obstacles]]`.
+    pub enabled: bool,
+    /// The body region of ISO/TS 15066 the plane stands for, or `"object"`.
+    pub region: Region,
     /// A point of the plane (m, world) until the first keyframe.
     pub point: [f64; 3],
     /// Normal pointing towards the robot (normalised on use; must not be zero).
@@ -349,6 +365,8 @@ impl Default for Contact {
 impl Default for ObstacleSpec {
     fn default() -> Self {
         Self {
+            enabled: true,
+            region: Region::Object,
             point: [0.75, 0.0, 0.0],
             normal: [-1.0, 0.0, 0.0],
             keyframes: Vec::new(),
@@ -399,6 +417,8 @@ impl Default for Scenario {
             simulation: SimulationSpec::default(),
             plant: PlantSpec::default(),
             sensors: Sensors::default(),
+            collision: CollisionSpec::default(),
+            obstacles: Vec::new(),
             origin: Origin {
                 name: "builtin:seed".into(),
                 ..Origin::default()
@@ -526,11 +546,16 @@ mod tests {
         let spelled: toml::Table = toml::from_str(SEED_TOML).unwrap();
         let all = toml::Table::try_from(Scenario::default()).unwrap();
         for (section, fields) in &all {
+            let Some(fields) = fields.as_table() else {
+                // `obstacles = []`: an array of tables, spelled out as a key.
+                assert!(spelled.contains_key(section), "seed.toml lacks {section}");
+                continue;
+            };
             let got = spelled
                 .get(section)
                 .and_then(|v| v.as_table())
                 .unwrap_or_else(|| panic!("seed.toml lacks [{section}]"));
-            for key in fields.as_table().unwrap().keys() {
+            for key in fields.keys() {
                 assert!(got.contains_key(key), "seed.toml lacks {section}.{key}");
             }
         }

@@ -153,7 +153,7 @@ impl Scenario {
         let n = &self.sensors;
         non_negative("sensors.position_noise", n.position_noise, "rad")?;
         non_negative("sensors.velocity_noise", n.velocity_noise, "rad/s")?;
-        Ok(())
+        self.validate_collision()
     }
 
     /// Checks against the robot: one entry per joint in q0, q1 and the friction vectors,
@@ -190,7 +190,8 @@ impl Scenario {
                 format!("the robot has no frame \"{frame}\"{hint}"),
             ));
         }
-        Ok(())
+        // Every link is a frame of the same name.
+        self.validate_collision_for_model(frame_names)
     }
 }
 

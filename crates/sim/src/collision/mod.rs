@@ -1,0 +1,533 @@
+//! Contact anywhere on the arm: every selected link's URDF `<collision>` shapes against the
+//! `[[obstacles]]` (and, with `self_collision`, against each other), with the seed's
+//! contact law applied at every contact point.
+//!
+//! Per integrator stage: the obstacles are posed at the stage time, the link shapes at the
+//! stage's body placements; a broad phase (a link shape's bounding sphere against an
+//! obstacle's bounding box, or its reach below a plane) drops far pairs; the narrow phase ([`shape::pair_points`]) gives the
+//! points, normals and depths; the law gives each point's force, applied to the link's
+//! body at the point (`Jᵀ F` into the joint torques).
+//!
+//! **Sharing the load.** A pair touching along a face or an edge has several points (a box
+//! face on a plane: its four corners). The pair's spring-damper is evaluated once at the
+//! deepest point's depth, as for a single point, and split between the points in
+//! proportion to their depths. A box resting flat on a plane is therefore exactly as stiff
+//! as a sphere at the same depth (not four times), and as the face tips onto an edge the
+//! force and its centre of pressure move continuously (a point leaving carries no share).
+
+pub mod motion;
+pub mod shape;
+#[cfg(test)]
+mod tests;
+
+use dynamics::{Data, FrameId, Model};
+use nalgebra::Vector3;
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Pose as PPose;
+
+use crate::contact::ContactLaw;
+use crate::iso::Region;
+use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind};
+pub use motion::Motion;
+pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};
+
+/// A collision shape fixed to a link.
+#[derive(Clone, Debug)]
+pub struct LinkShape {
+    pub link: String,
+    pub frame: FrameId,
+    /// The moving body it rides on, `None` for the fixed base.
+    pub body: Option<usize>,
+    /// Shape frame in the body frame (world frame for the base) (m).
+    pub local: dynamics::Pose,
+    pub geom: Geom,
+    /// World pose now (parry's, of the URDF-style shape frame).
+    pose: PPose,
+}
+
+/// One `[[obstacles]]` entry, ready to collide.
+#[derive(Clone, Debug)]
+pub struct ObstacleBody {
+    pub name: String,
+    pub region: Region,
+    pub geom: Geom,
+    pub motion: Motion,
+    pub law: ContactLaw,
+    pose: PPose,
+    velocity: Vector3<f64>,
+    /// World bounding box now (m); unused for a plane.
+    aabb: Aabb,
+}
+
+impl ObstacleBody {
+    /// World pose now: rotation and position (m).
+    pub fn pose(&self) -> (nalgebra::Matrix3<f64>, Vector3<f64>) {
+        let q = self.pose.rotation;
+        let m = parry3d_f64::math::Mat3::from_quat(q);
+        let c = |i: usize| shape::from_p(m.col(i));
+        (
+            nalgebra::Matrix3::from_columns(&[c(0), c(1), c(2)]),
+            shape::from_p(self.pose.translation),
+        )
+    }
+}
+
+/// What the other side of a contact is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Other {
+    Obstacle(usize),
+    Link(usize),
+}
+
+/// One contact point of the last evaluation, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactPoint {
+    /// Index of the link shape in [`CollisionWorld::links`].
+    pub link: usize,
+    pub other: Other,
+    /// On the link's surface (m).
+    pub point: Vector3<f64>,
+    /// Unit normal pushing the link out (from the other side into the link).
+    pub normal: Vector3<f64>,
+    /// Penetration (m).
+    pub depth: f64,
+    /// Force on the link (N) and its normal part (N).
+    pub force: Vector3<f64>,
+    pub normal_force: f64,
+}
+
+/// The link shapes, the obstacles and the pairs to test, with room for every contact
+/// point preallocated.
+#[derive(Clone, Debug)]
+pub struct CollisionWorld {
+    pub links: Vec<LinkShape>,
+    pub obstacles: Vec<ObstacleBody>,
+    /// Link-shape pairs that collide with each other (self-collision).
+    self_pairs: Vec<(usize, usize)>,
+    self_law: ContactLaw,
+    contacts: Vec<ContactPoint>,
+    /// Force on each obstacle's side of the contacts, as the force on the links (N).
+    obstacle_force: Vec<Vector3<f64>>,
+}
+
+/// A pair of links left out of self-collision, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExcludedPair {
+    pub a: String,
+    pub b: String,
+    pub reason: &'static str,
+}
+
+/// Most contact points one pair gives.
+const POINTS_PER_PAIR: usize = 4;
+
+impl CollisionWorld {
+    /// The world a scenario describes on `model` (its collision shapes, as selected), at
+    /// the configuration `q0` for the exclusion of pairs overlapping there.
+    pub fn new(model: &Model, sc: &Scenario, q0: &[f64]) -> Result<Self, ScenarioError> {
+        let law = ContactLaw::from(&sc.contact);
+        let links = link_shapes(model, |name| sc.collision.selects(name))
+            .map_err(|m| sc.error_at("collision.links", m))?;
+        let mut obstacles = Vec::new();
+        for (i, o) in sc.obstacles.iter().enumerate() {
+            let desc = obstacle_shape(sc, o)
+                .map_err(|(f, m)| sc.error_at(&format!("obstacles[{i}].{f}"), m))?;
+            let geom =
+                Geom::new(desc).map_err(|m| sc.error_at(&format!("obstacles[{i}].mesh"), m))?;
+            let c = &sc.contact;
+            obstacles.push(ObstacleBody {
+                name: o.name.clone(),
+                region: o.region,
+                geom,
+                motion: Motion::from_spec(o),
+                law: ContactLaw {
+                    stiffness: o.stiffness.unwrap_or(c.stiffness),
+                    damping: o.damping.unwrap_or(c.damping),
+                    ramp: o.ramp.unwrap_or(c.ramp),
+                    friction: o.friction.unwrap_or(c.friction),
+                    slip_velocity: o.slip_velocity.unwrap_or(c.slip_velocity),
+                },
+                pose: PPose::IDENTITY,
+                velocity: Vector3::zeros(),
+                aabb: Aabb::new_invalid(),
+            });
+        }
+        let mut world = CollisionWorld {
+            contacts: Vec::new(),
+            obstacle_force: vec![Vector3::zeros(); obstacles.len()],
+            links,
+            obstacles,
+            self_pairs: Vec::new(),
+            self_law: law,
+        };
+        if sc.collision.self_collision {
+            let excluded = world.excluded_pairs(model, q0);
+            for a in 0..world.links.len() {
+                for b in a + 1..world.links.len() {
+                    let (la, lb) = (&world.links[a].link, &world.links[b].link);
+                    let out = la == lb
+                        || excluded
+                            .iter()
+                            .any(|e| (&e.a == la && &e.b == lb) || (&e.a == lb && &e.b == la));
+                    if !out {
+                        world.self_pairs.push((a, b));
+                    }
+                }
+            }
+        }
+        let pairs = world.links.len() * world.obstacles.len() + world.self_pairs.len();
+        world.contacts = Vec::with_capacity(pairs * POINTS_PER_PAIR);
+        Ok(world)
+    }
+
+    /// Every link's collision shapes and no obstacle: what `safetrack dynamics --info`
+    /// lists the self-collision exclusions of. Errors name the link and the shape.
+    pub fn of_links(model: &Model) -> Result<Self, String> {
+        let links = link_shapes(model, |_| true)?;
+        Ok(CollisionWorld {
+            contacts: Vec::new(),
+            obstacle_force: Vec::new(),
+            links,
+            obstacles: Vec::new(),
+            self_pairs: Vec::new(),
+            self_law: ContactLaw {
+                stiffness: 0.0,
+                damping: 0.0,
+                ramp: 1.0,
+                friction: 0.0,
+                slip_velocity: 1.0,
+            },
+        })
+    }
+
+    /// Pairs of links left out of self-collision: those on one body or on a parent and
+    /// child body (adjacent), and those whose shapes overlap at `q` (rad) (as MuJoCo and
+    /// MoveIt do: contacts the model has by construction are not collisions).
+    pub fn excluded_pairs(&mut self, model: &Model, q: &[f64]) -> Vec<ExcludedPair> {
+        let mut data = Data::new(model);
+        dynamics::frame_pose_at(model, &mut data, q, 0);
+        self.place_links(&data);
+        let mut out: Vec<ExcludedPair> = Vec::new();
+        let adjacent = |a: Option<usize>, b: Option<usize>| {
+            a == b
+                || a.is_some_and(|a| model.parent(a) == b)
+                || b.is_some_and(|b| model.parent(b) == a)
+        };
+        for a in 0..self.links.len() {
+            for b in a + 1..self.links.len() {
+                let (sa, sb) = (&self.links[a], &self.links[b]);
+                if sa.link == sb.link {
+                    continue;
+                }
+                let reason = if adjacent(sa.body, sb.body) {
+                    "adjacent"
+                } else {
+                    let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
+                    let n = pair_points(&sa.geom, &sa.pose, &sb.geom, &sb.pose, 0.0, &mut pts);
+                    if pts[..n].iter().any(|p| p.depth > 0.0) {
+                        "overlapping at q0"
+                    } else {
+                        continue;
+                    }
+                };
+                let (x, y) = (sa.link.clone(), sb.link.clone());
+                if !out
+                    .iter()
+                    .any(|e| (e.a == x && e.b == y) || (e.a == y && e.b == x))
+                {
+                    out.push(ExcludedPair { a: x, b: y, reason });
+                }
+            }
+        }
+        out
+    }
+
+    /// Most contact points one evaluation can give (room reserved at construction).
+    pub fn contacts_capacity(&self) -> usize {
+        self.contacts.capacity()
+    }
+
+    /// The contact points of the last [`CollisionWorld::evaluate`].
+    pub fn contacts(&self) -> &[ContactPoint] {
+        &self.contacts
+    }
+
+    /// The force on each obstacle's contacts in the last evaluation, as it acts on the
+    /// links (N, world); the obstacle feels its opposite.
+    pub fn obstacle_forces(&self) -> &[Vector3<f64>] {
+        &self.obstacle_force
+    }
+
+    /// Links with no shape and no obstacle: nothing can touch.
+    pub fn is_empty(&self) -> bool {
+        self.links.is_empty() || (self.obstacles.is_empty() && self.self_pairs.is_empty())
+    }
+
+    /// Poses the obstacles at time `t` (s).
+    pub fn place_obstacles(&mut self, t: f64) {
+        for o in &mut self.obstacles {
+            let (r, p) = o.motion.pose_at(t);
+            o.pose = shape::parry_pose(&r, &p);
+            o.velocity = o.motion.velocity_at(t);
+            if !o.geom.plane {
+                o.aabb = o.geom.full.compute_aabb(&o.geom.parry_pose(&o.pose));
+            }
+        }
+    }
+
+    /// Poses the link shapes at the body placements in `data` (after
+    /// `dynamics::frame_pose_at` or any algorithm that places the bodies).
+    pub fn place_links(&mut self, data: &Data) {
+        for l in &mut self.links {
+            let world = match l.body {
+                Some(b) => data.body_pose[b].compose(&l.local),
+                None => l.local,
+            };
+            l.pose = shape::parry_pose(&world.rotation, &world.translation);
+        }
+    }
+
+    /// Contacts at the state whose bodies `data` holds placed (with `data.joint_motion`
+    /// the world joint twists), joint velocities `v` (rad/s), obstacles at time `t` (s).
+    /// Adds each point's `Jᵀ F` (N·m) into `tau` when given. Allocation-free.
+    pub fn evaluate(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        v: &[f64],
+        t: f64,
+        mut tau: Option<&mut [f64]>,
+    ) {
+        self.place_obstacles(t);
+        self.place_links(data);
+        self.contacts.clear();
+        self.obstacle_force.fill(Vector3::zeros());
+        let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
+        for li in 0..self.links.len() {
+            for oi in 0..self.obstacles.len() {
+                let (l, o) = (&self.links[li], &self.obstacles[oi]);
+                if !near_obstacle(l, o) {
+                    continue;
+                }
+                let n = pair_points(&l.geom, &l.pose, &o.geom, &o.pose, 0.0, &mut pts);
+                let (law, vel) = (o.law, o.velocity);
+                let f = self.apply(
+                    model,
+                    data,
+                    v,
+                    (li, None),
+                    Other::Obstacle(oi),
+                    &pts[..n],
+                    &law,
+                    &vel,
+                    tau.as_deref_mut(),
+                );
+                self.obstacle_force[oi] += f;
+            }
+        }
+        for k in 0..self.self_pairs.len() {
+            let (a, b) = self.self_pairs[k];
+            let (la, lb) = (&self.links[a], &self.links[b]);
+            if !spheres_meet(&la.pose, la.geom.bound, &lb.pose, lb.geom.bound) {
+                continue;
+            }
+            let n = pair_points(&la.geom, &la.pose, &lb.geom, &lb.pose, 0.0, &mut pts);
+            let law = self.self_law;
+            self.apply(
+                model,
+                data,
+                v,
+                (a, lb.body),
+                Other::Link(b),
+                &pts[..n],
+                &law,
+                &Vector3::zeros(),
+                tau.as_deref_mut(),
+            );
+        }
+    }
+
+    /// Forces of one pair's points on link shape `link.0` (and their opposite on body
+    /// `link.1`, for self-collision); returns the pair's total force on the link (N).
+    #[allow(clippy::too_many_arguments)]
+    fn apply(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        v: &[f64],
+        link: (usize, Option<usize>),
+        other: Other,
+        pts: &[PairPoint],
+        law: &ContactLaw,
+        other_velocity: &Vector3<f64>,
+        mut tau: Option<&mut [f64]>,
+    ) -> Vector3<f64> {
+        let (deepest, total) = pts
+            .iter()
+            .filter(|p| p.depth > 0.0)
+            .fold((0.0_f64, 0.0), |(m, s), p| (m.max(p.depth), s + p.depth));
+        if total <= 0.0 {
+            return Vector3::zeros();
+        }
+        let body = self.links[link.0].body;
+        let mut sum = Vector3::zeros();
+        for p in pts.iter().filter(|p| p.depth > 0.0) {
+            let share = p.depth / total;
+            let rel = point_velocity(model, data, v, body, &p.point)
+                - point_velocity(model, data, v, link.1, &p.point)
+                - other_velocity;
+            let (fn_, f) = law.force(deepest, &p.normal, &rel);
+            let (fn_, f) = (fn_ * share, f * share);
+            if let Some(tau) = tau.as_deref_mut() {
+                add_jt_force(model, data, body, &p.point, &f, tau);
+                add_jt_force(model, data, link.1, &p.point, &(-f), tau);
+            }
+            sum += f;
+            // Room for every pair's points was reserved at construction.
+            if self.contacts.len() < self.contacts.capacity() {
+                self.contacts.push(ContactPoint {
+                    link: link.0,
+                    other,
+                    point: p.point,
+                    normal: p.normal,
+                    depth: p.depth,
+                    force: f,
+                    normal_force: fn_,
+                });
+            }
+        }
+        sum
+    }
+
+    /// The point of body `body`'s shapes nearest to any obstacle, within `reach` (m), at
+    /// the placements of the last evaluation or [`CollisionWorld::place_links`]; `None` if
+    /// every obstacle is farther. Used to point the force estimate (identification).
+    pub fn nearest_point(&self, body: usize, reach: f64) -> Option<Vector3<f64>> {
+        let mut best: Option<(f64, Vector3<f64>)> = None;
+        let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
+        for l in self.links.iter().filter(|l| l.body == Some(body)) {
+            for o in &self.obstacles {
+                let n = pair_points(&l.geom, &l.pose, &o.geom, &o.pose, reach, &mut pts);
+                for p in &pts[..n] {
+                    if best.is_none_or(|(d, _)| p.depth > d) {
+                        best = Some((p.depth, p.point));
+                    }
+                }
+            }
+        }
+        best.map(|(_, p)| p)
+    }
+}
+
+/// Broad phase against an obstacle: the link's bounding sphere (about its shape frame)
+/// meets the obstacle's bounding box, or for a plane, reaches below it. A sphere for the
+/// link: it follows a turning shape with no support-map queries. A box for the obstacle:
+/// it is computed once per stage, and a flat table's box is tight where its sphere is not.
+fn near_obstacle(l: &LinkShape, o: &ObstacleBody) -> bool {
+    let c = l.pose.translation;
+    if o.geom.plane {
+        let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
+        return n.dot(c - o.pose.translation) <= l.geom.bound;
+    }
+    // Distance from the sphere's centre to the box, squared.
+    let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
+    let d = (lo - c).max(c - hi).max(parry3d_f64::math::Vector::ZERO);
+    d.length_squared() <= l.geom.bound * l.geom.bound
+}
+
+fn spheres_meet(a: &PPose, ra: f64, b: &PPose, rb: f64) -> bool {
+    a.translation.distance_squared(b.translation) <= (ra + rb) * (ra + rb)
+}
+
+/// Velocity (m/s) of body `body`'s point at `p` (world): Σ over the joints on the path to
+/// the root of S_j × v_j; zero for the fixed base.
+fn point_velocity(
+    model: &Model,
+    data: &Data,
+    v: &[f64],
+    body: Option<usize>,
+    p: &Vector3<f64>,
+) -> Vector3<f64> {
+    let mut out = Vector3::zeros();
+    let mut j = body;
+    while let Some(b) = j {
+        out += data.joint_motion[b].point_velocity(p) * v[b];
+        j = model.parent(b);
+    }
+    out
+}
+
+/// `tau += J(p)ᵀ f` for a force `f` (N) on body `body` at `p` (m, world).
+fn add_jt_force(
+    model: &Model,
+    data: &Data,
+    body: Option<usize>,
+    p: &Vector3<f64>,
+    f: &Vector3<f64>,
+    tau: &mut [f64],
+) {
+    let mut j = body;
+    while let Some(b) = j {
+        tau[b] += data.joint_motion[b].point_velocity(p).dot(f);
+        j = model.parent(b);
+    }
+}
+
+/// The collision shapes of the links `selected` names; an error names the link and shape.
+fn link_shapes(model: &Model, selected: impl Fn(&str) -> bool) -> Result<Vec<LinkShape>, String> {
+    let mut links = Vec::new();
+    for (k, g) in model.collisions().iter().enumerate() {
+        let frame = &model.frames()[g.frame];
+        if !selected(&frame.name) {
+            continue;
+        }
+        let geom = link_shape(model, g)
+            .and_then(Geom::new)
+            .map_err(|m| format!("link \"{}\" collision shape {k}: {m}", frame.name))?;
+        links.push(LinkShape {
+            link: frame.name.clone(),
+            frame: g.frame,
+            body: frame.body,
+            local: frame.placement.compose(&g.origin),
+            geom,
+            pose: PPose::IDENTITY,
+        });
+    }
+    Ok(links)
+}
+
+/// A URDF collision shape as a collision shape; meshes are read as their convex hull.
+fn link_shape(model: &Model, g: &dynamics::Geometry) -> Result<ShapeDesc, String> {
+    use dynamics::Shape as S;
+    Ok(match &g.shape {
+        S::Box { size } => ShapeDesc::Box([size.x, size.y, size.z]),
+        S::Cylinder { radius, length } => ShapeDesc::Cylinder(*radius, *length),
+        S::Capsule { radius, length } => ShapeDesc::Capsule(*radius, *length),
+        S::Sphere { radius } => ShapeDesc::Sphere(*radius),
+        S::Mesh { filename, scale } => {
+            let path = dynamics::resolve_mesh_path(filename, model.base_dir.as_deref())
+                .ok_or_else(|| format!("mesh \"{filename}\" not found"))?;
+            Geom::stl_hull(&path, [scale.x, scale.y, scale.z])
+                .map_err(|m| format!("mesh {}: {m}", path.display()))?
+        }
+    })
+}
+
+/// An obstacle's shape; an error names the field (after `obstacles[i].`) and the problem.
+fn obstacle_shape(sc: &Scenario, o: &ObstacleBodySpec) -> Result<ShapeDesc, (String, String)> {
+    Ok(match o.shape {
+        ShapeKind::Plane => ShapeDesc::Plane,
+        ShapeKind::Box => ShapeDesc::Box(o.size.unwrap_or([0.0; 3])),
+        ShapeKind::Sphere => ShapeDesc::Sphere(o.radius),
+        ShapeKind::Capsule => ShapeDesc::Capsule(o.radius, o.length),
+        ShapeKind::Cylinder => ShapeDesc::Cylinder(o.radius, o.length),
+        ShapeKind::Mesh => {
+            let path = match sc.base_dir() {
+                Some(d) if !std::path::Path::new(&o.mesh).is_absolute() => d.join(&o.mesh),
+                _ => std::path::PathBuf::from(&o.mesh),
+            };
+            Geom::stl_hull(&path, o.scale.unwrap_or([1.0; 3]))
+                .map_err(|m| ("mesh".to_string(), format!("{}: {m}", path.display())))?
+        }
+    })
+}

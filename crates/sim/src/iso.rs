@@ -1,0 +1,258 @@
+//! ISO/TS 15066 Annex A: the body regions an obstacle can stand for, their force limits,
+//! and the verdict of a run against them.
+//!
+//! Quasi-static limits are Table A.2's (N); transient limits are twice those (A.3.2); the
+//! face and the skull/forehead allow no transient contact at all (A.3.2), so any contact
+//! with them fails. The pressure limits (Table A.2, N/cm²) need the contact area, which a
+//! rigid-body contact point does not give: they are not judged.
+
+use serde::{Deserialize, Serialize};
+
+/// A body region of ISO/TS 15066 Table A.2, or a rigid object with no limit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Region {
+    #[default]
+    Object,
+    SkullForehead,
+    Face,
+    Neck,
+    BackShoulders,
+    Chest,
+    Abdomen,
+    Pelvis,
+    UpperArm,
+    LowerArm,
+    HandsFingers,
+    ThighsKnees,
+    LowerLegs,
+}
+
+impl Region {
+    /// Every region, in Table A.2's order (the object first).
+    pub const ALL: [Region; 13] = [
+        Region::Object,
+        Region::SkullForehead,
+        Region::Face,
+        Region::Neck,
+        Region::BackShoulders,
+        Region::Chest,
+        Region::Abdomen,
+        Region::Pelvis,
+        Region::UpperArm,
+        Region::LowerArm,
+        Region::HandsFingers,
+        Region::ThighsKnees,
+        Region::LowerLegs,
+    ];
+
+    /// The word a scenario file uses.
+    pub fn word(self) -> &'static str {
+        match self {
+            Region::Object => "object",
+            Region::SkullForehead => "skull_forehead",
+            Region::Face => "face",
+            Region::Neck => "neck",
+            Region::BackShoulders => "back_shoulders",
+            Region::Chest => "chest",
+            Region::Abdomen => "abdomen",
+            Region::Pelvis => "pelvis",
+            Region::UpperArm => "upper_arm",
+            Region::LowerArm => "lower_arm",
+            Region::HandsFingers => "hands_fingers",
+            Region::ThighsKnees => "thighs_knees",
+            Region::LowerLegs => "lower_legs",
+        }
+    }
+
+    /// Maximum permissible quasi-static force (N), Table A.2; `None` for an object.
+    pub fn quasi_static_limit(self) -> Option<f64> {
+        Some(match self {
+            Region::Object => return None,
+            Region::SkullForehead => 130.0,
+            Region::Face => 65.0,
+            Region::Neck => 150.0,
+            Region::BackShoulders => 210.0,
+            Region::Chest => 140.0,
+            Region::Abdomen => 110.0,
+            Region::Pelvis => 180.0,
+            Region::UpperArm => 150.0,
+            Region::LowerArm => 160.0,
+            Region::HandsFingers => 140.0,
+            Region::ThighsKnees => 220.0,
+            Region::LowerLegs => 130.0,
+        })
+    }
+
+    /// Maximum permissible transient force (N): twice the quasi-static one (A.3.2), zero
+    /// where transient contact is not permissible (face, skull and forehead).
+    pub fn transient_limit(self) -> Option<f64> {
+        match self {
+            Region::Face | Region::SkullForehead => Some(0.0),
+            r => r.quasi_static_limit().map(|f| 2.0 * f),
+        }
+    }
+}
+
+/// One obstacle judged over a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    pub name: String,
+    pub region: &'static str,
+    /// Largest contact force on the obstacle over any control period (N): the transient.
+    pub peak_force: f64,
+    /// Largest mean contact force over any 0.5 s (N): the quasi-static figure.
+    pub max_mean_force_0_5s: f64,
+    /// The region's limits (N); `None` for an object.
+    pub transient_limit: Option<f64>,
+    pub quasi_static_limit: Option<f64>,
+    /// Limit minus figure (N): negative fails.
+    pub transient_margin: Option<f64>,
+    pub quasi_static_margin: Option<f64>,
+    /// `"pass"`, `"fail"`, or `"no_limit"` for an object.
+    pub verdict: &'static str,
+}
+
+/// Running figures of one obstacle, O(1) per tick and allocation-free: the peak and a
+/// sliding 0.5 s window (a ring of the last window's per-period forces).
+#[derive(Clone, Debug)]
+pub struct ObstacleForces {
+    pub name: String,
+    pub region: Region,
+    peak: f64,
+    ring: Vec<f64>,
+    head: usize,
+    filled: usize,
+    sum: f64,
+    best_mean: f64,
+    touched: bool,
+}
+
+impl ObstacleForces {
+    /// `window_ticks` periods make the 0.5 s window.
+    pub fn new(name: &str, region: Region, window_ticks: usize) -> Self {
+        Self {
+            name: name.to_string(),
+            region,
+            peak: 0.0,
+            ring: vec![0.0; window_ticks.max(1)],
+            head: 0,
+            filled: 0,
+            sum: 0.0,
+            best_mean: 0.0,
+            touched: false,
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.peak = 0.0;
+        self.ring.fill(0.0);
+        self.head = 0;
+        self.filled = 0;
+        self.sum = 0.0;
+        self.best_mean = 0.0;
+        self.touched = false;
+    }
+
+    /// Takes in the force on the obstacle over one control period (N).
+    pub fn observe(&mut self, force: f64) {
+        self.peak = self.peak.max(force);
+        self.touched |= force > 0.0;
+        let n = self.ring.len();
+        self.sum += force - self.ring[self.head];
+        self.ring[self.head] = force;
+        self.head = (self.head + 1) % n;
+        self.filled = (self.filled + 1).min(n);
+        // The mean over a full window; a run shorter than the window averages over its
+        // length, which still bounds what any 0.5 s could hold.
+        let mean = self.sum.max(0.0) / n as f64;
+        self.best_mean = self.best_mean.max(mean);
+    }
+
+    pub fn verdict(&self) -> Verdict {
+        let (tl, ql) = (
+            self.region.transient_limit(),
+            self.region.quasi_static_limit(),
+        );
+        let tm = tl.map(|l| l - self.peak);
+        let qm = ql.map(|l| l - self.best_mean);
+        let verdict = match (tl, ql) {
+            (None, None) => "no_limit",
+            _ if tl == Some(0.0) && self.touched => "fail",
+            _ if tl == Some(0.0) => "pass",
+            _ if tm.is_some_and(|m| m < 0.0) || qm.is_some_and(|m| m < 0.0) => "fail",
+            _ => "pass",
+        };
+        Verdict {
+            name: self.name.clone(),
+            region: self.region.word(),
+            peak_force: self.peak,
+            max_mean_force_0_5s: self.best_mean,
+            transient_limit: tl,
+            quasi_static_limit: ql,
+            transient_margin: tm,
+            quasi_static_margin: qm,
+            verdict,
+        }
+    }
+}
+
+/// The run's verdict over its obstacles: `"fail"` if any fails, `"pass"` if any region was
+/// judged and none failed, `"no_limit"` when every obstacle is an object.
+pub fn overall(verdicts: &[Verdict]) -> &'static str {
+    if verdicts.iter().any(|v| v.verdict == "fail") {
+        "fail"
+    } else if verdicts.iter().any(|v| v.verdict == "pass") {
+        "pass"
+    } else {
+        "no_limit"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_are_table_a2() {
+        assert_eq!(Region::LowerArm.quasi_static_limit(), Some(160.0));
+        assert_eq!(Region::LowerArm.transient_limit(), Some(320.0));
+        assert_eq!(Region::Face.transient_limit(), Some(0.0));
+        assert_eq!(Region::Object.quasi_static_limit(), None);
+        for r in Region::ALL {
+            let w: Region = toml::Value::String(r.word().into()).try_into().unwrap();
+            assert_eq!(w, r);
+        }
+    }
+
+    #[test]
+    fn window_mean_and_peak_decide() {
+        // 1 ms periods, a 500-period window: 400 N for 10 periods is a transient that
+        // passes the quasi-static test of the lower arm (mean 8 N) but fails its 320 N.
+        let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
+        for k in 0..2000 {
+            f.observe(if (100..110).contains(&k) { 400.0 } else { 0.0 });
+        }
+        let v = f.verdict();
+        assert_eq!(v.peak_force, 400.0);
+        assert!((v.max_mean_force_0_5s - 8.0).abs() < 1e-9);
+        assert_eq!(v.verdict, "fail");
+        assert!((v.transient_margin.unwrap() + 80.0).abs() < 1e-9);
+        // 170 N held for a second: the 0.5 s mean fails the 160 N quasi-static limit.
+        let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
+        for _ in 0..1000 {
+            f.observe(170.0);
+        }
+        assert_eq!(f.verdict().verdict, "fail");
+        let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
+        for _ in 0..1000 {
+            f.observe(150.0);
+        }
+        assert_eq!(f.verdict().verdict, "pass");
+        let mut f = ObstacleForces::new("cheek", Region::Face, 500);
+        f.observe(0.5);
+        assert_eq!(f.verdict().verdict, "fail");
+        let o = ObstacleForces::new("box", Region::Object, 500);
+        assert_eq!(o.verdict().verdict, "no_limit");
+    }
+}

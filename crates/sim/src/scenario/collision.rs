@@ -1,0 +1,417 @@
+//! The whole-arm contact schema: `[collision]` (which links collide, isolation) and
+//! `[[obstacles]]` (shaped, posed, moving obstacles, each standing for a body region of
+//! ISO/TS 15066 or an object). The seed's `[contact]` and `[obstacle]` keep their meaning
+//! (the hand sphere against one plane); `[contact]` also gives every obstacle's default
+//! contact parameters.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Scenario, ScenarioError};
+use crate::iso::Region;
+
+/// Which links of the robot carry their URDF `<collision>` shapes into the simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum LinkSelection {
+    /// `"all"` or `"none"`.
+    Keyword(String),
+    /// Link names.
+    Names(Vec<String>),
+}
+
+/// `[collision]`: the robot's collision shapes and the isolation of the contact link.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollisionSpec {
+    /// `"all"`, `"none"` or a list of link names whose `<collision>` shapes touch the
+    /// `[[obstacles]]`.
+    pub links: LinkSelection,
+    /// Links also collide with each other (pairs adjacent in the tree or overlapping at
+    /// q0 excluded, as `safetrack dynamics --info` lists them).
+    pub self_collision: bool,
+    /// Isolation: the most distal joint whose momentum-observer residual exceeds this
+    /// (N·m) bounds the link in contact (the geometry decides among it and the links
+    /// beyond).
+    pub isolation_threshold: f64,
+}
+
+impl Default for CollisionSpec {
+    fn default() -> Self {
+        Self {
+            links: LinkSelection::Keyword("all".into()),
+            self_collision: false,
+            isolation_threshold: 0.3,
+        }
+    }
+}
+
+impl CollisionSpec {
+    /// Whether link `name` collides.
+    pub fn selects(&self, name: &str) -> bool {
+        match &self.links {
+            LinkSelection::Keyword(k) => k == "all",
+            LinkSelection::Names(names) => names.iter().any(|n| n == name),
+        }
+    }
+}
+
+/// The shape of an obstacle. Capsules and cylinders lie along their local z axis, as URDF
+/// cylinders do; a plane's normal is its local z axis (or `normal`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Plane,
+    Box,
+    Sphere,
+    Capsule,
+    Cylinder,
+    /// An STL file, collided as its convex hull.
+    Mesh,
+}
+
+/// One scripted pose of an obstacle: the position, the orientation or both.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseKeyframe {
+    /// Time (s).
+    pub t: f64,
+    /// Position (m, world); the previous one when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 3]>,
+    /// Orientation, roll-pitch-yaw (rad) as in URDF; the previous one when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rpy: Option<[f64; 3]>,
+}
+
+/// `[[obstacles]]`: one obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleBodySpec {
+    /// Name in the summary, the tables and the GUI (required).
+    pub name: String,
+    /// The shape (required).
+    pub shape: ShapeKind,
+    /// Radius (m) of a sphere, capsule or cylinder.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub radius: f64,
+    /// Length (m) of a capsule's or cylinder's axis (a capsule's without its caps).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub length: f64,
+    /// Full edge lengths (m) of a box, as URDF's `size`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 3]>,
+    /// STL file of a mesh (relative to the scenario file), collided as its convex hull.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub mesh: String,
+    /// Scale of the mesh along its x, y, z.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<[f64; 3]>,
+    /// Position (m, world) until the first keyframe.
+    #[serde(default)]
+    pub position: [f64; 3],
+    /// Orientation, roll-pitch-yaw (rad), until the first keyframe.
+    #[serde(default)]
+    pub rpy: [f64; 3],
+    /// A plane's normal (world, towards the robot) instead of its rpy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<[f64; 3]>,
+    /// Linear keyframes on position and orientation, holding the last.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub keyframes: Vec<PoseKeyframe>,
+    /// The body region of ISO/TS 15066 the obstacle stands for, or `"object"`.
+    #[serde(default)]
+    pub region: Region,
+    /// Spring constant k (N/m); `[contact]`'s when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// Damping c_d (N·s/m); `[contact]`'s when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Penetration over which the damping ramps in (m); `[contact]`'s when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp: Option<f64>,
+    /// Coulomb friction coefficient μ; `[contact]`'s when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Slip velocity regularising friction (m/s); `[contact]`'s when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slip_velocity: Option<f64>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Scenario {
+    /// Whole-arm contact runs: some obstacle is listed, or links collide with each other.
+    pub fn whole_arm_contact(&self) -> bool {
+        !self.obstacles.is_empty() || self.collision.self_collision
+    }
+
+    /// The model-free rules of `[collision]` and `[[obstacles]]`.
+    pub(super) fn validate_collision(&self) -> Result<(), ScenarioError> {
+        let e = |f: String, m: String| Err(self.error_at(&f, m));
+        if let LinkSelection::Keyword(k) = &self.collision.links {
+            if k != "all" && k != "none" {
+                return e(
+                    "collision.links".into(),
+                    format!("is \"{k}\"; give \"all\", \"none\" or a list of link names"),
+                );
+            }
+        }
+        let th = self.collision.isolation_threshold;
+        if !(th.is_finite() && th > 0.0) {
+            return e(
+                "collision.isolation_threshold".into(),
+                format!("is {th} N·m, must be positive"),
+            );
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let f = |k: &str| format!("obstacles[{i}].{k}");
+            if o.name.trim().is_empty() {
+                return e(f("name"), "is empty; name the obstacle".into());
+            }
+            if let Some(j) = self.obstacles[..i].iter().position(|p| p.name == o.name) {
+                return e(
+                    f("name"),
+                    format!("\"{}\" is also obstacles[{j}]'s name", o.name),
+                );
+            }
+            if o.name == super::LEGACY_WALL_NAME && self.obstacle.enabled {
+                return e(
+                    f("name"),
+                    format!(
+                        "\"{}\" is the name of the [obstacle] plane; choose another",
+                        o.name
+                    ),
+                );
+            }
+            let positive = |k: &str, v: f64| {
+                if v.is_finite() && v > 0.0 {
+                    Ok(())
+                } else {
+                    e(
+                        f(k),
+                        format!("is {v} m, must be positive for a {}", o.shape.word()),
+                    )
+                }
+            };
+            match o.shape {
+                ShapeKind::Sphere => positive("radius", o.radius)?,
+                ShapeKind::Capsule | ShapeKind::Cylinder => {
+                    positive("radius", o.radius)?;
+                    positive("length", o.length)?;
+                }
+                ShapeKind::Box => match o.size {
+                    None => {
+                        return e(
+                            f("size"),
+                            "is missing; a box needs size = [x, y, z] (m)".into(),
+                        )
+                    }
+                    Some(s) => {
+                        if let Some(k) = s.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+                            return e(
+                                f("size"),
+                                format!("entry {k} is {} m, must be positive", s[k]),
+                            );
+                        }
+                    }
+                },
+                ShapeKind::Mesh => {
+                    if o.mesh.trim().is_empty() {
+                        return e(
+                            f("mesh"),
+                            "is missing; a mesh obstacle needs an STL file".into(),
+                        );
+                    }
+                    if let Some(s) = o.scale {
+                        if let Some(k) = s.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+                            return e(
+                                f("scale"),
+                                format!("entry {k} is {}, must be positive", s[k]),
+                            );
+                        }
+                    }
+                }
+                ShapeKind::Plane => {
+                    if let Some(n) = o.normal {
+                        if n.iter().any(|v| !v.is_finite()) || n.iter().all(|v| *v == 0.0) {
+                            return e(f("normal"), "must be a finite non-zero vector".into());
+                        }
+                    }
+                }
+            }
+            if o.normal.is_some() && o.shape != ShapeKind::Plane {
+                return e(
+                    f("normal"),
+                    "is for planes only; orient other shapes with rpy".into(),
+                );
+            }
+            for (k, v) in [("position", &o.position), ("rpy", &o.rpy)] {
+                if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+                    return e(f(k), format!("entry {j} is {}, must be finite", v[j]));
+                }
+            }
+            let mut prev_t = 0.0;
+            for (k, kf) in o.keyframes.iter().enumerate() {
+                let kf_field = |x: &str| f(&format!("keyframes[{k}].{x}"));
+                if !(kf.t.is_finite() && kf.t >= prev_t) {
+                    return e(
+                        kf_field("t"),
+                        format!(
+                            "is {} s; keyframe times must be finite, ≥ 0 and non-decreasing",
+                            kf.t
+                        ),
+                    );
+                }
+                prev_t = kf.t;
+                for (x, v) in [("position", kf.position), ("rpy", kf.rpy)] {
+                    if let Some(v) = v {
+                        if let Some(j) = v.iter().position(|a| !a.is_finite()) {
+                            return e(
+                                kf_field(x),
+                                format!("entry {j} is {}, must be finite", v[j]),
+                            );
+                        }
+                    }
+                }
+                if kf.position.is_none() && kf.rpy.is_none() {
+                    return e(
+                        kf_field("t"),
+                        "the keyframe gives neither position nor rpy".into(),
+                    );
+                }
+            }
+            for (k, v) in [
+                ("stiffness", o.stiffness),
+                ("damping", o.damping),
+                ("ramp", o.ramp),
+                ("slip_velocity", o.slip_velocity),
+            ] {
+                if let Some(v) = v {
+                    if !(v.is_finite() && v > 0.0) {
+                        return e(f(k), format!("is {v}, must be positive"));
+                    }
+                }
+            }
+            if let Some(mu) = o.friction {
+                if !(mu.is_finite() && mu >= 0.0) {
+                    return e(f("friction"), format!("is {mu}, must be zero or positive"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The rules that need the robot: the links `[collision] links` names exist.
+    pub(super) fn validate_collision_for_model(
+        &self,
+        link_names: &[&str],
+    ) -> Result<(), ScenarioError> {
+        if let LinkSelection::Names(names) = &self.collision.links {
+            for (i, n) in names.iter().enumerate() {
+                if !link_names.contains(&n.as_str()) {
+                    let near = dynamics::nearest_names(n, link_names.iter().copied());
+                    let hint = if near.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; did you mean {}?", near.join(", "))
+                    };
+                    return Err(self.error_at(
+                        &format!("collision.links[{i}]"),
+                        format!("the robot has no link \"{n}\"{hint}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl ShapeKind {
+    /// The schema's word for the shape.
+    pub fn word(self) -> &'static str {
+        match self {
+            ShapeKind::Plane => "plane",
+            ShapeKind::Box => "box",
+            ShapeKind::Sphere => "sphere",
+            ShapeKind::Capsule => "capsule",
+            ShapeKind::Cylinder => "cylinder",
+            ShapeKind::Mesh => "mesh",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::Scenario;
+
+    fn invalid(text: &str) -> String {
+        Scenario::from_toml_str(text, "bad.toml")
+            .and_then(|s| s.validate())
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn bad_obstacles_get_one_located_line() {
+        let cases = [
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"capsule\"\nradius = 0.0\nlength = 0.3\n",
+                "bad.toml:4: obstacles[0].radius: is 0 m, must be positive for a capsule",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"box\"\n",
+                "bad.toml: obstacles[0].size: is missing",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\n[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\n",
+                "bad.toml:6: obstacles[1].name: \"a\" is also obstacles[0]'s name",
+            ),
+            (
+                "[[obstacles]]\nname = \"wall\"\nshape = \"plane\"\n",
+                "obstacles[0].name: \"wall\" is the name of the [obstacle] plane",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nnormal = [1, 0, 0]\n",
+                "obstacles[0].normal: is for planes only",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nkeyframes = [{ t = 2.0, position = [0, 0, 0] }, { t = 1.0, rpy = [0, 0, 0] }]\n",
+                "obstacles[0].keyframes[1].t: is 1 s",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"cone\"\n",
+                "bad.toml:3: obstacles[0].shape",
+            ),
+            ("[collision]\nlinks = \"some\"\n", "bad.toml:2: collision.links: is \"some\""),
+            (
+                "[collision]\nisolation_threshold = -1.0\n",
+                "bad.toml:2: collision.isolation_threshold: is -1 N·m",
+            ),
+        ];
+        for (text, expect) in cases {
+            let e = invalid(text);
+            assert!(
+                e.contains(expect),
+                "{text:?}\n gave {e}\n expected {expect}"
+            );
+            assert!(!e.contains('\n'));
+        }
+    }
+
+    #[test]
+    fn a_link_list_names_existing_links() {
+        let sc = Scenario::from_toml_str(
+            "[collision]\nlinks = [\"right_l3\", \"right_l9\"]\n",
+            "f.toml",
+        )
+        .unwrap();
+        let e = sc
+            .validate_for_model(7, &["right_hand", "right_l3"])
+            .unwrap_err();
+        assert_eq!(e.field, "collision.links[1]");
+        assert!(e.message.contains("no link \"right_l9\""), "{e}");
+    }
+}
