@@ -1,0 +1,164 @@
+//! `safetrack sweep`: every case of a sweep file on all cores into one table
+//! (`results.parquet`, `results.csv`) and a page (`sweep.md`); resumable; one shard of a
+//! cluster's job array with `--shard`; `safetrack sweep merge DIR` joins the shards.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use sweep::{Options, Shard, Spec};
+
+use super::run::outln;
+
+#[derive(clap::Args, Debug, Clone)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// The sweep file (TOML): a base scenario, [axes], optionally [random] and [report].
+    #[arg(long, value_name = "FILE", required = true)]
+    pub spec: Option<PathBuf>,
+    /// Output folder: results.parquet, results.csv, sweep.md, plots/, journal.jsonl. Run
+    /// again with the same folder, a sweep does only the cases not yet finished.
+    #[arg(long, value_name = "DIR", required = true)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Keep each case's log, summary and plots in DIR/cases/ID/ (off: a worker holds only
+    /// one run's statistics).
+    #[arg(long)]
+    pub keep_logs: bool,
+    /// Run only shard K of N (K from 1 to N) into DIR/shards/K-of-N.parquet; `auto`: from a
+    /// Slurm job array (SLURM_ARRAY_TASK_ID, _MIN, _COUNT) or a Kubernetes indexed job
+    /// (JOB_COMPLETION_INDEX, with --shards N).
+    #[arg(long, value_name = "K/N|auto")]
+    pub shard: Option<String>,
+    /// The number of shards, for --shard auto under Kubernetes (checked under Slurm).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<u64>,
+    /// The column the page ranks the best cases by, lowest first (default: the sweep
+    /// file's [report] metric, else mean_contact_force_last_0_5s).
+    #[arg(long, value_name = "NAME")]
+    pub metric: Option<String>,
+    /// No progress bar (`--quiet`, a global flag: set by `main`).
+    #[arg(skip)]
+    pub quiet: bool,
+}
+
+#[derive(clap::Subcommand, Debug, Clone)]
+pub enum SweepCommand {
+    /// Join the shards in DIR/shards/ into DIR/results.parquet, results.csv and sweep.md,
+    /// checking that every case is there exactly once.
+    Merge {
+        /// The --out folder the shards wrote into.
+        dir: PathBuf,
+    },
+}
+
+pub fn run(args: Args) -> Result<i32> {
+    if let Some(SweepCommand::Merge { dir }) = &args.command {
+        let m = sweep::merge::merge(dir)?;
+        outln!(
+            "merged {} shards, {} cases, into {} (and results.csv, sweep.md)",
+            m.shards,
+            m.cases,
+            m.table.display()
+        );
+        return Ok(0);
+    }
+    let (Some(spec_path), Some(out)) = (&args.spec, &args.out) else {
+        bail!("sweep: --spec FILE and --out DIR are required");
+    };
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: give at least one worker");
+    }
+    let shard = match args.shard.as_deref() {
+        None => {
+            if args.shards.is_some() {
+                bail!("--shards N is for --shard auto");
+            }
+            None
+        }
+        Some("auto") => Some(
+            Shard::from_env(|k| std::env::var(k).ok(), args.shards).map_err(anyhow::Error::msg)?,
+        ),
+        Some(s) => {
+            if args.shards.is_some() {
+                bail!("--shards N is for --shard auto; --shard {s} already says N");
+            }
+            Some(Shard::parse(s).map_err(anyhow::Error::msg)?)
+        }
+    };
+    let mut spec = Spec::from_file(spec_path)?;
+    if let Some(m) = &args.metric {
+        spec.report.metric = Some(m.clone());
+    }
+    if out.is_file() {
+        bail!("{}: is a file; --out names a folder", out.display());
+    }
+    let opts = Options {
+        jobs: args.jobs,
+        keep_logs: args.keep_logs,
+        shard,
+    };
+    let show_bar = !args.quiet && std::io::stderr().is_terminal();
+    let bar = indicatif::ProgressBar::hidden();
+    let what = shard
+        .map(|s| format!(" (shard {}/{})", s.k, s.n))
+        .unwrap_or_default();
+    let outcome = sweep::run::run(
+        &spec,
+        out,
+        &opts,
+        |invalid, pending| {
+            for m in invalid.iter().take(10) {
+                eprintln!("invalid: {m}");
+            }
+            if invalid.len() > 10 {
+                eprintln!(
+                    "invalid: … and {} more (every one is a row with status invalid)",
+                    invalid.len() - 10
+                );
+            }
+            if show_bar && pending > 0 {
+                bar.set_length(pending);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{prefix:>8} [{bar:40}] {pos}/{len} cases, {elapsed} elapsed, ETA {eta}",
+                    )
+                    .expect("a valid template")
+                    .progress_chars("=> "),
+                );
+                bar.set_prefix("sweep");
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            }
+        },
+        |done, _| bar.set_position(done),
+    )?;
+    bar.finish_and_clear();
+    outln!(
+        "{} cases{what}: {} ok, {} diverged, {} invalid; {} run now in {:.2} s ({:.2} s of loops), {} already done",
+        outcome.cases,
+        outcome.ok,
+        outcome.diverged,
+        outcome.invalid,
+        outcome.done_now,
+        outcome.wall_s,
+        outcome.loop_s,
+        outcome.skipped
+    );
+    if shard.is_some() {
+        outln!(
+            "wrote {}; when every shard is done: safetrack sweep merge {}",
+            outcome.table.display(),
+            out.display()
+        );
+    } else {
+        outln!(
+            "wrote {} (and results.csv, sweep.md)",
+            outcome.table.display()
+        );
+    }
+    Ok(0)
+}

@@ -1,0 +1,46 @@
+//! Sweeps: thousands of scenarios from one sweep file, on all cores, into one table.
+//!
+//! - [`Spec::from_file`] parses a sweep file (a base scenario, `[axes]`, `[random]`,
+//!   `[report]`; see `spec.rs` and `docs/guide/sweeps.md`); [`Spec::cases`] lists its cases
+//!   in a deterministic order, [`Spec::prepare`] validates every one before anything runs.
+//! - [`run::run`] runs the cases (rayon, `--jobs`), journals each finished one durably
+//!   (`journal.rs`), skips those already journaled, and writes `results.parquet`,
+//!   `results.csv` and `sweep.md` (or, for a shard, `shards/K-of-N.parquet`).
+//! - [`merge::merge`] joins the shards of a cluster's job array.
+//!
+//! A row is the case id, the swept values, `status` (`ok`, `diverged`, `invalid`) and
+//! `message`, then every field of `sim::Summary` flattened generically (objects `a.b`,
+//! arrays `a[0]`), so a field added to the summary is a column with no change here; and
+//! two columns of the sweep's own: `min_fs` (the lowest fs over every tick) and
+//! `false_slowdown` (fs fell below 0.95 in a run that touched nothing).
+
+pub mod cases;
+pub mod journal;
+pub mod merge;
+pub mod page;
+mod plots;
+pub mod run;
+pub mod spec;
+pub mod table;
+
+pub use cases::{Case, Shard};
+pub use run::{Options, Outcome};
+pub use spec::Spec;
+
+/// A sweep's errors, each one line.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A field of the sweep file: `file[:line]: field: message`.
+    #[error("{file}{}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if field.is_empty() { String::new() } else { format!(": {field}") })]
+    Spec {
+        file: String,
+        line: Option<usize>,
+        field: String,
+        message: String,
+    },
+    /// The base scenario's own error (its file, line and field).
+    #[error("{0}")]
+    Scenario(String),
+    #[error("{0}")]
+    Other(String),
+}

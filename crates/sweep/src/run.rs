@@ -1,0 +1,308 @@
+//! Running a sweep: every case of this shard validated first, then run on a rayon pool,
+//! each finished case journaled at once; the tables and the page are rebuilt from the
+//! journal at the end.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use sim::{Scenario, Simulation};
+
+use crate::cases::{Case, Shard};
+use crate::journal::{Header, Journal};
+use crate::spec::Spec;
+use crate::table::{flatten_into, Cell, Row, TableMeta};
+use crate::SweepError;
+
+/// fs below which a run counts as slowed down (a "false slowdown" when nothing was hit).
+pub const SLOWDOWN_FS: f64 = 0.95;
+
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Worker threads; `None`: one per core.
+    pub jobs: Option<usize>,
+    /// Keep each case's log and plots in `DIR/cases/ID/` (memory per worker: that run's
+    /// log).
+    pub keep_logs: bool,
+    pub shard: Option<Shard>,
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// Cases of this shard (all of them unsharded).
+    pub cases: u64,
+    /// Already in the journal when the sweep started (resumed).
+    pub skipped: u64,
+    /// Run (or found invalid) now.
+    pub done_now: u64,
+    pub ok: u64,
+    pub diverged: u64,
+    pub invalid: u64,
+    /// Wall time of the run phase (s), and the sum of the cases' loop times in it (s).
+    pub wall_s: f64,
+    pub loop_s: f64,
+    /// The table written (results.parquet, or shards/K-of-N.parquet).
+    pub table: PathBuf,
+    /// The first invalid cases' messages (at most 10), for the report before running.
+    pub invalid_messages: Vec<String>,
+}
+
+/// Where a sweep (or one shard of it) keeps its journal and writes its table.
+pub fn paths(out: &Path, shard: Option<Shard>) -> (PathBuf, PathBuf) {
+    match shard {
+        None => (out.join("journal.jsonl"), out.join("results.parquet")),
+        Some(s) => (
+            out.join("shards").join(format!("{}.jsonl", s.stem())),
+            out.join("shards").join(format!("{}.parquet", s.stem())),
+        ),
+    }
+}
+
+/// Runs the sweep `spec` into `out`. `before_run(invalid messages, pending count)` is
+/// called once validation is done and before any case runs; `progress(done, pending)`
+/// after each case.
+pub fn run(
+    spec: &Spec,
+    out: &Path,
+    opts: &Options,
+    before_run: impl FnOnce(&[String], u64) + Send,
+    progress: impl Fn(u64, u64) + Sync + Send,
+) -> Result<Outcome, SweepError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| SweepError::Other(format!("cannot start the workers: {e}")))?;
+    pool.install(|| run_in_pool(spec, out, opts, before_run, progress))
+}
+
+fn run_in_pool(
+    spec: &Spec,
+    out: &Path,
+    opts: &Options,
+    before_run: impl FnOnce(&[String], u64) + Send,
+    progress: impl Fn(u64, u64) + Sync + Send,
+) -> Result<Outcome, SweepError> {
+    let total = spec.case_count();
+    let ids: Vec<u64> = (0..total)
+        .filter(|id| opts.shard.is_none_or(|s| s.holds(*id)))
+        .collect();
+    let prepared = spec.prepare(&ids)?;
+    let invalid: Vec<String> = ids
+        .iter()
+        .zip(&prepared)
+        .filter_map(|(id, p)| p.as_ref().err().map(|e| format!("case {id}: {e}")))
+        .collect();
+    // A shard of only invalid cases still writes its table (the merge needs it).
+    if opts.shard.is_none() && !ids.is_empty() && invalid.len() == ids.len() {
+        return Err(SweepError::Other(format!(
+            "{}: every case{} is invalid, nothing was run; the first: {}",
+            spec.file(),
+            opts.shard
+                .map(|s| format!(" of shard {}/{}", s.k, s.n))
+                .unwrap_or_default(),
+            invalid[0]
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| {
+        SweepError::Other(format!(
+            "{}: cannot create the output folder: {e}",
+            out.display()
+        ))
+    })?;
+    let (journal_path, table_path) = paths(out, opts.shard);
+    if let Some(parent) = journal_path.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| {
+            SweepError::Other(format!(
+                "{}: cannot create the folder: {e}",
+                parent.display()
+            ))
+        })?;
+    }
+    let header = Header {
+        fingerprint: spec.fingerprint(),
+        cases: total,
+        shard: opts.shard.map(|s| format!("{}/{}", s.k, s.n)),
+    };
+    let (journal, done) = Journal::open(&journal_path, &header)?;
+    let pending: Vec<(Case, &Result<(), String>)> = ids
+        .iter()
+        .zip(&prepared)
+        .filter(|(id, _)| !done.contains_key(id))
+        .map(|(id, p)| (spec.case(*id), p))
+        .collect();
+    before_run(&invalid, pending.len() as u64);
+
+    let start = Instant::now();
+    let finished = AtomicU64::new(0);
+    let n_pending = pending.len() as u64;
+    let new_rows: Vec<Result<Row, SweepError>> = pending
+        .into_par_iter()
+        .map(|(case, prepared)| {
+            let logs = opts.keep_logs.then(|| out.join("cases"));
+            let row = prepared_row(spec, &case, prepared, logs)?;
+            journal.append(&row)?;
+            progress(finished.fetch_add(1, Ordering::Relaxed) + 1, n_pending);
+            Ok(row)
+        })
+        .collect();
+    let wall_s = start.elapsed().as_secs_f64();
+    let mut rows: BTreeMap<u64, Row> = done;
+    let skipped = rows.len() as u64;
+    let mut loop_s = 0.0;
+    for r in new_rows {
+        let r = r?;
+        loop_s += r.get("wall_time_s").and_then(Cell::as_f64).unwrap_or(0.0);
+        let id = match r.get("case_id") {
+            Some(Cell::Int(i)) => *i as u64,
+            _ => unreachable!("every row has its case id"),
+        };
+        rows.insert(id, r);
+    }
+    let rows: Vec<Row> = rows.into_values().collect();
+    let count = |s: &str| {
+        rows.iter()
+            .filter(|r| r.get("status") == Some(&Cell::Str(s.into())))
+            .count() as u64
+    };
+    let meta = table_meta(spec, &header);
+    crate::table::write_parquet(&table_path, &rows, &meta)?;
+    if opts.shard.is_none() {
+        crate::table::write_csv(&out.join("results.csv"), &rows, &meta)?;
+        crate::page::write_page(out, &rows, &crate::page::PageSpec::of(spec))?;
+    }
+    Ok(Outcome {
+        cases: ids.len() as u64,
+        skipped,
+        done_now: n_pending,
+        ok: count("ok"),
+        diverged: count("diverged"),
+        invalid: count("invalid"),
+        wall_s,
+        loop_s,
+        table: table_path,
+        invalid_messages: invalid.into_iter().take(10).collect(),
+    })
+}
+
+/// The row of a case [`Spec::prepare`] has checked: run if it is valid, else a row with
+/// status `invalid` and the reason.
+fn prepared_row(
+    spec: &Spec,
+    case: &Case,
+    prepared: &Result<(), String>,
+    logs: Option<PathBuf>,
+) -> Result<Row, SweepError> {
+    match prepared.as_ref().map(|()| case.scenario(&spec.base)) {
+        Ok(Ok(sc)) => run_case(case, &sc, logs),
+        Ok(Err(e)) => Ok(case_row(case, "invalid", &e.to_string())),
+        Err(message) => Ok(case_row(case, "invalid", message)),
+    }
+}
+
+/// Case `id` alone, validated and run as [`run`] does it, with no journal or table: the
+/// row `results.parquet` holds for it (its `wall_time_s` aside). For a runner that
+/// schedules the cases itself (one Ray task per case, from Python).
+pub fn run_one(spec: &Spec, id: u64) -> Result<Row, SweepError> {
+    let total = spec.case_count();
+    if id >= total {
+        return Err(SweepError::Other(format!(
+            "{}: no case {id}; the sweep has {total} (0 to {})",
+            spec.file(),
+            total.saturating_sub(1)
+        )));
+    }
+    let prepared = spec.prepare(&[id])?;
+    prepared_row(spec, &spec.case(id), &prepared[0], None)
+}
+
+/// Schema metadata of a sweep's table: what the merge checks and the page needs.
+pub fn table_meta(spec: &Spec, header: &Header) -> TableMeta {
+    let page = crate::page::PageSpec::of(spec);
+    let mut metadata = HashMap::new();
+    metadata.insert(
+        "safetrack.sweep.fingerprint".into(),
+        header.fingerprint.clone(),
+    );
+    metadata.insert("safetrack.sweep.cases".into(), header.cases.to_string());
+    metadata.insert(
+        "safetrack.sweep.page".into(),
+        serde_json::to_string(&page).expect("serialises"),
+    );
+    if let Some(s) = &header.shard {
+        metadata.insert("safetrack.sweep.shard".into(), s.clone());
+    }
+    TableMeta {
+        fields: spec.fields(),
+        units: units(),
+        metadata,
+    }
+}
+
+/// The unit of each summary key, and of the sweep's own columns.
+pub fn units() -> BTreeMap<String, String> {
+    let mut u: BTreeMap<String, String> = sim::stats::summary_units()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    u.insert("min_fs".into(), "1".into());
+    u.insert("false_slowdown".into(), "-".into());
+    u
+}
+
+/// A row with the case's id and swept values, and a status.
+fn case_row(case: &Case, status: &str, message: &str) -> Row {
+    let mut row = Row::new();
+    row.insert("case_id".into(), Cell::Int(case.id as i64));
+    for (field, value) in &case.values {
+        let json = serde_json::to_value(value).expect("a TOML value is JSON");
+        flatten_into(&mut row, field, &json);
+    }
+    row.insert("status".into(), Cell::Str(status.into()));
+    row.insert("message".into(), Cell::Str(message.into()));
+    row
+}
+
+/// Runs one case to its end (or divergence) and returns its row: the swept values, every
+/// field of its summary flattened (`units` is the table's metadata, not a column), and
+/// the two columns the trade-off needs that the summary has no field for: the lowest fs
+/// over every tick, and whether fs fell below 0.95 in a run that never touched anything.
+pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row, SweepError> {
+    let mut sim = match Simulation::new(sc) {
+        Ok(s) => s,
+        Err(e) => return Ok(case_row(case, "invalid", &e.to_string())),
+    };
+    sim.set_logging(logs.is_some());
+    // fs starts at 1 (full speed); each tick's record has the fs it ran with.
+    let mut min_fs: f64 = 1.0;
+    while !sim.finished() {
+        sim.run_for(1);
+        min_fs = min_fs.min(sim.record().fs);
+    }
+    let summary = sim.summary();
+    let message = sim.diverged().map(|d| d.to_string()).unwrap_or_default();
+    let mut row = case_row(case, summary.status, &message);
+    let mut json = serde_json::to_value(&summary).expect("a summary serialises");
+    if let Some(o) = json.as_object_mut() {
+        o.remove("units");
+        // The summary's status is the row's (ok or diverged).
+        o.remove("status");
+    }
+    flatten_into(&mut row, "", &json);
+    row.insert("min_fs".into(), Cell::Float(min_fs));
+    let untouched = summary.contact_onsets == 0;
+    row.insert(
+        "false_slowdown".into(),
+        Cell::Bool(untouched && min_fs < SLOWDOWN_FS),
+    );
+    if let Some(dir) = logs {
+        let dir = dir.join(case.id.to_string());
+        std::fs::create_dir_all(&dir).map_err(|e| {
+            SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
+        })?;
+        report::write_run(&dir, &sim).map_err(|e| SweepError::Other(format!("{e}")))?;
+    }
+    Ok(row)
+}

@@ -1,0 +1,185 @@
+//! Sweep files: deterministic cases and ids, the shards, and one located line per bad file.
+
+use std::path::Path;
+
+use sweep::{Shard, Spec};
+
+fn parse(text: &str) -> Result<Spec, String> {
+    Spec::from_str_at(text, Path::new("sweeps/x.toml")).map_err(|e| e.to_string())
+}
+
+const GRID: &str = r#"
+[axes]
+"scaling.tau_stop" = [4.0, 6.0]
+"obstacle.point" = [[0.7, 0.0, 0.0], [0.8, 0.0, 0.0], [0.9, 0.0, 0.0]]
+"sensors.seed" = { range = [1, 2] }
+[random]
+n = 3
+seed = 11
+"plant.payload_mass" = { uniform = [0.1, 0.4] }
+"#;
+
+#[test]
+fn cases_are_the_product_first_axis_slowest_then_the_draws() {
+    let spec = parse(GRID).unwrap();
+    assert_eq!(spec.case_count(), 2 * 3 * 2 * 3);
+    let cases = spec.cases();
+    assert_eq!(cases.len(), 36);
+    for (i, c) in cases.iter().enumerate() {
+        assert_eq!(c.id, i as u64);
+    }
+    // id = ((tau_stop · 3 + point) · 2 + seed) · 3 + draw.
+    let c = &cases[((3 + 2) * 2 + 1) * 3 + 2];
+    assert_eq!(
+        c.sets()[..3],
+        [
+            "scaling.tau_stop=6.0".to_string(),
+            "obstacle.point=[0.9, 0.0, 0.0]".to_string(),
+            "sensors.seed=2".to_string(),
+        ]
+    );
+    // The same draw at every grid point, different draws within one, all in range.
+    let payload = |id: usize| cases[id].values[3].1.as_float().unwrap();
+    for g in 0..12 {
+        for d in 0..3 {
+            assert_eq!(payload(g * 3 + d), payload(d));
+            assert!((0.1..0.4).contains(&payload(g * 3 + d)));
+        }
+    }
+    assert_ne!(payload(0), payload(1));
+    assert_ne!(payload(1), payload(2));
+}
+
+#[test]
+fn the_same_file_gives_the_same_cases_and_fingerprint() {
+    let (a, b) = (parse(GRID).unwrap(), parse(GRID).unwrap());
+    assert_eq!(a.cases(), b.cases());
+    assert_eq!(a.fingerprint(), b.fingerprint());
+    // Another seed draws other payloads and is another sweep.
+    let c = parse(&GRID.replace("seed = 11", "seed = 12")).unwrap();
+    assert_ne!(a.cases()[0].values[3], c.cases()[0].values[3]);
+    assert_ne!(a.fingerprint(), c.fingerprint());
+    // A comment changes nothing.
+    let d = parse(&format!("# a note\n{GRID}")).unwrap();
+    assert_eq!(a.fingerprint(), d.fingerprint());
+}
+
+#[test]
+fn float_steps_include_both_ends() {
+    let spec =
+        parse("[axes]\n\"scaling.tau_stop\" = { from = 4.0, to = 5.0, steps = 5 }\n").unwrap();
+    let v: Vec<f64> = spec.axes[0]
+        .values
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect();
+    assert_eq!(v, [4.0, 4.25, 4.5, 4.75, 5.0]);
+}
+
+#[test]
+fn shards_split_the_cases_exactly_once() {
+    let spec = parse(GRID).unwrap();
+    let n = 5;
+    let mut seen = vec![0; spec.case_count() as usize];
+    for k in 1..=n {
+        let s = Shard::new(k, n).unwrap();
+        for id in 0..spec.case_count() {
+            if s.holds(id) {
+                seen[id as usize] += 1;
+            }
+        }
+    }
+    assert!(seen.iter().all(|&c| c == 1));
+}
+
+#[test]
+fn invalid_combinations_are_found_before_anything_runs() {
+    let spec =
+        parse("[axes]\n\"scaling.tau_low\" = [2.0, 7.0]\n\"scaling.tau_stop\" = [6.0, 8.0]\n")
+            .unwrap();
+    let ids: Vec<u64> = (0..spec.case_count()).collect();
+    let prepared = spec.prepare(&ids).unwrap();
+    // tau_low 7 with tau_stop 6 is the one invalid case (id 2).
+    let bad: Vec<usize> = prepared
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.is_err())
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(bad, [2]);
+    let msg = prepared[2].as_ref().unwrap_err();
+    assert!(msg.contains("scaling.tau"), "{msg}");
+    assert!(!msg.contains('\n'));
+}
+
+#[test]
+fn one_case_alone_is_its_row_of_the_whole_sweep() {
+    // Short runs: 0.3 s each; case 2 (tau_low 7 > tau_stop 6) is invalid.
+    let spec = parse(
+        "[axes]\n\"simulation.duration\" = [0.3]\n\"scaling.tau_low\" = [2.0, 7.0]\n\"scaling.tau_stop\" = [6.0, 8.0]\n",
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = sweep::Options {
+        jobs: Some(2),
+        ..Default::default()
+    };
+    let outcome = sweep::run::run(&spec, dir.path(), &opts, |_, _| {}, |_, _| {}).unwrap();
+    assert_eq!((outcome.ok, outcome.invalid), (3, 1));
+    let (rows, _) = sweep::table::read_parquet(&outcome.table).unwrap();
+    for (id, whole) in rows.iter().enumerate() {
+        let mut alone = sweep::run::run_one(&spec, id as u64).unwrap();
+        let mut whole = whole.clone();
+        // The table has every column in every row (nulls where a row lacks one).
+        whole.retain(|k, v| alone.contains_key(k) || *v != sweep::table::Cell::Null);
+        for row in [&mut alone, &mut whole] {
+            row.remove("wall_time_s");
+        }
+        assert_eq!(alone, whole, "case {id}");
+    }
+    let invalid = sweep::run::run_one(&spec, 2).unwrap();
+    assert_eq!(invalid["status"], sweep::table::Cell::Str("invalid".into()));
+    let e = sweep::run::run_one(&spec, 4).unwrap_err().to_string();
+    assert_eq!(e, "sweeps/x.toml: no case 4; the sweep has 4 (0 to 3)");
+}
+
+#[test]
+fn bad_sweep_files_give_one_located_line_each() {
+    let cases: &[(&str, &[&str])] = &[
+        ("[axes\n", &["sweeps/x.toml:1"]),
+        ("scenario = 3\n", &["sweeps/x.toml:1", "scenario", "string"]),
+        ("scenario = \"nowhere.toml\"\n", &["sweeps/x.toml:1", "scenario", "no such scenario file"]),
+        ("[axis]\n\"a.b\" = [1]\n", &["sweeps/x.toml:1", "axis", "unknown field"]),
+        ("[axes]\n\"scaling.tau_stp\" = [1.0]\n", &["sweeps/x.toml:2", "axes.\"scaling.tau_stp\"[0]", "unknown field"]),
+        ("[axes]\n\"scaling.tau_stop\" = [\n  4.0,\n  \"high\",\n]\n", &["sweeps/x.toml:4", "axes.\"scaling.tau_stop\"[1]"]),
+        ("[axes]\n\"scaling.tau_stop\" = []\n", &["sweeps/x.toml:2", "no values"]),
+        ("[axes]\n\"sensors.seed\" = { range = [5, 1] }\n", &["sweeps/x.toml:2", "range", "below"]),
+        ("[axes]\n\"sensors.seed\" = { range = [1.0, 3] }\n", &["sweeps/x.toml:2", "range", "integers"]),
+        ("[axes]\n\"scaling.tau_stop\" = { from = 1.0, to = 2.0 }\n", &["sweeps/x.toml:2", "unknown generator"]),
+        ("[axes]\n\"scaling.tau_stop\" = { from = 1.0, to = 2.0, steps = 1 }\n", &["sweeps/x.toml:2", "steps", "at least 2"]),
+        ("[axes]\n\"scaling.tau_stop\" = 4.0\n", &["sweeps/x.toml:2", "must be a list"]),
+        ("[axes]\n\"sensors.seed\" = { range = [1, 100000000] }\n", &["sweeps/x.toml:2", "more than"]),
+        ("[random]\nseed = 1\n\"plant.payload_mass\" = { uniform = [0.0, 1.0] }\n", &["sweeps/x.toml:1", "random.n", "missing"]),
+        ("[random]\nn = 0\n\"plant.payload_mass\" = { uniform = [0.0, 1.0] }\n", &["sweeps/x.toml:2", "random.n"]),
+        ("[random]\nn = 2\n\"plant.payload_mass\" = { uniform = [1.0, 0.0] }\n", &["sweeps/x.toml:3", "uniform"]),
+        ("[random]\nn = 2\n\"plant.payload_mass\" = { normal = [1.0, 0.0] }\n", &["sweeps/x.toml:3", "uniform"]),
+        ("[random]\nn = 2\n\"plant.payload_mas\" = { uniform = [0.0, 1.0] }\n", &["sweeps/x.toml:3", "random.\"plant.payload_mas\"", "unknown field"]),
+        ("[axes]\n\"sensors.seed\" = [1]\n[random]\nn = 2\n\"sensors.seed\" = { uniform = [1, 9] }\n", &["sweeps/x.toml:5", "sensors.seed", "swept twice"]),
+        ("[axes]\n\"sensors.seed\" = [1]\n[report]\ntune = [\"scaling.tau_low\"]\n", &["sweeps/x.toml:4", "report.tune", "not an axis"]),
+        ("[report]\ncolour = 1\n", &["sweeps/x.toml:2", "report.colour", "unknown field"]),
+        ("[axes]\n\"scaling\" = [1.0]\n", &["sweeps/x.toml:2", "is a section"]),
+    ];
+    for (text, expected) in cases {
+        let err = match parse(text) {
+            Err(e) => e,
+            Ok(spec) => match spec.check_fields() {
+                Err(e) => e.to_string(),
+                Ok(()) => panic!("accepted: {text:?}"),
+            },
+        };
+        assert!(!err.contains('\n'), "{text:?}: more than one line: {err}");
+        for e in *expected {
+            assert!(err.contains(e), "{text:?}: {err:?} lacks {e:?}");
+        }
+    }
+}
