@@ -1,0 +1,506 @@
+//! `safetrack.Scenario`, `safetrack.Simulation` and `safetrack.compare`: the loop the CLI
+//! runs, from Python. Scenarios load through `sim::Scenario::load` (the same overrides as
+//! `--set`), summaries are `sim::Summary` serialised as `summary.json` is, and `compare`
+//! drives `report::compare::Comparison` as `safetrack compare` does.
+
+use std::path::{Path, PathBuf};
+
+use pyo3::exceptions::{PyImportError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use report::compare::{chosen, Comparison, DEFAULT_STRATEGIES};
+use report::{Layout, ReportError};
+use sim::{EstimatorKind, Scenario, ScenarioError, SimError, Simulation, Summary};
+
+use crate::arrays::{array, vector};
+use crate::error;
+
+/// A scenario error as `ScenarioError`, or `MissingScenarioFile` (also a
+/// `FileNotFoundError`) when `missing` names a file that is not there.
+fn scenario_error(py: Python<'_>, e: &ScenarioError, missing: Option<&Path>) -> PyErr {
+    let class = match missing {
+        Some(p) if !p.exists() => "MissingScenarioFile",
+        _ => "ScenarioError",
+    };
+    error(py, class, e.to_string())
+}
+
+/// A `SimError` of building or steering a simulation.
+fn sim_error(py: Python<'_>, e: &SimError, sc: &Scenario) -> PyErr {
+    match e {
+        SimError::Scenario(s) => {
+            // The robot's URDF missing: the scenario error names the field, the class
+            // says the file is not there.
+            let urdf = sc.urdf_location();
+            let missing = (!urdf.starts_with("builtin:")).then(|| PathBuf::from(&urdf));
+            scenario_error(py, s, missing.as_deref())
+        }
+        SimError::Parameter(p) => error(py, "ParameterError", p.to_string()),
+        SimError::Diverged(d) => error(py, "SafetrackError", d.to_string()),
+    }
+}
+
+fn report_error(py: Python<'_>, e: &ReportError) -> PyErr {
+    // The whole chain on one line, as the CLI prints it (`{:#}`).
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    error(py, "OutputError", text)
+}
+
+/// A Python value as TOML, for `FIELD=VALUE` overrides: bool, int, float, str, lists
+/// (or tuples, numpy arrays) and dicts of those.
+fn toml_value(v: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        let i: i64 = v.extract().map_err(|_| {
+            PyValueError::new_err(format!("overrides[{field:?}]: the integer is out of range"))
+        })?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, item) in d.iter() {
+            let k: String = k.extract()?;
+            t.insert(k.clone(), toml_value(&item, &format!("{field}.{k}"))?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    // numpy arrays and scalars: their Python equivalents.
+    if v.hasattr("tolist")? && !v.is_instance_of::<PyList>() {
+        return toml_value(&v.call_method0("tolist")?, field);
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items: PyResult<Vec<toml::Value>> = v
+            .try_iter()?
+            .enumerate()
+            .map(|(i, item)| toml_value(&item?, &format!("{field}[{i}]")))
+            .collect();
+        return Ok(toml::Value::Array(items?));
+    }
+    Err(PyTypeError::new_err(format!(
+        "overrides[{field:?}]: {} is not a TOML value (bool, int, float, str, list, dict)",
+        v.get_type().name()?
+    )))
+}
+
+/// A scenario: a TOML file (or the built-in seed) with overrides, validated.
+#[pyclass(name = "Scenario", module = "safetrack", from_py_object)]
+#[derive(Clone)]
+pub struct PyScenario {
+    pub(crate) inner: Scenario,
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Loads `path` (None: the built-in seed scenario) and applies `overrides`
+    /// (`{"scaling.enabled": False, "obstacle.point": [0.8, 0, 0]}`, as `--set`), in order.
+    #[staticmethod]
+    #[pyo3(signature = (path=None, overrides=None))]
+    fn load(
+        py: Python<'_>,
+        path: Option<PathBuf>,
+        overrides: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut sets = Vec::new();
+        if let Some(o) = overrides {
+            for (k, v) in o.iter() {
+                let field: String = k.extract().map_err(|_| {
+                    PyTypeError::new_err("overrides: every key is a field name (str)")
+                })?;
+                let value = toml_value(&v, &field)?;
+                sets.push(format!("{field}={value}"));
+            }
+        }
+        Scenario::load(path.as_deref(), &sets)
+            .map(|inner| Self { inner })
+            .map_err(|e| scenario_error(py, &e, path.as_deref()))
+    }
+
+    /// The built-in seed scenario (`scenarios/seed.toml`).
+    #[staticmethod]
+    fn seed() -> Self {
+        Self {
+            inner: Scenario::seed(),
+        }
+    }
+
+    /// A copy with one more override, `FIELD=VALUE` as `--set` takes it.
+    fn with_set(&self, py: Python<'_>, arg: &str) -> PyResult<Self> {
+        let mut inner = self.inner.clone();
+        inner
+            .apply_set(arg)
+            .and_then(|_| inner.validate())
+            .map_err(|e| scenario_error(py, &e, None))?;
+        Ok(Self { inner })
+    }
+
+    /// The file path or `builtin:seed`.
+    #[getter]
+    fn source_name(&self) -> String {
+        self.inner.source_name().to_string()
+    }
+
+    /// Every field as TOML text.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Scenario({:?})", self.inner.source_name())
+    }
+}
+
+/// One simulated run: the loop `safetrack run` drives, tick by tick or to its end.
+#[pyclass(name = "Simulation", module = "safetrack")]
+pub struct PySimulation {
+    sim: Simulation,
+}
+
+fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyAny>> {
+    // Through JSON, so the dict is exactly what summary.json holds.
+    let text = serde_json::to_string(s).expect("a summary serialises");
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Validates the scenario, loads the robot and preallocates the run.
+    #[new]
+    fn new(py: Python<'_>, scenario: PyScenario) -> PyResult<Self> {
+        let sc = scenario.inner;
+        let sim = py
+            .detach(|| Simulation::new(&sc))
+            .map_err(|e| sim_error(py, &e, &sc))?;
+        Ok(Self { sim })
+    }
+
+    /// One control tick; returns its record (t, s, fs, contact, q, u, τ̂ext...).
+    fn tick<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.sim.tick();
+        self.record(py)
+    }
+
+    /// Runs the remaining ticks (or at most `ticks` of them) with the GIL released,
+    /// keeping every logged row; returns the summary. A diverged run stops there: the
+    /// summary says `"status": "diverged"` and `diverged` why.
+    #[pyo3(signature = (ticks=None))]
+    fn run<'py>(&mut self, py: Python<'py>, ticks: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+        let sim = &mut self.sim;
+        py.detach(|| match ticks {
+            Some(t) => sim.run_for(t),
+            None => {
+                // A diverged run is reported by the summary and `diverged`.
+                let _ = sim.run_to_end(|_, _| {});
+            }
+        });
+        summary_dict(py, &self.sim.summary())
+    }
+
+    /// The run's summary so far, the dict `summary.json` holds.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        summary_dict(py, &self.sim.summary())
+    }
+
+    /// The logged rows, one numpy array per column of `log.csv` (a `pyarrow.Table` with
+    /// `as_arrow=True`).
+    #[pyo3(signature = (as_arrow=false))]
+    fn log<'py>(&self, py: Python<'py>, as_arrow: bool) -> PyResult<Bound<'py, PyAny>> {
+        let log = self.sim.log();
+        let d = PyDict::new(py);
+        for (i, name) in log.columns().iter().enumerate() {
+            let col: Vec<f64> = log.column(i).collect();
+            d.set_item(name, array(py, &[col.len()], col)?)?;
+        }
+        if !as_arrow {
+            return Ok(d.into_any());
+        }
+        let pa = py.import("pyarrow").map_err(|_| {
+            PyImportError::new_err("log(as_arrow=True) needs pyarrow: pip install pyarrow")
+        })?;
+        pa.call_method1("table", (d,))
+    }
+
+    /// The units of the log's columns, `{column: unit}` (`log.units.json`).
+    fn log_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (c, u) in self.sim.log().column_units() {
+            d.set_item(c, u)?;
+        }
+        Ok(d)
+    }
+
+    /// The record of the last tick.
+    fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.sim.record();
+        let d = PyDict::new(py);
+        d.set_item("tick", r.tick)?;
+        d.set_item("t", r.t)?;
+        d.set_item("s", r.s)?;
+        d.set_item("fs", r.fs)?;
+        d.set_item("in_contact", r.in_contact)?;
+        d.set_item("penetration", r.penetration)?;
+        d.set_item("normal_force", r.normal_force)?;
+        d.set_item("normal_force_estimate", r.normal_force_estimate)?;
+        for (k, v) in [
+            ("q", &r.q),
+            ("qdot", &r.qdot),
+            ("q_desired", &r.q_desired),
+            ("qdot_desired", &r.qdot_desired),
+            ("qddot_desired", &r.qddot_desired),
+            ("u", &r.u),
+            ("tau_ext", &r.tau_ext),
+            ("tau_ext_seed", &r.tau_ext_seed),
+            ("tau_ext_true", &r.tau_ext_true),
+        ] {
+            d.set_item(k, vector(py, v))?;
+        }
+        for (k, v) in [
+            ("force", &r.force),
+            ("force_mean", &r.force_mean),
+            ("force_estimate", &r.force_estimate),
+            ("contact_point", &r.contact_point),
+            ("sphere_centre", &r.sphere_centre),
+            ("plane_point", &r.plane_point),
+            ("plane_normal", &r.plane_normal),
+        ] {
+            d.set_item(k, vector(py, v.as_slice()))?;
+        }
+        Ok(d)
+    }
+
+    /// Back to t = 0 (the log cleared); live settings are kept.
+    fn reset(&mut self) {
+        self.sim.reset();
+    }
+
+    /// What looked wrong in the scenario but runs, one line each.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.sim.warnings().to_vec()
+    }
+
+    /// The scenario this simulation was built from.
+    #[getter]
+    fn scenario(&self) -> PyScenario {
+        PyScenario {
+            inner: self.sim.scenario().clone(),
+        }
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Control period Δt (s).
+    #[getter]
+    fn period(&self) -> f64 {
+        self.sim.period()
+    }
+
+    /// Control ticks run so far.
+    #[getter]
+    fn ticks_done(&self) -> usize {
+        self.sim.ticks_done()
+    }
+
+    /// Control ticks of the whole run (duration / period).
+    #[getter]
+    fn total_ticks(&self) -> usize {
+        self.sim.total_ticks()
+    }
+
+    /// No tick will run any more: the duration is reached or the run diverged.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.sim.finished()
+    }
+
+    /// Why the run stopped early (one line), or None.
+    #[getter]
+    fn diverged(&self) -> Option<String> {
+        self.sim.diverged().map(|d| d.to_string())
+    }
+
+    /// The plant's joint positions now (rad).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        vector(py, self.sim.q())
+    }
+
+    /// The plant's joint velocities now (rad/s).
+    #[getter]
+    fn qdot<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        vector(py, self.sim.qdot())
+    }
+
+    /// Record into the log (default on).
+    fn set_logging(&mut self, on: bool) {
+        self.sim.set_logging(on);
+    }
+
+    /// The live settings now: scaling_enabled, natural_frequency, damping_ratio,
+    /// tau_low, tau_stop, estimator, plane_offset.
+    fn live_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.sim.live_settings();
+        let d = PyDict::new(py);
+        d.set_item("scaling_enabled", s.scaling_enabled)?;
+        d.set_item("natural_frequency", s.natural_frequency)?;
+        d.set_item("damping_ratio", s.damping_ratio)?;
+        d.set_item("tau_low", s.tau_low)?;
+        d.set_item("tau_stop", s.tau_stop)?;
+        d.set_item("estimator", estimator_name(s.estimator))?;
+        d.set_item("plane_offset", s.plane_offset)?;
+        Ok(d)
+    }
+
+    /// Whether trajectory scaling is on.
+    #[getter]
+    fn scaling_enabled(&self) -> bool {
+        self.sim.scaling_enabled()
+    }
+
+    /// Trajectory scaling on or off from the next tick on.
+    fn set_scaling_enabled(&mut self, on: bool) {
+        self.sim.set_scaling_enabled(on);
+    }
+
+    /// Controller gains ωn (rad/s), ζ from the next tick on; refused (old gains kept)
+    /// unless both are positive and finite.
+    fn set_gains(
+        &mut self,
+        py: Python<'_>,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> PyResult<()> {
+        self.sim
+            .set_gains(natural_frequency, damping_ratio)
+            .map_err(|e| sim_error(py, &e, self.sim.scenario()))
+    }
+
+    /// Scaling thresholds (N·m) from the next tick on; refused unless
+    /// 0 <= tau_low < tau_stop.
+    fn set_scaling_thresholds(
+        &mut self,
+        py: Python<'_>,
+        tau_low: f64,
+        tau_stop: f64,
+    ) -> PyResult<()> {
+        self.sim
+            .set_scaling_thresholds(tau_low, tau_stop)
+            .map_err(|e| sim_error(py, &e, self.sim.scenario()))
+    }
+
+    /// The estimator feeding the scaling from the next tick on: "seed" or "momentum".
+    fn set_estimator(&mut self, py: Python<'_>, estimator: &str) -> PyResult<()> {
+        let kind: EstimatorKind = serde_json::from_value(serde_json::Value::String(
+            estimator.to_string(),
+        ))
+        .map_err(|_| {
+            error(
+                py,
+                "ParameterError",
+                format!(
+                    "estimator: unknown estimator \"{}\"; choose from seed, momentum",
+                    estimator.escape_default()
+                ),
+            )
+        })?;
+        self.sim.set_estimator(kind);
+        Ok(())
+    }
+
+    /// Moves the plane to the scenario's point plus `metres` along its normal (positive
+    /// towards the robot) from the next tick on, overriding the keyframes.
+    fn set_plane_offset(&mut self, py: Python<'_>, metres: f64) -> PyResult<()> {
+        if !metres.is_finite() {
+            return Err(error(
+                py,
+                "ParameterError",
+                format!("plane_offset: {metres} is not a finite number"),
+            ));
+        }
+        self.sim.set_plane_offset(metres);
+        Ok(())
+    }
+
+    /// Back to the scenario's plane motion (keyframes).
+    fn clear_plane_offset(&mut self) {
+        self.sim.clear_plane_offset();
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Simulation({:?}, t={:.4} s of {} ticks)",
+            self.sim.scenario().source_name(),
+            self.sim.time(),
+            self.sim.total_ticks()
+        )
+    }
+}
+
+fn estimator_name(k: EstimatorKind) -> String {
+    match serde_json::to_value(k) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => format!("{k:?}"),
+    }
+}
+
+/// `safetrack compare` from Python: the scenario under each reaction (default off,
+/// scaling, linear), every run's files, overlays and `comparison.md` into `out`. Returns
+/// `{"table": markdown, "summaries": {label: summary}, "folders": [...], "warnings": [...],
+/// "diverged": [...]}`. A diverged run is written too and listed in "diverged".
+#[pyfunction]
+#[pyo3(signature = (scenario, out, strategies=None))]
+pub fn compare<'py>(
+    py: Python<'py>,
+    scenario: PyScenario,
+    out: PathBuf,
+    strategies: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let names = strategies.unwrap_or_else(|| DEFAULT_STRATEGIES.map(String::from).to_vec());
+    let reactions =
+        chosen(&names).map_err(|e| PyValueError::new_err(format!("strategies: {e}")))?;
+    let base = scenario.inner;
+    let folders: Vec<&str> = reactions.iter().map(|r| r.folder).collect();
+    // The input scenario file is never written over (as `safetrack compare` refuses).
+    if !base.source_name().starts_with("builtin:") {
+        report::check_input_kept(
+            Path::new(base.source_name()),
+            &out,
+            Layout::Comparison(&folders),
+        )
+        .map_err(|e| report_error(py, &e))?;
+    }
+    let mut cmp = py
+        .detach(|| Comparison::new(&base, reactions))
+        .map_err(|e| sim_error(py, &e, &base))?;
+    let table = py
+        .detach(|| cmp.write(&out, |dir, sim, _| report::stream_run(dir, sim, |_, _| {})))
+        .map_err(|e: ReportError| report_error(py, &e))?;
+    let d = PyDict::new(py);
+    d.set_item("table", table)?;
+    let summaries = PyDict::new(py);
+    for (label, s) in cmp.labels().into_iter().zip(cmp.summaries()) {
+        summaries.set_item(label, summary_dict(py, &s)?)?;
+    }
+    d.set_item("summaries", summaries)?;
+    d.set_item("folders", cmp.folders())?;
+    d.set_item("warnings", cmp.warnings())?;
+    d.set_item("diverged", cmp.diverged())?;
+    Ok(d)
+}

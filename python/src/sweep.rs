@@ -1,0 +1,176 @@
+//! `safetrack.sweep`, `sweep_cases`, `run_case` and `sweep_columns`: the sweeps of
+//! `crates/sweep` from Python. The sweep file is parsed by `sweep::Spec::from_file`, the
+//! cases are `Spec::case`'s, a case runs through `sweep::run::run_one` (validated and
+//! run as `safetrack sweep` does it) and its row is the crate's `table::Row`, its columns
+//! in `table::columns` order. Nothing of the sweep is re-implemented here.
+
+use std::path::{Path, PathBuf};
+
+use ::sweep::table::{columns, read_parquet, Cell, Row};
+use ::sweep::{Options, Spec, SweepError};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::error;
+
+/// A sweep error as the package's exception, with the CLI's line: `MissingSweepFile` (a
+/// `FileNotFoundError`) when the sweep file is not there, `ScenarioError` for the base
+/// scenario's own error, `SweepError` (a `ValueError`) otherwise.
+fn sweep_error(py: Python<'_>, e: &SweepError, path: &Path) -> PyErr {
+    let class = match e {
+        SweepError::Spec { .. } if !path.is_file() => "MissingSweepFile",
+        SweepError::Scenario(_) => "ScenarioError",
+        _ => "SweepError",
+    };
+    error(py, class, e.to_string())
+}
+
+fn load(py: Python<'_>, path: &Path) -> PyResult<Spec> {
+    py.detach(|| Spec::from_file(path))
+        .map_err(|e| sweep_error(py, &e, path))
+}
+
+/// A TOML value as the Python value `json.loads` gives for it.
+fn py_value<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v).expect("a TOML value is JSON");
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+fn set_cell(d: &Bound<'_, PyDict>, name: &str, cell: &Cell) -> PyResult<()> {
+    match cell {
+        Cell::Null => d.set_item(name, d.py().None()),
+        Cell::Bool(b) => d.set_item(name, *b),
+        Cell::Int(i) => d.set_item(name, *i),
+        Cell::Float(x) => d.set_item(name, *x),
+        Cell::Str(s) => d.set_item(name, s),
+    }
+}
+
+/// A row as a dict, its keys in the table's column order (`names`); a column the row
+/// lacks is None, as a missing cell reads from the table.
+fn row_dict<'py>(py: Python<'py>, row: &Row, names: &[String]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for n in names {
+        set_cell(&d, n, row.get(n).unwrap_or(&Cell::Null))?;
+    }
+    Ok(d)
+}
+
+/// `safetrack sweep --spec PATH --out OUT [--jobs N] [--keep-logs] [--metric NAME]`: every
+/// case on `jobs` worker threads (None: one per core) with the GIL released, journaled
+/// (run again, only the unfinished cases run), into `OUT/results.parquet`,
+/// `results.csv` and `sweep.md`. Returns the summary `{"cases", "ok", "diverged",
+/// "invalid", "done_now", "skipped", "wall_s", "loop_s", "table", "invalid_messages"}`,
+/// or with `rows=True` the rows of `results.parquet` (a list of dicts, by `case_id`).
+#[pyfunction]
+#[pyo3(signature = (path, out, jobs=None, keep_logs=false, metric=None, rows=false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    out: PathBuf,
+    jobs: Option<usize>,
+    keep_logs: bool,
+    metric: Option<String>,
+    rows: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    if jobs == Some(0) {
+        return Err(PyValueError::new_err("jobs=0: give at least one worker"));
+    }
+    let mut spec = load(py, &path)?;
+    if let Some(m) = metric {
+        spec.report.metric = Some(m);
+    }
+    if out.is_file() {
+        return Err(error(
+            py,
+            "OutputError",
+            format!("{}: is a file; out names a folder", out.display()),
+        ));
+    }
+    let opts = Options {
+        jobs,
+        keep_logs,
+        shard: None,
+    };
+    let outcome = py
+        .detach(|| ::sweep::run::run(&spec, &out, &opts, |_, _| {}, |_, _| {}))
+        .map_err(|e| sweep_error(py, &e, &path))?;
+    if rows {
+        let (table, _) = py
+            .detach(|| read_parquet(&outcome.table))
+            .map_err(|e| sweep_error(py, &e, &path))?;
+        let names = columns(&table, &spec.fields());
+        let list = PyList::empty(py);
+        for r in &table {
+            list.append(row_dict(py, r, &names)?)?;
+        }
+        return Ok(list.into_any());
+    }
+    let d = PyDict::new(py);
+    d.set_item("cases", outcome.cases)?;
+    d.set_item("ok", outcome.ok)?;
+    d.set_item("diverged", outcome.diverged)?;
+    d.set_item("invalid", outcome.invalid)?;
+    d.set_item("done_now", outcome.done_now)?;
+    d.set_item("skipped", outcome.skipped)?;
+    d.set_item("wall_s", outcome.wall_s)?;
+    d.set_item("loop_s", outcome.loop_s)?;
+    d.set_item("table", outcome.table)?;
+    d.set_item("invalid_messages", outcome.invalid_messages)?;
+    Ok(d.into_any())
+}
+
+/// The cases of the sweep file `path`, in `case_id` order: `[{"case_id": 0,
+/// "overrides": {field: value}, "sets": ["FIELD=VALUE", ...]}, ...]`, the overrides in
+/// the sweep file's order (axes, then `[random]`'s draws), the values as Python values.
+#[pyfunction]
+pub fn sweep_cases<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyList>> {
+    let spec = load(py, &path)?;
+    let list = PyList::empty(py);
+    for case in spec.cases() {
+        let d = PyDict::new(py);
+        d.set_item("case_id", case.id)?;
+        let o = PyDict::new(py);
+        for (field, value) in &case.values {
+            o.set_item(field, py_value(py, value)?)?;
+        }
+        d.set_item("overrides", o)?;
+        d.set_item("sets", case.sets())?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// Case `case_id` of the sweep file `path`, validated and run as `safetrack sweep` runs
+/// it (GIL released), with no file written: its row of `results.parquet` as a dict, the
+/// same columns in the same order (`case_id`, the swept fields, `status`, `message`, the
+/// summary flattened, `min_fs`, `false_slowdown`). An invalid case is a row with status
+/// "invalid" and no summary columns (the table holds nulls there), a diverged one
+/// "diverged"; only a bad sweep file or case id raises.
+#[pyfunction]
+pub fn run_case<'py>(py: Python<'py>, path: PathBuf, case_id: i64) -> PyResult<Bound<'py, PyDict>> {
+    let spec = load(py, &path)?;
+    let id = u64::try_from(case_id).map_err(|_| {
+        error(
+            py,
+            "SweepError",
+            format!("{}: no case {case_id}; case ids start at 0", path.display()),
+        )
+    })?;
+    let row = py
+        .detach(|| ::sweep::run::run_one(&spec, id))
+        .map_err(|e| sweep_error(py, &e, &path))?;
+    let names = columns(std::slice::from_ref(&row), &spec.fields());
+    row_dict(py, &row, &names)
+}
+
+/// The column names `names` (of rows of the sweep file `path`) in the order
+/// `results.parquet` has them, each once: to gather rows from `run_case` into the same
+/// table.
+#[pyfunction]
+pub fn sweep_columns(py: Python<'_>, path: PathBuf, names: Vec<String>) -> PyResult<Vec<String>> {
+    let spec = load(py, &path)?;
+    let row: Row = names.into_iter().map(|n| (n, Cell::Null)).collect();
+    Ok(columns(&[row], &spec.fields()))
+}
