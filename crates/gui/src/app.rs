@@ -9,8 +9,9 @@ use crate::camera::OrbitCamera;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
 use crate::scopes::{self, ScopeView, TorqueSignal};
+use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
-use crate::state::{self, AppState, PLANE_OFFSET_RANGE, SPEEDS};
+use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
 
 /// A frame captured in screenshot mode, with where the scene's objects landed on it.
 pub struct Capture {
@@ -22,8 +23,17 @@ pub struct Capture {
     /// with the camera of the captured frame.
     pub plane_pixels: Vec<[f32; 2]>,
     pub robot_pixels: Vec<[f32; 2]>,
-    /// Colours of the robot's visual shapes, in the order of `robot_pixels`.
+    /// Colours of the robot's drawn shapes (visuals, or collision shapes when shown), in
+    /// the order of `robot_pixels`.
     pub robot_colors: Vec<[f32; 4]>,
+    /// Pixel positions of the centres of the `[[obstacles]]` (planes aside) and of the
+    /// drawn contact points, projected the same way.
+    pub obstacle_pixels: Vec<[f32; 2]>,
+    pub contact_pixels: Vec<[f32; 2]>,
+    /// The live verdict and contact links the panel showed.
+    pub iso_verdict: &'static str,
+    pub contact_link: Option<String>,
+    pub contact_link_estimate: Option<String>,
     /// Ticks the scopes held when the frame was taken.
     pub scope_ticks: usize,
     pub sim_time: f64,
@@ -286,35 +296,8 @@ impl GuiApp {
 
         ui.separator();
         ui.heading("Object");
-        let mut offset = st.plane_offset;
-        let slider = egui::Slider::new(&mut offset, PLANE_OFFSET_RANGE)
-            .text("plane (m)")
-            .fixed_decimals(3);
-        if ui
-            .add(slider)
-            .on_hover_text("moves the plane along its normal; + is towards the robot")
-            .changed()
-        {
-            st.set_plane_offset(offset);
-        }
-        let p = snap.world.plane_point;
-        ui.label(format!(
-            "plane point [{:.3}, {:.3}, {:.3}] m",
-            p.x, p.y, p.z
-        ));
-        if snap.scripted_plane {
-            let scripted = snap.settings.plane_offset.is_none();
-            ui.horizontal(|ui| {
-                ui.label(if scripted {
-                    "moved by the scenario's keyframes"
-                } else {
-                    "held by the slider"
-                });
-                if !scripted && ui.button("Follow keyframes").clicked() {
-                    st.clear_plane_offset();
-                }
-            });
-        }
+        object_controls(ui, st, &snap);
+        contact_status(ui, &snap);
 
         ui.separator();
         ui.heading("Scenario");
@@ -455,6 +438,7 @@ impl GuiApp {
                     &self.state.snapshot.world,
                     &self.camera,
                     aspect,
+                    self.state.collision_shapes,
                 );
                 ui.painter().add(render3d::paint_callback(
                     rect,
@@ -474,8 +458,13 @@ impl GuiApp {
             }
         }
         let snap = &self.state.snapshot;
+        let iso = if snap.verdicts.is_empty() {
+            String::new()
+        } else {
+            format!("   ISO/TS 15066 {}", snap.iso_verdict)
+        };
         let overlay = format!(
-            "t = {:.3} s   s = {:.3} s   fs = {:.2}   fn = {:.1} N   scaling {}",
+            "t = {:.3} s   s = {:.3} s   fs = {:.2}   fn = {:.1} N   scaling {}{iso}",
             snap.t,
             snap.s,
             snap.fs,
@@ -658,7 +647,12 @@ impl GuiApp {
                     let mut robot_pixels = Vec::new();
                     let mut robot_colors = Vec::new();
                     if let Some(robot) = &self.state.robot {
-                        for v in &robot.visuals {
+                        let shapes = if self.state.collision_shapes {
+                            &robot.collisions
+                        } else {
+                            &robot.visuals
+                        };
+                        for v in shapes {
                             if let Some(pose) = world.frame_poses.get(v.frame) {
                                 let centre = (scene::pose_matrix(pose) * v.origin)
                                     .fixed_view::<3, 1>(0, 3)
@@ -670,7 +664,28 @@ impl GuiApp {
                             }
                         }
                     }
+                    let project = |p: nalgebra::Vector3<f64>| {
+                        self.camera.project(p.cast::<f32>(), size).map(to_px)
+                    };
+                    let obstacle_pixels = self
+                        .state
+                        .robot
+                        .iter()
+                        .flat_map(|r| r.obstacles.iter().zip(&world.obstacles))
+                        .filter(|(o, _)| !o.plane)
+                        .filter_map(|(_, pose)| project(pose.position))
+                        .collect();
+                    let contact_pixels = world
+                        .contacts
+                        .iter()
+                        .filter_map(|c| project(c.point))
+                        .collect();
                     let capture = Capture {
+                        iso_verdict: self.state.snapshot.iso_verdict,
+                        contact_link: self.state.snapshot.contact_link.clone(),
+                        contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),
+                        obstacle_pixels,
+                        contact_pixels,
                         image,
                         view_rect: [r.min.x * ppp, r.min.y * ppp, r.max.x * ppp, r.max.y * ppp],
                         plane_pixels,
@@ -741,6 +756,153 @@ impl eframe::App for GuiApp {
             }
         }
     }
+}
+
+/// What the Object sliders move, and the sliders: the seed's plane along its normal, or
+/// a chosen `[[obstacles]]` entry along the world axes.
+fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
+    let wall = snap.world.wall;
+    if !snap.obstacle_names.is_empty() {
+        let label = |m: Option<usize>| match m {
+            None => "plane".to_owned(),
+            Some(i) => snap.obstacle_names.get(i).cloned().unwrap_or_default(),
+        };
+        ui.horizontal(|ui| {
+            ui.label("move");
+            egui::ComboBox::from_id_salt("moving")
+                .selected_text(label(st.moving))
+                .show_ui(ui, |ui| {
+                    let choices = wall
+                        .then_some(None)
+                        .into_iter()
+                        .chain((0..snap.obstacle_names.len()).map(Some));
+                    for m in choices {
+                        if ui.selectable_label(st.moving == m, label(m)).clicked() {
+                            st.choose_moving(m);
+                        }
+                    }
+                });
+        });
+    }
+    match st.moving {
+        Some(index) => {
+            let mut offset = st.obstacle_offset;
+            let mut changed = false;
+            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                changed |= ui
+                    .add(
+                        egui::Slider::new(&mut offset[k], OBSTACLE_OFFSET_RANGE)
+                            .text(format!("{axis} (m)"))
+                            .fixed_decimals(3),
+                    )
+                    .on_hover_text("moves the obstacle along the world axis from its pose at t = 0")
+                    .changed();
+            }
+            if changed {
+                st.set_obstacle_offset(offset);
+            }
+            if let Some(p) = snap.world.obstacles.get(index) {
+                ui.label(format!(
+                    "at [{:.3}, {:.3}, {:.3}] m",
+                    p.position.x, p.position.y, p.position.z
+                ));
+            }
+            let held = snap
+                .obstacle_offsets
+                .get(index)
+                .copied()
+                .flatten()
+                .is_some();
+            ui.horizontal(|ui| {
+                ui.label(if held {
+                    "held by the sliders"
+                } else {
+                    "moved by the scenario"
+                });
+                if held && ui.button("Back to the scenario").clicked() {
+                    st.clear_obstacle_offset();
+                }
+            });
+        }
+        None if wall => {
+            let mut offset = st.plane_offset;
+            let slider = egui::Slider::new(&mut offset, PLANE_OFFSET_RANGE)
+                .text("plane (m)")
+                .fixed_decimals(3);
+            if ui
+                .add(slider)
+                .on_hover_text("moves the plane along its normal; + is towards the robot")
+                .changed()
+            {
+                st.set_plane_offset(offset);
+            }
+            let p = snap.world.plane_point;
+            ui.label(format!(
+                "plane point [{:.3}, {:.3}, {:.3}] m",
+                p.x, p.y, p.z
+            ));
+            if snap.scripted_plane {
+                let scripted = snap.settings.plane_offset.is_none();
+                ui.horizontal(|ui| {
+                    ui.label(if scripted {
+                        "moved by the scenario's keyframes"
+                    } else {
+                        "held by the slider"
+                    });
+                    if !scripted && ui.button("Follow keyframes").clicked() {
+                        st.clear_plane_offset();
+                    }
+                });
+            }
+        }
+        None => {
+            ui.label(RichText::new("no object in this scenario").weak());
+        }
+    }
+    ui.checkbox(&mut st.collision_shapes, "show collision shapes")
+        .on_hover_text("draw the links' collision shapes (what touches) instead of their visuals");
+}
+
+/// The link in contact and the one the estimator isolates, and the ISO/TS 15066 verdict
+/// of every obstacle so far (peak against the transient limit, largest 0.5 s mean
+/// against the quasi-static one).
+fn contact_status(ui: &mut egui::Ui, snap: &Snapshot) {
+    let none = || "none".to_owned();
+    ui.label(format!(
+        "contact link: {}   estimated: {}",
+        snap.contact_link.clone().unwrap_or_else(none),
+        snap.contact_link_estimate.clone().unwrap_or_else(none)
+    ));
+    if snap.verdicts.is_empty() {
+        return;
+    }
+    let colour = |v: &str| match v {
+        "fail" => Color32::from_rgb(255, 110, 100),
+        "pass" => Color32::from_rgb(120, 220, 130),
+        _ => Color32::from_gray(200),
+    };
+    ui.colored_label(
+        colour(snap.iso_verdict),
+        format!("ISO/TS 15066 so far: {}", snap.iso_verdict),
+    );
+    egui::Grid::new("verdicts").num_columns(4).show(ui, |ui| {
+        for v in &snap.verdicts {
+            let limit = |l: Option<f64>| l.map_or("–".to_owned(), |l| format!("{l:.0}"));
+            ui.label(format!("{} ({})", v.name, v.region));
+            ui.label(format!(
+                "peak {:.0}/{} N",
+                v.peak_force,
+                limit(v.transient_limit)
+            ));
+            ui.label(format!(
+                "0.5 s {:.0}/{} N",
+                v.max_mean_force_0_5s,
+                limit(v.quasi_static_limit)
+            ));
+            ui.colored_label(colour(v.verdict), v.verdict);
+            ui.end_row();
+        }
+    });
 }
 
 fn status_text(status: &Status) -> String {

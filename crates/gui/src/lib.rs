@@ -1,6 +1,8 @@
 //! `safetrack gui`: the interactive simulator. One native window (eframe/egui on OpenGL,
 //! which Mesa's software renderer provides anywhere) drives the same scenario loop as
-//! `safetrack run`: the robot in 3D, live scopes, the scaling switch, the plane slider,
+//! `safetrack run`: the robot in 3D with its obstacles and contact forces, live scopes,
+//! the scaling switch, sliders that move the plane or an obstacle, the live ISO/TS 15066
+//! verdict and the contact link,
 //! gains and thresholds, play / pause / step / reset at a chosen speed.
 //!
 //! Layout: [`sim_thread`] is the only module that touches the loop; [`state`] holds the
@@ -10,6 +12,7 @@
 pub mod app;
 pub mod camera;
 pub mod mesh;
+pub mod obstacles;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
@@ -39,6 +42,8 @@ pub struct Options {
     /// Pace of the loop: in the window, the initial speed (default 1× real time); in
     /// screenshot mode, the pace of the run up to `after` (default as fast as possible).
     pub speed: Option<sim_thread::Speed>,
+    /// Start with the links' collision shapes drawn instead of their visuals.
+    pub collision_shapes: bool,
 }
 
 /// The scenario the options describe, loaded and validated as the CLI does.
@@ -118,6 +123,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
         ..Default::default()
     };
     let speed = opts.speed.unwrap_or(sim_thread::Speed::RealTime(1.0));
+    let collision_shapes = opts.collision_shapes;
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -129,7 +135,10 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
                 ctx.request_repaint_after(std::time::Duration::from_millis(15));
             });
             match state::AppState::new(scenario, Some(waker)) {
-                Ok(state) => Ok(Box::new(app::GuiApp::new(cc, state, shot, speed))),
+                Ok(mut state) => {
+                    state.collision_shapes = collision_shapes;
+                    Ok(Box::new(app::GuiApp::new(cc, state, shot, speed)))
+                }
                 Err(e) => {
                     let message = format!("{e:#}");
                     if let Ok(mut slot) = setup_slot.lock() {

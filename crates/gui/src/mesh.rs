@@ -297,6 +297,21 @@ pub fn read_stl<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Resu
     Ok(mesh)
 }
 
+/// A closed convex surface from its triangles (counter-clockwise seen from outside),
+/// each face flat-shaded: a collision hull drawn as the contact sees it.
+pub fn flat_triangles(vertices: &[[f32; 3]], triangles: &[[u32; 3]]) -> CpuMesh {
+    let mut mesh = CpuMesh::new(Topology::Triangles);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| vertices.get(i as usize).copied().unwrap_or([0.0; 3]));
+        let n = normalize(cross(sub(b, a), sub(c, a)));
+        for p in [a, b, c] {
+            let i = mesh.push_vertex(p, n);
+            mesh.indices.push(i);
+        }
+    }
+    mesh
+}
+
 /// The one rule for where a URDF's mesh file is, shared with the collision shapes.
 pub use dynamics::resolve_mesh_path;
 

@@ -8,8 +8,14 @@ use std::sync::Arc;
 use dynamics::{Model, Pose, Shape};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
+use sim::collision::{Geom, ShapeDesc};
+
 use crate::camera::OrbitCamera;
 use crate::mesh::{self, SharedMesh};
+use crate::obstacles::{
+    obstacle_visuals, shape_parts, ContactArrow, ObstaclePose, ObstacleVisual, Part,
+    COLLISION_COLOR, CONTACT_ARROW_COLOR,
+};
 use crate::render3d::{DrawItem, SceneFrame};
 
 /// Default colour of a visual without a material.
@@ -38,96 +44,136 @@ pub struct RobotVisual {
     pub color: [f32; 4],
 }
 
-/// The robot's geometry, built once per loaded model.
+/// The robot's geometry and the scenario's obstacles, built once per loaded loop.
 pub struct RobotScene {
     pub visuals: Vec<RobotVisual>,
+    /// The links' `<collision>` shapes (an STL as its convex hull, as the contact sees it).
+    pub collisions: Vec<RobotVisual>,
+    /// The `[[obstacles]]`, in the collision world's order.
+    pub obstacles: Vec<ObstacleVisual>,
     /// Mesh files that could not be found or read (the rest still draws).
     pub warnings: Vec<String>,
     pub triangles: usize,
 }
 
-impl RobotScene {
-    /// Tessellates the model's visual shapes and loads its STL meshes.
-    pub fn from_model(model: &Model) -> Self {
-        let mut scene = RobotScene {
-            visuals: Vec::new(),
-            warnings: Vec::new(),
-            triangles: 0,
+/// A URDF shape as a collision shape description (meshes aside).
+fn primitive(shape: &Shape) -> Option<ShapeDesc> {
+    Some(match shape {
+        Shape::Box { size } => ShapeDesc::Box([size.x, size.y, size.z]),
+        Shape::Cylinder { radius, length } => ShapeDesc::Cylinder(*radius, *length),
+        Shape::Sphere { radius } => ShapeDesc::Sphere(*radius),
+        Shape::Capsule { radius, length } => ShapeDesc::Capsule(*radius, *length),
+        Shape::Mesh { .. } => return None,
+    })
+}
+
+/// Reads a model's shapes once: STL files shared between the shapes that use them.
+struct ShapeReader<'a> {
+    base_dir: Option<&'a std::path::Path>,
+    files: HashMap<(PathBuf, [u32; 3]), SharedMesh>,
+    warnings: Vec<String>,
+}
+
+impl ShapeReader<'_> {
+    /// The meshes of one shape; an STL is read as drawn, or as its convex hull (`hull`).
+    fn parts(&mut self, shape: &Shape, hull: bool) -> Vec<Part> {
+        let Shape::Mesh { filename, scale } = shape else {
+            return primitive(shape).map_or_else(Vec::new, |d| shape_parts(&d));
         };
-        let mut files: HashMap<(PathBuf, [u32; 3]), SharedMesh> = HashMap::new();
-        let base_dir = model.base_dir.as_deref();
-        for geometry in model.visuals() {
-            let origin = pose_matrix(&geometry.origin);
-            let color = geometry
-                .rgba
-                .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32, 1.0])
-                .unwrap_or(DEFAULT_ROBOT_COLOR);
-            let mut add = |mesh: SharedMesh, local: Matrix4<f32>| {
-                scene.triangles += mesh.primitive_count();
-                scene.visuals.push(RobotVisual {
-                    frame: geometry.frame,
-                    origin: origin * local,
-                    mesh,
-                    color,
-                });
+        let Some(path) = mesh::resolve_mesh_path(filename, self.base_dir) else {
+            self.warnings.push(format!(
+                "mesh \"{filename}\" not found (looked relative to {})",
+                self.base_dir
+                    .map_or("nowhere: the model has no folder".into(), |d| d
+                        .display()
+                        .to_string())
+            ));
+            return Vec::new();
+        };
+        if hull {
+            return match Geom::stl_hull(&path, [scale.x, scale.y, scale.z]) {
+                Ok(desc) => shape_parts(&desc),
+                Err(e) => {
+                    self.warnings.push(format!("mesh {}: {e}", path.display()));
+                    Vec::new()
+                }
             };
-            match &geometry.shape {
-                Shape::Box { size } => add(
-                    Arc::new(mesh::cuboid(mesh::to_array(size))),
-                    Matrix4::identity(),
-                ),
-                Shape::Cylinder { radius, length } => add(
-                    Arc::new(mesh::cylinder(*radius as f32, *length as f32, 32)),
-                    Matrix4::identity(),
-                ),
-                Shape::Sphere { radius } => add(
-                    Arc::new(mesh::sphere(*radius as f32, 16, 24)),
-                    Matrix4::identity(),
-                ),
-                Shape::Capsule { radius, length } => {
-                    let (r, l) = (*radius as f32, *length as f32);
-                    add(Arc::new(mesh::cylinder(r, l, 32)), Matrix4::identity());
-                    let cap = Arc::new(mesh::sphere(r, 12, 24));
-                    for z in [-l / 2.0, l / 2.0] {
-                        add(
-                            cap.clone(),
-                            Matrix4::new_translation(&Vector3::new(0.0, 0.0, z)),
-                        );
-                    }
-                }
-                Shape::Mesh { filename, scale } => {
-                    let Some(path) = mesh::resolve_mesh_path(filename, base_dir) else {
-                        scene.warnings.push(format!(
-                            "mesh \"{filename}\" not found (looked relative to {})",
-                            base_dir.map_or("nowhere: the model has no folder".into(), |d| d
-                                .display()
-                                .to_string())
-                        ));
-                        continue;
-                    };
-                    let scale = mesh::to_array(scale);
-                    let key = (path.clone(), scale.map(f32::to_bits));
-                    let loaded = match files.get(&key) {
-                        Some(m) => Some(m.clone()),
-                        None => match mesh::load_stl(&path, scale) {
-                            Ok(m) => {
-                                let m = Arc::new(m);
-                                files.insert(key, m.clone());
-                                Some(m)
-                            }
-                            Err(e) => {
-                                scene.warnings.push(format!("{e:#}"));
-                                None
-                            }
-                        },
-                    };
-                    if let Some(m) = loaded {
-                        add(m, Matrix4::identity());
-                    }
-                }
+        }
+        let scale = mesh::to_array(scale);
+        let key = (path.clone(), scale.map(f32::to_bits));
+        if let Some(m) = self.files.get(&key) {
+            return vec![Part {
+                mesh: m.clone(),
+                local: Matrix4::identity(),
+            }];
+        }
+        match mesh::load_stl(&path, scale) {
+            Ok(m) => {
+                let m = Arc::new(m);
+                self.files.insert(key, m.clone());
+                vec![Part {
+                    mesh: m,
+                    local: Matrix4::identity(),
+                }]
+            }
+            Err(e) => {
+                self.warnings.push(format!("{e:#}"));
+                Vec::new()
             }
         }
+    }
+}
+
+impl RobotScene {
+    /// Tessellates the model's visual and collision shapes (loading its STL meshes), and
+    /// the loop's obstacles.
+    pub fn from_simulation(simulation: &sim::Simulation) -> Self {
+        let mut scene = Self::from_model(simulation.model());
+        scene.obstacles = obstacle_visuals(simulation.collision_world());
         scene
+    }
+
+    /// The model's shapes alone, no obstacles.
+    pub fn from_model(model: &Model) -> Self {
+        let mut reader = ShapeReader {
+            base_dir: model.base_dir.as_deref(),
+            files: HashMap::new(),
+            warnings: Vec::new(),
+        };
+        let mut triangles = 0;
+        let mut place =
+            |geometries: &[dynamics::Geometry], hull: bool, reader: &mut ShapeReader| {
+                let mut out = Vec::new();
+                for g in geometries {
+                    let origin = pose_matrix(&g.origin);
+                    let color = match (hull, g.rgba) {
+                        (true, _) => COLLISION_COLOR,
+                        (false, Some(c)) => [c[0] as f32, c[1] as f32, c[2] as f32, 1.0],
+                        (false, None) => DEFAULT_ROBOT_COLOR,
+                    };
+                    for part in reader.parts(&g.shape, hull) {
+                        if !hull {
+                            triangles += part.mesh.primitive_count();
+                        }
+                        out.push(RobotVisual {
+                            frame: g.frame,
+                            origin: origin * part.local,
+                            mesh: part.mesh,
+                            color,
+                        });
+                    }
+                }
+                out
+            };
+        let visuals = place(model.visuals(), false, &mut reader);
+        let collisions = place(model.collisions(), true, &mut reader);
+        RobotScene {
+            visuals,
+            collisions,
+            obstacles: Vec::new(),
+            warnings: reader.warnings,
+            triangles,
+        }
     }
 }
 
@@ -205,6 +251,12 @@ pub struct WorldView {
     pub force: Vector3<f64>,
     /// Height of the floor grid (m): under the robot's lowest point, at most 0.
     pub floor_z: f64,
+    /// The seed's plane (`[obstacle]`) is on: its patch and the hand sphere are drawn.
+    pub wall: bool,
+    /// Each `[[obstacles]]` entry's placement now, in the collision world's order.
+    pub obstacles: Vec<ObstaclePose>,
+    /// Whole-arm contact points now, with the force on the link at each.
+    pub contacts: Vec<ContactArrow>,
 }
 
 /// Meshes that do not depend on the model, made once.
@@ -253,15 +305,21 @@ pub struct PlanePatch {
 }
 
 pub fn plane_patch(world: &WorldView) -> Option<PlanePatch> {
-    let n: Vector3<f32> = world.plane_normal.cast::<f32>().try_normalize(1e-6)?;
-    let p0: Vector3<f32> = plane_patch_centre(world).cast();
+    patch_of(plane_patch_centre(world), world.plane_normal, world.floor_z)
+}
+
+/// The drawn rectangle of the plane through `centre` (m) with `normal`, as
+/// [`plane_patch`] describes.
+pub fn patch_of(centre: Vector3<f64>, normal: Vector3<f64>, floor_z: f64) -> Option<PlanePatch> {
+    let n: Vector3<f32> = normal.cast::<f32>().try_normalize(1e-6)?;
+    let p0: Vector3<f32> = centre.cast();
     let half = PLANE_PATCH / 2.0;
     if n.z.abs() < 0.3 {
         let across = Vector3::z().cross(&n).normalize();
         let up = n.cross(&across);
         let top = 0.5f32;
         // Distance along `up` from the anchor down to the floor.
-        let down = ((world.floor_z as f32 - p0.z) / up.z).min(-0.1);
+        let down = ((floor_z as f32 - p0.z) / up.z).min(-0.1);
         let centre = p0 + up * (0.5 * (top + down));
         Some(PlanePatch {
             centre,
@@ -280,13 +338,70 @@ pub fn plane_patch(world: &WorldView) -> Option<PlanePatch> {
     }
 }
 
-/// Builds the draw lists for one frame.
+/// A plane's patch as a slab whose front face is the plane.
+fn push_patch(frame: &mut SceneFrame, fixed: &FixedMeshes, patch: &PlanePatch, color: [f32; 4]) {
+    let rot = Matrix3::from_columns(&[patch.u.normalize(), patch.v.normalize(), patch.normal]);
+    let scale = Vector3::new(2.0 * patch.u.norm(), 2.0 * patch.v.norm(), PLANE_THICKNESS);
+    let item = DrawItem {
+        mesh: fixed.slab.clone(),
+        model: placement(rot, patch.centre - patch.normal * (PLANE_THICKNESS / 2.0))
+            * Matrix4::new_nonuniform_scaling(&scale),
+        color,
+    };
+    push_by_alpha(frame, item);
+}
+
+fn push_by_alpha(frame: &mut SceneFrame, item: DrawItem) {
+    if item.color[3] < 1.0 {
+        frame.translucent.push(item);
+    } else {
+        frame.opaque.push(item);
+    }
+}
+
+/// A force arrow ending at `point` (m), along `force` (N, the force on the robot), at
+/// least 6 cm long so that a small force still shows; nothing under 0.5 N.
+fn push_arrow(
+    frame: &mut SceneFrame,
+    fixed: &FixedMeshes,
+    point: Vector3<f64>,
+    force: Vector3<f64>,
+    color: [f32; 4],
+) {
+    let force: Vector3<f32> = force.cast();
+    let magnitude = force.norm();
+    if magnitude.is_nan() || magnitude <= 0.5 {
+        return;
+    }
+    let length = (magnitude * ARROW_METRES_PER_NEWTON).clamp(0.06, ARROW_MAX_LENGTH);
+    let dir = force / magnitude;
+    let rot = frame_with_z(dir);
+    let start: Vector3<f32> = point.cast::<f32>() - dir * length;
+    let head_len = 0.05f32.min(length * 0.5);
+    let shaft_len = length - head_len;
+    frame.opaque.push(DrawItem {
+        mesh: fixed.shaft.clone(),
+        model: placement(rot, start)
+            * Matrix4::new_nonuniform_scaling(&Vector3::new(1.0, 1.0, shaft_len)),
+        color,
+    });
+    frame.opaque.push(DrawItem {
+        mesh: fixed.head.clone(),
+        model: placement(rot, start + dir * shaft_len)
+            * Matrix4::new_nonuniform_scaling(&Vector3::new(1.0, 1.0, head_len / 0.05)),
+        color,
+    });
+}
+
+/// Builds the draw lists for one frame; `collision_shapes` draws the links' collision
+/// shapes in place of their visuals.
 pub fn build_frame(
     robot: Option<&RobotScene>,
     fixed: &FixedMeshes,
     world: &WorldView,
     camera: &OrbitCamera,
     aspect: f32,
+    collision_shapes: bool,
 ) -> SceneFrame {
     let mut frame = SceneFrame {
         view_projection: camera.view_projection(aspect),
@@ -300,7 +415,12 @@ pub fn build_frame(
         color: GRID_COLOR,
     });
     if let Some(robot) = robot {
-        for v in &robot.visuals {
+        let shapes = if collision_shapes {
+            &robot.collisions
+        } else {
+            &robot.visuals
+        };
+        for v in shapes {
             let Some(pose) = world.frame_poses.get(v.frame) else {
                 continue;
             };
@@ -310,6 +430,32 @@ pub fn build_frame(
                 color: v.color,
             });
         }
+        for (o, pose) in robot.obstacles.iter().zip(&world.obstacles) {
+            if o.plane {
+                let normal = pose.rotation.column(2).into_owned();
+                if let Some(patch) = patch_of(pose.position, normal, world.floor_z) {
+                    push_patch(&mut frame, fixed, &patch, o.color);
+                }
+                continue;
+            }
+            let m = pose.matrix();
+            for Part { mesh, local } in &o.parts {
+                push_by_alpha(
+                    &mut frame,
+                    DrawItem {
+                        mesh: mesh.clone(),
+                        model: m * local,
+                        color: o.color,
+                    },
+                );
+            }
+        }
+    }
+    for c in &world.contacts {
+        push_arrow(&mut frame, fixed, c.point, c.force, CONTACT_ARROW_COLOR);
+    }
+    if !world.wall {
+        return frame;
     }
     // Contact sphere.
     let r = world.sphere_radius.max(1e-4) as f32;
@@ -325,38 +471,17 @@ pub fn build_frame(
     });
     // The contact force on the robot, drawn as an arrow ending at the contact point: it
     // comes out of the plane and pushes on the hand (seen through the translucent plane).
-    let force: Vector3<f32> = world.force.cast();
-    let magnitude = force.norm();
-    if world.in_contact && magnitude > 0.5 {
-        let length = (magnitude * ARROW_METRES_PER_NEWTON).clamp(0.06, ARROW_MAX_LENGTH);
-        let dir = force / magnitude;
-        let rot = frame_with_z(dir);
-        let start: Vector3<f32> = world.contact_point.cast::<f32>() - dir * length;
-        let head_len = 0.05f32.min(length * 0.5);
-        let shaft_len = length - head_len;
-        frame.opaque.push(DrawItem {
-            mesh: fixed.shaft.clone(),
-            model: placement(rot, start)
-                * Matrix4::new_nonuniform_scaling(&Vector3::new(1.0, 1.0, shaft_len)),
-            color: ARROW_COLOR,
-        });
-        frame.opaque.push(DrawItem {
-            mesh: fixed.head.clone(),
-            model: placement(rot, start + dir * shaft_len)
-                * Matrix4::new_nonuniform_scaling(&Vector3::new(1.0, 1.0, head_len / 0.05)),
-            color: ARROW_COLOR,
-        });
+    if world.in_contact {
+        push_arrow(
+            &mut frame,
+            fixed,
+            world.contact_point,
+            world.force,
+            ARROW_COLOR,
+        );
     }
-    // The planar object: a slab whose front face is the plane.
     if let Some(patch) = plane_patch(world) {
-        let rot = Matrix3::from_columns(&[patch.u.normalize(), patch.v.normalize(), patch.normal]);
-        let scale = Vector3::new(2.0 * patch.u.norm(), 2.0 * patch.v.norm(), PLANE_THICKNESS);
-        frame.translucent.push(DrawItem {
-            mesh: fixed.slab.clone(),
-            model: placement(rot, patch.centre - patch.normal * (PLANE_THICKNESS / 2.0))
-                * Matrix4::new_nonuniform_scaling(&scale),
-            color: PLANE_COLOR,
-        });
+        push_patch(&mut frame, fixed, &patch, PLANE_COLOR);
     }
     frame
 }
@@ -383,6 +508,7 @@ mod tests {
             sphere_radius: 0.03,
             in_contact: true,
             force: Vector3::new(-100.0, 0.0, 0.0),
+            wall: true,
             ..WorldView::default()
         };
         let centre = plane_patch_centre(&world);
@@ -393,6 +519,7 @@ mod tests {
             &world,
             &OrbitCamera::default(),
             1.5,
+            false,
         );
         assert_eq!(frame.translucent.len(), 1);
         assert_eq!(frame.lines.len(), 1);

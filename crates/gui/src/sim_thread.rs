@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 use nalgebra::Vector3;
 use sim::{EstimatorKind, LiveSettings};
 
+use crate::obstacles::{ContactArrow, ObstaclePose};
 use crate::scene::{RobotScene, WorldView};
 use crate::scopes::Sample;
 
@@ -53,6 +54,9 @@ pub enum Command {
     SetPlaneOffset(f64),
     /// Back to the scenario's plane motion.
     ClearPlaneOffset,
+    /// Displaces `[[obstacles]]` entry `index` from its pose at t = 0 (m, world),
+    /// overriding its keyframes; `None` returns it to the scenario's motion.
+    SetObstacleOffset(usize, Option<Vector3<f64>>),
     /// Load a scenario file (replaces the loop; settings come from the file).
     Load(PathBuf),
     /// Apply one `FIELD=VALUE` to the scenario and rebuild the loop.
@@ -115,6 +119,16 @@ pub struct Snapshot {
     pub scenario_name: String,
     /// The scenario moves the plane by keyframes.
     pub scripted_plane: bool,
+    /// The `[[obstacles]]` by name, and the slider's displacement of each (m, world) when
+    /// it holds one (`None`: the scenario's motion).
+    pub obstacle_names: Vec<String>,
+    pub obstacle_offsets: Vec<Option<Vector3<f64>>>,
+    /// ISO/TS 15066 verdict of every judged obstacle so far, and of the run.
+    pub verdicts: Vec<sim::iso::Verdict>,
+    pub iso_verdict: &'static str,
+    /// The link in contact now, and the one the estimator isolates (names).
+    pub contact_link: Option<String>,
+    pub contact_link_estimate: Option<String>,
 }
 
 /// A reply to a command that can fail or produce something (load, set, export).
@@ -236,7 +250,7 @@ impl Worker {
     fn new(scenario: sim::Scenario) -> anyhow::Result<Self> {
         let simulation = sim::Simulation::new(&scenario)?;
         let model = simulation.model();
-        let robot = Arc::new(RobotScene::from_model(model));
+        let robot = Arc::new(RobotScene::from_simulation(&simulation));
         let data = dynamics::Data::new(model);
         let now = Instant::now();
         let settings = simulation.live_settings();
@@ -422,6 +436,11 @@ impl Worker {
                     sim.clear_plane_offset();
                 }
             }
+            Command::SetObstacleOffset(index, offset) => {
+                if let Some(sim) = &mut self.sim {
+                    sim.set_obstacle_offset(index, offset);
+                }
+            }
             Command::Load(path) => match sim::Scenario::load(Some(&path), &[]) {
                 Ok(scenario) => {
                     if self.replace_scenario(scenario) {
@@ -456,7 +475,7 @@ impl Worker {
     fn replace_scenario(&mut self, scenario: sim::Scenario) -> bool {
         match sim::Simulation::new(&scenario) {
             Ok(simulation) => {
-                self.robot = Arc::new(RobotScene::from_model(simulation.model()));
+                self.robot = Arc::new(RobotScene::from_simulation(&simulation));
                 self.scenario = scenario;
                 self.sim = Some(simulation);
                 self.new_robot = true;
@@ -672,7 +691,43 @@ impl Worker {
         world.in_contact = r.in_contact;
         world.contact_point = r.contact_point;
         world.force = r.force;
+        world.wall = self.scenario.obstacle.enabled;
+        if let Some(cw) = simulation.collision_world() {
+            world.obstacles = cw
+                .obstacles
+                .iter()
+                .map(|o| {
+                    let (rotation, position) = o.pose();
+                    ObstaclePose { rotation, position }
+                })
+                .collect();
+        }
+        world.contacts = r
+            .contacts
+            .iter()
+            .map(|c| ContactArrow {
+                point: c.point,
+                force: c.force,
+            })
+            .collect();
         world
+    }
+
+    /// The name of the link moved by joint `index` (the collision shapes' link name when
+    /// there are any, the joint's name otherwise).
+    fn link_name(&self, index: Option<usize>) -> Option<String> {
+        let index = index?;
+        let sim = self.sim.as_ref()?;
+        let shape = sim
+            .collision_world()
+            .and_then(|w| w.links.iter().find(|l| l.body == Some(index)));
+        Some(match shape {
+            Some(l) => l.link.clone(),
+            None => format!(
+                "{}'s link",
+                self.joint_names.get(index).map_or("?", String::as_str)
+            ),
+        })
     }
 
     fn snapshot(&mut self) -> Snapshot {
@@ -684,6 +739,24 @@ impl Worker {
             }
             _ => (0.0, 1.0, 0.0),
         };
+        let (verdicts, iso_verdict) = match &self.sim {
+            Some(sim) => sim.verdicts(),
+            None => (Vec::new(), "-"),
+        };
+        let obstacles = self.sim.as_ref().and_then(|s| s.collision_world());
+        let obstacle_names = obstacles.map_or_else(Vec::new, |w| {
+            w.obstacles.iter().map(|o| o.name.clone()).collect()
+        });
+        let obstacle_offsets = obstacles.map_or_else(Vec::new, |w| {
+            w.obstacles.iter().map(|o| o.motion.offset()).collect()
+        });
+        let record = self
+            .sim
+            .as_ref()
+            .filter(|s| s.ticks_done() > 0)
+            .map(|s| s.record());
+        let contact_link = self.link_name(record.and_then(|r| r.contact_link));
+        let contact_link_estimate = self.link_name(record.and_then(|r| r.contact_link_estimate));
         Snapshot {
             generation: self.generation,
             status: self.status.clone(),
@@ -704,6 +777,12 @@ impl Worker {
             model_warnings: self.model_warnings.clone(),
             scenario_name: self.scenario.source_name().to_owned(),
             scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
+            obstacle_names,
+            obstacle_offsets,
+            verdicts,
+            iso_verdict,
+            contact_link,
+            contact_link_estimate,
         }
     }
 

@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use nalgebra::Vector3;
 use sim::EstimatorKind;
 
 use crate::scene::RobotScene;
@@ -25,6 +26,9 @@ pub const SPEEDS: [Speed; 8] = [
 
 /// Range of the plane slider (m along the plane's normal, + towards the robot).
 pub const PLANE_OFFSET_RANGE: std::ops::RangeInclusive<f64> = -0.30..=0.30;
+
+/// Range of each obstacle slider (m along a world axis from the obstacle's pose at t = 0).
+pub const OBSTACLE_OFFSET_RANGE: std::ops::RangeInclusive<f64> = -0.30..=0.30;
 
 /// Ticks the scopes keep (10 min at 1 kHz).
 const SCOPE_CAPACITY: usize = 600_000;
@@ -85,6 +89,12 @@ pub struct AppState {
     pub fields: Fields,
     /// The slider's value (m).
     pub plane_offset: f64,
+    /// What the Object sliders move: the seed's plane (`None`) or an `[[obstacles]]`
+    /// entry; and that obstacle's displacement (m, world).
+    pub moving: Option<usize>,
+    pub obstacle_offset: Vector3<f64>,
+    /// Draw the links' collision shapes instead of their visuals.
+    pub collision_shapes: bool,
     pub scenario_path: String,
     pub set_text: String,
     pub export_path: String,
@@ -104,6 +114,9 @@ impl AppState {
             robot: None,
             fields: Fields::default(),
             plane_offset: 0.0,
+            moving: None,
+            obstacle_offset: Vector3::zeros(),
+            collision_shapes: false,
             scenario_path: String::new(),
             set_text: String::new(),
             export_path: "safetrack-out/gui-run".into(),
@@ -187,6 +200,42 @@ impl AppState {
         self.fields.gains_error = None;
         self.fields.thresholds_error = None;
         self.plane_offset = s.plane_offset.unwrap_or(0.0);
+        // A loaded scenario without the seed's plane: the sliders move its first obstacle.
+        let n = self.snapshot.obstacle_names.len();
+        if self.moving.is_some_and(|i| i >= n) || (!self.snapshot.world.wall && n > 0) {
+            self.moving = (n > 0).then_some(self.moving.filter(|&i| i < n).unwrap_or(0));
+        }
+        self.obstacle_offset = self
+            .moving
+            .and_then(|i| self.snapshot.obstacle_offsets.get(i).copied().flatten())
+            .unwrap_or_else(Vector3::zeros);
+    }
+
+    /// Chooses what the Object sliders move (`None`: the seed's plane).
+    pub fn choose_moving(&mut self, moving: Option<usize>) {
+        self.moving = moving.filter(|&i| i < self.snapshot.obstacle_names.len());
+        self.obstacle_offset = self
+            .moving
+            .and_then(|i| self.snapshot.obstacle_offsets.get(i).copied().flatten())
+            .unwrap_or_else(Vector3::zeros);
+    }
+
+    /// The obstacle sliders: each component clamped to the slider's range, and the chosen
+    /// obstacle moved in the loop (held there, its keyframes overridden).
+    pub fn set_obstacle_offset(&mut self, offset: Vector3<f64>) {
+        let Some(index) = self.moving else { return };
+        let r = OBSTACLE_OFFSET_RANGE;
+        let offset = offset.map(|x| x.clamp(*r.start(), *r.end()));
+        self.obstacle_offset = offset;
+        self.sim
+            .send(Command::SetObstacleOffset(index, Some(offset)));
+    }
+
+    /// The chosen obstacle back to the scenario's motion.
+    pub fn clear_obstacle_offset(&mut self) {
+        let Some(index) = self.moving else { return };
+        self.obstacle_offset = Vector3::zeros();
+        self.sim.send(Command::SetObstacleOffset(index, None));
     }
 
     pub fn running(&self) -> bool {

@@ -252,3 +252,55 @@ fn a_panic_in_the_loop_shows_and_resets() {
     run_to(&mut state, 0.2);
     assert_eq!(state.scopes.len(), 200);
 }
+
+#[test]
+fn the_sliders_move_a_chosen_obstacle_and_the_panel_follows_the_contact() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/forearm.toml");
+    let scenario = sim::Scenario::load(Some(&path), &["scaling.enabled=false".into()])
+        .expect("forearm.toml loads");
+    let mut state = AppState::new(scenario, None).expect("the forearm scenario builds");
+    state.refresh_fields();
+    // No seed plane in this scenario: the sliders move its one obstacle.
+    assert_eq!(state.snapshot.obstacle_names, ["forearm"]);
+    assert!(!state.snapshot.world.wall);
+    assert_eq!(state.moving, Some(0));
+    let start = state.snapshot.world.obstacles[0].position;
+
+    // Moved 20 cm up (out of the elbow's path, clamped components past the range): held
+    // there, and the elbow never touches it.
+    state.set_obstacle_offset(nalgebra::Vector3::new(0.0, 0.0, 0.9));
+    assert_eq!(state.obstacle_offset.z, 0.30);
+    run_to(&mut state, 1.3);
+    let moved = state.snapshot.world.obstacles[0].position;
+    assert!((moved - start - nalgebra::Vector3::new(0.0, 0.0, 0.30)).norm() < 1e-9);
+    assert_eq!(
+        state.snapshot.obstacle_offsets[0],
+        Some(nalgebra::Vector3::new(0.0, 0.0, 0.30))
+    );
+    assert!(state.snapshot.world.contacts.is_empty());
+    assert_eq!(state.snapshot.verdicts[0].peak_force, 0.0);
+
+    // Back to the scenario from the start: the elbow presses into it by t = 1.3 s, the
+    // panel names the link in contact and the estimate, and the verdict counts the force.
+    state.clear_obstacle_offset();
+    state.reset();
+    wait_for(&mut state, "the reset", |s| s.snapshot.t == 0.0);
+    run_to(&mut state, 1.3);
+    assert_eq!(state.snapshot.obstacle_offsets[0], None);
+    assert!((state.snapshot.world.obstacles[0].position - start).norm() < 1e-12);
+    assert!(
+        !state.snapshot.world.contacts.is_empty(),
+        "in contact at 1.3 s"
+    );
+    let link = state
+        .snapshot
+        .contact_link
+        .clone()
+        .expect("a link in contact");
+    assert_eq!(
+        state.snapshot.contact_link_estimate.as_deref(),
+        Some(link.as_str())
+    );
+    assert!(state.snapshot.verdicts[0].peak_force > 1.0);
+}

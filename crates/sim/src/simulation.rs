@@ -625,6 +625,11 @@ impl Simulation {
     pub fn set_estimator(&mut self, estimator: EstimatorKind) {
         self.estimator.set_kind(estimator);
     }
+    /// The ISO/TS 15066 verdict of every judged obstacle so far, and of the run (cheap:
+    /// the figures are running ones), for live displays.
+    pub fn verdicts(&self) -> (Vec<crate::iso::Verdict>, &'static str) {
+        self.stats.verdicts()
+    }
     /// The run's summary so far.
     pub fn summary(&self) -> Summary {
         let q1 = &self.scenario.trajectory.q1;

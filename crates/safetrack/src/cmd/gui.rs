@@ -32,6 +32,10 @@ pub struct Args {
     /// max for --screenshot.
     #[arg(long, value_name = "FACTOR|max", value_parser = parse_speed)]
     pub speed: Option<gui::sim_thread::Speed>,
+    /// Start with the links' collision shapes drawn instead of their visuals (a toggle in
+    /// the window).
+    #[arg(long)]
+    pub collision_shapes: bool,
 }
 
 fn parse_speed(text: &str) -> Result<gui::sim_thread::Speed, String> {
@@ -84,6 +88,7 @@ pub fn run(args: Args) -> Result<i32> {
         after: args.after,
         size: args.size,
         speed: args.speed,
+        collision_shapes: args.collision_shapes,
     })?;
     Ok(0)
 }

@@ -161,11 +161,24 @@ impl Geom {
         Ok(ShapeDesc::Hull(points))
     }
 
+    /// The surface of a convex hull as triangles (vertices in the shape frame, m), for
+    /// viewers: what the collision actually uses, not the mesh it was read from. `None`
+    /// when the points span no volume.
+    pub fn hull_triangles(points: &[Vector3<f64>]) -> Option<HullSurface> {
+        let pts: Vec<PVec> = points.iter().map(to_p).collect();
+        let (v, i) = parry3d_f64::transformation::try_convex_hull(&pts).ok()?;
+        (!i.is_empty()).then(|| (v.into_iter().map(from_p).collect(), i))
+    }
+
     /// Parry's pose of the shape whose URDF-style frame is at `pose`.
     pub(crate) fn parry_pose(&self, pose: &PPose) -> PPose {
         PPose::from_parts(pose.translation, pose.rotation * self.axis_fix)
     }
 }
+
+/// A hull's vertices (m) and its triangles (indices into them, counter-clockwise seen
+/// from outside).
+pub type HullSurface = (Vec<Vector3<f64>>, Vec<[u32; 3]>);
 
 /// One contact point of a pair, world frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
