@@ -146,6 +146,9 @@ impl Plant {
         self.t = 0.0;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
+        if let Some(w) = self.world.as_mut() {
+            w.forget();
+        }
     }
 
     pub fn model(&self) -> &Model {

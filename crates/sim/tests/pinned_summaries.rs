@@ -10,6 +10,9 @@
 //! sets were refreshed once since, when the built-in Sawyer's helper links got valid
 //! inertias: the merged bodies moved in the last bits.) Fields added to the summary after a fixture was
 //! written are not compared.
+//!
+//! `SAFETRACK_WRITE_PINS=forearm,box_on_table cargo test -p safetrack-sim --test
+//! pinned_summaries` rewrites the named fixtures (both folders) from the current code.
 
 use std::path::Path;
 
@@ -64,6 +67,11 @@ fn compare_with_pins(folder: &str, sets: &[&str]) {
         let path = root.join(format!(
             "crates/sim/tests/fixtures/summaries/{folder}{name}.json"
         ));
+        let rewrite = std::env::var("SAFETRACK_WRITE_PINS")
+            .is_ok_and(|names| names.split(',').any(|n| n.trim() == name));
+        if rewrite {
+            std::fs::write(&path, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap();
+        }
         let pinned: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         for (key, want) in pinned.as_object().unwrap() {
             if key == "wall_time_s" {

@@ -41,8 +41,17 @@ pub struct LinkShape {
     /// Shape frame in the body frame (world frame for the base) (m).
     pub local: dynamics::Pose,
     pub geom: Geom,
-    /// World pose now (parry's, of the URDF-style shape frame).
-    pose: PPose,
+    /// World pose now of the URDF-style shape frame (m). Kept in nalgebra's form: the
+    /// broad phase needs only its translation, and parry's form (a quaternion) is made
+    /// only for the few pairs that pass it.
+    world: dynamics::Pose,
+}
+
+impl LinkShape {
+    /// Parry's pose of the shape frame now.
+    fn pose(&self) -> PPose {
+        shape::parry_pose(&self.world.rotation, &self.world.translation)
+    }
 }
 
 /// One `[[obstacles]]` entry, ready to collide.
@@ -54,6 +63,8 @@ pub struct ObstacleBody {
     pub motion: Motion,
     pub law: ContactLaw,
     pose: PPose,
+    /// The (rotation, position) `pose` and `aabb` were made from.
+    placed: Option<(nalgebra::Matrix3<f64>, Vector3<f64>)>,
     velocity: Vector3<f64>,
     /// World bounding box now (m); unused for a plane.
     aabb: Aabb,
@@ -106,6 +117,8 @@ pub struct CollisionWorld {
     self_pairs: Vec<(usize, usize)>,
     self_law: ContactLaw,
     contacts: Vec<ContactPoint>,
+    /// Each link-obstacle pair's last separating axis (GJK's warm start), link-major.
+    warm: Vec<Option<parry3d_f64::math::Vector>>,
     /// Force on each obstacle's side of the contacts, as the force on the links (N).
     obstacle_force: Vec<Vector3<f64>>,
 }
@@ -148,11 +161,13 @@ impl CollisionWorld {
                     slip_velocity: o.slip_velocity.unwrap_or(c.slip_velocity),
                 },
                 pose: PPose::IDENTITY,
+                placed: None,
                 velocity: Vector3::zeros(),
                 aabb: Aabb::new_invalid(),
             });
         }
         let mut world = CollisionWorld {
+            warm: vec![None; links.len() * obstacles.len()],
             contacts: Vec::new(),
             obstacle_force: vec![Vector3::zeros(); obstacles.len()],
             links,
@@ -185,6 +200,7 @@ impl CollisionWorld {
     pub fn of_links(model: &Model) -> Result<Self, String> {
         let links = link_shapes(model, |_| true)?;
         Ok(CollisionWorld {
+            warm: Vec::new(),
             contacts: Vec::new(),
             obstacle_force: Vec::new(),
             links,
@@ -223,7 +239,7 @@ impl CollisionWorld {
                     "adjacent"
                 } else {
                     let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-                    let n = pair_points(&sa.geom, &sa.pose, &sb.geom, &sb.pose, 0.0, &mut pts);
+                    let n = pair_points(&sa.geom, &sa.pose(), &sb.geom, &sb.pose(), 0.0, &mut pts);
                     if pts[..n].iter().any(|p| p.depth > 0.0) {
                         "overlapping at q0"
                     } else {
@@ -240,6 +256,12 @@ impl CollisionWorld {
             }
         }
         out
+    }
+
+    /// Forgets the pairs' remembered separating axes, so that a run started over repeats
+    /// the first one to the last bit.
+    pub fn forget(&mut self) {
+        self.warm.fill(None);
     }
 
     /// Most contact points one evaluation can give (room reserved at construction).
@@ -267,8 +289,13 @@ impl CollisionWorld {
     pub fn place_obstacles(&mut self, t: f64) {
         for o in &mut self.obstacles {
             let (r, p) = o.motion.pose_at(t);
-            o.pose = shape::parry_pose(&r, &p);
             o.velocity = o.motion.velocity_at(t);
+            // A still obstacle (most are) keeps its parry pose and box from the last stage.
+            if o.placed.is_some_and(|(r0, p0)| r0 == r && p0 == p) {
+                continue;
+            }
+            o.placed = Some((r, p));
+            o.pose = shape::parry_pose(&r, &p);
             if !o.geom.plane {
                 o.aabb = o.geom.full.compute_aabb(&o.geom.parry_pose(&o.pose));
             }
@@ -283,7 +310,7 @@ impl CollisionWorld {
                 Some(b) => data.body_pose[b].compose(&l.local),
                 None => l.local,
             };
-            l.pose = shape::parry_pose(&world.rotation, &world.translation);
+            l.world = world;
         }
     }
 
@@ -309,7 +336,16 @@ impl CollisionWorld {
                 if !near_obstacle(l, o) {
                     continue;
                 }
-                let n = pair_points(&l.geom, &l.pose, &o.geom, &o.pose, 0.0, &mut pts);
+                let warm = &mut self.warm[li * self.obstacles.len() + oi];
+                let n = shape::pair_points_warm(
+                    &l.geom,
+                    &l.pose(),
+                    &o.geom,
+                    &o.pose,
+                    0.0,
+                    &mut pts,
+                    warm,
+                );
                 let (law, vel) = (o.law, o.velocity);
                 let f = self.apply(
                     model,
@@ -328,10 +364,10 @@ impl CollisionWorld {
         for k in 0..self.self_pairs.len() {
             let (a, b) = self.self_pairs[k];
             let (la, lb) = (&self.links[a], &self.links[b]);
-            if !spheres_meet(&la.pose, la.geom.bound, &lb.pose, lb.geom.bound) {
+            if !spheres_meet(&la.world, la.geom.bound, &lb.world, lb.geom.bound) {
                 continue;
             }
-            let n = pair_points(&la.geom, &la.pose, &lb.geom, &lb.pose, 0.0, &mut pts);
+            let n = pair_points(&la.geom, &la.pose(), &lb.geom, &lb.pose(), 0.0, &mut pts);
             let law = self.self_law;
             self.apply(
                 model,
@@ -407,7 +443,7 @@ impl CollisionWorld {
         let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
         for l in self.links.iter().filter(|l| l.body == Some(body)) {
             for o in &self.obstacles {
-                let n = pair_points(&l.geom, &l.pose, &o.geom, &o.pose, reach, &mut pts);
+                let n = pair_points(&l.geom, &l.pose(), &o.geom, &o.pose, reach, &mut pts);
                 for p in &pts[..n] {
                     if best.is_none_or(|(d, _)| p.depth > d) {
                         best = Some((p.depth, p.point));
@@ -424,7 +460,7 @@ impl CollisionWorld {
 /// link: it follows a turning shape with no support-map queries. A box for the obstacle:
 /// it is computed once per stage, and a flat table's box is tight where its sphere is not.
 fn near_obstacle(l: &LinkShape, o: &ObstacleBody) -> bool {
-    let c = l.pose.translation;
+    let c = shape::to_p(&l.world.translation);
     if o.geom.plane {
         let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
         return n.dot(c - o.pose.translation) <= l.geom.bound;
@@ -435,8 +471,8 @@ fn near_obstacle(l: &LinkShape, o: &ObstacleBody) -> bool {
     d.length_squared() <= l.geom.bound * l.geom.bound
 }
 
-fn spheres_meet(a: &PPose, ra: f64, b: &PPose, rb: f64) -> bool {
-    a.translation.distance_squared(b.translation) <= (ra + rb) * (ra + rb)
+fn spheres_meet(a: &dynamics::Pose, ra: f64, b: &dynamics::Pose, rb: f64) -> bool {
+    (a.translation - b.translation).norm_squared() <= (ra + rb) * (ra + rb)
 }
 
 /// Velocity (m/s) of body `body`'s point at `p` (world): Σ over the joints on the path to
@@ -490,7 +526,7 @@ fn link_shapes(model: &Model, selected: impl Fn(&str) -> bool) -> Result<Vec<Lin
             body: frame.body,
             local: frame.placement.compose(&g.origin),
             geom,
-            pose: PPose::IDENTITY,
+            world: dynamics::Pose::IDENTITY,
         });
     }
     Ok(links)

@@ -15,6 +15,9 @@ pub struct Motion {
     offset: Option<Vector3<f64>>,
     /// A plane's normal given directly, in place of its rpy.
     normal_rotation: Option<Matrix3<f64>>,
+    /// The rotation at each key, made once: most stages fall where the orientation is a
+    /// key's (a still obstacle, or one that only translates), with no sines to take.
+    key_rotations: Vec<Matrix3<f64>>,
 }
 
 impl Motion {
@@ -28,11 +31,14 @@ impl Motion {
                 k.rpy.map(Vector3::from).unwrap_or(r),
             ));
         }
-        Self {
+        let mut motion = Self {
             keys,
             offset: None,
             normal_rotation: spec.normal.map(|n| rotation_to_z(&Vector3::from(n))),
-        }
+            key_rotations: Vec::new(),
+        };
+        motion.key_rotations = motion.keys.iter().map(|k| motion.rotation(&k.2)).collect();
+        motion
     }
 
     pub fn set_offset(&mut self, offset: Vector3<f64>) {
@@ -65,16 +71,20 @@ impl Motion {
     /// Pose at time `t` (s): rotation and position.
     pub fn pose_at(&self, t: f64) -> (Matrix3<f64>, Vector3<f64>) {
         if let Some(off) = self.offset {
-            let (_, p, r) = self.keys[0];
-            return (self.rotation(&r), p + off);
+            return (self.key_rotations[0], self.keys[0].1 + off);
         }
         let (i, w) = self.segment(t);
         let (_, p0, r0) = self.keys[i];
         if w == 0.0 {
-            return (self.rotation(&r0), p0);
+            return (self.key_rotations[i], p0);
         }
         let (_, p1, r1) = self.keys[i + 1];
-        (self.rotation(&(r0 + (r1 - r0) * w)), p0 + (p1 - p0) * w)
+        let rotation = if r1 == r0 {
+            self.key_rotations[i]
+        } else {
+            self.rotation(&(r0 + (r1 - r0) * w))
+        };
+        (rotation, p0 + (p1 - p0) * w)
     }
 
     /// Velocity of the position at time `t` (m/s): the slope of its keyframe segment.

@@ -13,6 +13,8 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::{Mat3, Pose as PPose, Rotation, Vector as PVec};
 use parry3d_f64::query;
+use parry3d_f64::query::details::contact_support_map_support_map_with_params;
+use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
 use parry3d_f64::shape::{
     Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, HalfSpace, PolygonalFeature, Segment,
     SharedShape,
@@ -205,6 +207,21 @@ pub fn pair_points(
     prediction: f64,
     out: &mut [PairPoint; 4],
 ) -> usize {
+    pair_points_warm(a, pa, b, pb, prediction, out, &mut None)
+}
+
+/// [`pair_points`], with GJK started along `warm` (the pair's separating axis at the last
+/// call, in `a`'s shape frame) and `warm` updated: a pair that moved little since converges
+/// in a step or two instead of searching from the centre line.
+pub(crate) fn pair_points_warm(
+    a: &Geom,
+    pa: &PPose,
+    b: &Geom,
+    pb: &PPose,
+    prediction: f64,
+    out: &mut [PairPoint; 4],
+    warm: &mut Option<PVec>,
+) -> usize {
     let pa = a.parry_pose(pa);
     let pb = b.parry_pose(pb);
     if b.plane {
@@ -244,6 +261,49 @@ pub fn pair_points(
         return k;
     }
     let margins = a.margin + b.margin;
+    // Two support maps, neither a ball (balls have their closed forms below): GJK on the
+    // cores, as parry's dispatcher would run it, but from the remembered axis.
+    if let (Some(ga), Some(gb), None, None) = (
+        a.core.as_support_map(),
+        b.core.as_support_map(),
+        a.core.as_ball(),
+        b.core.as_ball(),
+    ) {
+        let pos12 = pa.inv_mul(&pb);
+        let mut simplex = VoronoiSimplex::new();
+        let reach = prediction + margins;
+        return match contact_support_map_support_map_with_params(
+            &pos12,
+            ga,
+            gb,
+            reach,
+            &mut simplex,
+            *warm,
+        ) {
+            GJKResult::ClosestPoints(p1, p2, n1) => {
+                *warm = Some(n1);
+                let dist = (p2 - p1).dot(n1);
+                if dist > reach {
+                    return 0;
+                }
+                let (point1, normal1) = (pa * p1, pa.rotation * n1);
+                out[0] = PairPoint {
+                    point: from_p(point1 + normal1 * a.margin),
+                    normal: from_p(-normal1),
+                    depth: margins - dist,
+                };
+                1
+            }
+            GJKResult::NoIntersection(axis) => {
+                *warm = Some(axis);
+                0
+            }
+            _ => {
+                *warm = None;
+                0
+            }
+        };
+    }
     match query::contact(&pa, &*a.core, &pb, &*b.core, prediction + margins) {
         Ok(Some(c)) => {
             out[0] = PairPoint {
