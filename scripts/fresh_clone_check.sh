@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Proves that a fresh clone passes the README's test command: clones this checkout's HEAD
 # into a new temporary folder, with nothing beside it, and runs scripts/test.sh there.
-# Run by .ci/run after the tests (from scripts/test.sh it would recurse). Only committed
+# Run by .ci/run as its last step, the one that runs the test command (from
+# scripts/test.sh it would recurse). Only committed
 # work is checked. The clone builds into this checkout's target directory, so only the
 # workspace crates are compiled again (their sources moved); dependencies are reused.
 set -euo pipefail
