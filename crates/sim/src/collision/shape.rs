@@ -261,6 +261,22 @@ pub(crate) fn pair_points_warm(
         return k;
     }
     let margins = a.margin + b.margin;
+    // A capsule against a cylinder (a person's limb against a link) nearest along the
+    // cylinder's side: closed form, exact.
+    if let Some((p1, p2)) = segment_cylinder_side(a, &pa, b, &pb) {
+        let d = p2 - p1;
+        let dist = d.length();
+        if dist > prediction + margins {
+            return 0;
+        }
+        let normal1 = d / dist;
+        out[0] = PairPoint {
+            point: from_p(p1 + normal1 * a.margin),
+            normal: from_p(-normal1),
+            depth: margins - dist,
+        };
+        return 1;
+    }
     // Two support maps, neither a ball (balls have their closed forms below): GJK on the
     // cores, as parry's dispatcher would run it, but from the remembered axis.
     if let (Some(ga), Some(gb), None, None) = (
@@ -315,6 +331,79 @@ pub(crate) fn pair_points_warm(
         }
         _ => 0,
     }
+}
+
+/// Closest points (on `a`'s core, on `b`'s core; world, m) of a segment core (a capsule)
+/// and a cylinder core, in either order, when the cylinder's side is nearest: then the
+/// distance from any point of the segment to the cylinder is its distance to the axis less
+/// the radius, so the pair nearest to the axis segment is the answer. `None` for any other
+/// pair of shapes, when the axis point is at an end (a cap or its rim may be nearer), and
+/// when the segment reaches into the core (GJK and EPA decide those).
+pub(crate) fn segment_cylinder_side(
+    a: &Geom,
+    pa: &PPose,
+    b: &Geom,
+    pb: &PPose,
+) -> Option<(PVec, PVec)> {
+    let (seg, ps, cyl, pc, seg_first) = match (a.core.as_segment(), b.core.as_cylinder()) {
+        (Some(s), Some(c)) => (s, pa, c, pb, true),
+        _ => match (a.core.as_cylinder(), b.core.as_segment()) {
+            (Some(c), Some(s)) => (s, pb, c, pa, false),
+            _ => return None,
+        },
+    };
+    let (s0, s1) = (*ps * seg.a, *ps * seg.b);
+    // Parry's cylinders lie along their local y.
+    let axis = pc.rotation * PVec::Y;
+    let (c0, c1) = (
+        pc.translation - axis * cyl.half_height,
+        pc.translation + axis * cyl.half_height,
+    );
+    let (on_seg, on_axis, t) = closest_on_segments(s0, s1, c0, c1);
+    // Strictly between the caps (by 1 nm) and outside the core.
+    let edge = 1e-9 / (2.0 * cyl.half_height).max(1e-9);
+    if t <= edge || t >= 1.0 - edge {
+        return None;
+    }
+    let radial = on_seg - on_axis;
+    let rho = radial.length();
+    if rho <= cyl.radius + 1e-9 {
+        return None;
+    }
+    let on_cyl = on_axis + radial * (cyl.radius / rho);
+    Some(if seg_first {
+        (on_seg, on_cyl)
+    } else {
+        (on_cyl, on_seg)
+    })
+}
+
+/// Closest points of segments p0 p1 and q0 q1 (the second's parameter t in [0, 1] too).
+fn closest_on_segments(p0: PVec, p1: PVec, q0: PVec, q1: PVec) -> (PVec, PVec, f64) {
+    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(r));
+    let (s, t) = if a <= 1e-18 {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(r);
+        let b = d1.dot(d2);
+        let denom = a * e - b * b;
+        let mut s = if denom > 1e-18 * a * e {
+            ((b * f - c * e) / denom).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let mut t = (b * s + f) / e;
+        if t < 0.0 {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else if t > 1.0 {
+            t = 1.0;
+            s = ((b - c) / a).clamp(0.0, 1.0);
+        }
+        (s, t)
+    };
+    (p0 + d1 * s, q0 + d2 * t, t)
 }
 
 /// Whether the points are not all on one plane (to 1 µm): a hull needs a volume.

@@ -231,3 +231,62 @@ fn a_convex_hull_of_a_cube_acts_as_the_box() {
     let flat = vec![Vector3::zeros(), Vector3::x(), Vector3::y()];
     assert!(Geom::new(ShapeDesc::Hull(flat)).is_err());
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(3000))]
+    /// The capsule-cylinder closed form agrees with parry's GJK/EPA on the whole shapes
+    /// wherever it answers, in both orders (it answers about a third of these random poses:
+    /// the rest overlap the core or are nearest a cap, and go to GJK).
+    #[test]
+    fn capsule_cylinder_side_closed_form_is_parrys_contact(
+        rc in 0.03..0.08f64, lc in 0.1..0.4f64, rk in 0.02..0.06f64, lk in 0.1..0.4f64,
+        x in -0.15..0.15f64, y in -0.15..0.15f64, z in -0.25..0.25f64,
+        r in -3.2..3.2f64, p in -1.6..1.6f64, w in -3.2..3.2f64,
+    ) {
+        use parry3d_f64::shape::{Capsule, Cylinder};
+        let cyl = Geom::new(ShapeDesc::Cylinder(rc, lc)).unwrap();
+        let cap = Geom::new(ShapeDesc::Capsule(rk, lk)).unwrap();
+        let pc = pose([0.3, -0.2, 0.1], [0.1, 0.2, 0.3]);
+        let pk = pose([r, p, w], [0.1 + x, 0.2 + y, 0.3 + z]);
+        let (wc, wk) = (cyl.parry_pose(&pc), cap.parry_pose(&pk));
+        let Some(_) = super::shape::segment_cylinder_side(&cyl, &wc, &cap, &wk) else {
+            return Ok(());
+        };
+        // Parry on the full shapes (URDF axes fixed up as the Geom does).
+        let full_cyl = Cylinder::new(0.5 * lc, rc);
+        let half = parry3d_f64::math::Vector::new(0.0, 0.0, 0.5 * lk);
+        let full_cap = Capsule::new(-half, half, rk);
+        let reference = parry3d_f64::query::contact(&wc, &full_cyl, &wk, &full_cap, 1.0)
+            .unwrap()
+            .expect("within a metre");
+        for (first, (ga, pa, gb, pb)) in [(&cyl, &pc, &cap, &pk), (&cap, &pk, &cyl, &pc)]
+            .into_iter()
+            .enumerate()
+        {
+            let mut out = [PairPoint::default(); 4];
+            let n = pair_points(ga, pa, gb, pb, 1.0, &mut out);
+            proptest::prop_assert_eq!(n, 1);
+            let c = out[0];
+            proptest::prop_assert!((c.depth + reference.dist).abs() < 1e-6,
+                "depth {} against parry's {}", c.depth, -reference.dist);
+            // GJK's normal on a curved side is good to about the square root of its
+            // distance tolerance; the closed form is exact: check it against parry loosely
+            // and against the optimality conditions tightly.
+            let n_ref = super::shape::from_p(if first == 0 {
+                -reference.normal1
+            } else {
+                -reference.normal2
+            });
+            proptest::prop_assert!((c.normal - n_ref).norm() < 1e-3,
+                "normal {:?} against parry's {:?} at distance {}", c.normal, n_ref, reference.dist);
+            let axis = super::shape::from_p(wc.rotation * parry3d_f64::math::Vector::Y);
+            let centre = super::shape::from_p(wc.translation);
+            proptest::prop_assert!(c.normal.dot(&axis).abs() < 1e-9, "radial to the cylinder");
+            // The cylinder's own point (first order) or the capsule's, on its surface.
+            let on_cyl = if first == 0 { c.point } else { c.point + c.normal * c.depth };
+            let rel = on_cyl - centre;
+            let radial = (rel - axis * rel.dot(&axis)).norm();
+            proptest::prop_assert!((radial - rc).abs() < 1e-9, "on the side: {radial} vs {rc}");
+        }
+    }
+}
