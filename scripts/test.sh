@@ -51,7 +51,9 @@ crosscheck() {
 step "no path outside the repository" no_path_outside
 step "cross-check of 'safetrack dynamics' against Pinocchio (in-repo models)" crosscheck
 step "a real one-node Slurm runs scripts/sweep.sbatch as a 4-task array; the merge equals a local sweep" scripts/slurm_check.sh
-step "benchmarks, run once each as smoke tests" cargo test --workspace --benches --no-fail-fast
+# In the dev profile: a smoke test needs no optimised build, and the dev artifacts are the
+# ones the other steps already made (the bench profile would be a second full build).
+step "benchmarks, run once each as smoke tests" cargo test --workspace --benches --no-fail-fast --profile dev
 step "python package" scripts/python_check.sh
 # Last, so that cargo test's own summary closes the test output.
 step "cargo test (workspace, under a virtual display for the GUI tests)" \
