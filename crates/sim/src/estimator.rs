@@ -227,14 +227,19 @@ impl Estimator {
         self.observer.reset();
     }
 
+    /// The momentum observer runs, so isolation has a residual to read: when it feeds the
+    /// reaction, and always with whole-arm contact (isolation reads it whatever feeds the
+    /// reaction). Without it no link is isolated and a run's isolation share is not given.
+    pub fn isolates(&self) -> bool {
+        self.kind == EstimatorKind::Momentum || self.world.is_some()
+    }
+
     /// τ̂ext of tick i (N·m) from the measured state and the delayed signals of tick i−1;
     /// the period that ended lasted `dt` seconds. The seed's estimate is always computed
     /// (see [`Estimator::seed_estimate`]).
     pub fn estimate(&mut self, meas: &Measured, delay: &Delay, dt: f64) -> &[f64] {
         control::seed_estimate(&delay.u, &delay.tau_hat, &mut self.seed);
-        // Isolation reads the observer whatever feeds the reaction, so with whole-arm
-        // contact it runs every tick.
-        if self.kind == EstimatorKind::Momentum || self.world.is_some() {
+        if self.isolates() {
             self.observer.update(meas.q, meas.qdot, &delay.u, dt);
         }
         let used = match self.kind {

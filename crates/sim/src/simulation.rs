@@ -321,7 +321,7 @@ impl Simulation {
 
     /// Statistics and the log take the record; the plant's new state is checked.
     fn close_tick(&mut self) {
-        self.stats.observe(&self.record);
+        self.stats.observe(&self.record, self.estimator.isolates());
         if self.logging && self.tick.is_multiple_of(self.log_every) {
             self.log.record(&self.record);
         }

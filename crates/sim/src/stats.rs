@@ -75,8 +75,9 @@ pub struct Summary {
     pub obstacles: Vec<Verdict>,
     /// `fail` if any obstacle fails, `pass` if any body region was judged, else `no_limit`.
     pub iso_verdict: &'static str,
-    /// Ticks a moving link was in contact, and the share of them where the isolated link
-    /// was the true one (`None` without contact).
+    /// Ticks a moving link was in contact while isolation ran (the momentum observer on:
+    /// see `Estimator::isolates`), and the share of them where the isolated link was the
+    /// true one (`None` without such ticks).
     pub isolation_contact_ticks: usize,
     pub isolation_agreement: Option<f64>,
     /// The same share for the survey's threshold rule alone (no geometry).
@@ -222,12 +223,14 @@ impl Stats {
     }
 
     /// Takes in one tick's record.
-    pub fn observe(&mut self, r: &TickRecord) {
+    /// Takes in tick `r`; `isolating` says whether the estimator's isolation ran on it
+    /// (only those ticks count towards the isolation shares).
+    pub fn observe(&mut self, r: &TickRecord, isolating: bool) {
         self.peak_force = self.peak_force.max(r.normal_force);
         for (o, f) in self.obstacles.iter_mut().zip(&r.obstacle_force) {
             o.observe(*f);
         }
-        if r.contact_link.is_some() {
+        if isolating && r.contact_link.is_some() {
             self.isolation_ticks += 1;
             self.isolation_agree += usize::from(r.contact_link == r.contact_link_estimate);
             self.isolation_agree_threshold +=

@@ -196,3 +196,23 @@ fn energy_is_conserved_with_the_contact_world_present_and_untouched() {
     }
     assert!(drift < 1e-5, "energy drift {drift} J");
 }
+
+#[test]
+fn isolation_is_judged_only_where_the_momentum_observer_runs() {
+    // The seed's estimator alone: no residual to isolate from, so no share is given
+    // (the hand touches the wall for most of the run).
+    let seed = run("seed.toml", &[]);
+    assert!(seed.peak_contact_force > 10.0);
+    assert_eq!(seed.isolation_contact_ticks, 0);
+    assert_eq!(seed.isolation_agreement, None);
+    // The same run with the momentum observer: every contact tick is judged (by the
+    // threshold rule alone, as there are no link shapes to refine it with).
+    let observed = run("seed.toml", &["scaling.estimator=momentum"]);
+    assert!(observed.isolation_contact_ticks > 1000);
+    let share = observed.isolation_agreement.expect("judged");
+    assert_eq!(Some(share), observed.isolation_agreement_threshold_rule);
+    eprintln!(
+        "seed with the momentum observer: isolated right in {share:.3} of {} ticks",
+        observed.isolation_contact_ticks
+    );
+}
