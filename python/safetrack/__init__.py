@@ -13,6 +13,7 @@ Units are SI, joint vectors follow ``Model.joint_names``, spatial vectors are
 (linear; angular) in the world frame. See docs/guide/python.md.
 """
 
+from . import errors
 from .errors import (
     MissingModelFile,
     MissingScenarioFile,
@@ -47,14 +48,7 @@ __all__ = [
     "run_case",
     "sweep_columns",
     "builtin_urdf",
-    "SafetrackError",
-    "ModelError",
-    "MissingModelFile",
-    "ScenarioError",
-    "MissingScenarioFile",
-    "ParameterError",
-    "SweepError",
-    "MissingSweepFile",
-    "OutputError",
     "__version__",
 ]
+# The exception hierarchy, as errors.py lists it (the form type checkers follow).
+__all__ += errors.__all__
