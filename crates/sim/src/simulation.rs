@@ -451,6 +451,34 @@ impl Simulation {
         self.set_initial_record();
     }
 
+    /// Continues the run `extra` seconds past its duration (at least the closing window of
+    /// the sustained-force statistics, 0.5 s, so that window holds only ticks still to
+    /// come). The scenario's duration grows with it, so an export of the run reproduces it.
+    /// A diverged run stays stopped.
+    pub fn extend(&mut self, extra: f64) -> Result<(), String> {
+        let window = crate::stats::CLOSING_WINDOW_S;
+        if !(extra.is_finite() && extra >= window) {
+            return Err(format!(
+                "a run is extended by at least {window} s, not {extra} s"
+            ));
+        }
+        if let RunState::Diverged(d) = &self.state {
+            return Err(format!(
+                "the run diverged at t = {:.3} s and cannot go on; reset it",
+                d.t
+            ));
+        }
+        let ticks = (extra / self.dt).round() as usize;
+        self.total_ticks += ticks;
+        self.scenario.simulation.duration += ticks as f64 * self.dt;
+        self.stats
+            .extend_to((self.total_ticks - 1) as f64 * self.dt);
+        if self.state == RunState::Finished {
+            self.state = RunState::Running;
+        }
+        Ok(())
+    }
+
     /// What looked wrong in the scenario but runs, one line each (joint limits, a start in
     /// penetration).
     pub fn warnings(&self) -> &[String] {

@@ -203,6 +203,17 @@ impl Stats {
         self.obstacles = obstacles;
     }
 
+    /// The run now ends at `t_end` (s), at least one closing window after the old end (the
+    /// caller checks), so no tick seen so far falls in the new closing window: its sums
+    /// start over.
+    pub fn extend_to(&mut self, t_end: f64) {
+        self.window_start = t_end - CLOSING_WINDOW_S;
+        self.window_ticks = 0;
+        self.window_contact_ticks = 0;
+        self.window_force_sum = 0.0;
+        self.window_force_max = 0.0;
+    }
+
     /// The verdict of every judged obstacle, and of the run.
     pub fn verdicts(&self) -> (Vec<Verdict>, &'static str) {
         let v: Vec<Verdict> = self.obstacles.iter().map(ObstacleForces::verdict).collect();
