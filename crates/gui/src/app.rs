@@ -12,6 +12,7 @@ use crate::scopes::{self, ScopeView, TorqueSignal};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
+use crate::timeline;
 
 /// A frame captured in screenshot mode, with where the scene's objects landed on it.
 pub struct Capture {
@@ -44,6 +45,12 @@ pub struct Capture {
     pub real_time_factor: f64,
     /// The failure the banner showed, if the loop stopped on one.
     pub failure: Option<String>,
+    /// The recorded instant the 3D view showed, when it replayed one (s), and the span of
+    /// the record then (s).
+    pub replay_shown: Option<f64>,
+    pub recorded: Option<(f64, f64)>,
+    /// World position of every model frame in the drawn world (m), by frame id.
+    pub shown_frame_origins: Vec<[f64; 3]>,
 }
 
 enum ShotStage {
@@ -62,11 +69,14 @@ pub struct ShotJob {
     pub result: Arc<Mutex<Option<Capture>>>,
     started: Instant,
     timeout: Duration,
+    /// Once at `after`, replay the record at this instant (s) for the capture.
+    pub replay_at: Option<f64>,
 }
 
 impl ShotJob {
     pub fn new(after: f64, speed: Speed, result: Arc<Mutex<Option<Capture>>>) -> Self {
         Self {
+            replay_at: None,
             after,
             speed,
             stage: ShotStage::Running,
@@ -435,7 +445,7 @@ impl GuiApp {
                 let frame = scene::build_frame(
                     self.state.robot.as_deref(),
                     &self.fixed,
-                    &self.state.snapshot.world,
+                    self.state.shown_world(),
                     &self.camera,
                     aspect,
                     self.state.collision_shapes,
@@ -463,18 +473,24 @@ impl GuiApp {
         } else {
             format!("   ISO/TS 15066 {}", snap.iso_verdict)
         };
-        let overlay = format!(
-            "t = {:.3} s   s = {:.3} s   fs = {:.2}   fn = {:.1} N   scaling {}{iso}",
-            snap.t,
-            snap.s,
-            snap.fs,
-            snap.normal_force,
-            if snap.settings.scaling_enabled {
-                "ON"
-            } else {
-                "OFF"
-            }
-        );
+        let overlay = match self.state.replay.cursor {
+            Some(c) => format!(
+                "REPLAY at t = {c:.2} s (the run is at {:.3} s; \"Live\" returns to it)",
+                snap.t
+            ),
+            None => format!(
+                "t = {:.3} s   s = {:.3} s   fs = {:.2}   fn = {:.1} N   scaling {}{iso}",
+                snap.t,
+                snap.s,
+                snap.fs,
+                snap.normal_force,
+                if snap.settings.scaling_enabled {
+                    "ON"
+                } else {
+                    "OFF"
+                }
+            ),
+        };
         ui.painter().text(
             rect.left_top() + egui::vec2(10.0, 8.0),
             egui::Align2::LEFT_TOP,
@@ -553,10 +569,43 @@ impl GuiApp {
         });
     }
 
-    /// Space: play / pause, S: one step, R: reset (unless a text field has the keyboard).
-    fn shortcuts(&self, ctx: &egui::Context) {
+    /// The replay bar; a playing replay advances here, once per frame.
+    fn timeline(&mut self, ui: &mut egui::Ui) {
+        let st = &mut self.state;
+        let speed = match st.snapshot.speed {
+            Speed::RealTime(f) => f,
+            Speed::Max => 1.0,
+        };
+        if st.replay.advance(&st.history, speed, Instant::now()) || st.replay.playing {
+            ui.ctx().request_repaint();
+        }
+        let finished = st.snapshot.status == Status::Finished;
+        let action = timeline::bar(ui, &mut st.replay, &st.history, st.snapshot.t, finished);
+        if action.pause_loop && st.running() {
+            st.pause();
+        }
+        if let Some(extra) = action.extend {
+            st.extend(extra);
+        }
+    }
+
+    /// Space: play / pause, S: one step, R: reset, ← →: the replay cursor by one recorded
+    /// frame (unless a text field has the keyboard).
+    fn shortcuts(&mut self, ctx: &egui::Context) {
         if ctx.memory(|m| m.focused().is_some()) {
             return;
+        }
+        if let Some(c) = self.state.replay.cursor {
+            let (left, right) = ctx.input(|i| {
+                (
+                    i.key_pressed(egui::Key::ArrowLeft),
+                    i.key_pressed(egui::Key::ArrowRight),
+                )
+            });
+            let step = timeline::FRAME_SPACING;
+            if left || right {
+                self.state.seek(c + if right { step } else { -step });
+            }
         }
         let (space, step, reset) = ctx.input(|i| {
             (
@@ -600,6 +649,9 @@ impl GuiApp {
         match job.stage {
             ShotStage::Running => {
                 if reached {
+                    if let Some(t) = job.replay_at {
+                        self.state.seek(t);
+                    }
                     job.stage = ShotStage::Settling(0);
                 }
             }
@@ -624,7 +676,7 @@ impl GuiApp {
                     let r = self.view_rect;
                     let size = [r.width(), r.height()];
                     let to_px = |p: [f32; 2]| [(r.min.x + p[0]) * ppp, (r.min.y + p[1]) * ppp];
-                    let world = &self.state.snapshot.world;
+                    let world = self.state.shown_world();
                     // The drawn rectangle's centre and four points halfway to its corners.
                     let plane_pixels = scene::plane_patch(world)
                         .map(|patch| {
@@ -697,6 +749,18 @@ impl GuiApp {
                         cpu_ms: self.stats.cpu * 1e3,
                         real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
                         failure: self.state.failed().map(str::to_owned),
+                        replay_shown: self
+                            .state
+                            .replay
+                            .cursor
+                            .and_then(|c| self.state.history.at(c))
+                            .map(|(t, _)| t),
+                        recorded: self.state.history.span(),
+                        shown_frame_origins: world
+                            .frame_poses
+                            .iter()
+                            .map(|p| p.translation.into())
+                            .collect(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
@@ -737,6 +801,7 @@ impl eframe::App for GuiApp {
             .show(ui, |ui| {
                 scopes::show(ui, &self.state.scopes, &self.scope_view, follow);
             });
+        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
 
         self.drive_shot(&ctx);

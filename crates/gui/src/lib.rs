@@ -18,6 +18,7 @@ pub mod scene;
 pub mod scopes;
 pub mod sim_thread;
 pub mod state;
+pub mod timeline;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -44,6 +45,8 @@ pub struct Options {
     pub speed: Option<sim_thread::Speed>,
     /// Start with the links' collision shapes drawn instead of their visuals.
     pub collision_shapes: bool,
+    /// Screenshot mode: once at `after`, show the recorded run at this instant (s).
+    pub replay_at: Option<f64>,
 }
 
 /// The scenario the options describe, loaded and validated as the CLI does.
@@ -78,14 +81,13 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
 /// Wayland; Xvfb will do). A process can open a window only once.
 pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     let result = Arc::new(Mutex::new(None));
-    open_window(
-        opts.clone(),
-        Some(app::ShotJob::new(
-            opts.after.max(0.0),
-            opts.speed.unwrap_or(sim_thread::Speed::Max),
-            result.clone(),
-        )),
-    )?;
+    let mut job = app::ShotJob::new(
+        opts.after.max(0.0),
+        opts.speed.unwrap_or(sim_thread::Speed::Max),
+        result.clone(),
+    );
+    job.replay_at = opts.replay_at;
+    open_window(opts.clone(), Some(job))?;
     let capture = result
         .lock()
         .map_err(|_| anyhow::anyhow!("screenshot state poisoned"))?

@@ -17,6 +17,7 @@ use sim::{EstimatorKind, LiveSettings};
 use crate::obstacles::{ContactArrow, ObstaclePose};
 use crate::scene::{RobotScene, WorldView};
 use crate::scopes::Sample;
+use crate::timeline;
 
 /// How fast simulated time runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,6 +64,8 @@ pub enum Command {
     ApplySet(String),
     /// Write the run so far as `safetrack run` does (log.csv, summary.json, plots).
     Export(PathBuf),
+    /// Continue the run this many seconds past its duration (at least 0.5 s).
+    Extend(f64),
     /// Test hook: make the next tick panic inside the loop's thread.
     #[doc(hidden)]
     InjectPanic,
@@ -146,6 +149,9 @@ pub struct Shared {
     /// A freshly built robot geometry, after start or load.
     pub robot: Option<Arc<RobotScene>>,
     pub notices: Vec<Notice>,
+    /// The drawn world at instants since the UI last took them, one every
+    /// [`timeline::FRAME_SPACING`] of simulated time, for the replay.
+    pub frames: Vec<(f64, WorldView)>,
 }
 
 /// The UI's handle on the simulation thread.
@@ -173,6 +179,7 @@ impl SimHandle {
             samples: Vec::new(),
             robot: Some(worker.robot.clone()),
             notices: std::mem::take(&mut worker.notices),
+            frames: std::mem::take(&mut worker.frames),
         }));
         worker.new_robot = false;
         let (tx, rx) = mpsc::channel();
@@ -244,6 +251,9 @@ struct Worker {
     notices: Vec<Notice>,
     new_robot: bool,
     panic_next: bool,
+    /// Frames for the replay not yet published, and the time the next one is due (s).
+    frames: Vec<(f64, WorldView)>,
+    next_frame_t: f64,
 }
 
 impl Worker {
@@ -277,8 +287,11 @@ impl Worker {
             notices: Vec::new(),
             new_robot: true,
             panic_next: false,
+            frames: Vec::new(),
+            next_frame_t: 0.0,
         };
         worker.take_model_geometry();
+        worker.record_frame();
         Ok(worker)
     }
 
@@ -462,6 +475,23 @@ impl Worker {
                 }
             }
             Command::Export(dir) => self.export(dir),
+            Command::Extend(extra) => {
+                if let Some(sim) = &mut self.sim {
+                    match sim.extend(extra) {
+                        Ok(()) => {
+                            self.scenario.simulation.duration = sim.scenario().simulation.duration;
+                            if self.status == Status::Finished {
+                                self.status = Status::Paused;
+                            }
+                            self.notices.push(Notice::Info(format!(
+                                "run extended to {:.1} s",
+                                self.scenario.simulation.duration
+                            )));
+                        }
+                        Err(e) => self.notices.push(Notice::Error(e)),
+                    }
+                }
+            }
             Command::InjectPanic => self.panic_next = true,
             Command::Shutdown => {}
         }
@@ -520,6 +550,19 @@ impl Worker {
         self.panic_next = false;
         self.generation += 1;
         self.pending.clear();
+        self.frames.clear();
+        self.next_frame_t = 0.0;
+        self.record_frame();
+    }
+
+    /// Keeps the drawn world for the replay when the next frame is due.
+    fn record_frame(&mut self) {
+        let t = self.time();
+        if self.sim.is_some() && t + 1e-9 >= self.next_frame_t {
+            let world = self.world();
+            self.frames.push((t, world));
+            self.next_frame_t = t + timeline::FRAME_SPACING;
+        }
     }
 
     fn export(&mut self, dir: PathBuf) {
@@ -657,6 +700,7 @@ impl Worker {
                 ));
             }
         }
+        self.record_frame();
     }
 
     fn fail(&mut self, message: String) {
@@ -803,6 +847,7 @@ impl Worker {
             self.new_robot = false;
         }
         guard.notices.append(&mut self.notices);
+        guard.frames.append(&mut self.frames);
     }
 }
 

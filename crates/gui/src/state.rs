@@ -9,8 +9,10 @@ use nalgebra::Vector3;
 use sim::EstimatorKind;
 
 use crate::scene::RobotScene;
+use crate::scene::WorldView;
 use crate::scopes::ScopeData;
 use crate::sim_thread::{Command, Notice, SimHandle, Snapshot, Speed, Status, Waker};
+use crate::timeline::{History, Replay};
 
 /// Speeds offered in the speed menu.
 pub const SPEEDS: [Speed; 8] = [
@@ -99,6 +101,9 @@ pub struct AppState {
     pub set_text: String,
     pub export_path: String,
     pub notices: Vec<Notice>,
+    /// The recorded run and the replay cursor on it.
+    pub history: History,
+    pub replay: Replay,
     generation: u64,
 }
 
@@ -121,6 +126,8 @@ impl AppState {
             set_text: String::new(),
             export_path: "safetrack-out/gui-run".into(),
             notices: Vec::new(),
+            history: History::default(),
+            replay: Replay::default(),
         };
         state.refresh_fields();
         state.sync();
@@ -136,26 +143,28 @@ impl AppState {
                 std::mem::take(&mut shared.samples),
                 shared.robot.take(),
                 std::mem::take(&mut shared.notices),
+                std::mem::take(&mut shared.frames),
             )
         });
-        let Some((snapshot, samples, robot, notices)) = taken else {
+        let Some((snapshot, samples, robot, notices, frames)) = taken else {
             return false;
         };
-        self.take(snapshot, samples, robot, notices);
+        self.take(snapshot, samples, robot, notices, frames);
         true
     }
 
     /// Like [`Self::sync`] but waits for the lock.
     pub fn sync_blocking(&mut self) {
-        let (snapshot, samples, robot, notices) = self.sim.with(|shared| {
+        let (snapshot, samples, robot, notices, frames) = self.sim.with(|shared| {
             (
                 shared.snapshot.clone(),
                 std::mem::take(&mut shared.samples),
                 shared.robot.take(),
                 std::mem::take(&mut shared.notices),
+                std::mem::take(&mut shared.frames),
             )
         });
-        self.take(snapshot, samples, robot, notices);
+        self.take(snapshot, samples, robot, notices, frames);
     }
 
     fn take(
@@ -164,13 +173,17 @@ impl AppState {
         samples: Vec<crate::scopes::Sample>,
         robot: Option<Arc<RobotScene>>,
         notices: Vec<Notice>,
+        frames: Vec<(f64, WorldView)>,
     ) {
         if snapshot.generation != self.generation {
-            // Reset, load or rebuild: the scopes start over. Samples published after the
-            // reset belong to the new run and are kept.
+            // Reset, load or rebuild: the scopes and the record start over. Samples and
+            // frames published after the reset belong to the new run and are kept.
             self.scopes.clear();
+            self.history.clear();
+            self.replay.go_live();
             self.generation = snapshot.generation;
         }
+        self.history.extend(frames);
         let reloaded = robot.is_some();
         for sample in &samples {
             self.scopes.push(sample);
@@ -236,6 +249,27 @@ impl AppState {
         let Some(index) = self.moving else { return };
         self.obstacle_offset = Vector3::zeros();
         self.sim.send(Command::SetObstacleOffset(index, None));
+    }
+
+    /// The world the 3D view draws: the replay's frame, or the loop's latest state.
+    pub fn shown_world(&self) -> &WorldView {
+        self.replay
+            .cursor
+            .and_then(|t| self.history.at(t))
+            .map_or(&self.snapshot.world, |(_, w)| w)
+    }
+
+    /// Replays the recorded run from `t` (the loop is paused so the record holds still).
+    pub fn seek(&mut self, t: f64) {
+        if self.running() {
+            self.pause();
+        }
+        self.replay.seek(t, &self.history);
+    }
+
+    /// Continues a finished run past its duration.
+    pub fn extend(&self, seconds: f64) {
+        self.sim.send(Command::Extend(seconds));
     }
 
     pub fn running(&self) -> bool {

@@ -304,3 +304,39 @@ fn the_sliders_move_a_chosen_obstacle_and_the_panel_follows_the_contact() {
     );
     assert!(state.snapshot.verdicts[0].peak_force > 1.0);
 }
+
+#[test]
+fn a_finished_run_continues_past_its_duration_and_its_record_follows() {
+    let mut state = seed_state();
+    state.set_speed(Speed::Max);
+    run_to(&mut state, 1.0);
+    state.play();
+    wait_for(&mut state, "the end of the run", |s| {
+        s.snapshot.status == Status::Finished
+    });
+    assert!((state.snapshot.t - 5.0).abs() < 1e-9);
+    let (_, recorded) = state.history.span().unwrap();
+    assert!(recorded > 4.98, "the record reaches the end ({recorded} s)");
+
+    state.extend(gui::timeline::EXTEND_BY);
+    wait_for(&mut state, "the extension", |s| s.snapshot.duration > 5.0);
+    assert_eq!(state.snapshot.status, Status::Paused);
+    assert!((state.snapshot.duration - 10.0).abs() < 1e-9);
+    run_to(&mut state, 6.0);
+    assert!((state.snapshot.t - 6.0).abs() < 1e-9);
+    assert_eq!(state.scopes.len(), 6000, "one sample per tick, none lost at the seam");
+    let (_, recorded) = state.history.span().unwrap();
+    assert!(recorded > 5.98, "the record goes on past the old end ({recorded} s)");
+
+    // Replaying pauses nothing that is paused, and the seek is clamped to the record.
+    state.seek(2.0);
+    let (shown, _) = state.history.at(state.replay.cursor.unwrap()).unwrap();
+    assert!((shown - 2.0).abs() < 1e-9);
+    state.seek(100.0);
+    assert_eq!(state.replay.cursor, Some(recorded));
+    // A reset starts the record over and returns to live.
+    state.reset();
+    wait_for(&mut state, "the reset", |s| s.snapshot.t == 0.0);
+    assert!(state.replay.live());
+    assert!(state.history.span().is_some_and(|(a, b)| a == 0.0 && b == 0.0));
+}

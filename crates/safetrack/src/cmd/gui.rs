@@ -36,6 +36,10 @@ pub struct Args {
     /// the window).
     #[arg(long)]
     pub collision_shapes: bool,
+    /// With --screenshot: once at --after, show the recorded run at this earlier instant
+    /// (seconds), as the timeline's cursor does.
+    #[arg(long, value_name = "SECONDS", requires = "screenshot")]
+    pub replay_at: Option<f64>,
 }
 
 fn parse_speed(text: &str) -> Result<gui::sim_thread::Speed, String> {
@@ -73,6 +77,14 @@ pub fn run(args: Args) -> Result<i32> {
             args.after
         );
     }
+    if let Some(t) = args.replay_at {
+        if !t.is_finite() || t < 0.0 || t > args.after {
+            anyhow::bail!(
+                "--replay-at must be between 0 and --after ({} s), got {t}",
+                args.after
+            );
+        }
+    }
     if let Some(path) = &args.screenshot {
         if path
             .extension()
@@ -89,6 +101,7 @@ pub fn run(args: Args) -> Result<i32> {
         size: args.size,
         speed: args.speed,
         collision_shapes: args.collision_shapes,
+        replay_at: args.replay_at,
     })?;
     Ok(0)
 }

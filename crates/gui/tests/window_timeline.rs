@@ -1,0 +1,70 @@
+//! The timeline in a real window (Xvfb): run the seed to 2.5 s, put the replay cursor at
+//! 1.0 s, and check that the 3D view draws the recorded arm of that instant: its frames
+//! are where an independent headless run of the same scenario has them after as many
+//! ticks, not where the live arm is. One window per process, so one test.
+
+use gui::Options;
+
+#[test]
+fn the_cursor_replays_the_recorded_arm() {
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        panic!("this test opens a window: run it under `xvfb-run -a cargo test -p safetrack-gui`");
+    }
+    let (after, cursor) = (2.5, 1.0);
+    let capture = gui::capture(&Options {
+        after,
+        replay_at: Some(cursor),
+        size: Some([1280.0, 800.0]),
+        ..Options::default()
+    })
+    .expect("the window opens and captures a frame");
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-timeline-test.png");
+    gui::save_png(&out, &capture.image).expect("PNG written");
+    eprintln!("frame saved to {}", out.display());
+
+    assert!(
+        (capture.sim_time - after).abs() < 0.01,
+        "the run went on to {after} s"
+    );
+    let (t0, t1) = capture.recorded.expect("the run was recorded");
+    assert!(t0 == 0.0 && t1 > after - 0.02, "recorded {t0} .. {t1} s");
+    let shown = capture.replay_shown.expect("the view replays");
+    assert!(
+        shown <= cursor && shown > cursor - gui::timeline::FRAME_SPACING - 1e-9,
+        "the frame shown ({shown} s) is the last recorded at or before the cursor"
+    );
+
+    // The same scenario run headless to the shown instant and to the live one.
+    let origins_after = |t: f64| -> Vec<[f64; 3]> {
+        let sc = sim::Scenario::seed();
+        let mut simulation = sim::Simulation::new(&sc).unwrap();
+        let ticks = (t / simulation.period()).round() as usize;
+        simulation.run_for(ticks);
+        let model = simulation.model();
+        let mut data = dynamics::Data::new(model);
+        dynamics::forward_kinematics(model, &mut data, simulation.q());
+        data.frame_pose
+            .iter()
+            .map(|p| p.translation.into())
+            .collect()
+    };
+    let then = origins_after(shown);
+    let now = origins_after(after);
+    assert_eq!(capture.shown_frame_origins.len(), then.len());
+    let gap = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt())
+            .fold(0.0, f64::max)
+    };
+    let replay_error = gap(&capture.shown_frame_origins, &then);
+    let moved = gap(&now, &then);
+    assert!(
+        replay_error < 1e-9,
+        "the replayed frames are off by {replay_error} m"
+    );
+    assert!(
+        moved > 0.05,
+        "the arm moved {moved} m between the two instants"
+    );
+}
