@@ -12,7 +12,7 @@ use crate::scopes::{self, ScopeView, TorqueSignal};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
-use crate::timeline;
+use crate::{overlay, timeline};
 
 /// A frame captured in screenshot mode, with where the scene's objects landed on it.
 pub struct Capture {
@@ -129,6 +129,8 @@ pub struct GuiApp {
     shot: Option<ShotJob>,
     /// 3D view rectangle of the last frame (points).
     view_rect: egui::Rect,
+    /// Size the window to the screen at the first frame that knows the screen's size.
+    pub fit_to_screen: bool,
 }
 
 impl GuiApp {
@@ -165,7 +167,24 @@ impl GuiApp {
             stats: FrameStats::default(),
             shot,
             view_rect: egui::Rect::NOTHING,
+            fit_to_screen: false,
         }
+    }
+
+    /// The window at 85 % of the screen (within 640×480 … 1920×1200 points), once.
+    fn fit_window(&mut self, ctx: &egui::Context) {
+        if !self.fit_to_screen {
+            return;
+        }
+        let Some(screen) = ctx.input(|i| i.viewport().monitor_size) else {
+            return;
+        };
+        self.fit_to_screen = false;
+        let size = egui::vec2(
+            (screen.x * 0.85).clamp(640.0, 1920.0),
+            (screen.y * 0.85).clamp(480.0, 1200.0),
+        );
+        ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(size));
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -268,16 +287,17 @@ impl GuiApp {
         if ui.button("Apply thresholds").clicked() || apply_thresholds {
             let _ = st.submit_thresholds();
         }
-        if let Some(e) = &st.fields.thresholds_error {
-            ui.colored_label(Color32::from_rgb(255, 110, 100), e);
-        }
-        ui.label(
-            RichText::new(format!(
-                "in the loop: {} … {} N·m",
-                snap.settings.tau_low, snap.settings.tau_stop
-            ))
-            .weak(),
-        );
+        // One line either way, so that an error does not push the panel down.
+        match &st.fields.thresholds_error {
+            Some(e) => ui.colored_label(Color32::from_rgb(255, 110, 100), e),
+            None => ui.label(
+                RichText::new(format!(
+                    "in the loop: {} … {} N·m",
+                    snap.settings.tau_low, snap.settings.tau_stop
+                ))
+                .weak(),
+            ),
+        };
 
         ui.separator();
         ui.heading("Controller");
@@ -293,16 +313,16 @@ impl GuiApp {
         if ui.button("Apply gains").clicked() || apply_gains {
             let _ = st.submit_gains();
         }
-        if let Some(e) = &st.fields.gains_error {
-            ui.colored_label(Color32::from_rgb(255, 110, 100), e);
-        }
-        ui.label(
-            RichText::new(format!(
-                "in the loop: ωn = {}, ζ = {}",
-                snap.settings.natural_frequency, snap.settings.damping_ratio
-            ))
-            .weak(),
-        );
+        match &st.fields.gains_error {
+            Some(e) => ui.colored_label(Color32::from_rgb(255, 110, 100), e),
+            None => ui.label(
+                RichText::new(format!(
+                    "in the loop: ωn = {}, ζ = {}",
+                    snap.settings.natural_frequency, snap.settings.damping_ratio
+                ))
+                .weak(),
+            ),
+        };
 
         ui.separator();
         ui.heading("Object");
@@ -398,11 +418,21 @@ impl GuiApp {
     }
 
     fn view3d(&mut self, ui: &mut egui::Ui) {
+        let size = ui.available_size();
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        self.view_rect = rect;
+        self.draw_view(ui, rect, &response);
+        // Over the view, not above it: the layout does not move when the loop fails.
         if let Some(message) = self.state.failed().map(str::to_owned) {
+            let strip = egui::Rect::from_min_size(
+                rect.min + egui::vec2(0.0, 30.0),
+                egui::vec2(rect.width(), 40.0),
+            );
+            let mut banner = ui.new_child(egui::UiBuilder::new().max_rect(strip));
             egui::Frame::new()
                 .fill(Color32::from_rgb(120, 20, 20))
                 .inner_margin(8.0)
-                .show(ui, |ui| {
+                .show(&mut banner, |ui| {
                     ui.set_min_width(ui.available_width());
                     ui.horizontal(|ui| {
                         ui.label(
@@ -416,9 +446,10 @@ impl GuiApp {
                     });
                 });
         }
-        let size = ui.available_size();
-        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        self.view_rect = rect;
+    }
+
+    /// The 3D picture in `rect`, the camera's pointer handling and the overlay texts.
+    fn draw_view(&mut self, ui: &mut egui::Ui, rect: egui::Rect, response: &egui::Response) {
         let shift = ui.input(|i| i.modifiers.shift);
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
             let d = response.drag_delta();
@@ -498,11 +529,24 @@ impl GuiApp {
             egui::FontId::monospace(14.0),
             Color32::from_gray(235),
         );
+        let world = self.state.shown_world();
+        overlay::force_labels(ui.painter(), rect, &self.camera, world);
+        let mut x = rect.left() + 10.0;
+        for (text, colour) in overlay::colour_key(world) {
+            let drawn = ui.painter().text(
+                egui::pos2(x, rect.bottom() - 26.0),
+                egui::Align2::LEFT_BOTTOM,
+                text,
+                egui::FontId::proportional(12.0),
+                colour,
+            );
+            x = drawn.right() + 14.0;
+        }
         ui.painter().text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
             "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view   \
-             space: play/pause   S: step   R: reset",
+             space: play/pause   S: step   R: reset   Left/Right: replay step",
             egui::FontId::proportional(12.0),
             Color32::from_gray(170),
         );
@@ -785,6 +829,7 @@ impl eframe::App for GuiApp {
         }
         let ctx = ui.ctx().clone();
 
+        self.fit_window(&ctx);
         self.shortcuts(&ctx);
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
         egui::Panel::left("controls")
@@ -858,7 +903,8 @@ fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
                     .add(
                         egui::Slider::new(&mut offset[k], OBSTACLE_OFFSET_RANGE)
                             .text(format!("{axis} (m)"))
-                            .fixed_decimals(3),
+                            .fixed_decimals(3)
+                            .clamping(egui::SliderClamping::Never),
                     )
                     .on_hover_text("moves the obstacle along the world axis from its pose at t = 0")
                     .changed();
@@ -866,6 +912,14 @@ fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
             if changed {
                 st.set_obstacle_offset(offset);
             }
+            ui.label(
+                RichText::new(format!(
+                    "range {:.2} … {:.2} m on each axis",
+                    OBSTACLE_OFFSET_RANGE.start(),
+                    OBSTACLE_OFFSET_RANGE.end()
+                ))
+                .weak(),
+            );
             if let Some(p) = snap.world.obstacles.get(index) {
                 ui.label(format!(
                     "at [{:.3}, {:.3}, {:.3}] m",
@@ -893,7 +947,8 @@ fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
             let mut offset = st.plane_offset;
             let slider = egui::Slider::new(&mut offset, PLANE_OFFSET_RANGE)
                 .text("plane (m)")
-                .fixed_decimals(3);
+                .fixed_decimals(3)
+                .clamping(egui::SliderClamping::Never);
             if ui
                 .add(slider)
                 .on_hover_text("moves the plane along its normal; + is towards the robot")
@@ -901,6 +956,14 @@ fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
             {
                 st.set_plane_offset(offset);
             }
+            ui.label(
+                RichText::new(format!(
+                    "range {:.2} … {:.2} m along the normal",
+                    PLANE_OFFSET_RANGE.start(),
+                    PLANE_OFFSET_RANGE.end()
+                ))
+                .weak(),
+            );
             let p = snap.world.plane_point;
             ui.label(format!(
                 "plane point [{:.3}, {:.3}, {:.3}] m",

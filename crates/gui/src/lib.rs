@@ -13,6 +13,7 @@ pub mod app;
 pub mod camera;
 pub mod mesh;
 pub mod obstacles;
+pub mod overlay;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
@@ -126,6 +127,8 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
     };
     let speed = opts.speed.unwrap_or(sim_thread::Speed::RealTime(1.0));
     let collision_shapes = opts.collision_shapes;
+    // Without --size, a window opens to suit the screen it is on.
+    let fit_to_screen = opts.size.is_none() && shot.is_none();
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -139,7 +142,9 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
             match state::AppState::new(scenario, Some(waker)) {
                 Ok(mut state) => {
                     state.collision_shapes = collision_shapes;
-                    Ok(Box::new(app::GuiApp::new(cc, state, shot, speed)))
+                    let mut app = app::GuiApp::new(cc, state, shot, speed);
+                    app.fit_to_screen = fit_to_screen;
+                    Ok(Box::new(app))
                 }
                 Err(e) => {
                     let message = format!("{e:#}");

@@ -238,7 +238,22 @@ impl AppState {
     pub fn set_obstacle_offset(&mut self, offset: Vector3<f64>) {
         let Some(index) = self.moving else { return };
         let r = OBSTACLE_OFFSET_RANGE;
-        let offset = offset.map(|x| x.clamp(*r.start(), *r.end()));
+        let clamped = offset.map(|x| x.clamp(*r.start(), *r.end()));
+        if clamped != offset {
+            self.notices.push(Notice::Error(format!(
+                "offset [{:.3}, {:.3}, {:.3}] m is outside the sliders' range {:.2} … {:.2} m: \
+                 moved to [{:.3}, {:.3}, {:.3}] m",
+                offset.x,
+                offset.y,
+                offset.z,
+                r.start(),
+                r.end(),
+                clamped.x,
+                clamped.y,
+                clamped.z
+            )));
+        }
+        let offset = clamped;
         self.obstacle_offset = offset;
         self.sim
             .send(Command::SetObstacleOffset(index, Some(offset)));
@@ -309,7 +324,17 @@ impl AppState {
 
     /// The plane slider: clamps to its range and moves the plane in the loop.
     pub fn set_plane_offset(&mut self, offset: f64) {
-        let offset = offset.clamp(*PLANE_OFFSET_RANGE.start(), *PLANE_OFFSET_RANGE.end());
+        let r = PLANE_OFFSET_RANGE;
+        let clamped = offset.clamp(*r.start(), *r.end());
+        if clamped != offset {
+            self.notices.push(Notice::Error(format!(
+                "plane offset {offset:.3} m is outside the slider's range {:.2} … {:.2} m: \
+                 moved to {clamped:.3} m",
+                r.start(),
+                r.end()
+            )));
+        }
+        let offset = clamped;
         self.plane_offset = offset;
         self.sim.send(Command::SetPlaneOffset(offset));
     }
@@ -351,6 +376,8 @@ impl AppState {
             return;
         }
         self.sim.send(Command::Load(PathBuf::from(path)));
+        // A FIELD=VALUE typed for the old scenario does not belong to the new one.
+        self.set_text.clear();
     }
 
     pub fn apply_set(&mut self) {

@@ -181,7 +181,7 @@ pub fn bar(
             .clamping(egui::SliderClamping::Always);
         let response = ui.add(slider).on_hover_text(
             "drag to replay the recorded run: the 3D view and the scopes follow the cursor \
-             (← → step 10 ms while replaying)",
+             (the Left and Right keys step 10 ms while replaying)",
         );
         // Only the user's hand moves the cursor: the slider also reports a change when
         // the growing record re-rounds the live value it shows.

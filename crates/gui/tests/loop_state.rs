@@ -147,9 +147,18 @@ fn the_slider_moves_the_plane_in_the_loop() {
         state.scopes.normal_force.iter().any(|&f| f > 1.0),
         "with the wall back the hand touches it"
     );
-    // The slider clamps to its range.
+    // A value typed past the slider's range is clamped, and the user is told so.
     state.set_plane_offset(5.0);
     assert_eq!(state.plane_offset, *gui::state::PLANE_OFFSET_RANGE.end());
+    match state.notices.last() {
+        Some(gui::sim_thread::Notice::Error(m)) => {
+            assert!(
+                m.contains("5.000 m is outside") && m.contains("moved to 0.300 m"),
+                "{m}"
+            )
+        }
+        other => panic!("no message for the clamped value: {other:?}"),
+    }
 }
 
 #[test]
@@ -324,9 +333,16 @@ fn a_finished_run_continues_past_its_duration_and_its_record_follows() {
     assert!((state.snapshot.duration - 10.0).abs() < 1e-9);
     run_to(&mut state, 6.0);
     assert!((state.snapshot.t - 6.0).abs() < 1e-9);
-    assert_eq!(state.scopes.len(), 6000, "one sample per tick, none lost at the seam");
+    assert_eq!(
+        state.scopes.len(),
+        6000,
+        "one sample per tick, none lost at the seam"
+    );
     let (_, recorded) = state.history.span().unwrap();
-    assert!(recorded > 5.98, "the record goes on past the old end ({recorded} s)");
+    assert!(
+        recorded > 5.98,
+        "the record goes on past the old end ({recorded} s)"
+    );
 
     // Replaying pauses nothing that is paused, and the seek is clamped to the record.
     state.seek(2.0);
@@ -338,5 +354,8 @@ fn a_finished_run_continues_past_its_duration_and_its_record_follows() {
     state.reset();
     wait_for(&mut state, "the reset", |s| s.snapshot.t == 0.0);
     assert!(state.replay.live());
-    assert!(state.history.span().is_some_and(|(a, b)| a == 0.0 && b == 0.0));
+    assert!(state
+        .history
+        .span()
+        .is_some_and(|(a, b)| a == 0.0 && b == 0.0));
 }
