@@ -45,6 +45,7 @@ pub mod bench;
 pub mod collision;
 pub mod contact;
 pub mod estimator;
+pub mod events;
 pub mod integrator;
 pub mod iso;
 pub mod live;

@@ -1,6 +1,8 @@
 //! The settings a user may change while a run goes on (the GUI's switch, fields and
-//! slider; later the scenario's timed events), as one value: read from the loop, applied to
+//! sliders; the scenario's timed events, `crate::events`), as one value: read from the loop, applied to
 //! it, kept across a reset or a rebuild.
+
+use nalgebra::Vector3;
 
 use crate::estimator::EstimatorKind;
 
@@ -17,4 +19,7 @@ pub struct LiveSettings {
     /// Plane displacement along its normal from the scenario's point (m, + towards the
     /// robot), overriding the keyframes; `None` follows the scenario.
     pub plane_offset: Option<f64>,
+    /// Each `[[obstacles]]` entry's displacement from its position at t = 0 (m, world),
+    /// overriding its keyframes; `None` follows the scenario.
+    pub obstacle_offsets: Vec<Option<Vector3<f64>>>,
 }

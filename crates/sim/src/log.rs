@@ -8,6 +8,8 @@ pub struct Log {
     columns: Vec<String>,
     joint_names: Vec<String>,
     obstacle_names: Vec<String>,
+    /// The `[[obstacles]]` entries, in the order of their `offset_*` columns.
+    movable_names: Vec<String>,
     data: Vec<f64>,
 }
 
@@ -16,6 +18,23 @@ pub struct Log {
 /// obstacle judged (the `[obstacle]` plane, `wall`, first when there is one): the contact
 /// force on it averaged over the period that ended at `t` (N).
 pub const CONTACT_LINK_COLUMNS: [&str; 2] = ["contact_link", "contact_link_estimate"];
+
+/// Columns after the `force_OBSTACLE` ones: the live settings in force over the tick
+/// (`estimator` 0 for `"seed"`, 1 for `"momentum"`; `plane_offset` the plane point's
+/// displacement along its normal from `obstacle.point`, m), then `offset_OBSTACLE_x/_y/_z`
+/// for each `[[obstacles]]` entry: its position minus its position at t = 0 (m, world).
+pub const LIVE_COLUMNS: [&str; 7] = [
+    "scaling_enabled",
+    "natural_frequency",
+    "damping_ratio",
+    "tau_low",
+    "tau_stop",
+    "estimator",
+    "plane_offset",
+];
+
+/// The unit of each [`LIVE_COLUMNS`] column.
+const LIVE_UNITS: [&str; 7] = ["1", "rad/s", "1", "N·m", "N·m", "1", "m"];
 
 /// The unit of each scalar column, in [`SCALAR_COLUMNS`] order (`"1"` for a ratio or a
 /// flag).
@@ -85,6 +104,17 @@ impl Log {
 
     /// An empty log for these joints and the obstacles judged, with room for `rows` rows.
     pub fn with_obstacles(joint_names: &[&str], obstacle_names: &[&str], rows: usize) -> Self {
+        Self::for_run(joint_names, obstacle_names, &[], rows)
+    }
+
+    /// An empty log for these joints, the obstacles judged and the `[[obstacles]]` entries
+    /// (`movable`, whose offsets it logs), with room for `rows` rows.
+    pub fn for_run(
+        joint_names: &[&str],
+        obstacle_names: &[&str],
+        movable: &[&str],
+        rows: usize,
+    ) -> Self {
         let mut columns: Vec<String> = SCALAR_COLUMNS.iter().map(|c| c.to_string()).collect();
         for g in JOINT_GROUPS {
             for j in joint_names {
@@ -93,11 +123,16 @@ impl Log {
         }
         columns.extend(CONTACT_LINK_COLUMNS.iter().map(|c| c.to_string()));
         columns.extend(obstacle_names.iter().map(|o| format!("force_{o}")));
+        columns.extend(LIVE_COLUMNS.iter().map(|c| c.to_string()));
+        for o in movable {
+            columns.extend(["x", "y", "z"].map(|a| format!("offset_{o}_{a}")));
+        }
         let width = columns.len();
         Self {
             columns,
             joint_names: joint_names.iter().map(|j| j.to_string()).collect(),
             obstacle_names: obstacle_names.iter().map(|o| o.to_string()).collect(),
+            movable_names: movable.iter().map(|o| o.to_string()).collect(),
             data: Vec::with_capacity(rows * width),
         }
     }
@@ -118,7 +153,9 @@ impl Log {
             .flat_map(|u| std::iter::repeat_n(*u, self.joint_names.len()));
         let tail = ["1", "1"]
             .into_iter()
-            .chain(std::iter::repeat_n("N", self.obstacle_names.len()));
+            .chain(std::iter::repeat_n("N", self.obstacle_names.len()))
+            .chain(LIVE_UNITS)
+            .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()));
         self.columns
             .iter()
             .map(String::as_str)
@@ -216,6 +253,24 @@ impl Log {
         for i in 0..self.obstacle_names.len() {
             self.data
                 .push(r.obstacle_force.get(i).copied().unwrap_or(0.0));
+        }
+        let l = &r.live;
+        let estimator = match l.estimator {
+            crate::estimator::EstimatorKind::Seed => 0.0,
+            crate::estimator::EstimatorKind::Momentum => 1.0,
+        };
+        self.data.extend_from_slice(&[
+            f64::from(u8::from(l.scaling_enabled)),
+            l.natural_frequency,
+            l.damping_ratio,
+            l.tau_low,
+            l.tau_stop,
+            estimator,
+            l.plane_offset,
+        ]);
+        for i in 0..self.movable_names.len() {
+            let o = r.obstacle_offsets.get(i).copied().unwrap_or_default();
+            self.data.extend_from_slice(&v3(&o));
         }
     }
 }

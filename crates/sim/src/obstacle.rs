@@ -14,8 +14,11 @@ pub struct Obstacle {
     normal: Vector3<f64>,
     /// (t s, point m), times non-decreasing.
     keyframes: Vec<(f64, Vector3<f64>)>,
-    /// Live offset along the normal from `base_point` (m), overriding the keyframes.
-    offset: Option<f64>,
+    /// Live offset along the normal from `base_point` (m) the plane is at now, overriding
+    /// the keyframes.
+    now: Option<f64>,
+    /// The offset asked for, which [`Obstacle::step_towards`] approaches.
+    target: Option<f64>,
 }
 
 impl Obstacle {
@@ -29,7 +32,8 @@ impl Obstacle {
             base_point: point,
             normal: normal.normalize(),
             keyframes,
-            offset: None,
+            now: None,
+            target: None,
         }
     }
 
@@ -49,19 +53,44 @@ impl Obstacle {
         self.normal
     }
 
-    /// Moves the plane to `base_point + offset·normal` (m; positive = towards the robot),
-    /// from now on, ignoring the keyframes.
+    /// Moves the plane to `base_point + offset·normal` (m; positive = towards the robot)
+    /// at once, from now on, ignoring the keyframes.
     pub fn set_offset(&mut self, offset: f64) {
-        self.offset = Some(offset);
+        self.now = Some(offset);
+        self.target = Some(offset);
     }
 
-    /// Back to the scripted motion.
+    /// Back to the scripted motion at once.
     pub fn clear_offset(&mut self) {
-        self.offset = None;
+        self.now = None;
+        self.target = None;
     }
 
+    /// Asks for an offset (`None`: the keyframes) that [`Obstacle::step_towards`] reaches.
+    pub fn request_offset(&mut self, target: Option<f64>) {
+        self.target = target;
+    }
+
+    /// One control period towards the requested offset at time `t` (s): at most
+    /// `max_step` (m) along the normal; from the keyframes' point when it held none (a
+    /// return to the keyframes is at once).
+    pub fn step_towards(&mut self, t: f64, max_step: f64) {
+        let Some(goal) = self.target else {
+            self.now = None;
+            return;
+        };
+        let from = self.now.unwrap_or_else(|| self.displacement_at(t));
+        self.now = Some(from + (goal - from).clamp(-max_step, max_step));
+    }
+
+    /// The offset asked for (what the controls hold).
     pub fn offset(&self) -> Option<f64> {
-        self.offset
+        self.target
+    }
+
+    /// Where the plane point is at `t` (s) along the normal from the scenario's point (m).
+    pub fn displacement_at(&self, t: f64) -> f64 {
+        (self.point_at(t) - self.base_point).dot(&self.normal)
     }
 
     /// The plane at time `t` (s). The scenario point is the position at t = 0 and the first
@@ -75,7 +104,7 @@ impl Obstacle {
     }
 
     fn point_at(&self, t: f64) -> Vector3<f64> {
-        if let Some(off) = self.offset {
+        if let Some(off) = self.now {
             return self.base_point + self.normal * off;
         }
         let mut prev = (0.0, self.base_point);
@@ -135,6 +164,24 @@ mod tests {
             vec![(0.0, Vector3::new(0.7, 0.0, 0.0))],
         );
         assert_eq!(step.plane_at(0.0).point.x, 0.7);
+    }
+
+    #[test]
+    fn a_requested_offset_is_approached_at_the_bounded_step() {
+        let mut o = wall();
+        o.request_offset(Some(0.05));
+        assert_eq!(o.offset(), Some(0.05));
+        for k in 1..=4 {
+            o.step_towards(0.0, 0.02);
+            let expected = (0.02 * k as f64).min(0.05);
+            assert!(
+                (o.displacement_at(0.0) - expected).abs() < 1e-12,
+                "step {k}"
+            );
+        }
+        o.request_offset(None);
+        o.step_towards(10.0, 0.02);
+        assert_eq!(o.plane_at(10.0).point, Vector3::new(0.70, 0.1, 0.0));
     }
 
     #[test]

@@ -70,11 +70,32 @@ pub struct TickRecord {
     pub obstacle_force: Vec<f64>,
     /// Whole-arm contact points at t_i (world frame), for viewers.
     pub contacts: Vec<crate::collision::ContactPoint>,
+    /// The live settings in force over tick i (after the events due at t_i).
+    pub live: LiveRow,
+    /// Each `[[obstacles]]` entry's position at t_i minus its position at t = 0 (m, world).
+    pub obstacle_offsets: Vec<Vector3<f64>>,
+}
+
+/// The live settings of one tick, as the log writes them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LiveRow {
+    pub scaling_enabled: bool,
+    /// ωn (rad/s) and ζ.
+    pub natural_frequency: f64,
+    pub damping_ratio: f64,
+    /// Scaling thresholds (N·m).
+    pub tau_low: f64,
+    pub tau_stop: f64,
+    pub estimator: crate::estimator::EstimatorKind,
+    /// The plane point's displacement along the normal from `obstacle.point` (m, + towards
+    /// the robot), by keyframes or by a live offset.
+    pub plane_offset: f64,
 }
 
 impl TickRecord {
     /// Zeros, with room for `obstacles` forces and `contacts` contact points.
-    pub(crate) fn with_room(dof: usize, obstacles: usize, contacts: usize) -> Self {
+    /// `movable` is the number of `[[obstacles]]` entries.
+    pub(crate) fn with_room(dof: usize, obstacles: usize, contacts: usize, movable: usize) -> Self {
         let z = || vec![0.0; dof];
         Self {
             tick: 0,
@@ -106,6 +127,16 @@ impl TickRecord {
             contact_link_threshold: None,
             obstacle_force: vec![0.0; obstacles],
             contacts: Vec::with_capacity(contacts),
+            live: LiveRow {
+                scaling_enabled: false,
+                natural_frequency: 0.0,
+                damping_ratio: 0.0,
+                tau_low: 0.0,
+                tau_stop: 0.0,
+                estimator: crate::estimator::EstimatorKind::Seed,
+                plane_offset: 0.0,
+            },
+            obstacle_offsets: vec![Vector3::zeros(); movable],
         }
     }
 }
@@ -117,6 +148,7 @@ impl TickRecord {
             self.q.len(),
             self.obstacle_force.len(),
             self.contacts.capacity(),
+            self.obstacle_offsets.len(),
         );
     }
 

@@ -146,8 +146,8 @@ pub fn check_before_run(model: &Model, sc: &Scenario) -> Result<(), ScenarioErro
 }
 
 /// Values that run but look wrong, one line each: start or goal outside the joint limits,
-/// the sphere starting inside the obstacle.
-pub fn warnings(model: &Model, sc: &Scenario, initial_penetration: f64) -> Vec<String> {
+/// (a start inside an obstacle is `Simulation::warnings`' too, from the contact state).
+pub fn warnings(model: &Model, sc: &Scenario) -> Vec<String> {
     let mut out = Vec::new();
     for (field, q) in [
         ("trajectory.q0", &sc.trajectory.q0),
@@ -164,15 +164,6 @@ pub fn warnings(model: &Model, sc: &Scenario, initial_penetration: f64) -> Vec<S
                 ));
             }
         }
-    }
-    if initial_penetration > 0.0 {
-        out.push(format!(
-            "{}: obstacle: the contact sphere starts {:.1} mm inside the obstacle: the first \
-             tick pushes with {:.0} N",
-            sc.source_name(),
-            initial_penetration * 1e3,
-            sc.contact.stiffness * initial_penetration
-        ));
     }
     out
 }

@@ -151,3 +151,41 @@ fn ticks_allocate_nothing_with_logging_off_and_live_changes() {
     assert_eq!(n, 0);
     assert!(sim.log().is_empty());
 }
+
+/// Timed events are applied by value in the tick, and an offset approached at bounded
+/// speed moves the obstacles without allocating (the whole-arm world included).
+#[test]
+fn ticks_allocate_nothing_while_events_apply_and_obstacles_move() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut sc = Scenario::from_file(root.join("scenarios/forearm.toml")).unwrap();
+    sc.simulation.duration = 1.0;
+    let name = sc.obstacles[0].name.clone();
+    for (t, key, value) in [
+        ("0.2", "scaling.enabled", "false"),
+        ("0.3", "controller.natural_frequency", "12"),
+        ("0.4", "scaling.tau_stop", "8"),
+        ("0.5", "obstacle.offset", "-0.01"),
+        (
+            "0.6",
+            &format!("obstacles.{name}.offset"),
+            "[0.0, 0.0, 0.01]",
+        ),
+        ("0.7", "scaling.estimator", "momentum"),
+    ] {
+        sc.add_event_arg(&format!("{t}:{key}={value}")).unwrap();
+    }
+    let mut sim = Simulation::new(&sc).unwrap();
+    let n = allocations(|| {
+        for _ in 0..1000 {
+            sim.tick();
+        }
+    });
+    assert_eq!(n, 0);
+    let s = sim.live_settings();
+    assert!(!s.scaling_enabled && s.natural_frequency == 12.0 && s.tau_stop == 8.0);
+    assert_eq!(s.estimator, EstimatorKind::Momentum);
+    assert_eq!(
+        s.obstacle_offsets[0],
+        Some(nalgebra::Vector3::new(0.0, 0.0, 0.01))
+    );
+}

@@ -11,8 +11,11 @@ pub struct Motion {
     /// (t s, position m, rpy rad): the pose at t = 0 first, keyframes' gaps filled with
     /// the previous value.
     keys: Vec<(f64, Vector3<f64>, Vector3<f64>)>,
-    /// Live displacement from the pose at t = 0 (m), overriding the keyframes.
-    offset: Option<Vector3<f64>>,
+    /// Live displacement from the pose at t = 0 (m) the obstacle is at now, overriding the
+    /// keyframes.
+    now: Option<Vector3<f64>>,
+    /// The displacement asked for, which [`Motion::step_towards`] approaches.
+    target: Option<Vector3<f64>>,
     /// A plane's normal given directly, in place of its rpy.
     normal_rotation: Option<Matrix3<f64>>,
     /// The rotation at each key, made once: most stages fall where the orientation is a
@@ -33,7 +36,8 @@ impl Motion {
         }
         let mut motion = Self {
             keys,
-            offset: None,
+            now: None,
+            target: None,
             normal_rotation: spec.normal.map(|n| rotation_to_z(&Vector3::from(n))),
             key_rotations: Vec::new(),
         };
@@ -41,16 +45,50 @@ impl Motion {
         motion
     }
 
+    /// Displaces the obstacle by `offset` (m, world) from its pose at t = 0, at once.
     pub fn set_offset(&mut self, offset: Vector3<f64>) {
-        self.offset = Some(offset);
+        self.now = Some(offset);
+        self.target = Some(offset);
     }
 
+    /// Back to the keyframes at once.
     pub fn clear_offset(&mut self) {
-        self.offset = None;
+        self.now = None;
+        self.target = None;
     }
 
+    /// Asks for a displacement (`None`: the keyframes) that [`Motion::step_towards`]
+    /// reaches.
+    pub fn request_offset(&mut self, target: Option<Vector3<f64>>) {
+        self.target = target;
+    }
+
+    /// One control period towards the requested displacement at time `t` (s): a straight
+    /// step of at most `max_step` (m); from the keyframes' position when it held none (a
+    /// return to the keyframes is at once).
+    pub fn step_towards(&mut self, t: f64, max_step: f64) {
+        let Some(goal) = self.target else {
+            self.now = None;
+            return;
+        };
+        let from = self.now.unwrap_or_else(|| self.displacement_at(t));
+        let d = goal - from;
+        let n = d.norm();
+        self.now = Some(if n <= max_step {
+            goal
+        } else {
+            from + d * (max_step / n)
+        });
+    }
+
+    /// The displacement asked for (what the controls hold).
     pub fn offset(&self) -> Option<Vector3<f64>> {
-        self.offset
+        self.target
+    }
+
+    /// Position at `t` (s) minus the position at t = 0 (m, world).
+    pub fn displacement_at(&self, t: f64) -> Vector3<f64> {
+        self.pose_at(t).1 - self.keys[0].1
     }
 
     /// The keyframe segment `t` falls in and the weight along it; the last key holds.
@@ -70,7 +108,7 @@ impl Motion {
 
     /// Pose at time `t` (s): rotation and position.
     pub fn pose_at(&self, t: f64) -> (Matrix3<f64>, Vector3<f64>) {
-        if let Some(off) = self.offset {
+        if let Some(off) = self.now {
             return (self.key_rotations[0], self.keys[0].1 + off);
         }
         let (i, w) = self.segment(t);
@@ -89,7 +127,7 @@ impl Motion {
 
     /// Velocity of the position at time `t` (m/s): the slope of its keyframe segment.
     pub fn velocity_at(&self, t: f64) -> Vector3<f64> {
-        if self.offset.is_some() {
+        if self.now.is_some() {
             return Vector3::zeros();
         }
         let (i, w) = self.segment(t);

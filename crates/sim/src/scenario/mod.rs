@@ -26,6 +26,7 @@ pub use collision::{CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe
 pub const LEGACY_WALL_NAME: &str = "wall";
 
 use overrides::{escape_controls, field_at, line_of, one_line};
+pub(crate) use overrides::{parse_set_value, shown as shown_arg};
 
 /// The seed scenario, every default spelled out (embedded so it works from any folder).
 pub const SEED_TOML: &str = include_str!("../../../../scenarios/seed.toml");
@@ -72,9 +73,12 @@ pub struct Scenario {
     pub plant: PlantSpec,
     pub sensors: Sensors,
     pub collision: CollisionSpec,
+    pub live: LiveSpec,
     /// `[[obstacles]]`: shaped obstacles every selected link collides with (kept last: a
     /// TOML array of tables follows the plain tables).
     pub obstacles: Vec<ObstacleBodySpec>,
+    /// `[[events]]`: live settings changed at given times, in time order.
+    pub events: Vec<EventSpec>,
     /// Where the values came from, for error messages and relative paths.
     #[serde(skip)]
     origin: Origin,
@@ -275,6 +279,38 @@ pub struct Sensors {
     pub seed: u64,
 }
 
+/// `[live]`: how the settings a user changes during a run (the GUI's controls, `[[events]]`)
+/// take effect.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LiveSpec {
+    /// Fastest an obstacle moves towards a new offset (m/s): once the run has started, a
+    /// changed `obstacle.offset` or `obstacles.NAME.offset` is approached by at most this
+    /// times Δt per tick instead of jumping (a 5 cm jump into the hand is a 5 kN spring step).
+    /// Before the first tick an offset applies at once (placing the obstacle).
+    pub max_offset_speed: f64,
+}
+
+/// One `[[events]]` entry: at the first tick whose time is at or after `t` (within half a
+/// period), the loop applies `set` as the GUI's controls would, all keys at once.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// Time (s), from 0 to `simulation.duration`; the entries in increasing order.
+    pub t: f64,
+    /// The settings to change, each a quoted key: `"scaling.enabled"` (true or false),
+    /// `"scaling.tau_low"` and `"scaling.tau_stop"` in N·m, `"scaling.estimator"`
+    /// (`"seed"` or `"momentum"`), `"controller.natural_frequency"` in rad/s,
+    /// `"controller.damping_ratio"`, `"obstacle.offset"` (the `[obstacle]` plane moved along
+    /// its normal from `obstacle.point`, in m, + towards the robot) and
+    /// `"obstacles.NAME.offset"` (`[[obstacles]]` entry NAME moved from its position at
+    /// t = 0, `[x, y, z]` in m, world). An offset overrides the keyframes and is approached at
+    /// `live.max_offset_speed`; `"scripted"` returns to the keyframes at once. Also
+    /// `safetrack run --event T:KEY=VALUE`; a sweep axis or `--set` may replace the whole
+    /// list (`events = [{ t = 2.0, set = { "scaling.enabled" = false } }]`).
+    pub set: toml::Table,
+}
+
 /// The seed's start configuration (rad).
 pub const SEED_Q0: [f64; 7] = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
 
@@ -395,6 +431,13 @@ impl Default for PlantSpec {
         }
     }
 }
+impl Default for LiveSpec {
+    fn default() -> Self {
+        Self {
+            max_offset_speed: 0.05,
+        }
+    }
+}
 impl Default for Sensors {
     fn default() -> Self {
         Self {
@@ -418,7 +461,9 @@ impl Default for Scenario {
             plant: PlantSpec::default(),
             sensors: Sensors::default(),
             collision: CollisionSpec::default(),
+            live: LiveSpec::default(),
             obstacles: Vec::new(),
+            events: Vec::new(),
             origin: Origin {
                 name: "builtin:seed".into(),
                 ..Origin::default()

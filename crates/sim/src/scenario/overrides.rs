@@ -25,23 +25,7 @@ impl Scenario {
         };
         let field = field.trim();
         let value = value.trim();
-        let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
-            Ok(mut t) => t.remove("v").expect("key v was just parsed"),
-            Err(e) => {
-                let bare = !value.is_empty()
-                    && value
-                        .chars()
-                        .all(|c| c.is_ascii_alphanumeric() || "_-:/.".contains(c));
-                if bare {
-                    toml::Value::String(value.to_string())
-                } else {
-                    return Err(err(
-                        field,
-                        format!("VALUE is not TOML: {}", one_line(e.message())),
-                    ));
-                }
-            }
-        };
+        let parsed = parse_set_value(value).map_err(|m| err(field, m))?;
         let mut root = toml::Table::try_from(&*self).expect("a scenario always serialises");
         let parts: Vec<&str> = field.split('.').collect();
         let unknown = |table: &toml::Table, depth: usize| {
@@ -124,10 +108,28 @@ impl Scenario {
     }
 }
 
-/// Collapses a multi-line parser message to one line.
+/// A `--set` or `--event` VALUE: TOML, or a bare word taken as a string
+/// (`scaling.law=linear`), since shells strip quotes.
+pub(crate) fn parse_set_value(value: &str) -> Result<toml::Value, String> {
+    match toml::from_str::<toml::Table>(&format!("v = {value}")) {
+        Ok(mut t) => Ok(t.remove("v").expect("key v was just parsed")),
+        Err(e) => {
+            let bare = !value.is_empty()
+                && value
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_-:/.".contains(c));
+            if bare {
+                Ok(toml::Value::String(value.to_string()))
+            } else {
+                Err(format!("VALUE is not TOML: {}", one_line(e.message())))
+            }
+        }
+    }
+}
+
 /// An argument as an error message shows it: on one line (control characters escaped) and
 /// at most 60 characters, so a pasted file or a stray newline cannot flood or split it.
-fn shown(arg: &str) -> String {
+pub(crate) fn shown(arg: &str) -> String {
     const MAX: usize = 60;
     let escaped = escape_controls(arg);
     if escaped.chars().count() <= MAX {

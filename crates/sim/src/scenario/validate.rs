@@ -153,7 +153,9 @@ impl Scenario {
         let n = &self.sensors;
         non_negative("sensors.position_noise", n.position_noise, "rad")?;
         non_negative("sensors.velocity_noise", n.velocity_noise, "rad/s")?;
-        self.validate_collision()
+        positive("live.max_offset_speed", self.live.max_offset_speed, "m/s")?;
+        self.validate_collision()?;
+        self.timed_events().map(|_| ())
     }
 
     /// Checks against the robot: one entry per joint in q0, q1 and the friction vectors,

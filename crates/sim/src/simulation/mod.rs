@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use control::ReferenceMode;
 use control::{
-    params, Command, ComputedTorque, Desired, ParamError, Quintic, Reaction, Strategy, TimeStamp,
+    Command, ComputedTorque, Desired, ParamError, Quintic, Reaction, Strategy, TimeStamp,
     TrajectoryScaling,
 };
 use dynamics::Model;
@@ -19,8 +19,8 @@ use nalgebra::Vector3;
 
 use crate::collision::CollisionWorld;
 use crate::contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
-use crate::estimator::{Delay, Estimator, EstimatorKind};
-use crate::live::LiveSettings;
+use crate::estimator::{Delay, Estimator};
+use crate::events::TimedEvent;
 use crate::log::Log;
 use crate::obstacle::Obstacle;
 use crate::plant::{JointFriction, Plant};
@@ -28,6 +28,8 @@ use crate::record::TickRecord;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensing::Sensing;
 use crate::stability;
+
+mod live;
 use crate::stats::{Stats, Summary};
 
 /// Errors of building or steering a simulation.
@@ -112,8 +114,14 @@ pub struct Simulation {
     record: TickRecord,
     log: Log,
     stats: Stats,
-    /// What looked wrong in the scenario but runs (see `stability::warnings`).
+    /// What looked wrong in the scenario but runs (see `stability::warnings`), and a
+    /// start in penetration.
     warnings: Vec<String>,
+    /// The scenario's `[[events]]`, and the first one not yet applied.
+    events: Vec<TimedEvent>,
+    next_event: usize,
+    /// Longest step of a live obstacle offset per tick (m): `live.max_offset_speed · Δt`.
+    max_offset_step: f64,
 }
 
 /// Loads the robot a scenario names: the URDF, the removed bodies, gravity. Errors point
@@ -153,6 +161,7 @@ impl Simulation {
     /// Validates the scenario, loads the robot and preallocates everything the run needs.
     pub fn new(sc: &Scenario) -> Result<Simulation, SimError> {
         sc.validate()?;
+        let events = sc.timed_events()?;
         let model = load_model(sc)?;
         let frame_names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
         sc.validate_for_model(model.dof(), &frame_names)?;
@@ -199,7 +208,8 @@ impl Simulation {
         // driver in chunks of this size (see `run_for`).
         let rows = total_ticks.div_ceil(log_every).min(LOG_ROWS_PREALLOCATED);
         let judged_names: Vec<&str> = judged.iter().map(|(n, _)| n.as_str()).collect();
-        let log = Log::with_obstacles(&names, &judged_names, rows);
+        let movable: Vec<&str> = sc.obstacles.iter().map(|o| o.name.as_str()).collect();
+        let log = Log::for_run(&names, &judged_names, &movable, rows);
 
         let mut sim = Simulation {
             scenario: sc.clone(),
@@ -225,17 +235,19 @@ impl Simulation {
                 hold: Desired::zeros(n),
                 holding: false,
             },
-            record: TickRecord::with_room(n, judged.len(), contact_room),
+            record: TickRecord::with_room(n, judged.len(), contact_room, movable.len()),
             log,
             stats: Stats::new(n, (total_ticks - 1) as f64 * c.period).with_obstacles(
                 &judged,
                 (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
             ),
             warnings: Vec::new(),
+            events,
+            next_event: 0,
+            max_offset_step: sc.live.max_offset_speed * c.period,
             plant,
         };
-        sim.set_initial_record();
-        sim.warnings = stability::warnings(sim.model(), sc, sim.record.penetration);
+        sim.start();
         Ok(sim)
     }
 
@@ -260,6 +272,8 @@ impl Simulation {
             return &self.record;
         }
         let (dt, t) = (self.dt, self.tick as f64 * self.dt);
+        self.apply_due_events(t);
+        self.step_offsets(t);
         let plane = self.obstacle.plane_at(t);
         let contact = self.plant.sense(&plane, t); // the truth, for the record only
         self.sensing.measure(self.plant.q(), self.plant.v());
@@ -317,6 +331,7 @@ impl Simulation {
         r.contact_link_threshold = threshold_link;
         r.contact_link_estimate = isolated_link;
         r.take_whole_arm(contact, &self.plant);
+        self.record_live(t);
     }
 
     /// Statistics and the log take the record; the plant's new state is checked.
@@ -435,7 +450,8 @@ impl Simulation {
     }
 
     /// Back to t = 0 with the scenario's initial state; the log is cleared. Live settings
-    /// are kept.
+    /// are kept (an obstacle moving towards a requested offset is put there), and the
+    /// `[[events]]` apply again from the first.
     pub fn reset(&mut self) {
         self.tick = 0;
         self.state = RunState::Running;
@@ -448,7 +464,7 @@ impl Simulation {
         self.signals.holding = false;
         self.log.clear();
         self.stats.reset();
-        self.set_initial_record();
+        self.start();
     }
 
     /// What looked wrong in the scenario but runs, one line each (joint limits, a start in
@@ -525,106 +541,6 @@ impl Simulation {
         self.obstacle.plane_at(self.plant.time())
     }
 
-    /// The live settings the loop holds now.
-    pub fn live_settings(&self) -> LiveSettings {
-        let (natural_frequency, damping_ratio) = self.controller.gains();
-        let (tau_low, tau_stop) = self.scaling.thresholds();
-        LiveSettings {
-            scaling_enabled: self.scaling.enabled(),
-            natural_frequency,
-            damping_ratio,
-            tau_low,
-            tau_stop,
-            estimator: self.estimator.kind(),
-            plane_offset: self.obstacle.offset(),
-        }
-    }
-
-    /// Applies every live setting from the next tick on, or none of them: a refused value
-    /// (the rules of `control::params`) leaves the loop as it was.
-    pub fn apply_live(&mut self, s: &LiveSettings) -> Result<(), SimError> {
-        params::check_gains(s.natural_frequency, s.damping_ratio)?;
-        params::check_thresholds(s.tau_low, s.tau_stop)?;
-        if let Some(offset) = s.plane_offset {
-            params::finite("plane_offset", offset)?;
-        }
-        self.set_gains(s.natural_frequency, s.damping_ratio)?;
-        self.set_scaling_thresholds(s.tau_low, s.tau_stop)?;
-        self.set_scaling_enabled(s.scaling_enabled);
-        self.set_estimator(s.estimator);
-        match s.plane_offset {
-            Some(offset) => self.set_plane_offset(offset),
-            None => self.clear_plane_offset(),
-        }
-        Ok(())
-    }
-
-    /// Moves the plane point to the scenario's point plus `metres` along the normal
-    /// (positive = towards the robot) from the next tick on, overriding keyframes.
-    pub fn set_plane_offset(&mut self, metres: f64) {
-        if metres.is_finite() {
-            self.obstacle.set_offset(metres);
-        }
-    }
-    /// The whole-arm contact world, when the scenario has `[[obstacles]]` or
-    /// self-collision: its link shapes and obstacles (posed at the last tick) and the
-    /// contact points there. `None` for the seed's sphere-plane contact alone.
-    pub fn collision_world(&self) -> Option<&CollisionWorld> {
-        self.plant.world()
-    }
-
-    /// Moves `[[obstacles]]` entry `index` to its pose at t = 0 displaced by `offset` (m,
-    /// world) from the next tick on, overriding its keyframes (the GUI's slider); `None`
-    /// returns it to its scripted motion. Ignored for an index out of range or a
-    /// non-finite offset.
-    pub fn set_obstacle_offset(&mut self, index: usize, offset: Option<Vector3<f64>>) {
-        if offset.is_some_and(|o| !o.iter().all(|x| x.is_finite())) {
-            return;
-        }
-        for world in [self.plant.world_mut(), self.estimator.world_mut()]
-            .into_iter()
-            .flatten()
-        {
-            if let Some(o) = world.obstacles.get_mut(index) {
-                match offset {
-                    Some(off) => o.motion.set_offset(off),
-                    None => o.motion.clear_offset(),
-                }
-            }
-        }
-    }
-
-    /// Back to the scenario's plane motion (keyframes).
-    pub fn clear_plane_offset(&mut self) {
-        self.obstacle.clear_offset();
-    }
-    pub fn scaling_enabled(&self) -> bool {
-        self.scaling.enabled()
-    }
-    /// Switch trajectory scaling on or off from the next tick on.
-    pub fn set_scaling_enabled(&mut self, on: bool) {
-        self.scaling.set_enabled(on);
-    }
-    /// New controller gains ωn (rad/s), ζ from the next tick on; refused (old gains kept)
-    /// unless both are positive and finite.
-    pub fn set_gains(
-        &mut self,
-        natural_frequency: f64,
-        damping_ratio: f64,
-    ) -> Result<(), SimError> {
-        Ok(self
-            .controller
-            .set_gains(natural_frequency, damping_ratio)?)
-    }
-    /// New scaling thresholds (N·m) from the next tick on; refused unless
-    /// `0 <= tau_low < tau_stop`.
-    pub fn set_scaling_thresholds(&mut self, tau_low: f64, tau_stop: f64) -> Result<(), SimError> {
-        Ok(self.scaling.set_thresholds(tau_low, tau_stop)?)
-    }
-    /// Selects the estimator feeding the scaling from the next tick on.
-    pub fn set_estimator(&mut self, estimator: EstimatorKind) {
-        self.estimator.set_kind(estimator);
-    }
     /// The ISO/TS 15066 verdict of every judged obstacle so far, and of the run (cheap:
     /// the figures are running ones), for live displays.
     pub fn verdicts(&self) -> (Vec<crate::iso::Verdict>, &'static str) {

@@ -1,0 +1,310 @@
+//! The loop's live side: the settings a user (the GUI) or the scenario's `[[events]]`
+//! change while a run goes on, the bounded-speed motion of obstacle offsets, and the
+//! warnings about the start (an obstacle the arm starts inside).
+
+use nalgebra::Vector3;
+
+use super::{SimError, Simulation};
+use crate::collision::{CollisionWorld, Other};
+use crate::estimator::EstimatorKind;
+use crate::events::Change;
+use crate::live::LiveSettings;
+use crate::record::LiveRow;
+use crate::stability;
+use control::params;
+
+impl Simulation {
+    /// Before tick 0 (after `new` and `reset`): the events due at t = 0 applied, obstacles
+    /// put at the offsets asked for, the record of the start and its warnings.
+    pub(super) fn start(&mut self) {
+        self.next_event = 0;
+        self.apply_due_events(0.0);
+        self.obstacle.step_towards(0.0, f64::INFINITY);
+        for world in self.worlds() {
+            for o in &mut world.obstacles {
+                o.motion.step_towards(0.0, f64::INFINITY);
+            }
+        }
+        self.refresh_start();
+    }
+
+    /// The record and the warnings of the start, after an obstacle moved before tick 0.
+    fn refresh_start(&mut self) {
+        self.set_initial_record();
+        self.record_live(0.0);
+        let mut warnings = stability::warnings(self.model(), &self.scenario);
+        warnings.extend(self.penetration_warnings());
+        self.warnings = warnings;
+    }
+
+    /// One line per obstacle the arm starts inside (at q0, t = 0): the first tick pushes
+    /// it out with the spring force of that depth.
+    fn penetration_warnings(&self) -> Vec<String> {
+        let name = self.scenario.source_name();
+        let mut out = Vec::new();
+        let plane = self.obstacle.plane_at(0.0);
+        let sphere = &self.plant.contact().sphere;
+        if self.plant.plane_on() {
+            let depth =
+                sphere.radius - (self.record.sphere_centre - plane.point).dot(&plane.normal);
+            if depth > 0.0 {
+                out.push(format!(
+                    "{name}: obstacle: the contact sphere starts {:.1} mm inside the obstacle \
+                     (the [obstacle] plane): the first tick pushes with {:.0} N (move the plane or q0)",
+                    depth * 1e3,
+                    self.scenario.contact.stiffness * depth
+                ));
+            }
+        }
+        if let Some(world) = self.plant.world() {
+            for (i, o) in world.obstacles.iter().enumerate() {
+                let deepest = world
+                    .contacts()
+                    .iter()
+                    .filter(|c| c.other == Other::Obstacle(i))
+                    .max_by(|a, b| a.depth.total_cmp(&b.depth));
+                if let Some(c) = deepest.filter(|c| c.depth > 0.0) {
+                    out.push(format!(
+                        "{name}: obstacles[{i}] ({}): link {} starts {:.1} mm inside it: the \
+                         first tick pushes with {:.0} N (move the obstacle or q0)",
+                        o.name,
+                        world.links[c.link].link,
+                        c.depth * 1e3,
+                        o.law.stiffness * c.depth
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// The plant's and the estimator's copies of the collision world (they move alike).
+    fn worlds(&mut self) -> impl Iterator<Item = &mut CollisionWorld> {
+        [self.plant.world_mut(), self.estimator.world_mut()]
+            .into_iter()
+            .flatten()
+    }
+
+    /// Applies the `[[events]]` due at tick time `t` (s): those at or before it, within
+    /// half a period (so t = 2.3 is tick 2300 at Δt = 1 ms whatever the rounding).
+    pub(super) fn apply_due_events(&mut self, t: f64) {
+        while let Some(e) = self.events.get(self.next_event) {
+            if e.t > t + 0.5 * self.dt {
+                break;
+            }
+            // The changes of one event together: gains and thresholds as pairs, so an event
+            // that moves both thresholds is checked as a whole (as it was when loaded).
+            let (mut wn, mut zeta) = self.controller.gains();
+            let (mut lo, mut hi) = self.scaling.thresholds();
+            for k in 0..self.events[self.next_event].changes.len() {
+                match self.events[self.next_event].changes[k] {
+                    Change::NaturalFrequency(v) => wn = v,
+                    Change::DampingRatio(v) => zeta = v,
+                    Change::TauLow(v) => lo = v,
+                    Change::TauStop(v) => hi = v,
+                    c => self.apply_change(c),
+                }
+            }
+            // Checked at load against the scenario's values; a live change in between
+            // (the GUI) may make a pair invalid, which then keeps the old one.
+            let _ = self.set_gains(wn, zeta);
+            let _ = self.set_scaling_thresholds(lo, hi);
+            self.next_event += 1;
+        }
+    }
+
+    fn apply_change(&mut self, c: Change) {
+        match c {
+            Change::ScalingEnabled(on) => self.set_scaling_enabled(on),
+            Change::Estimator(k) => self.set_estimator(k),
+            Change::PlaneOffset(Some(o)) => self.set_plane_offset(o),
+            Change::PlaneOffset(None) => self.clear_plane_offset(),
+            Change::ObstacleOffset(i, o) => self.set_obstacle_offset(i, o),
+            Change::NaturalFrequency(v) => {
+                let _ = self.set_gains(v, self.controller.gains().1);
+            }
+            Change::DampingRatio(v) => {
+                let _ = self.set_gains(self.controller.gains().0, v);
+            }
+            Change::TauLow(v) => {
+                let _ = self.set_scaling_thresholds(v, self.scaling.thresholds().1);
+            }
+            Change::TauStop(v) => {
+                let _ = self.set_scaling_thresholds(self.scaling.thresholds().0, v);
+            }
+        }
+    }
+
+    /// Every obstacle one period towards the offset asked for, at `live.max_offset_speed`.
+    pub(super) fn step_offsets(&mut self, t: f64) {
+        let step = self.max_offset_step;
+        self.obstacle.step_towards(t, step);
+        for world in self.worlds() {
+            for o in &mut world.obstacles {
+                o.motion.step_towards(t, step);
+            }
+        }
+    }
+
+    /// The live settings in force and the obstacles' displacements, into the record.
+    pub(super) fn record_live(&mut self, t: f64) {
+        let (natural_frequency, damping_ratio) = self.controller.gains();
+        let (tau_low, tau_stop) = self.scaling.thresholds();
+        self.record.live = LiveRow {
+            scaling_enabled: self.scaling.enabled(),
+            natural_frequency,
+            damping_ratio,
+            tau_low,
+            tau_stop,
+            estimator: self.estimator.kind(),
+            plane_offset: self.obstacle.displacement_at(t),
+        };
+        if let Some(world) = self.plant.world() {
+            for (slot, o) in self
+                .record
+                .obstacle_offsets
+                .iter_mut()
+                .zip(&world.obstacles)
+            {
+                *slot = o.motion.displacement_at(t);
+            }
+        }
+    }
+
+    /// Adds wall-clock time spent ticking (s) to the summary's `wall_time_s`: for a driver
+    /// that calls [`Simulation::tick`] itself (the GUI); [`Simulation::run_for`] times its
+    /// own ticks.
+    pub fn add_wall_time(&mut self, seconds: f64) {
+        if seconds.is_finite() && seconds > 0.0 {
+            self.stats.wall_time_s += seconds;
+        }
+    }
+
+    /// The live settings the loop holds now (offsets: the ones asked for).
+    pub fn live_settings(&self) -> LiveSettings {
+        let (natural_frequency, damping_ratio) = self.controller.gains();
+        let (tau_low, tau_stop) = self.scaling.thresholds();
+        LiveSettings {
+            scaling_enabled: self.scaling.enabled(),
+            natural_frequency,
+            damping_ratio,
+            tau_low,
+            tau_stop,
+            estimator: self.estimator.kind(),
+            plane_offset: self.obstacle.offset(),
+            obstacle_offsets: self.plant.world().map_or_else(Vec::new, |w| {
+                w.obstacles.iter().map(|o| o.motion.offset()).collect()
+            }),
+        }
+    }
+
+    /// Applies every live setting from the next tick on, or none of them: a refused value
+    /// (the rules of `control::params`) leaves the loop as it was.
+    pub fn apply_live(&mut self, s: &LiveSettings) -> Result<(), SimError> {
+        params::check_gains(s.natural_frequency, s.damping_ratio)?;
+        params::check_thresholds(s.tau_low, s.tau_stop)?;
+        if let Some(offset) = s.plane_offset {
+            params::finite("plane_offset", offset)?;
+        }
+        for o in s.obstacle_offsets.iter().flatten() {
+            for x in o.iter() {
+                params::finite("obstacle_offset", *x)?;
+            }
+        }
+        self.set_gains(s.natural_frequency, s.damping_ratio)?;
+        self.set_scaling_thresholds(s.tau_low, s.tau_stop)?;
+        self.set_scaling_enabled(s.scaling_enabled);
+        self.set_estimator(s.estimator);
+        match s.plane_offset {
+            Some(offset) => self.set_plane_offset(offset),
+            None => self.clear_plane_offset(),
+        }
+        for (i, o) in s.obstacle_offsets.iter().enumerate() {
+            self.set_obstacle_offset(i, *o);
+        }
+        Ok(())
+    }
+
+    /// Moves the plane point to the scenario's point plus `metres` along the normal
+    /// (positive = towards the robot), overriding keyframes: before the first tick at
+    /// once (the start's warnings redone), then at most `live.max_offset_speed`.
+    pub fn set_plane_offset(&mut self, metres: f64) {
+        if !metres.is_finite() {
+            return;
+        }
+        self.obstacle.request_offset(Some(metres));
+        if self.tick == 0 {
+            self.obstacle.set_offset(metres);
+            self.refresh_start();
+        }
+    }
+
+    /// Back to the scenario's plane motion (keyframes), at once.
+    pub fn clear_plane_offset(&mut self) {
+        self.obstacle.request_offset(None);
+        if self.tick == 0 {
+            self.obstacle.clear_offset();
+            self.refresh_start();
+        }
+    }
+
+    /// The whole-arm contact world, when the scenario has `[[obstacles]]` or
+    /// self-collision: its link shapes and obstacles (posed at the last tick) and the
+    /// contact points there. `None` for the seed's sphere-plane contact alone.
+    pub fn collision_world(&self) -> Option<&CollisionWorld> {
+        self.plant.world()
+    }
+
+    /// Moves `[[obstacles]]` entry `index` to its pose at t = 0 displaced by `offset` (m,
+    /// world), overriding its keyframes (the GUI's slider): before the first tick at once,
+    /// then at most `live.max_offset_speed`; `None` returns it to its scripted motion at
+    /// once. Ignored for an index out of range or a non-finite offset.
+    pub fn set_obstacle_offset(&mut self, index: usize, offset: Option<Vector3<f64>>) {
+        if offset.is_some_and(|o| !o.iter().all(|x| x.is_finite())) {
+            return;
+        }
+        let at_start = self.tick == 0;
+        for world in self.worlds() {
+            if let Some(o) = world.obstacles.get_mut(index) {
+                o.motion.request_offset(offset);
+                if at_start {
+                    match offset {
+                        Some(off) => o.motion.set_offset(off),
+                        None => o.motion.clear_offset(),
+                    }
+                }
+            }
+        }
+        if at_start {
+            self.refresh_start();
+        }
+    }
+
+    pub fn scaling_enabled(&self) -> bool {
+        self.scaling.enabled()
+    }
+    /// Switch trajectory scaling on or off from the next tick on.
+    pub fn set_scaling_enabled(&mut self, on: bool) {
+        self.scaling.set_enabled(on);
+    }
+    /// New controller gains ωn (rad/s), ζ from the next tick on; refused (old gains kept)
+    /// unless both are positive and finite.
+    pub fn set_gains(
+        &mut self,
+        natural_frequency: f64,
+        damping_ratio: f64,
+    ) -> Result<(), SimError> {
+        Ok(self
+            .controller
+            .set_gains(natural_frequency, damping_ratio)?)
+    }
+    /// New scaling thresholds (N·m) from the next tick on; refused unless
+    /// `0 <= tau_low < tau_stop`.
+    pub fn set_scaling_thresholds(&mut self, tau_low: f64, tau_stop: f64) -> Result<(), SimError> {
+        Ok(self.scaling.set_thresholds(tau_low, tau_stop)?)
+    }
+    /// Selects the estimator feeding the scaling from the next tick on.
+    pub fn set_estimator(&mut self, estimator: EstimatorKind) {
+        self.estimator.set_kind(estimator);
+    }
+}
