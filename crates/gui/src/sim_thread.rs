@@ -12,6 +12,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use nalgebra::Vector3;
+use sim::scenario::EventSpec;
 use sim::{EstimatorKind, LiveSettings};
 
 use crate::obstacles::{ContactArrow, ObstaclePose};
@@ -104,7 +105,9 @@ pub struct Snapshot {
     /// Control period Δt (s).
     pub period: f64,
     pub ticks: u64,
-    /// Simulated seconds per wall second over the last half second of running.
+    /// Simulated seconds per wall second while running: over the last stretch of at least
+    /// `RTF_WINDOW` of wall time (from play or a speed change on, so the first reading comes
+    /// after that long).
     pub real_time_factor: f64,
     /// Simulated seconds per wall second over the whole last stretch of running (from
     /// play to pause, finish or the end of a run-until).
@@ -114,7 +117,9 @@ pub struct Snapshot {
     pub speed: Speed,
     pub estimators: Vec<EstimatorKind>,
     pub joint_names: Vec<String>,
-    /// What the URDF import found odd but loaded anyway.
+    /// What the URDF import found odd but loaded anyway, then the scenario's warnings
+    /// (`sim::Simulation::warnings`: joint limits, a start inside an obstacle, redone when
+    /// an obstacle is moved before the first tick).
     pub model_warnings: Vec<String>,
     pub scenario_name: String,
     /// The scenario moves the plane by keyframes.
@@ -163,6 +168,9 @@ const MAX_PENDING_SAMPLES: usize = 400_000;
 const BATCH_WALL: Duration = Duration::from_millis(8);
 /// Shortest interval between two publications while running.
 const PUBLISH_EVERY: Duration = Duration::from_millis(8);
+/// Shortest wall-clock stretch the live real-time factor is measured over: long enough
+/// for a few batches and sleeps, short enough that a short run at max speed is measured.
+const RTF_WINDOW: Duration = Duration::from_millis(100);
 
 impl SimHandle {
     /// Builds the loop from `scenario` and starts the thread (paused at t = 0).
@@ -230,6 +238,12 @@ struct Worker {
     plane_anchor: Vector3<f64>,
     /// The last settings the loop held (to restore them into a rebuilt loop).
     settings: LiveSettings,
+    /// The scenario the current run started from: the loaded one, or after a reset the
+    /// loaded one with the live settings kept (`sim::events::scenario_with_settings`).
+    run_base: sim::Scenario,
+    /// Every live change since the run started, as `[[events]]` at the tick it took effect
+    /// before: with `run_base` what Export writes as `scenario.toml`.
+    recorded: Vec<EventSpec>,
     speed: Speed,
     status: Status,
     generation: u64,
@@ -255,6 +269,8 @@ impl Worker {
         let now = Instant::now();
         let settings = simulation.live_settings();
         let mut worker = Self {
+            run_base: scenario.clone(),
+            recorded: Vec::new(),
             scenario,
             sim: Some(simulation),
             data,
@@ -302,6 +318,9 @@ impl Worker {
             self.notices.push(Notice::Error(w.clone()));
         }
         self.model_warnings = model.warnings.clone();
+        for w in simulation.warnings() {
+            self.notices.push(Notice::Error(format!("warning: {w}")));
+        }
     }
 
     fn run(mut self, rx: Receiver<Command>, shared: Arc<Mutex<Shared>>, waker: Option<Waker>) {
@@ -364,6 +383,20 @@ impl Worker {
 
     fn apply(&mut self, command: Command) {
         let now = Instant::now();
+        let live = matches!(
+            command,
+            Command::SetScaling(_)
+                | Command::SetGains { .. }
+                | Command::SetThresholds { .. }
+                | Command::SetEstimator(_)
+                | Command::SetPlaneOffset(_)
+                | Command::ClearPlaneOffset
+                | Command::SetObstacleOffset(..)
+        );
+        let before = match (&self.sim, live) {
+            (Some(sim), true) => Some(sim.live_settings()),
+            _ => None,
+        };
         match command {
             Command::Play => {
                 if self.status == Status::Paused {
@@ -468,6 +501,56 @@ impl Worker {
         if let Some(sim) = &self.sim {
             self.settings = sim.live_settings();
         }
+        if let Some(before) = before {
+            self.record_change(&before);
+        }
+    }
+
+    /// Records the change from `before` to the loop's settings now as an event at the
+    /// time of the next tick (merged into one event per tick). A finished run records
+    /// nothing: no tick follows.
+    fn record_change(&mut self, before: &LiveSettings) {
+        let Some(sim) = &self.sim else {
+            return;
+        };
+        if sim.finished() {
+            return;
+        }
+        let names: Vec<String> = self
+            .scenario
+            .obstacles
+            .iter()
+            .map(|o| o.name.clone())
+            .collect();
+        let set = sim::events::changed_keys(before, &self.settings, &names);
+        if set.is_empty() {
+            return;
+        }
+        // The time the loop gives tick i, i Δt: the replay applies the event at that tick.
+        let t = sim.ticks_done() as f64 * sim.period();
+        match self.recorded.last_mut() {
+            Some(last) if last.t == t => last.set.extend(set),
+            _ => self.recorded.push(EventSpec { t, set }),
+        }
+    }
+
+    /// The scenario that reproduces the run so far: the run's base with the recorded
+    /// changes merged into its `[[events]]` in time order. A change made between ticks
+    /// came before the scenario's own events of the next tick, except at t = 0, where the
+    /// scenario's events apply when the loop is built.
+    fn exported_scenario(&self) -> sim::Scenario {
+        let mut sc = self.run_base.clone();
+        let half = 0.5 * self.period();
+        let mut keyed: Vec<(f64, u8, EventSpec)> =
+            sc.events.drain(..).map(|e| (e.t, 1, e)).collect();
+        keyed.extend(
+            self.recorded
+                .iter()
+                .map(|e| (e.t, if e.t < half { 2 } else { 0 }, e.clone())),
+        );
+        keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        sc.events = keyed.into_iter().map(|(_, _, e)| e).collect();
+        sc
     }
 
     /// A new loop from `scenario`, with its settings and geometry. Keeps the old loop (and
@@ -476,6 +559,8 @@ impl Worker {
         match sim::Simulation::new(&scenario) {
             Ok(simulation) => {
                 self.robot = Arc::new(RobotScene::from_simulation(&simulation));
+                self.run_base = scenario.clone();
+                self.recorded.clear();
                 self.scenario = scenario;
                 self.sim = Some(simulation);
                 self.new_robot = true;
@@ -491,8 +576,12 @@ impl Worker {
     }
 
     /// Back to t = 0 keeping the live settings. After a failure the loop is rebuilt from
-    /// the scenario (its state may be anything) and the live settings restored.
+    /// the scenario (its state may be anything) and the live settings restored. The changes
+    /// recorded before are dropped: the run that follows starts from the settings they
+    /// left, which become the exported scenario's body (offsets as events at t = 0).
     fn reset(&mut self) {
+        self.run_base = sim::events::scenario_with_settings(&self.scenario, &self.settings);
+        self.recorded.clear();
         let failed = matches!(self.status, Status::Failed(_));
         match (&mut self.sim, failed) {
             (Some(sim), false) => sim.reset(),
@@ -524,15 +613,17 @@ impl Worker {
 
     fn export(&mut self, dir: PathBuf) {
         match &self.sim {
-            Some(simulation) => match report::write_run(&dir, simulation) {
-                Ok(()) => self
-                    .notices
-                    .push(Notice::Info(format!("run written to {}", dir.display()))),
-                Err(e) => self.notices.push(Notice::Error(format!(
-                    "export failed: {:#}",
-                    anyhow::Error::from(e)
-                ))),
-            },
+            Some(simulation) => {
+                match report::write_run_as(&dir, simulation, &self.exported_scenario()) {
+                    Ok(()) => self
+                        .notices
+                        .push(Notice::Info(format!("run written to {}", dir.display()))),
+                    Err(e) => self.notices.push(Notice::Error(format!(
+                        "export failed: {:#}",
+                        anyhow::Error::from(e)
+                    ))),
+                }
+            }
             None => self.notices.push(Notice::Error(
                 "nothing to export: the loop stopped on an error; reset first".into(),
             )),
@@ -610,10 +701,10 @@ impl Worker {
 
     fn measure_rtf(&mut self) {
         let now = Instant::now();
-        let wall = now.duration_since(self.rtf_probe.1).as_secs_f64();
-        if wall >= 0.5 {
+        let wall = now.duration_since(self.rtf_probe.1);
+        if wall >= RTF_WINDOW {
             let t = self.time();
-            self.real_time_factor = (t - self.rtf_probe.0) / wall;
+            self.real_time_factor = (t - self.rtf_probe.0) / wall.as_secs_f64();
             self.rtf_probe = (t, now);
         }
     }
@@ -627,6 +718,7 @@ impl Worker {
         if simulation.finished() {
             return;
         }
+        let started = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| {
             if panic_now {
                 panic!("injected by a test");
@@ -635,6 +727,8 @@ impl Worker {
         }));
         match outcome {
             Ok(()) => {
+                // The summary's wall_time_s: the time spent ticking, pauses excluded.
+                simulation.add_wall_time(started.elapsed().as_secs_f64());
                 self.pending.push(sample_of(simulation.record()));
                 if self.pending.len() > MAX_PENDING_SAMPLES {
                     self.pending.drain(..MAX_PENDING_SAMPLES / 4);
@@ -770,11 +864,19 @@ impl Worker {
             real_time_factor: self.real_time_factor,
             last_run_factor: self.last_run_factor,
             world,
-            settings: self.settings.clone(),
+            settings: self
+                .sim
+                .as_ref()
+                .map_or_else(|| self.settings.clone(), |s| s.live_settings()),
             speed: self.speed,
             estimators: ESTIMATORS.to_vec(),
             joint_names: self.joint_names.clone(),
-            model_warnings: self.model_warnings.clone(),
+            model_warnings: self
+                .model_warnings
+                .iter()
+                .cloned()
+                .chain(self.sim.iter().flat_map(|s| s.warnings().iter().cloned()))
+                .collect(),
             scenario_name: self.scenario.source_name().to_owned(),
             scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
             obstacle_names,

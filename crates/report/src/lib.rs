@@ -195,13 +195,20 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Writes one run held in memory (the GUI's) into `dir`, atomically.
 pub fn write_run(dir: &Path, sim: &Simulation) -> Result<(), ReportError> {
+    write_run_as(dir, sim, sim.scenario())
+}
+
+/// [`write_run`] with `scenario` as the run's `scenario.toml`: for a driver that changed
+/// the loop live (the GUI), the scenario that reproduces the run (its changes as
+/// `[[events]]`).
+pub fn write_run_as(dir: &Path, sim: &Simulation, scenario: &Scenario) -> Result<(), ReportError> {
     write_atomically(dir, |stage| {
         let path = stage.join("log.csv");
         let mut csv = CsvLog::create(&path, sim.log())?;
         csv.append(sim.log())?;
         csv.finish()?;
         let trace = Trace::from_log(sim.log());
-        write_run_rest(stage, sim.scenario(), &sim.summary(), &trace)
+        write_run_rest(stage, scenario, &sim.summary(), &trace)
     })
 }
 

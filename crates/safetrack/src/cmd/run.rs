@@ -39,6 +39,12 @@ pub struct Input {
     /// `--set scaling.enabled=false` or `--set obstacle.point=[0.8,0,0]`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
+    /// Change a live setting at a time (repeatable): `T:KEY=VALUE`, T in s, KEY one of an
+    /// `[[events]]` entry's (docs/guide/scenario-reference.md), e.g.
+    /// `--event 2.3:scaling.enabled=false` or `--event 1.5:obstacle.offset=-0.02`; added to
+    /// the scenario's `[[events]]` in time order, after the `--set`s.
+    #[arg(long = "event", value_name = "T:KEY=VALUE")]
+    pub event: Vec<String>,
     /// No progress bar, even on a terminal (`--quiet`, a global flag: set by `main`).
     #[arg(skip)]
     pub quiet: bool,
@@ -48,7 +54,10 @@ impl Input {
     /// The scenario with the overrides applied; refused if the output folder `out` would
     /// receive a file over the scenario file itself.
     pub fn load(&self, out: &Path, layout: Layout) -> Result<Scenario> {
-        let sc = Scenario::load(self.scenario.as_deref(), &self.set)?;
+        let mut sc = Scenario::load(self.scenario.as_deref(), &self.set)?;
+        for e in &self.event {
+            sc.add_event_arg(e)?;
+        }
         if let Some(input) = &self.scenario {
             report::check_input_kept(input, out, layout)?;
         }
