@@ -4,6 +4,7 @@
 //! ticks' samples behind a mutex. The UI only ever `try_lock`s that mutex, so it never
 //! waits on the simulation.
 
+use std::collections::VecDeque;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
@@ -105,9 +106,9 @@ pub struct Snapshot {
     /// Control period Δt (s).
     pub period: f64,
     pub ticks: u64,
-    /// Simulated seconds per wall second while running: over the last stretch of at least
-    /// `RTF_WINDOW` of wall time (from play or a speed change on, so the first reading comes
-    /// after that long).
+    /// Simulated seconds per wall second while running, over the last `RTF_SPAN` of wall
+    /// time (or since play or the last speed change, once that is `RTF_MIN_SPAN` long);
+    /// 0 before the first reading and when not running.
     pub real_time_factor: f64,
     /// Simulated seconds per wall second over the whole last stretch of running (from
     /// play to pause, finish or the end of a run-until).
@@ -168,9 +169,13 @@ const MAX_PENDING_SAMPLES: usize = 400_000;
 const BATCH_WALL: Duration = Duration::from_millis(8);
 /// Shortest interval between two publications while running.
 const PUBLISH_EVERY: Duration = Duration::from_millis(8);
-/// Shortest wall-clock stretch the live real-time factor is measured over: long enough
-/// for a few batches and sleeps, short enough that a short run at max speed is measured.
-const RTF_WINDOW: Duration = Duration::from_millis(100);
+/// The live real-time factor is simulated time over wall time across the last `RTF_SPAN`
+/// (a sliding window of samples taken every `RTF_SAMPLE`), first read once `RTF_MIN_SPAN`
+/// has passed since play or a speed change: long enough for several batches and sleeps,
+/// short enough that a short run at 10× or at max is measured while it runs.
+const RTF_SPAN: Duration = Duration::from_millis(500);
+const RTF_MIN_SPAN: Duration = Duration::from_millis(100);
+const RTF_SAMPLE: Duration = Duration::from_millis(5);
 
 impl SimHandle {
     /// Builds the loop from `scenario` and starts the thread (paused at t = 0).
@@ -250,7 +255,8 @@ struct Worker {
     stop_at: Option<f64>,
     /// Pacing: simulated time and wall clock when the pace was last set.
     anchor: (f64, Instant),
-    rtf_probe: (f64, Instant),
+    /// (wall clock, simulated time) samples of the window, oldest first.
+    rtf_samples: VecDeque<(Instant, f64)>,
     real_time_factor: f64,
     running_since: Option<(f64, Instant)>,
     last_run_factor: Option<f64>,
@@ -285,7 +291,7 @@ impl Worker {
             generation: 0,
             stop_at: None,
             anchor: (0.0, now),
-            rtf_probe: (0.0, now),
+            rtf_samples: VecDeque::new(),
             real_time_factor: 0.0,
             running_since: None,
             last_run_factor: None,
@@ -633,7 +639,11 @@ impl Worker {
     fn reanchor(&mut self, now: Instant) {
         let t = self.time();
         self.anchor = (t, now);
-        self.rtf_probe = (t, now);
+        // A new pace: the factor of the old one must not stay on screen (it did, showing
+        // 0.10 at 10× after a run at 0.1×, for as long as the first window lasted).
+        self.rtf_samples.clear();
+        self.rtf_samples.push_back((now, t));
+        self.real_time_factor = 0.0;
     }
 
     fn time(&self) -> f64 {
@@ -701,11 +711,27 @@ impl Worker {
 
     fn measure_rtf(&mut self) {
         let now = Instant::now();
-        let wall = now.duration_since(self.rtf_probe.1);
-        if wall >= RTF_WINDOW {
-            let t = self.time();
-            self.real_time_factor = (t - self.rtf_probe.0) / wall.as_secs_f64();
-            self.rtf_probe = (t, now);
+        let t = self.time();
+        if self
+            .rtf_samples
+            .back()
+            .is_none_or(|(w, _)| now.duration_since(*w) >= RTF_SAMPLE)
+        {
+            self.rtf_samples.push_back((now, t));
+        }
+        // Keep the newest sample at least RTF_SPAN old as the window's start.
+        while self
+            .rtf_samples
+            .get(1)
+            .is_some_and(|(w, _)| now.duration_since(*w) >= RTF_SPAN)
+        {
+            self.rtf_samples.pop_front();
+        }
+        if let Some(&(w0, t0)) = self.rtf_samples.front() {
+            let wall = now.duration_since(w0);
+            if wall >= RTF_MIN_SPAN {
+                self.real_time_factor = (t - t0) / wall.as_secs_f64();
+            }
         }
     }
 

@@ -187,19 +187,24 @@ fn the_live_real_time_factor_reads_the_pace_at_10x_and_at_max() {
     wait_for(&mut state, "running", |s| {
         s.snapshot.status == Status::Running
     });
+    // The factor is over the last half second of wall time: measure the same stretch here.
+    std::thread::sleep(Duration::from_millis(700));
+    state.sync_blocking();
     let (t0, w0) = (state.snapshot.t, Instant::now());
-    std::thread::sleep(Duration::from_millis(1200));
+    std::thread::sleep(Duration::from_millis(500));
     state.sync_blocking();
     let (t1, w1) = (state.snapshot.t, Instant::now());
     let live = state.snapshot.real_time_factor;
     let measured = (t1 - t0) / (w1 - w0).as_secs_f64();
     state.pause();
-    if measured > 8.0 {
+    eprintln!("at 10x: live factor {live}, measured {measured}");
+    if measured > 9.0 {
         assert!(
             (live - 10.0).abs() < 2.0,
             "live factor {live} at 10× (measured {measured})"
         );
     } else {
+        // The machine cannot keep 10× (a loaded CI box): the factor says what it did.
         assert!(
             (live - measured).abs() < 0.2 * measured,
             "live factor {live}, measured {measured}"
@@ -207,11 +212,14 @@ fn the_live_real_time_factor_reads_the_pace_at_10x_and_at_max() {
     }
 
     // A short run at max: the factor while running and the run's factor after are real.
-    sc.simulation.duration = 3.0;
+    sc.simulation.duration = 5.0;
     let mut state = AppState::new(sc, None).unwrap();
     state.set_speed(Speed::Max);
     state.play();
     let started = Instant::now();
+    wait_for(&mut state, "running", |s| {
+        s.snapshot.status != Status::Paused
+    });
     let mut readings = Vec::new();
     loop {
         state.sync_blocking();
@@ -225,6 +233,11 @@ fn the_live_real_time_factor_reads_the_pace_at_10x_and_at_max() {
         s.snapshot.status == Status::Finished
     });
     let last = state.snapshot.last_run_factor.expect("the run's factor");
+    let took = started.elapsed();
+    eprintln!(
+        "at max: run factor {last}, {} live readings in {took:?}",
+        readings.len()
+    );
     assert!(last > 1.0, "max runs faster than real time: {last}");
     // Every reading taken once a window has passed is a measurement, not 0.
     for (at, f) in readings
