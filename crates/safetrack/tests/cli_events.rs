@@ -138,3 +138,83 @@ fn a_start_inside_the_wall_is_warned_about_and_runs() {
         "{stderr}"
     );
 }
+
+/// The rows of a results.csv, each as (column, cell) pairs.
+fn rows(path: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let head: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            head.iter()
+                .cloned()
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// A sweep's base scenario carries its events into every case, and the whole `events`
+/// list is a field an axis can sweep (its entries become columns).
+#[test]
+fn sweeps_run_the_base_scenarios_events_and_can_sweep_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("base.toml"),
+        "[simulation]\nduration = 1.0\n[trajectory]\nt_start = 0.0\nduration = 1.0\n\
+         [[events]]\nt = 0.5\nset = { \"scaling.enabled\" = false }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        tmp.path().join("sweep.toml"),
+        "scenario = \"base.toml\"\n[axes]\n\"scaling.tau_stop\" = [4.0, 8.0]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        tmp.path().join("sweep_events.toml"),
+        "scenario = \"base.toml\"\n[axes]\n\
+         events = [[], [{ t = 0.2, set = { \"scaling.enabled\" = false } }]]\n",
+    )
+    .unwrap();
+    for (spec, out) in [("sweep.toml", "out"), ("sweep_events.toml", "out_events")] {
+        let o = safetrack(
+            tmp.path(),
+            &["--quiet", "sweep", "--spec", spec, "--out", out],
+        );
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let swept = rows(&tmp.path().join("out/results.csv"));
+    assert!(swept.iter().all(|r| r["scaling_enabled"] == "false"));
+    // A case equals the single run of the base with its value.
+    let o = safetrack(
+        tmp.path(),
+        &[
+            "run",
+            "--quiet",
+            "--scenario",
+            "base.toml",
+            "--set",
+            "scaling.tau_stop=8.0",
+            "--out",
+            "one",
+        ],
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let one = summary_without_wall_time(&tmp.path().join("one"));
+    let peak: f64 = swept[1]["peak_contact_force"].parse().unwrap();
+    assert_eq!(peak, one["peak_contact_force"].as_f64().unwrap());
+
+    let by_events = rows(&tmp.path().join("out_events/results.csv"));
+    assert_eq!(by_events[0]["scaling_enabled"], "true");
+    assert_eq!(by_events[1]["scaling_enabled"], "false");
+    assert_eq!(by_events[1]["events[0].t"], "0.2");
+}
