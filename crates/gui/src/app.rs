@@ -8,7 +8,7 @@ use eframe::egui::{self, Color32, RichText};
 use crate::camera::OrbitCamera;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
-use crate::scopes::{self, ScopeView, TorqueSignal};
+use crate::scopes::{self, ScopeView};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
@@ -337,13 +337,12 @@ impl GuiApp {
 
         ui.separator();
         ui.horizontal(|ui| {
-            ui.label("Scope torques");
-            ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::Commanded, "u");
-            ui.selectable_value(
-                &mut self.scope_view.torque,
-                TorqueSignal::External,
-                "τext (estimate)",
-            );
+            ui.label("Scopes");
+            let mut count = self.scope_view.slots.len();
+            for k in 1..=scopes::MAX_SLOTS {
+                ui.selectable_value(&mut count, k, k.to_string());
+            }
+            self.scope_view.set_count(count);
         });
         ui.horizontal(|ui| {
             ui.label("window");
@@ -729,13 +728,18 @@ impl eframe::App for GuiApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
-        let follow = self.state.running() || self.shot.is_some();
         egui::Panel::bottom("scopes")
             .default_size(270.0)
             .min_size(200.0)
             .resizable(true)
             .show(ui, |ui| {
-                scopes::show(ui, &self.state.scopes, &self.scope_view, follow);
+                let snap = &self.state.snapshot;
+                let cx = scopes::Context {
+                    joint_names: &snap.joint_names,
+                    tau_low: snap.settings.tau_low,
+                    tau_stop: snap.settings.tau_stop,
+                };
+                scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
 

@@ -813,6 +813,10 @@ fn sample_of(r: &sim::TickRecord) -> Sample {
         fs: r.fs,
         u: r.u.clone(),
         tau_ext: r.tau_ext.clone(),
+        q: r.q.clone(),
+        qd: r.q_desired.clone(),
+        qdot: r.qdot.clone(),
         normal_force: r.normal_force,
+        normal_force_estimate: r.normal_force_estimate,
     }
 }

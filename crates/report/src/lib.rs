@@ -21,6 +21,7 @@ use sim::{Log, Scenario, Simulation, Summary};
 
 pub mod compare;
 mod decimate;
+pub mod palette;
 mod plots;
 mod staging;
 mod table;

@@ -39,16 +39,11 @@ pub(crate) enum Plot {
     Joints,
 }
 
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
+/// The colour of series `k`, from the palette the GUI's scopes share.
+fn palette(k: usize) -> RGBColor {
+    let [r, g, b] = crate::palette::series_rgb(k);
+    RGBColor(r, g, b)
+}
 
 /// Points of column `name` against time: the min–max envelope, drawn as one line.
 fn xy(trace: &Trace, name: &str) -> Vec<(f64, f64)> {
@@ -71,9 +66,9 @@ impl Plot {
         // In a comparison the run picks the colour; alone, the joint does.
         let colour = |run: usize, joint: usize| {
             if single {
-                PALETTE[joint % 8]
+                palette(joint)
             } else {
-                PALETTE[run % 8]
+                palette(run)
             }
         };
         // Alone, a run is a solid line; in a comparison the first run is the widest and is
@@ -99,7 +94,7 @@ impl Plot {
                     .enumerate()
                     .map(|(k, r)| Series {
                         label: label(r, if single { "fn" } else { "" }),
-                        color: PALETTE[k % 8],
+                        color: palette(k),
                         width: width(k, 2),
                         dashed: dashed(k),
                         points: xy(r.trace, "normal_force"),
@@ -115,7 +110,7 @@ impl Plot {
                         .enumerate()
                         .map(|(k, r)| Series {
                             label: label(r, "s"),
-                            color: PALETTE[k % 8],
+                            color: palette(k),
                             width: width(k, 3),
                             dashed: dashed(k),
                             points: xy(r.trace, "s"),
@@ -137,7 +132,7 @@ impl Plot {
                         .enumerate()
                         .map(|(k, r)| Series {
                             label: label(r, "fs"),
-                            color: PALETTE[k % 8],
+                            color: palette(k),
                             width: width(k, 2),
                             dashed: dashed(k),
                             points: xy(r.trace, "fs"),
@@ -187,7 +182,7 @@ impl Plot {
                     series: vec![
                         Series {
                             label: "q_des (desired)".into(),
-                            color: PALETTE[7],
+                            color: palette(7),
                             width: 3,
                             dashed: None,
                             points: xy(runs[0].trace, &format!("q_des_{name}")),

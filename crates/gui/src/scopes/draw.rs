@@ -1,0 +1,432 @@
+//! Drawing the scope slots: a header (the slot's chooser and its warnings), a legend row
+//! above the data (so nothing covers the newest ticks at the right), and the plot with
+//! 1–2–5 ticks, per-pixel envelopes and wheel zoom.
+
+use std::cell::{Cell, RefCell};
+
+use eframe::egui::{self, Color32, RichText, Vec2};
+use egui_plot::{FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
+
+use super::kinds::{self, ScopeKind, Series};
+use super::reduce::{self, ALTERNATION_WINDOW};
+use super::{ScopeData, ScopeView, MAX_SLOTS};
+
+/// Height of a slot's header: its chooser and warning (points).
+const HEADER_HEIGHT: f32 = 22.0;
+/// Height kept under the plots for the hover readout (points).
+const READOUT_HEIGHT: f32 = 18.0;
+/// Labelled ticks at least this far apart (points): time labels are wider than values.
+const X_TICK_SPACING: f64 = 70.0;
+const Y_TICK_SPACING: f64 = 30.0;
+/// egui_plot's default `grid_spacing.min`: `GridInput::base_step_size` spans this (points).
+const GRID_MIN_SPACING: f64 = 8.0;
+
+/// What the slot's live settings add: joint names and the scaling's thresholds (N·m).
+pub struct Context<'a> {
+    pub joint_names: &'a [String],
+    pub tau_low: f64,
+    pub tau_stop: f64,
+}
+
+/// The zoom a wheel turn asks for: plain wheel zooms time, Shift+wheel the value axis
+/// (egui turns a Shift+wheel into a horizontal scroll, so both components count). The
+/// factor divides the visible range: scrolling up (positive) zooms in.
+pub fn wheel_zoom(scroll: Vec2, shift: bool) -> Option<Vec2> {
+    let amount = scroll.x + scroll.y;
+    if amount == 0.0 || !amount.is_finite() {
+        return None;
+    }
+    let f = (amount / 200.0).exp();
+    Some(if shift {
+        Vec2::new(1.0, f)
+    } else {
+        Vec2::new(f, 1.0)
+    })
+}
+
+/// Draws the chosen scopes side by side in `ui`, then the hover readout. Unless the user
+/// zoomed or panned the time axis, it shows the chosen window ending at the newest tick.
+pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Context<'_>) {
+    let t_end = data.last_time().unwrap_or(0.0);
+    let t_start = data.t.first().copied().unwrap_or(0.0);
+    let (x0, x1) = match view.window {
+        Some(w) => (
+            (t_end - w).max(t_start.min(t_end)),
+            t_end.max(w.min(t_end + w)),
+        ),
+        None => (t_start, t_end.max(t_start + 1e-3)),
+    };
+    let x1 = if x1 <= x0 { x0 + 1.0 } else { x1 };
+
+    // A wheel turn over a scope is seen before any scope is drawn, so no scope of this
+    // frame pins the (linked) time axis back to the window the zoom just left.
+    let (scroll, shift, pointer) = ui.input(|i| {
+        (
+            i.smooth_scroll_delta,
+            i.modifiers.shift,
+            i.pointer.hover_pos(),
+        )
+    });
+    let over = pointer.and_then(|p| {
+        view.drawn.plot_rects.iter().position(|r| {
+            egui::Rect::from_min_max(egui::pos2(r[0], r[1]), egui::pos2(r[2], r[3])).contains(p)
+        })
+    });
+    let zoom = over.and_then(|_| wheel_zoom(scroll, shift));
+    if let (Some(k), Some(z)) = (over, zoom) {
+        if z.x != 1.0 {
+            view.held = true;
+        } else if let Some(y) = view.y_zoomed.get_mut(k) {
+            *y = true;
+        }
+    }
+
+    let n = view.slots.len().clamp(1, MAX_SLOTS);
+    let spacing = ui.spacing().item_spacing.x;
+    let width = ui.available_width();
+    let each = ((width - (n as f32 - 1.0) * spacing) / n as f32).max(120.0);
+    let panel_height = ui.available_height();
+    let columns = ((each * ui.ctx().pixels_per_point()) as usize).clamp(50, 2000);
+    let link = egui::Id::unique("scope-time-axis");
+    let (prefix, short) = kinds::short_names(cx.joint_names);
+
+    let mut drawn = super::Drawn::default();
+    let mut reset = false;
+    let mut panned = false;
+    let mut hovered = None;
+    ui.horizontal_top(|ui| {
+        for slot in 0..n {
+            let kind = view.slots[slot];
+            let series = kinds::series(kind, data, cx.joint_names);
+            let range = data.range(
+                if view.held { f64::NEG_INFINITY } else { x0 },
+                if view.held { f64::INFINITY } else { x1 },
+            );
+            let flagged: Vec<String> = series
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| !s.reference)
+                .filter(|(_, s)| {
+                    reduce::alternates(|i| s.source.at(i), data.len(), ALTERNATION_WINDOW)
+                })
+                .map(|(j, s)| legend_name(kind, j, s, &short))
+                .collect();
+            let joint_kind = is_joint_kind(kind);
+            let flag = (!flagged.is_empty()).then(|| {
+                format!(
+                    "{}{} {} every tick (2-tick cycle)",
+                    if flagged.len() > 1 || !joint_kind {
+                        ""
+                    } else {
+                        &prefix
+                    },
+                    flagged.join(", "),
+                    if flagged.len() > 1 {
+                        "alternate"
+                    } else {
+                        "alternates"
+                    }
+                )
+            });
+            ui.vertical(|ui| {
+                ui.set_width(each);
+                ui.set_max_width(each);
+                ui.allocate_ui(egui::vec2(each, HEADER_HEIGHT), |ui| {
+                    ui.horizontal(|ui| {
+                        let mut chosen = kind;
+                        egui::ComboBox::from_id_salt(("scope-kind", slot))
+                            .selected_text(kind.title())
+                            .width((each * 0.55).min(190.0))
+                            .show_ui(ui, |ui| {
+                                for k in ScopeKind::ALL {
+                                    ui.selectable_value(&mut chosen, k, k.title());
+                                }
+                            });
+                        if chosen != kind {
+                            view.slots[slot] = chosen;
+                            if let Some(y) = view.y_zoomed.get_mut(slot) {
+                                *y = false;
+                            }
+                        }
+                        if let Some(f) = &flag {
+                            ui.add(
+                                egui::Label::new(
+                                    RichText::new(f)
+                                        .color(Color32::from_rgb(240, 190, 80))
+                                        .size(12.0),
+                                )
+                                .truncate(),
+                            )
+                            .on_hover_text(
+                                "the signal flips direction at (almost) every control tick: \
+                                 the band is its min–max per pixel, the line its mean",
+                            );
+                        }
+                    });
+                });
+                if let Some(f) = flag {
+                    drawn.flags.push(f);
+                }
+                let legend = ui
+                    .horizontal_wrapped(|ui| {
+                        ui.spacing_mut().item_spacing.x = 6.0;
+                        if kind == ScopeKind::TauExtNorm {
+                            legend_entry(ui, "tau_low", threshold_color(false), true);
+                            legend_entry(ui, "tau_stop", threshold_color(true), true);
+                        }
+                        for (j, s) in series.iter().enumerate() {
+                            if s.reference && kind == ScopeKind::Positions {
+                                continue;
+                            }
+                            legend_entry(
+                                ui,
+                                &legend_name(kind, j, s, &short),
+                                s.color,
+                                s.reference,
+                            );
+                        }
+                        if joint_kind && !prefix.is_empty() {
+                            ui.label(RichText::new(format!("({prefix}…)")).weak().size(11.0));
+                        }
+                    })
+                    .response
+                    .rect;
+                drawn.legend_rects.push(rect4(legend));
+
+                // What the header and legend left of the panel, less the axis labels'
+                // and the readout's room.
+                let used = ui.min_rect().height();
+                let plot_height = (panel_height - used - READOUT_HEIGHT - 8.0).max(60.0);
+                let y_zoomed = view.y_zoomed.get(slot).copied().unwrap_or(false);
+                let x_ticks = RefCell::new(Vec::new());
+                let y_ticks = RefCell::new(Vec::new());
+                let x_major = Cell::new(0.0);
+                let y_major = Cell::new(0.0);
+                let held = view.held;
+                let response = Plot::new(("scope", slot))
+                    .width(each)
+                    .height(plot_height)
+                    .link_axis(link, [true, false])
+                    .link_cursor(link, [true, false])
+                    .allow_zoom(false)
+                    .allow_scroll(false)
+                    .allow_double_click_reset(false)
+                    .x_grid_spacer(|g| grid(g, X_TICK_SPACING, &x_major))
+                    .y_grid_spacer(|g| grid(g, Y_TICK_SPACING, &y_major))
+                    .x_axis_formatter(|m, _| label(m, &x_major, &x_ticks))
+                    .y_axis_formatter(|m, _| label(m, &y_major, &y_ticks))
+                    .x_axis_label("t (s)")
+                    .show(ui, |p| {
+                        let bounds = p.plot_bounds();
+                        if p.response().hovered() {
+                            if let Some(z) = zoom {
+                                p.zoom_bounds_around_hovered(z);
+                            }
+                        }
+                        let (a, b) = if held {
+                            (bounds.min()[0], bounds.max()[0])
+                        } else {
+                            p.set_plot_bounds_x(x0..=x1);
+                            (x0, x1)
+                        };
+                        p.set_auto_bounds([false, !y_zoomed]);
+                        let visible = data.range(a, b);
+                        if kind == ScopeKind::TauExtNorm {
+                            for (stop, y) in [(false, cx.tau_low), (true, cx.tau_stop)] {
+                                p.hline(
+                                    HLine::new(if stop { "tau_stop" } else { "tau_low" }, y)
+                                        .color(threshold_color(stop))
+                                        .style(LineStyle::dashed_dense())
+                                        .allow_hover(false),
+                                );
+                            }
+                        }
+                        for s in &series {
+                            draw_series(p, data, s, visible.clone(), a, b, columns);
+                        }
+                        let r = p.response();
+                        (
+                            r.hovered()
+                                .then(|| p.pointer_coordinate().map(|c| c.x))
+                                .flatten(),
+                            r.double_clicked(),
+                            r.dragged(),
+                        )
+                    });
+                let _ = range;
+                let (hover, double, drag) = response.inner;
+                hovered = hovered.or(hover);
+                reset |= double;
+                panned |= drag;
+                drawn
+                    .plot_rects
+                    .push(rect4(response.transform.frame().to_owned()));
+                drawn.x_ticks.push(distinct(x_ticks.into_inner()));
+                drawn.y_ticks.push(distinct(y_ticks.into_inner()));
+            });
+        }
+    });
+    if panned {
+        view.held = true;
+    }
+    if reset {
+        view.held = false;
+        view.y_zoomed.iter_mut().for_each(|y| *y = false);
+    }
+    view.drawn = drawn;
+
+    // Hover readout: every shown signal at the time under the pointer (cursors are linked).
+    let readout = hovered
+        .and_then(|t| data.index_at(t))
+        .map(|i| {
+            let mut parts = vec![format!("t = {:.3} s", data.t[i])];
+            for &kind in &view.slots {
+                let values: Vec<String> = kinds::series(kind, data, cx.joint_names)
+                    .iter()
+                    .filter(|s| !(s.reference && kind == ScopeKind::Positions))
+                    .map(|s| format!("{:.3}", s.source.at(i)))
+                    .collect();
+                parts.push(format!("{} [{}]", kind.short(), values.join(" ")));
+            }
+            parts.join("   ")
+        })
+        .unwrap_or_else(|| {
+            let state = if view.held {
+                "held where you zoomed: double-click to follow the newest tick again"
+            } else {
+                "double-click: reset"
+            };
+            format!("wheel: zoom time   Shift+wheel: zoom values   drag: pan   {state}")
+        });
+    ui.add(egui::Label::new(RichText::new(readout).monospace().size(12.0)).truncate());
+}
+
+fn threshold_color(stop: bool) -> Color32 {
+    if stop {
+        Color32::from_rgb(255, 90, 80)
+    } else {
+        Color32::from_rgb(240, 190, 80)
+    }
+}
+
+/// Scopes whose series are the joints (named by the model's joint names).
+fn is_joint_kind(kind: ScopeKind) -> bool {
+    !matches!(
+        kind,
+        ScopeKind::TimeStamp | ScopeKind::NormalForce | ScopeKind::TauExtNorm
+    )
+}
+
+/// The legend's name of series `j`: joints by their short names, others as they are.
+fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String]) -> String {
+    match short.get(j) {
+        Some(name) if is_joint_kind(kind) => name.clone(),
+        _ => s.name.clone(),
+    }
+}
+
+/// A legend entry: a short stroke in the series' colour (broken for a reference or
+/// threshold line), then its name.
+fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 12.0), egui::Sense::hover());
+    let y = rect.center().y;
+    let stroke = egui::Stroke::new(2.0, color);
+    if dashed {
+        for k in 0..3 {
+            let x = rect.min.x + k as f32 * 5.0;
+            ui.painter()
+                .line_segment([egui::pos2(x, y), egui::pos2(x + 3.0, y)], stroke);
+        }
+    } else {
+        ui.painter().line_segment(
+            [egui::pos2(rect.min.x, y), egui::pos2(rect.max.x, y)],
+            stroke,
+        );
+    }
+    ui.label(RichText::new(name).color(color).size(12.0));
+}
+
+/// One series: the raw ticks where there is at most one per pixel column, otherwise the
+/// column's min–max as a translucent band and its mean as the line.
+fn draw_series(
+    p: &mut egui_plot::PlotUi<'_>,
+    data: &ScopeData,
+    s: &Series<'_>,
+    visible: std::ops::Range<usize>,
+    a: f64,
+    b: f64,
+    columns: usize,
+) {
+    let e = reduce::envelope(&data.t, |i| s.source.at(i), visible, a, b, columns);
+    if e.t.is_empty() {
+        return;
+    }
+    if e.banded {
+        p.add(
+            FilledArea::new(format!("{} band", s.name), &e.t, &e.min, &e.max)
+                .fill_color(s.color.gamma_multiply(0.35))
+                .allow_hover(false),
+        );
+    }
+    let points: Vec<[f64; 2]> = e.t.iter().zip(&e.mean).map(|(&t, &v)| [t, v]).collect();
+    let mut line = Line::new(s.name.clone(), PlotPoints::from(points)).color(s.color);
+    if s.reference {
+        line = line.style(LineStyle::dashed_dense()).width(1.0);
+    } else {
+        line = line.width(1.5);
+    }
+    p.line(line);
+}
+
+/// 1–2–5 grid marks at least `spacing` points apart; remembers the labelled step so the
+/// formatter labels only those marks.
+fn grid(input: GridInput, spacing: f64, major: &Cell<f64>) -> Vec<GridMark> {
+    let per_point = input.base_step_size / GRID_MIN_SPACING;
+    let step = reduce::nice_step(per_point * spacing);
+    major.set(step);
+    reduce::marks(input.bounds.0, input.bounds.1, step)
+        .into_iter()
+        .map(|(value, step_size)| GridMark { value, step_size })
+        .collect()
+}
+
+fn label(mark: GridMark, major: &Cell<f64>, seen: &RefCell<Vec<String>>) -> String {
+    let step = major.get();
+    if step <= 0.0 || (mark.step_size - step).abs() > 1e-9 * step {
+        return String::new();
+    }
+    let text = reduce::tick_label(mark.value, step);
+    seen.borrow_mut().push(text.clone());
+    text
+}
+
+fn distinct(mut v: Vec<String>) -> Vec<String> {
+    let mut seen = std::collections::HashSet::new();
+    v.retain(|s| seen.insert(s.clone()));
+    v
+}
+
+fn rect4(r: egui::Rect) -> [f32; 4] {
+    [r.min.x, r.min.y, r.max.x, r.max.y]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wheel_zooms_time_shift_wheel_zooms_values() {
+        let up = wheel_zoom(Vec2::new(0.0, 50.0), false).unwrap();
+        assert!(up.x > 1.0 && up.y == 1.0, "wheel up zooms time in: {up:?}");
+        let down = wheel_zoom(Vec2::new(0.0, -50.0), false).unwrap();
+        assert!(down.x < 1.0 && down.y == 1.0);
+        // egui delivers Shift+wheel as a horizontal scroll.
+        let shifted = wheel_zoom(Vec2::new(50.0, 0.0), true).unwrap();
+        assert!(shifted.x == 1.0 && shifted.y > 1.0);
+        assert!(
+            (up.x * down.x - 1.0).abs() < 1e-6,
+            "up then down is no zoom"
+        );
+        assert_eq!(wheel_zoom(Vec2::ZERO, true), None);
+    }
+}

@@ -1,0 +1,283 @@
+//! What a scope draws of its ticks: per-pixel envelopes (min, max and mean of the ticks in
+//! each pixel column), the "alternates every tick" test, and the axis ticks. Pure functions
+//! on slices, so they are tested without a window.
+
+use std::ops::Range;
+
+/// A signal reduced to pixel columns. With at most one tick per column (`banded` false)
+/// `mean` holds the ticks themselves and `min == max == mean`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Envelope {
+    /// Time of each column: the mean time of its ticks (s).
+    pub t: Vec<f64>,
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+    pub mean: Vec<f64>,
+    /// Several ticks share a column somewhere: draw `min..max` as a band.
+    pub banded: bool,
+}
+
+/// Reduces ticks `range` of `value(i)` at times `t[i]` to columns `(t1 - t0) / columns`
+/// wide. Columns sit on a grid fixed in time (multiples of the width), so a scrolling
+/// window does not reshuffle which ticks share a column from frame to frame. NaN ticks
+/// (a series the model did not report) are left out.
+pub fn envelope(
+    t: &[f64],
+    value: impl Fn(usize) -> f64,
+    range: Range<usize>,
+    t0: f64,
+    t1: f64,
+    columns: usize,
+) -> Envelope {
+    let columns = columns.max(1);
+    let n = range.len();
+    let mut out = Envelope::default();
+    if n == 0 {
+        return out;
+    }
+    if n <= columns {
+        for i in range {
+            let v = value(i);
+            if v.is_finite() {
+                out.t.push(t[i]);
+                out.min.push(v);
+                out.max.push(v);
+                out.mean.push(v);
+            }
+        }
+        return out;
+    }
+    let width = ((t1 - t0) / columns as f64).max(f64::MIN_POSITIVE);
+    let mut column = None;
+    let (mut lo, mut hi, mut sum, mut t_sum, mut count) = (0.0, 0.0, 0.0, 0.0, 0usize);
+    let flush = |out: &mut Envelope, lo: f64, hi: f64, sum: f64, t_sum: f64, count: usize| {
+        if count > 0 {
+            out.t.push(t_sum / count as f64);
+            out.min.push(lo);
+            out.max.push(hi);
+            out.mean.push(sum / count as f64);
+            out.banded |= count > 1;
+        }
+    };
+    for i in range {
+        let v = value(i);
+        if !v.is_finite() {
+            continue;
+        }
+        let c = (t[i] / width).floor() as i64;
+        if column != Some(c) {
+            flush(&mut out, lo, hi, sum, t_sum, count);
+            column = Some(c);
+            (lo, hi, sum, t_sum, count) = (v, v, 0.0, 0.0, 0);
+        }
+        lo = lo.min(v);
+        hi = hi.max(v);
+        sum += v;
+        t_sum += t[i];
+        count += 1;
+    }
+    flush(&mut out, lo, hi, sum, t_sum, count);
+    out
+}
+
+/// Ticks [`alternates`] looks back over.
+pub const ALTERNATION_WINDOW: usize = 64;
+
+/// Whether the signal alternates every tick over the `window` ticks ending at `end`: the
+/// successive differences flip sign on at least 90 % of the pairs, each difference larger
+/// than a tolerance (1e-3 of the largest magnitude in the window, at least 1e-9). White
+/// noise flips on about 2/3 of the pairs, a smooth signal or a settled step on almost none.
+pub fn alternates(value: impl Fn(usize) -> f64, end: usize, window: usize) -> bool {
+    if window < 8 || end < window {
+        return false;
+    }
+    let start = end - window;
+    let mut scale: f64 = 0.0;
+    for i in start..end {
+        let v = value(i);
+        if !v.is_finite() {
+            return false;
+        }
+        scale = scale.max(v.abs());
+    }
+    let tol = (1e-3 * scale).max(1e-9);
+    let mut flips = 0;
+    let mut previous = value(start + 1) - value(start);
+    for i in start + 2..end {
+        let d = value(i) - value(i - 1);
+        if d.abs() > tol && previous.abs() > tol && d.signum() != previous.signum() {
+            flips += 1;
+        }
+        previous = d;
+    }
+    let pairs = window - 2;
+    flips * 10 >= pairs * 9
+}
+
+/// The smallest step of the 1–2–5 sequence at least `min_step` long.
+pub fn nice_step(min_step: f64) -> f64 {
+    if !(min_step.is_finite() && min_step > 0.0) {
+        return 1.0;
+    }
+    let decade = 10f64.powf(min_step.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= min_step * (1.0 - 1e-9))
+        .unwrap_or(10.0 * decade)
+}
+
+/// Grid marks on `[lo, hi]`: labelled ones `major` apart and unlabelled ones a fifth (a
+/// quarter for a step of 2) of that. Each value is emitted once, with the step size of its
+/// coarsest grid, as egui_plot expects.
+pub fn marks(lo: f64, hi: f64, major: f64) -> Vec<(f64, f64)> {
+    if !(lo.is_finite() && hi.is_finite() && major > 0.0 && hi > lo) {
+        return Vec::new();
+    }
+    let mantissa = major / 10f64.powf(major.log10().floor());
+    let parts = if (mantissa - 2.0).abs() < 1e-6 { 4 } else { 5 };
+    let minor = major / parts as f64;
+    let first = (lo / minor).ceil() as i64;
+    let last = (hi / minor).floor() as i64;
+    if last - first > 10_000 {
+        return Vec::new();
+    }
+    (first..=last)
+        .map(|k| {
+            let step = if k.rem_euclid(parts) == 0 {
+                major
+            } else {
+                minor
+            };
+            (k as f64 * minor, step)
+        })
+        .collect()
+}
+
+/// A tick label for `value` on a grid `step` apart: as many decimals as the step needs.
+pub fn tick_label(value: f64, step: f64) -> String {
+    let decimals = if step > 0.0 {
+        (-(step.log10() + 1e-9).floor()).max(0.0) as usize
+    } else {
+        0
+    };
+    let v = if value.abs() < step * 1e-6 {
+        0.0
+    } else {
+        value
+    };
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn times(n: usize) -> Vec<f64> {
+        (0..n).map(|i| i as f64 * 1e-3).collect()
+    }
+
+    #[test]
+    fn band_holds_every_tick_and_the_line_is_the_mean() {
+        let t = times(5000);
+        let v: Vec<f64> = (0..5000)
+            .map(|i| (i as f64 * 0.01).sin() * 3.0 + if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let e = envelope(&t, |i| v[i], 0..5000, 0.0, 5.0, 200);
+        assert!(e.banded);
+        assert!(
+            e.t.len() <= 201,
+            "no more columns than pixels: {}",
+            e.t.len()
+        );
+        let width = 5.0 / 200.0;
+        // Every tick lies in its column's band; the line is the column's mean.
+        let mut k = 0;
+        let mut i = 0;
+        while i < 5000 {
+            let c = (t[i] / width).floor();
+            let mut members = Vec::new();
+            while i < 5000 && (t[i] / width).floor() == c {
+                members.push(v[i]);
+                i += 1;
+            }
+            for &x in &members {
+                assert!(
+                    e.min[k] <= x && x <= e.max[k],
+                    "tick {x} outside column {k}"
+                );
+            }
+            let mean = members.iter().sum::<f64>() / members.len() as f64;
+            assert!((e.mean[k] - mean).abs() < 1e-12);
+            k += 1;
+        }
+        assert_eq!(k, e.t.len());
+        // The ±1 alternation makes a band about 2 wide around the sine.
+        assert!(e.max[50] - e.min[50] > 1.9);
+    }
+
+    #[test]
+    fn sparse_ticks_are_drawn_as_they_are() {
+        let t = times(100);
+        let e = envelope(&t, |i| i as f64, 10..60, 0.01, 0.06, 400);
+        assert!(!e.banded);
+        assert_eq!(e.t.len(), 50);
+        assert_eq!(e.mean[0], 10.0);
+        assert_eq!(e.min, e.max);
+        let skip = envelope(
+            &t,
+            |i| if i == 3 { f64::NAN } else { 1.0 },
+            0..10,
+            0.0,
+            0.01,
+            400,
+        );
+        assert_eq!(skip.t.len(), 9, "the NaN tick is left out");
+    }
+
+    #[test]
+    fn two_tick_cycle_is_flagged_smooth_and_step_are_not() {
+        let cycle = |i: usize| 10.0 + if i % 2 == 0 { 0.5 } else { -0.5 };
+        assert!(alternates(cycle, 500, ALTERNATION_WINDOW));
+        // A cycle riding on a ramp still alternates.
+        let ramp = |i: usize| i as f64 * 0.1 + if i % 2 == 0 { 0.3 } else { -0.3 };
+        assert!(alternates(ramp, 500, ALTERNATION_WINDOW));
+        let smooth = |i: usize| (i as f64 * 0.05).sin() * 20.0;
+        assert!(!alternates(smooth, 500, ALTERNATION_WINDOW));
+        let step = |i: usize| if i < 470 { 0.0 } else { 5.0 };
+        assert!(!alternates(step, 500, ALTERNATION_WINDOW));
+        // Below the tolerance (1e-3 of the magnitude) a flicker is not a cycle.
+        let tiny = |i: usize| 100.0 + if i % 2 == 0 { 1e-5 } else { -1e-5 };
+        assert!(!alternates(tiny, 500, ALTERNATION_WINDOW));
+        // Noise from a fixed linear congruential sequence: flips on about 2/3 of the pairs.
+        let mut x: u64 = 12345;
+        let noise: Vec<f64> = (0..500)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .collect();
+        assert!(!alternates(|i| noise[i], 500, ALTERNATION_WINDOW));
+        assert!(!alternates(cycle, 10, ALTERNATION_WINDOW), "too few ticks");
+    }
+
+    #[test]
+    fn ticks_follow_one_two_five() {
+        assert_eq!(nice_step(0.7), 1.0);
+        assert_eq!(nice_step(1.2), 2.0);
+        assert_eq!(nice_step(3.0), 5.0);
+        assert_eq!(nice_step(6.0), 10.0);
+        assert!((nice_step(0.013) - 0.02).abs() < 1e-12);
+        assert_eq!(nice_step(2.0), 2.0);
+        let m = marks(-0.1, 5.0, 1.0);
+        let majors: Vec<f64> = m.iter().filter(|p| p.1 == 1.0).map(|p| p.0).collect();
+        assert_eq!(majors, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(m.len(), 26, "majors and four minors between each");
+        assert_eq!(tick_label(2.5, 0.5), "2.5");
+        assert_eq!(tick_label(20.0, 10.0), "20");
+        assert_eq!(tick_label(0.04, 0.02), "0.04");
+        assert_eq!(tick_label(-1e-17, 0.2), "0.0");
+    }
+}
