@@ -44,6 +44,13 @@ pub struct Capture {
     pub real_time_factor: f64,
     /// The failure the banner showed, if the loop stopped on one.
     pub failure: Option<String>,
+    /// The scopes as drawn: each one's data rectangle and legend rectangle in pixels (min
+    /// x, min y, max x, max y), the labels of its time and value axes, and its warnings.
+    pub scope_plot_rects: Vec<[f32; 4]>,
+    pub scope_legend_rects: Vec<[f32; 4]>,
+    pub scope_x_ticks: Vec<Vec<String>>,
+    pub scope_y_ticks: Vec<Vec<String>>,
+    pub scope_flags: Vec<String>,
 }
 
 enum ShotStage {
@@ -679,6 +686,8 @@ impl GuiApp {
                         .iter()
                         .filter_map(|c| project(c.point))
                         .collect();
+                    let drawn = &self.scope_view.drawn;
+                    let px4 = |r: &[f32; 4]| r.map(|v| v * ppp);
                     let capture = Capture {
                         iso_verdict: self.state.snapshot.iso_verdict,
                         contact_link: self.state.snapshot.contact_link.clone(),
@@ -696,6 +705,11 @@ impl GuiApp {
                         cpu_ms: self.stats.cpu * 1e3,
                         real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
                         failure: self.state.failed().map(str::to_owned),
+                        scope_plot_rects: drawn.plot_rects.iter().map(px4).collect(),
+                        scope_legend_rects: drawn.legend_rects.iter().map(px4).collect(),
+                        scope_x_ticks: drawn.x_ticks.clone(),
+                        scope_y_ticks: drawn.y_ticks.clone(),
+                        scope_flags: drawn.flags.clone(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

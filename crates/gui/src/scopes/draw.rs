@@ -5,7 +5,9 @@
 use std::cell::{Cell, RefCell};
 
 use eframe::egui::{self, Color32, RichText, Vec2};
-use egui_plot::{FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{
+    AxisHints, FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints,
+};
 
 use super::kinds::{self, ScopeKind, Series};
 use super::reduce::{self, ALTERNATION_WINDOW};
@@ -16,8 +18,8 @@ const HEADER_HEIGHT: f32 = 22.0;
 /// Height kept under the plots for the hover readout (points).
 const READOUT_HEIGHT: f32 = 18.0;
 /// Labelled ticks at least this far apart (points): time labels are wider than values.
-const X_TICK_SPACING: f64 = 70.0;
-const Y_TICK_SPACING: f64 = 30.0;
+const X_TICK_SPACING: f64 = 50.0;
+const Y_TICK_SPACING: f64 = 22.0;
 /// egui_plot's default `grid_spacing.min`: `GridInput::base_step_size` spans this (points).
 const GRID_MIN_SPACING: f64 = 8.0;
 
@@ -136,7 +138,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         let mut chosen = kind;
                         egui::ComboBox::from_id_salt(("scope-kind", slot))
                             .selected_text(kind.title())
-                            .width((each * 0.55).min(190.0))
+                            .width((each * 0.45).min(170.0))
                             .show_ui(ui, |ui| {
                                 for k in ScopeKind::ALL {
                                     ui.selectable_value(&mut chosen, k, k.title());
@@ -151,16 +153,16 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         if let Some(f) = &flag {
                             ui.add(
                                 egui::Label::new(
-                                    RichText::new(f)
+                                    RichText::new(format!("2-tick cycle: {}", flagged.join(" ")))
                                         .color(Color32::from_rgb(240, 190, 80))
                                         .size(12.0),
                                 )
                                 .truncate(),
                             )
-                            .on_hover_text(
-                                "the signal flips direction at (almost) every control tick: \
-                                 the band is its min–max per pixel, the line its mean",
-                            );
+                            .on_hover_text(format!(
+                                "{f}: the signal flips direction at (almost) every control \
+                                 tick; the band is its min–max per pixel, the line its mean"
+                            ));
                         }
                     });
                 });
@@ -184,9 +186,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 s.color,
                                 s.reference,
                             );
-                        }
-                        if joint_kind && !prefix.is_empty() {
-                            ui.label(RichText::new(format!("({prefix}…)")).weak().size(11.0));
                         }
                     })
                     .response
@@ -213,9 +212,15 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                     .allow_double_click_reset(false)
                     .x_grid_spacer(|g| grid(g, X_TICK_SPACING, &x_major))
                     .y_grid_spacer(|g| grid(g, Y_TICK_SPACING, &y_major))
-                    .x_axis_formatter(|m, _| label(m, &x_major, &x_ticks))
-                    .y_axis_formatter(|m, _| label(m, &y_major, &y_ticks))
-                    .x_axis_label("t (s)")
+                    // Labels at full strength from the tick spacing on (egui_plot fades
+                    // them in between its label_spacing bounds, which made them dim).
+                    .custom_x_axes(vec![AxisHints::new_x()
+                        .label("t (s)")
+                        .label_spacing(30.0..=X_TICK_SPACING as f32 - 5.0)
+                        .formatter(|m, _| label(m, &x_major, &x_ticks))])
+                    .custom_y_axes(vec![AxisHints::new_y()
+                        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+                        .formatter(|m, _| label(m, &y_major, &y_ticks))])
                     .show(ui, |p| {
                         let bounds = p.plot_bounds();
                         if p.response().hovered() {
@@ -326,24 +331,27 @@ fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String]) -> S
 }
 
 /// A legend entry: a short stroke in the series' colour (broken for a reference or
-/// threshold line), then its name.
+/// threshold line), then its name; one unit, so a wrap never parts them.
 fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 12.0), egui::Sense::hover());
-    let y = rect.center().y;
-    let stroke = egui::Stroke::new(2.0, color);
-    if dashed {
-        for k in 0..3 {
-            let x = rect.min.x + k as f32 * 5.0;
-            ui.painter()
-                .line_segment([egui::pos2(x, y), egui::pos2(x + 3.0, y)], stroke);
+    ui.horizontal(|ui| {
+        ui.spacing_mut().item_spacing.x = 3.0;
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 12.0), egui::Sense::hover());
+        let y = rect.center().y;
+        let stroke = egui::Stroke::new(2.0, color);
+        if dashed {
+            for k in 0..3 {
+                let x = rect.min.x + k as f32 * 5.0;
+                ui.painter()
+                    .line_segment([egui::pos2(x, y), egui::pos2(x + 3.0, y)], stroke);
+            }
+        } else {
+            ui.painter().line_segment(
+                [egui::pos2(rect.min.x, y), egui::pos2(rect.max.x, y)],
+                stroke,
+            );
         }
-    } else {
-        ui.painter().line_segment(
-            [egui::pos2(rect.min.x, y), egui::pos2(rect.max.x, y)],
-            stroke,
-        );
-    }
-    ui.label(RichText::new(name).color(color).size(12.0));
+        ui.label(RichText::new(name).color(color).size(12.0));
+    });
 }
 
 /// One series: the raw ticks where there is at most one per pixel column, otherwise the
