@@ -8,7 +8,7 @@ use eframe::egui::{self, Color32, RichText};
 use crate::camera::OrbitCamera;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
-use crate::scopes::{self, ScopeView, TorqueSignal};
+use crate::scopes::{self, ScopeView};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
@@ -51,6 +51,13 @@ pub struct Capture {
     pub recorded: Option<(f64, f64)>,
     /// World position of every model frame in the drawn world (m), by frame id.
     pub shown_frame_origins: Vec<[f64; 3]>,
+    /// The scopes as drawn: each one's data rectangle and legend rectangle in pixels (min
+    /// x, min y, max x, max y), the labels of its time and value axes, and its warnings.
+    pub scope_plot_rects: Vec<[f32; 4]>,
+    pub scope_legend_rects: Vec<[f32; 4]>,
+    pub scope_x_ticks: Vec<Vec<String>>,
+    pub scope_y_ticks: Vec<Vec<String>>,
+    pub scope_flags: Vec<String>,
 }
 
 enum ShotStage {
@@ -367,13 +374,12 @@ impl GuiApp {
 
         ui.separator();
         ui.horizontal(|ui| {
-            ui.label("Scope torques");
-            ui.selectable_value(&mut self.scope_view.torque, TorqueSignal::Commanded, "u");
-            ui.selectable_value(
-                &mut self.scope_view.torque,
-                TorqueSignal::External,
-                "τext (estimate)",
-            );
+            ui.label("Scopes");
+            let mut count = self.scope_view.slots.len();
+            for k in 1..=scopes::MAX_SLOTS {
+                ui.selectable_value(&mut count, k, k.to_string());
+            }
+            self.scope_view.set_count(count);
         });
         ui.horizontal(|ui| {
             ui.label("window");
@@ -776,6 +782,8 @@ impl GuiApp {
                         .iter()
                         .filter_map(|c| project(c.point))
                         .collect();
+                    let drawn = &self.scope_view.drawn;
+                    let px4 = |r: &[f32; 4]| r.map(|v| v * ppp);
                     let capture = Capture {
                         iso_verdict: self.state.snapshot.iso_verdict,
                         contact_link: self.state.snapshot.contact_link.clone(),
@@ -805,6 +813,11 @@ impl GuiApp {
                             .iter()
                             .map(|p| p.translation.into())
                             .collect(),
+                        scope_plot_rects: drawn.plot_rects.iter().map(px4).collect(),
+                        scope_legend_rects: drawn.legend_rects.iter().map(px4).collect(),
+                        scope_x_ticks: drawn.x_ticks.clone(),
+                        scope_y_ticks: drawn.y_ticks.clone(),
+                        scope_flags: drawn.flags.clone(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
@@ -838,13 +851,18 @@ impl eframe::App for GuiApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
-        let follow = self.state.running() || self.shot.is_some();
         egui::Panel::bottom("scopes")
             .default_size(270.0)
             .min_size(200.0)
             .resizable(true)
             .show(ui, |ui| {
-                scopes::show(ui, &self.state.scopes, &self.scope_view, follow);
+                let snap = &self.state.snapshot;
+                let cx = scopes::Context {
+                    joint_names: &snap.joint_names,
+                    tau_low: snap.settings.tau_low,
+                    tau_stop: snap.settings.tau_stop,
+                };
+                scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });
         egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
