@@ -6,12 +6,14 @@ use std::time::{Duration, Instant};
 use eframe::egui::{self, Color32, RichText};
 
 use crate::camera::OrbitCamera;
+use crate::overlays3d;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
 use crate::scopes::{self, ScopeView, TorqueSignal};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
+use crate::view_controls::ViewControls;
 
 /// A frame captured in screenshot mode, with where the scene's objects landed on it.
 pub struct Capture {
@@ -30,6 +32,8 @@ pub struct Capture {
     /// drawn contact points, projected the same way.
     pub obstacle_pixels: Vec<[f32; 2]>,
     pub contact_pixels: Vec<[f32; 2]>,
+    /// Pixel positions of the centres of the ghost's drawn visuals (desired pose), when on.
+    pub ghost_pixels: Vec<[f32; 2]>,
     /// The live verdict and contact links the panel showed.
     pub iso_verdict: &'static str,
     pub contact_link: Option<String>,
@@ -119,6 +123,7 @@ pub struct GuiApp {
     shot: Option<ShotJob>,
     /// 3D view rectangle of the last frame (points).
     view_rect: egui::Rect,
+    pub view: ViewControls,
 }
 
 impl GuiApp {
@@ -155,6 +160,7 @@ impl GuiApp {
             stats: FrameStats::default(),
             shot,
             view_rect: egui::Rect::NOTHING,
+            view: ViewControls::default(),
         }
     }
 
@@ -409,6 +415,8 @@ impl GuiApp {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         self.view_rect = rect;
+        let robot = self.state.robot.clone();
+        self.view.keys(ui.ctx(), &mut self.camera, robot.as_deref());
         let shift = ui.input(|i| i.modifiers.shift);
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
             let d = response.drag_delta();
@@ -429,6 +437,8 @@ impl GuiApp {
         if response.double_clicked() {
             self.camera = OrbitCamera::default();
         }
+        self.view
+            .follow(&mut self.camera, &self.state.snapshot.world);
         let aspect = rect.width() / rect.height().max(1.0);
         match &self.renderer {
             Some(renderer) => {
@@ -439,6 +449,7 @@ impl GuiApp {
                     &self.camera,
                     aspect,
                     self.state.collision_shapes,
+                    &self.view.overlays,
                 );
                 ui.painter().add(render3d::paint_callback(
                     rect,
@@ -457,6 +468,9 @@ impl GuiApp {
                 );
             }
         }
+        // After the 3D paint callback, so that the buttons are drawn over the scene.
+        self.view
+            .toolbar(ui, rect, &mut self.camera, robot.as_deref());
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
@@ -680,7 +694,15 @@ impl GuiApp {
                         .iter()
                         .filter_map(|c| project(c.point))
                         .collect();
+                    let ghost_pixels = (self.view.overlays.ghost)
+                        .then_some(self.state.robot.as_deref())
+                        .flatten()
+                        .map_or_else(Vec::new, |r| overlays3d::ghost_centres(r, world))
+                        .into_iter()
+                        .filter_map(|p| self.camera.project(p, size).map(to_px))
+                        .collect();
                     let capture = Capture {
+                        ghost_pixels,
                         iso_verdict: self.state.snapshot.iso_verdict,
                         contact_link: self.state.snapshot.contact_link.clone(),
                         contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),

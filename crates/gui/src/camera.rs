@@ -29,7 +29,48 @@ impl Default for OrbitCamera {
     }
 }
 
+/// Standard views: the eye on the world's -y axis (front: the robot's x to the right),
+/// on its +x axis (side), straight above (top), or at 45 degrees between +x and -y, 35
+/// degrees up (iso). A preset keeps the target and the distance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    Front,
+    Side,
+    Top,
+    Iso,
+}
+
+impl Preset {
+    pub const ALL: [Preset; 4] = [Preset::Front, Preset::Side, Preset::Top, Preset::Iso];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Preset::Front => "front",
+            Preset::Side => "side",
+            Preset::Top => "top",
+            Preset::Iso => "iso",
+        }
+    }
+
+    /// (yaw, pitch) of the eye (rad), as [`OrbitCamera`] measures them.
+    pub fn angles(self) -> (f32, f32) {
+        use std::f32::consts::FRAC_PI_2;
+        match self {
+            Preset::Front => (-FRAC_PI_2, 0.0),
+            Preset::Side => (0.0, 0.0),
+            // Not quite 90 degrees: the view's up vector is world z, undefined straight down.
+            Preset::Top => (-FRAC_PI_2, 1.55),
+            Preset::Iso => (-std::f32::consts::FRAC_PI_4, 35f32.to_radians()),
+        }
+    }
+}
+
 impl OrbitCamera {
+    /// Turns the eye to a standard view around the current target.
+    pub fn apply(&mut self, preset: Preset) {
+        (self.yaw, self.pitch) = preset.angles();
+    }
+
     pub fn eye(&self) -> Vector3<f32> {
         let (sy, cy) = self.yaw.sin_cos();
         let (sp, cp) = self.pitch.sin_cos();
@@ -47,8 +88,12 @@ impl OrbitCamera {
 
     /// OpenGL-style projection (clip z in [-1, 1]) for the given width / height.
     pub fn projection(&self, aspect: f32) -> Matrix4<f32> {
-        let near = (self.distance * 0.01).max(0.005);
-        let far = self.distance * 20.0 + 10.0;
+        // far / near about 200 (was 2000): a 24-bit depth buffer then resolves 0.03 mm at
+        // the target, ten times finer than before, so close surfaces sort steadily. The
+        // near plane at 1/40 of the distance still lets the eye come within 2.5 cm of
+        // the target at the closest zoom.
+        let near = (self.distance * 0.025).max(0.0025);
+        let far = self.distance * 5.0 + 4.0;
         Matrix4::new_perspective(aspect.max(1e-3), self.fov_y, near, far)
     }
 
@@ -112,6 +157,26 @@ mod tests {
             .project(cam.target + Vector3::new(0.0, 0.0, 0.2), [800.0, 600.0])
             .unwrap();
         assert!(above[1] < 300.0);
+    }
+
+    #[test]
+    fn presets_look_along_the_axes() {
+        let mut cam = OrbitCamera::default();
+        let target = cam.target;
+        cam.apply(Preset::Front);
+        let d = (cam.eye() - target) / cam.distance;
+        assert!((d - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-5, "{d:?}");
+        cam.apply(Preset::Side);
+        let d = (cam.eye() - target) / cam.distance;
+        assert!((d - Vector3::x()).norm() < 1e-5, "{d:?}");
+        cam.apply(Preset::Top);
+        assert!((cam.eye() - target).z / cam.distance > 0.999);
+        // Top view: world +x is drawn to the right of the centre.
+        let right = cam
+            .project(target + Vector3::new(0.1, 0.0, 0.0), [800.0, 600.0])
+            .unwrap();
+        assert!(right[0] > 400.0 + 10.0, "{right:?}");
+        assert_eq!(cam.target, target);
     }
 
     #[test]

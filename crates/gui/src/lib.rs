@@ -13,11 +13,13 @@ pub mod app;
 pub mod camera;
 pub mod mesh;
 pub mod obstacles;
+pub mod overlays3d;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
 pub mod sim_thread;
 pub mod state;
+pub mod view_controls;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -114,7 +116,10 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
             .with_min_inner_size([640.0, 480.0]),
         renderer: eframe::Renderer::Glow,
         depth_buffer: 24,
-        multisampling: 0,
+        multisampling: std::env::var("SAFETRACK_MSAA")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(4),
         // Tests run this from a harness thread.
         event_loop_builder: Some(Box::new(|builder| {
             winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(builder, true);

@@ -16,6 +16,7 @@ use crate::obstacles::{
     obstacle_visuals, shape_parts, ContactArrow, ObstaclePose, ObstacleVisual, Part,
     COLLISION_COLOR, CONTACT_ARROW_COLOR,
 };
+use crate::overlays3d::{push_overlays, Overlays};
 use crate::render3d::{DrawItem, SceneFrame};
 
 /// Default colour of a visual without a material.
@@ -54,6 +55,12 @@ pub struct RobotScene {
     /// Mesh files that could not be found or read (the rest still draws).
     pub warnings: Vec<String>,
     pub triangles: usize,
+    /// Every frame's name (indexed by frame id), for the camera's "follow" choice.
+    pub frame_names: Vec<String>,
+    /// Each moving joint's child frame and its axis in that frame (unit).
+    pub joint_axes: Vec<(usize, Vector3<f32>)>,
+    /// The frame the camera follows by default: the last moving joint's child (the hand).
+    pub hand_frame: Option<usize>,
 }
 
 /// A URDF shape as a collision shape description (meshes aside).
@@ -144,8 +151,11 @@ impl RobotScene {
         let mut place =
             |geometries: &[dynamics::Geometry], hull: bool, reader: &mut ShapeReader| {
                 let mut out = Vec::new();
-                for g in geometries {
-                    let origin = pose_matrix(&g.origin);
+                for (i, g) in geometries.iter().enumerate() {
+                    let mut origin = pose_matrix(&g.origin);
+                    if !hull {
+                        origin *= coincidence_inflation(geometries, i);
+                    }
                     let color = match (hull, g.rgba) {
                         (true, _) => COLLISION_COLOR,
                         (false, Some(c)) => [c[0] as f32, c[1] as f32, c[2] as f32, 1.0],
@@ -167,14 +177,48 @@ impl RobotScene {
             };
         let visuals = place(model.visuals(), false, &mut reader);
         let collisions = place(model.collisions(), true, &mut reader);
+        let joint_axes: Vec<(usize, Vector3<f32>)> = model
+            .joints()
+            .filter_map(|j| {
+                let frame = model.frame_id(&j.child_link)?;
+                Some((frame, j.axis.cast::<f32>().try_normalize(1e-9)?))
+            })
+            .collect();
         RobotScene {
             visuals,
             collisions,
             obstacles: Vec::new(),
             warnings: reader.warnings,
             triangles,
+            frame_names: model.frames().iter().map(|f| f.name.clone()).collect(),
+            hand_frame: joint_axes.last().map(|&(f, _)| f),
+            joint_axes,
         }
     }
+}
+
+/// Radial scale (x, y of the shape frame) for cylinder `i` of `geometries`: 1, unless an
+/// earlier cylinder of the same frame has (nearly) the same radius. Two such cylinders
+/// crossing at a joint (the built-in Sawyer's elbow and wrist housings) have surfaces that
+/// touch along lines and nearly coincide around them; their 32-gon facets differ by up to
+/// r (1 - cos(pi/32)) = 0.48 % of r, so neither wins the depth test and the view shows
+/// red and black stripes. The later one is drawn 1.2 % wider (0.7 mm at r = 6 cm, a third
+/// of a pixel at the default camera): it then covers the earlier one everywhere they meet.
+fn coincidence_inflation(geometries: &[dynamics::Geometry], i: usize) -> Matrix4<f32> {
+    let g = &geometries[i];
+    let Shape::Cylinder { radius, .. } = g.shape else {
+        return Matrix4::identity();
+    };
+    let earlier = geometries[..i]
+        .iter()
+        .filter(|e| e.frame == g.frame)
+        .filter(|e| match e.shape {
+            Shape::Cylinder { radius: r, .. } => (r - radius).abs() <= 0.012 * radius,
+            _ => false,
+        })
+        .count();
+    let s = 1.0 + 0.012 * earlier as f32;
+    Matrix4::new_nonuniform_scaling(&Vector3::new(s, s, 1.0))
 }
 
 impl RobotScene {
@@ -238,6 +282,9 @@ fn placement(rotation: Matrix3<f32>, translation: Vector3<f32>) -> Matrix4<f32> 
 pub struct WorldView {
     /// World pose of every frame of the model (indexed by frame id).
     pub frame_poses: Vec<Pose>,
+    /// The same at the controller's desired joint positions q_d of the latest tick (empty
+    /// before the first tick): the ghost.
+    pub desired_poses: Vec<Pose>,
     /// Plane point and unit normal (towards the robot).
     pub plane_point: Vector3<f64>,
     pub plane_normal: Vector3<f64>,
@@ -402,6 +449,7 @@ pub fn build_frame(
     camera: &OrbitCamera,
     aspect: f32,
     collision_shapes: bool,
+    overlays: &Overlays,
 ) -> SceneFrame {
     let mut frame = SceneFrame {
         view_projection: camera.view_projection(aspect),
@@ -430,6 +478,7 @@ pub fn build_frame(
                 color: v.color,
             });
         }
+        push_overlays(&mut frame, robot, fixed, world, overlays);
         for (o, pose) in robot.obstacles.iter().zip(&world.obstacles) {
             if o.plane {
                 let normal = pose.rotation.column(2).into_owned();
@@ -520,6 +569,7 @@ mod tests {
             &OrbitCamera::default(),
             1.5,
             false,
+            &Overlays::default(),
         );
         assert_eq!(frame.translucent.len(), 1);
         assert_eq!(frame.lines.len(), 1);

@@ -678,6 +678,17 @@ impl Worker {
             return world;
         };
         let model = simulation.model();
+        let qd = &simulation.record().q_desired;
+        if simulation.ticks_done() > 0
+            && qd.len() == model.dof()
+            && simulation.q().iter().all(|v| v.is_finite())
+            && qd.iter().all(|v| v.is_finite())
+        {
+            // The same kinematics data serves both poses: desired first, actual last, so
+            // `self.data` keeps the actual frames for a stopped loop (above).
+            dynamics::forward_kinematics(model, &mut self.data, qd);
+            world.desired_poses = self.data.frame_pose.clone();
+        }
         let q = simulation.q();
         if q.iter().all(|v| v.is_finite()) {
             dynamics::forward_kinematics(model, &mut self.data, q);

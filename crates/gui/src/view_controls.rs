@@ -1,0 +1,143 @@
+//! The 3D view's own controls, drawn over its top edge: camera presets (keys 1 to 4),
+//! "follow" a frame (key F), and the overlay toggles (ghost of the desired pose, frame
+//! triads, joint axes). Orbit, pan and zoom keep working: a preset only turns the eye,
+//! and while following, a pan moves the camera's offset from the followed frame.
+
+use eframe::egui;
+use nalgebra::Vector3;
+
+use crate::camera::{OrbitCamera, Preset};
+use crate::overlays3d::Overlays;
+use crate::scene::{RobotScene, WorldView};
+
+#[derive(Clone, Debug, Default)]
+pub struct ViewControls {
+    pub overlays: Overlays,
+    /// The frame whose origin the camera's target tracks, if following.
+    pub follow: Option<usize>,
+    /// Target minus the followed frame's origin (m, world): what a pan changed.
+    follow_offset: Vector3<f32>,
+    /// The target this module last set, to tell a user's pan from the follow.
+    last_target: Option<Vector3<f32>>,
+}
+
+impl ViewControls {
+    /// One row of buttons at the top of `rect` (below the overlay's status line).
+    pub fn toolbar(
+        &mut self,
+        ui: &mut egui::Ui,
+        rect: egui::Rect,
+        camera: &mut OrbitCamera,
+        robot: Option<&RobotScene>,
+    ) {
+        let row = egui::Rect::from_min_size(
+            rect.left_top() + egui::vec2(8.0, 28.0),
+            egui::vec2(rect.width() - 16.0, 24.0),
+        );
+        ui.scope_builder(
+            egui::UiBuilder::new()
+                .max_rect(row)
+                .layout(egui::Layout::left_to_right(egui::Align::Center)),
+            |ui| {
+                ui.label("view");
+                for (i, p) in Preset::ALL.iter().enumerate() {
+                    if ui
+                        .small_button(p.label())
+                        .on_hover_text(format!("key {}", i + 1))
+                        .clicked()
+                    {
+                        camera.apply(*p);
+                    }
+                }
+                ui.separator();
+                let mut following = self.follow.is_some();
+                if ui
+                    .toggle_value(&mut following, "follow")
+                    .on_hover_text("the camera's target tracks the chosen frame (key F)")
+                    .changed()
+                {
+                    self.set_follow(following, robot);
+                }
+                if let (Some(robot), Some(current)) = (robot, self.follow) {
+                    let name = robot.frame_names.get(current).map_or("?", String::as_str);
+                    egui::ComboBox::from_id_salt("follow_frame")
+                        .selected_text(name)
+                        .width(130.0)
+                        .show_ui(ui, |ui| {
+                            for &(f, _) in &robot.joint_axes {
+                                let label = robot.frame_names.get(f).map_or("?", String::as_str);
+                                if ui.selectable_label(current == f, label).clicked() {
+                                    self.follow = Some(f);
+                                    self.follow_offset = Vector3::zeros();
+                                    self.last_target = None;
+                                }
+                            }
+                        });
+                }
+                ui.separator();
+                ui.toggle_value(&mut self.overlays.ghost, "ghost q_d")
+                    .on_hover_text(
+                        "translucent cyan: the robot at the controller's desired joint \
+                         positions now (links within 1 mm of it are left out)",
+                    );
+                ui.toggle_value(&mut self.overlays.triads, "frames")
+                    .on_hover_text("x red, y green, z blue at every frame (8 cm)");
+                ui.toggle_value(&mut self.overlays.joint_axes, "joint axes")
+                    .on_hover_text("a pale yellow line along each moving joint's axis");
+            },
+        );
+    }
+
+    fn set_follow(&mut self, on: bool, robot: Option<&RobotScene>) {
+        self.follow = if on {
+            robot.and_then(|r| r.hand_frame)
+        } else {
+            None
+        };
+        self.follow_offset = Vector3::zeros();
+        self.last_target = None;
+    }
+
+    /// Keys 1 to 4: the presets; F: follow on or off (unless a text field has the keyboard).
+    pub fn keys(
+        &mut self,
+        ctx: &egui::Context,
+        camera: &mut OrbitCamera,
+        robot: Option<&RobotScene>,
+    ) {
+        if ctx.memory(|m| m.focused().is_some()) {
+            return;
+        }
+        let keys = [
+            egui::Key::Num1,
+            egui::Key::Num2,
+            egui::Key::Num3,
+            egui::Key::Num4,
+        ];
+        for (key, preset) in keys.iter().zip(Preset::ALL) {
+            if ctx.input(|i| i.key_pressed(*key)) {
+                camera.apply(preset);
+            }
+        }
+        if ctx.input(|i| i.key_pressed(egui::Key::F)) {
+            self.set_follow(self.follow.is_none(), robot);
+        }
+    }
+
+    /// Moves the camera's target with the followed frame; call after the view's input.
+    pub fn follow(&mut self, camera: &mut OrbitCamera, world: &WorldView) {
+        let Some(origin) = self
+            .follow
+            .and_then(|f| world.frame_poses.get(f))
+            .map(|p| p.translation.cast::<f32>())
+        else {
+            return;
+        };
+        if let Some(last) = self.last_target {
+            // A pan since the last frame moved the target: keep it as an offset.
+            self.follow_offset += camera.target - last;
+        }
+        camera.target = origin + self.follow_offset;
+        self.last_target = Some(camera.target);
+    }
+}
