@@ -6,7 +6,9 @@ use std::time::{Duration, Instant};
 use eframe::egui::{self, Color32, RichText};
 
 use crate::camera::OrbitCamera;
+use crate::frame_times::FrameTimes;
 use crate::overlays3d;
+use crate::record_video::RecordJob;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
 use crate::scopes::{self, ScopeView, TorqueSignal};
@@ -45,6 +47,9 @@ pub struct Capture {
     /// them, and the loop's real-time factor over the run to `after`.
     pub frame_ms: f32,
     pub cpu_ms: f32,
+    /// Median and 95th percentile of the frame intervals while the loop ran (ms).
+    pub frame_ms_median: Option<f32>,
+    pub frame_ms_p95: Option<f32>,
     pub real_time_factor: f64,
     /// The failure the banner showed, if the loop stopped on one.
     pub failure: Option<String>,
@@ -124,6 +129,9 @@ pub struct GuiApp {
     /// 3D view rectangle of the last frame (points).
     view_rect: egui::Rect,
     pub view: ViewControls,
+    pub frame_times: FrameTimes,
+    /// `--record`: the loop is driven frame by frame into a PNG sequence.
+    pub record: Option<RecordJob>,
 }
 
 impl GuiApp {
@@ -161,6 +169,8 @@ impl GuiApp {
             shot,
             view_rect: egui::Rect::NOTHING,
             view: ViewControls::default(),
+            frame_times: FrameTimes::default(),
+            record: None,
         }
     }
 
@@ -469,8 +479,13 @@ impl GuiApp {
             }
         }
         // After the 3D paint callback, so that the buttons are drawn over the scene.
-        self.view
-            .toolbar(ui, rect, &mut self.camera, robot.as_deref());
+        self.view.toolbar(
+            ui,
+            rect,
+            &mut self.camera,
+            robot.as_deref(),
+            self.state.snapshot.t,
+        );
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
@@ -716,6 +731,8 @@ impl GuiApp {
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
                         frame_ms: self.stats.interval * 1e3,
+                        frame_ms_median: self.frame_times.quantile_ms(0.5),
+                        frame_ms_p95: self.frame_times.quantile_ms(0.95),
                         cpu_ms: self.stats.cpu * 1e3,
                         real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
                         failure: self.state.failed().map(str::to_owned),
@@ -736,7 +753,8 @@ impl GuiApp {
 impl eframe::App for GuiApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.stats.update(frame.info().cpu_usage);
-        if self.shot.is_some() {
+        self.frame_times.tick(self.state.running());
+        if self.shot.is_some() || self.record.is_some() {
             self.state.sync_blocking();
         } else {
             self.state.sync();
@@ -762,6 +780,12 @@ impl eframe::App for GuiApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
 
         self.drive_shot(&ctx);
+        if let Some(job) = &mut self.record {
+            let ppp = ctx.pixels_per_point();
+            let r = self.view_rect;
+            let px = [r.min.x * ppp, r.min.y * ppp, r.max.x * ppp, r.max.y * ppp];
+            job.drive(&ctx, &self.state, px, &self.frame_times);
+        }
         if self.state.running() {
             // About 60 frames a second: the next frame is due one period after this one
             // began (a desktop's vsync paces the same; Xvfb has none).

@@ -11,9 +11,11 @@
 
 pub mod app;
 pub mod camera;
+pub mod frame_times;
 pub mod mesh;
 pub mod obstacles;
 pub mod overlays3d;
+pub mod record_video;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
@@ -46,7 +48,23 @@ pub struct Options {
     pub speed: Option<sim_thread::Speed>,
     /// Start with the links' collision shapes drawn instead of their visuals.
     pub collision_shapes: bool,
+    /// Start with the camera at this standard view.
+    pub camera: Option<camera::Preset>,
+    /// The 3D view's toggles at the start (default: the ghost on, triads and axes off).
+    pub overlays: Option<overlays3d::Overlays>,
+    /// Multisample anti-aliasing samples asked of the window's GL (default
+    /// [`DEFAULT_MSAA`]).
+    pub msaa: Option<u16>,
+    /// Record mode: run to `after`, saving the 3D view every 1/`fps` simulated seconds as
+    /// PNG into this folder (a new name if it exists), then an MP4 if ffmpeg is on PATH.
+    pub record: Option<PathBuf>,
+    pub fps: Option<f64>,
 }
+
+/// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
+/// 1280 x 800 it took the seed's frame from 31 ms to 97 ms (2 cores), far over the 20 ms
+/// budget; the crossing cylinders that striped are fixed in the geometry instead.
+pub const DEFAULT_MSAA: u16 = 0;
 
 /// The scenario the options describe, loaded and validated as the CLI does.
 fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
@@ -56,22 +74,47 @@ fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
 
 /// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).
 pub fn run(opts: Options) -> anyhow::Result<()> {
+    if let Some(base) = &opts.record {
+        let outcome = record(&opts, base)?;
+        let fps = outcome.fps;
+        eprintln!(
+            "{}; frame median {} ms, 95th percentile {} ms",
+            record_video::assemble(&outcome.dir, outcome.frames, fps),
+            outcome
+                .frame_ms_median
+                .map_or("-".into(), |v| format!("{v:.1}")),
+            outcome
+                .frame_ms_p95
+                .map_or("-".into(), |v| format!("{v:.1}")),
+        );
+        if let Some(e) = outcome.error {
+            anyhow::bail!("the recording stopped: {e}");
+        }
+        return Ok(());
+    }
     match &opts.screenshot {
         Some(path) => {
             let capture = capture(&opts)?;
             save_png(path, &capture.image)?;
             eprintln!(
                 "screenshot of t = {:.3} s saved to {} (frame {:.1} ms, cpu {:.1} ms per frame, \
-                 real-time factor {:.2} over the run)",
+                 real-time factor {:.2} over the run; frame median {} ms, 95th percentile {} \
+                 ms while running)",
                 capture.sim_time,
                 path.display(),
                 capture.frame_ms,
                 capture.cpu_ms,
-                capture.real_time_factor
+                capture.real_time_factor,
+                capture
+                    .frame_ms_median
+                    .map_or("-".into(), |v| format!("{v:.1}")),
+                capture
+                    .frame_ms_p95
+                    .map_or("-".into(), |v| format!("{v:.1}")),
             );
             Ok(())
         }
-        None => open_window(opts, None),
+        None => open_window(opts, None, None),
     }
 }
 
@@ -87,6 +130,7 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
             opts.speed.unwrap_or(sim_thread::Speed::Max),
             result.clone(),
         )),
+        None,
     )?;
     let capture = result
         .lock()
@@ -95,7 +139,33 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     capture.ok_or_else(|| anyhow::anyhow!("the window closed before the screenshot was taken"))
 }
 
-fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> {
+/// Record mode in-process (`opts.record` names the folder): the frames are written, the
+/// MP4 is not assembled (see [`record_video::assemble`]). Needs a display.
+pub fn record(opts: &Options, base: &Path) -> anyhow::Result<record_video::RecordOutcome> {
+    let fps = opts.fps.unwrap_or(record_video::DEFAULT_FPS);
+    if !(fps.is_finite() && (0.1..=1000.0).contains(&fps)) {
+        anyhow::bail!("--fps must be between 0.1 and 1000 frames per simulated second (got {fps})");
+    }
+    // Checked before the window opens: the scenario's errors come first, no empty folder.
+    scenario_of(opts)?;
+    let dir = record_video::fresh_folder(base)?;
+    let result = Arc::new(Mutex::new(None));
+    let job = record_video::RecordJob::new(dir, fps, opts.after.max(0.0), result.clone());
+    let mut opts = opts.clone();
+    opts.speed = Some(opts.speed.unwrap_or(sim_thread::Speed::Max));
+    open_window(opts, None, Some(job))?;
+    let outcome = result
+        .lock()
+        .map_err(|_| anyhow::anyhow!("recording state poisoned"))?
+        .take();
+    outcome.ok_or_else(|| anyhow::anyhow!("the window closed before the recording ended"))
+}
+
+fn open_window(
+    opts: Options,
+    shot: Option<app::ShotJob>,
+    record: Option<record_video::RecordJob>,
+) -> anyhow::Result<()> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         anyhow::bail!(
             "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Run on a desktop, or \
@@ -116,10 +186,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
             .with_min_inner_size([640.0, 480.0]),
         renderer: eframe::Renderer::Glow,
         depth_buffer: 24,
-        multisampling: std::env::var("SAFETRACK_MSAA")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(4),
+        multisampling: opts.msaa.unwrap_or(DEFAULT_MSAA),
         // Tests run this from a harness thread.
         event_loop_builder: Some(Box::new(|builder| {
             winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(builder, true);
@@ -129,6 +196,8 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
     };
     let speed = opts.speed.unwrap_or(sim_thread::Speed::RealTime(1.0));
     let collision_shapes = opts.collision_shapes;
+    let (preset, overlays) = (opts.camera, opts.overlays.unwrap_or_default());
+    let mut record = record;
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -142,7 +211,11 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
             match state::AppState::new(scenario, Some(waker)) {
                 Ok(mut state) => {
                     state.collision_shapes = collision_shapes;
-                    Ok(Box::new(app::GuiApp::new(cc, state, shot, speed)))
+                    let mut app = app::GuiApp::new(cc, state, shot, speed);
+                    app.view.initial_preset = preset;
+                    app.view.overlays = overlays;
+                    app.record = record.take();
+                    Ok(Box::new(app))
                 }
                 Err(e) => {
                     let message = format!("{e:#}");

@@ -6,12 +6,21 @@
 use eframe::egui;
 use nalgebra::Vector3;
 
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
 use crate::camera::{OrbitCamera, Preset};
 use crate::overlays3d::Overlays;
+use crate::record_video::{Recorder, DEFAULT_FPS};
 use crate::scene::{RobotScene, WorldView};
 
-#[derive(Clone, Debug, Default)]
+#[derive(Default)]
 pub struct ViewControls {
+    /// Applied at the first frame (`--camera`).
+    pub initial_preset: Option<Preset>,
+    /// The live recording, if one runs, and the outcome line of the last one.
+    recorder: Option<Recorder>,
+    record_message: Arc<Mutex<String>>,
     pub overlays: Overlays,
     /// The frame whose origin the camera's target tracks, if following.
     pub follow: Option<usize>,
@@ -29,7 +38,11 @@ impl ViewControls {
         rect: egui::Rect,
         camera: &mut OrbitCamera,
         robot: Option<&RobotScene>,
+        t: f64,
     ) {
+        if let Some(p) = self.initial_preset.take() {
+            camera.apply(p);
+        }
         let row = egui::Rect::from_min_size(
             rect.left_top() + egui::vec2(8.0, 28.0),
             egui::vec2(rect.width() - 16.0, 24.0),
@@ -84,8 +97,74 @@ impl ViewControls {
                     .on_hover_text("x red, y green, z blue at every frame (8 cm)");
                 ui.toggle_value(&mut self.overlays.joint_axes, "joint axes")
                     .on_hover_text("a pale yellow line along each moving joint's axis");
+                ui.separator();
+                self.record_controls(ui, t);
             },
         );
+        if let Some(rec) = &mut self.recorder {
+            let ppp = ui.ctx().pixels_per_point();
+            let px = [
+                rect.min.x * ppp,
+                rect.min.y * ppp,
+                rect.max.x * ppp,
+                rect.max.y * ppp,
+            ];
+            rec.frame(ui.ctx(), t, px);
+        }
+    }
+
+    /// The record button: a PNG per 1/30 s of simulated time into a new folder
+    /// safetrack-out/video(-N), then an MP4 when ffmpeg is on PATH.
+    fn record_controls(&mut self, ui: &mut egui::Ui, t: f64) {
+        match &self.recorder {
+            None => {
+                if ui
+                    .button("● rec")
+                    .on_hover_text(format!(
+                        "record the 3D view: {DEFAULT_FPS} frames per simulated second as \
+                         PNG into a new folder safetrack-out/video…, then out.mp4 if \
+                         ffmpeg is installed"
+                    ))
+                    .clicked()
+                {
+                    match Recorder::start(Path::new("safetrack-out/video"), DEFAULT_FPS, t) {
+                        Ok(r) => self.recorder = Some(r),
+                        Err(e) => self.set_message(format!("cannot record: {e:#}")),
+                    }
+                }
+            }
+            Some(rec) => {
+                let label = format!("■ stop ({} frames)", rec.written());
+                let error = rec.error().map(str::to_owned);
+                if ui
+                    .button(label)
+                    .on_hover_text(rec.dir().display().to_string())
+                    .clicked()
+                    || error.is_some()
+                {
+                    if let Some(rec) = self.recorder.take() {
+                        rec.stop(self.record_message.clone());
+                    }
+                    if let Some(e) = error {
+                        self.set_message(format!("recording stopped: {e}"));
+                    }
+                }
+            }
+        }
+        let message = self
+            .record_message
+            .lock()
+            .map(|m| m.clone())
+            .unwrap_or_default();
+        if !message.is_empty() {
+            ui.label(egui::RichText::new(message).small());
+        }
+    }
+
+    fn set_message(&self, m: String) {
+        if let Ok(mut slot) = self.record_message.lock() {
+            *slot = m;
+        }
     }
 
     fn set_follow(&mut self, on: bool, robot: Option<&RobotScene>) {

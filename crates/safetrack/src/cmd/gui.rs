@@ -15,16 +15,38 @@ pub struct Args {
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub sets: Vec<String>,
     /// Run the scenario for --after simulated seconds, save the window as PNG, and exit.
-    #[arg(long, value_name = "FILE.png")]
+    #[arg(long, value_name = "FILE.png", group = "headless")]
     pub screenshot: Option<PathBuf>,
-    /// Simulated seconds to run before the screenshot.
+    /// Run the scenario to --after, saving the 3D view every 1/--fps simulated seconds as
+    /// DIR/frame_00000.png ... (a new DIR-2, DIR-3 ... if DIR exists), then DIR/out.mp4 if
+    /// ffmpeg is on PATH, and exit.
+    #[arg(long, value_name = "DIR", group = "headless")]
+    pub record: Option<PathBuf>,
+    /// Frames per simulated second for --record.
+    #[arg(long, value_name = "FPS", requires = "record")]
+    pub fps: Option<f64>,
+    /// Simulated seconds to run before the screenshot, or to record.
     #[arg(
         long,
         value_name = "SECONDS",
         default_value_t = 2.0,
-        requires = "screenshot"
+        requires = "headless"
     )]
     pub after: f64,
+    /// Start with the camera at a standard view: front, side, top or iso.
+    #[arg(long, value_name = "VIEW", value_parser = parse_camera)]
+    pub camera: Option<gui::camera::Preset>,
+    /// Start with frame triads, joint axes drawn; without the ghost of the desired pose.
+    #[arg(long)]
+    pub triads: bool,
+    #[arg(long)]
+    pub joint_axes: bool,
+    #[arg(long)]
+    pub no_ghost: bool,
+    /// Multisample anti-aliasing samples (0, 2, 4, 8) asked of the GL; default 0 (costly
+    /// on a software GL). The window fails to open if the GL offers no such format.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(0..=16))]
+    pub msaa: Option<u16>,
     /// Window size in points, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<[f32; 2]>,
@@ -50,6 +72,13 @@ fn parse_speed(text: &str) -> Result<gui::sim_thread::Speed, String> {
         return Err(format!("speed {factor} is outside 0.1 to 10 (or max)"));
     }
     Ok(gui::sim_thread::Speed::RealTime(factor))
+}
+
+fn parse_camera(text: &str) -> Result<gui::camera::Preset, String> {
+    gui::camera::Preset::ALL
+        .into_iter()
+        .find(|p| p.label().eq_ignore_ascii_case(text))
+        .ok_or_else(|| format!("\"{text}\" is not a view: front, side, top or iso"))
 }
 
 fn parse_size(text: &str) -> Result<[f32; 2], String> {
@@ -89,6 +118,15 @@ pub fn run(args: Args) -> Result<i32> {
         size: args.size,
         speed: args.speed,
         collision_shapes: args.collision_shapes,
+        camera: args.camera,
+        overlays: Some(gui::overlays3d::Overlays {
+            ghost: !args.no_ghost,
+            triads: args.triads,
+            joint_axes: args.joint_axes,
+        }),
+        msaa: args.msaa,
+        record: args.record,
+        fps: args.fps,
     })?;
     Ok(0)
 }
