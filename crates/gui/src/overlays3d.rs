@@ -2,10 +2,10 @@
 //! (the controller's q_d at the current tick, so the tracking error shows), a small RGB
 //! triad at each frame, and a line along each moving joint's axis.
 
-use nalgebra::{Matrix3, Matrix4, Vector3};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
 use crate::render3d::{DrawItem, SceneFrame};
-use crate::scene::{frame_with_z, pose_matrix, FixedMeshes, RobotScene, WorldView};
+use crate::scene::{frame_with_z, pose_matrix, FixedMeshes, RobotScene, RobotVisual, WorldView};
 
 /// The ghost: translucent cyan, drawn after the opaque pass without depth writes.
 pub const GHOST_COLOR: [f32; 4] = [0.30, 0.85, 1.00, 0.38];
@@ -15,10 +15,10 @@ pub const JOINT_AXIS_COLOR: [f32; 4] = [1.0, 0.95, 0.55, 1.0];
 /// scaled to 4 mm).
 pub const TRIAD_LENGTH: f32 = 0.08;
 pub const JOINT_AXIS_LENGTH: f32 = 0.24;
-/// A link of the ghost is left out where the desired frame is within this distance (m)
-/// and angle (rad) of the actual one: it would only tint the robot's own surfaces.
-pub const GHOST_MIN_OFFSET: f64 = 1e-3;
-pub const GHOST_MIN_ANGLE: f64 = 5e-3;
+/// A visual of the ghost is left out where no corner of its bounding box moved more than
+/// this (m) from the actual pose: it would nearly coincide with the robot's own surfaces
+/// (a cylinder turned about its own axis coincides exactly) and only stripe them.
+pub const GHOST_MIN_OFFSET: f32 = 4e-3;
 
 /// The view's toggles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,15 +38,25 @@ impl Default for Overlays {
     }
 }
 
-/// Whether frame `frame`'s desired pose differs visibly from its actual one.
-pub fn ghost_differs(world: &WorldView, frame: usize) -> bool {
-    let (Some(a), Some(d)) = (world.frame_poses.get(frame), world.desired_poses.get(frame)) else {
+/// Whether visual `v` at the desired pose stands visibly apart from the actual one.
+pub fn ghost_differs(world: &WorldView, v: &RobotVisual) -> bool {
+    let (Some(a), Some(d), Some((lo, hi))) = (
+        world.frame_poses.get(v.frame),
+        world.desired_poses.get(v.frame),
+        v.mesh.bounds(),
+    ) else {
         return false;
     };
-    let offset = (a.translation - d.translation).norm();
-    let relative = a.rotation.transpose() * d.rotation;
-    let angle = ((relative.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
-    offset > GHOST_MIN_OFFSET || angle > GHOST_MIN_ANGLE
+    let (ma, md) = (pose_matrix(a) * v.origin, pose_matrix(d) * v.origin);
+    (0..8).any(|corner| {
+        let p = Vector4::new(
+            if corner & 1 == 0 { lo[0] } else { hi[0] },
+            if corner & 2 == 0 { lo[1] } else { hi[1] },
+            if corner & 4 == 0 { lo[2] } else { hi[2] },
+            1.0,
+        );
+        (ma * p - md * p).norm() > GHOST_MIN_OFFSET
+    })
 }
 
 /// World placement of the centre of each ghost visual that is drawn (for pixel checks).
@@ -54,7 +64,7 @@ pub fn ghost_centres(robot: &RobotScene, world: &WorldView) -> Vec<Vector3<f32>>
     robot
         .visuals
         .iter()
-        .filter(|v| ghost_differs(world, v.frame))
+        .filter(|v| ghost_differs(world, v))
         .filter_map(|v| {
             let pose = world.desired_poses.get(v.frame)?;
             Some(
@@ -76,7 +86,7 @@ pub fn push_overlays(
 ) {
     if overlays.ghost {
         for v in &robot.visuals {
-            if !ghost_differs(world, v.frame) {
+            if !ghost_differs(world, v) {
                 continue;
             }
             let pose = &world.desired_poses[v.frame];

@@ -91,7 +91,7 @@ impl ViewControls {
                 ui.toggle_value(&mut self.overlays.ghost, "ghost q_d")
                     .on_hover_text(
                         "translucent cyan: the robot at the controller's desired joint \
-                         positions now (links within 1 mm of it are left out)",
+                         positions now (shapes within 4 mm of the robot are left out)",
                     );
                 ui.toggle_value(&mut self.overlays.triads, "frames")
                     .on_hover_text("x red, y green, z blue at every frame (8 cm)");
@@ -119,7 +119,7 @@ impl ViewControls {
         match &self.recorder {
             None => {
                 if ui
-                    .button("● rec")
+                    .button("rec")
                     .on_hover_text(format!(
                         "record the 3D view: {DEFAULT_FPS} frames per simulated second as \
                          PNG into a new folder safetrack-out/video…, then out.mp4 if \
@@ -134,7 +134,7 @@ impl ViewControls {
                 }
             }
             Some(rec) => {
-                let label = format!("■ stop ({} frames)", rec.written());
+                let label = format!("stop rec ({} frames)", rec.written());
                 let error = rec.error().map(str::to_owned);
                 if ui
                     .button(label)
