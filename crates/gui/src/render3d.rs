@@ -62,39 +62,41 @@ pub struct Renderer3d {
     frame_counter: u64,
 }
 
+// Lighting per vertex (Gouraud), not per fragment: under Mesa's llvmpipe the 3D view is
+// bound by fragment work (its cost scales with the view's pixels), and a fragment shader
+// that only passes a colour on roughly halves it. The shapes are smooth-shaded cylinders,
+// spheres and STL meshes of a few thousand triangles, where the difference hardly shows.
 const VERTEX_SHADER: &str = r#"
 IN vec3 a_pos;
 IN vec3 a_normal;
 uniform mat4 u_mvp;
 uniform mat4 u_model;
 uniform mat3 u_normal;
-OUT vec3 v_normal;
-OUT vec3 v_world;
-void main() {
-    v_world = (u_model * vec4(a_pos, 1.0)).xyz;
-    v_normal = u_normal * a_normal;
-    gl_Position = u_mvp * vec4(a_pos, 1.0);
-}
-"#;
-
-const FRAGMENT_SHADER: &str = r#"
-FIN vec3 v_normal;
-FIN vec3 v_world;
 uniform vec4 u_color;
 uniform vec3 u_eye;
 uniform float u_lit;
+OUT vec4 v_colour;
 void main() {
+    vec3 world = (u_model * vec4(a_pos, 1.0)).xyz;
     vec4 colour = u_color;
     if (u_lit > 0.5) {
-        vec3 n = normalize(v_normal);
-        vec3 v = normalize(u_eye - v_world);
+        vec3 n = normalize(u_normal * a_normal);
+        vec3 v = normalize(u_eye - world);
         if (dot(n, v) < 0.0) { n = -n; }
         vec3 key = normalize(vec3(0.35, 0.45, 1.0));
         float diffuse = 0.60 * max(dot(n, key), 0.0) + 0.35 * max(dot(n, v), 0.0);
         float specular = 0.25 * pow(max(dot(reflect(-key, n), v), 0.0), 24.0);
         colour = vec4(u_color.rgb * (0.22 + diffuse) + vec3(specular), u_color.a);
     }
-    FRAG_OUT = colour;
+    v_colour = colour;
+    gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+"#;
+
+const FRAGMENT_SHADER: &str = r#"
+FIN vec4 v_colour;
+void main() {
+    FRAG_OUT = v_colour;
 }
 "#;
 
@@ -110,7 +112,7 @@ impl Renderer3d {
         let (vs_prefix, fs_prefix) = if version.is_embedded() {
             (
                 "#define IN in\n#define OUT out\nprecision highp float;\n",
-                "#define FIN in\nprecision highp float;\nout vec4 frag_out;\n#define FRAG_OUT frag_out\n",
+                "#define FIN in\nprecision mediump float;\nout vec4 frag_out;\n#define FRAG_OUT frag_out\n",
             )
         } else {
             (
