@@ -6,12 +6,16 @@ use std::time::{Duration, Instant};
 use eframe::egui::{self, Color32, RichText};
 
 use crate::camera::OrbitCamera;
+use crate::frame_times::FrameTimes;
+use crate::overlays3d;
+use crate::record_video::RecordJob;
 use crate::render3d::{self, Renderer3d};
 use crate::scene::{self, FixedMeshes};
 use crate::scopes::{self, ScopeView};
 use crate::sim_thread::Snapshot;
 use crate::sim_thread::{estimator_label, Notice, Speed, Status};
 use crate::state::{self, AppState, OBSTACLE_OFFSET_RANGE, PLANE_OFFSET_RANGE, SPEEDS};
+use crate::view_controls::ViewControls;
 use crate::{overlay, timeline};
 
 /// A frame captured in screenshot mode, with where the scene's objects landed on it.
@@ -31,6 +35,8 @@ pub struct Capture {
     /// drawn contact points, projected the same way.
     pub obstacle_pixels: Vec<[f32; 2]>,
     pub contact_pixels: Vec<[f32; 2]>,
+    /// Pixel positions of the centres of the ghost's drawn visuals (desired pose), when on.
+    pub ghost_pixels: Vec<[f32; 2]>,
     /// The live verdict and contact links the panel showed.
     pub iso_verdict: &'static str,
     pub contact_link: Option<String>,
@@ -42,6 +48,9 @@ pub struct Capture {
     /// them, and the loop's real-time factor over the run to `after`.
     pub frame_ms: f32,
     pub cpu_ms: f32,
+    /// Median and 95th percentile of the frame intervals while the loop ran (ms).
+    pub frame_ms_median: Option<f32>,
+    pub frame_ms_p95: Option<f32>,
     pub real_time_factor: f64,
     /// The failure the banner showed, if the loop stopped on one.
     pub failure: Option<String>,
@@ -138,6 +147,10 @@ pub struct GuiApp {
     view_rect: egui::Rect,
     /// Size the window to the screen at the first frame that knows the screen's size.
     pub fit_to_screen: bool,
+    pub view: ViewControls,
+    pub frame_times: FrameTimes,
+    /// `--record`: the loop is driven frame by frame into a PNG sequence.
+    pub record: Option<RecordJob>,
 }
 
 impl GuiApp {
@@ -175,6 +188,9 @@ impl GuiApp {
             shot,
             view_rect: egui::Rect::NOTHING,
             fit_to_screen: false,
+            view: ViewControls::default(),
+            frame_times: FrameTimes::default(),
+            record: None,
         }
     }
 
@@ -456,6 +472,8 @@ impl GuiApp {
 
     /// The 3D picture in `rect`, the camera's pointer handling and the overlay texts.
     fn draw_view(&mut self, ui: &mut egui::Ui, rect: egui::Rect, response: &egui::Response) {
+        let robot = self.state.robot.clone();
+        self.view.keys(ui.ctx(), &mut self.camera, robot.as_deref());
         let shift = ui.input(|i| i.modifiers.shift);
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
             let d = response.drag_delta();
@@ -476,6 +494,8 @@ impl GuiApp {
         if response.double_clicked() {
             self.camera = OrbitCamera::default();
         }
+        self.view
+            .follow(&mut self.camera, &self.state.snapshot.world);
         let aspect = rect.width() / rect.height().max(1.0);
         match &self.renderer {
             Some(renderer) => {
@@ -486,6 +506,7 @@ impl GuiApp {
                     &self.camera,
                     aspect,
                     self.state.collision_shapes,
+                    &self.view.overlays,
                 );
                 ui.painter().add(render3d::paint_callback(
                     rect,
@@ -504,6 +525,14 @@ impl GuiApp {
                 );
             }
         }
+        // After the 3D paint callback, so that the buttons are drawn over the scene.
+        self.view.toolbar(
+            ui,
+            rect,
+            &mut self.camera,
+            robot.as_deref(),
+            self.state.snapshot.t,
+        );
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
@@ -784,7 +813,15 @@ impl GuiApp {
                         .collect();
                     let drawn = &self.scope_view.drawn;
                     let px4 = |r: &[f32; 4]| r.map(|v| v * ppp);
+                    let ghost_pixels = (self.view.overlays.ghost)
+                        .then_some(self.state.robot.as_deref())
+                        .flatten()
+                        .map_or_else(Vec::new, |r| overlays3d::ghost_centres(r, world))
+                        .into_iter()
+                        .filter_map(|p| self.camera.project(p, size).map(to_px))
+                        .collect();
                     let capture = Capture {
+                        ghost_pixels,
                         iso_verdict: self.state.snapshot.iso_verdict,
                         contact_link: self.state.snapshot.contact_link.clone(),
                         contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),
@@ -798,6 +835,8 @@ impl GuiApp {
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
                         frame_ms: self.stats.interval * 1e3,
+                        frame_ms_median: self.frame_times.quantile_ms(0.5),
+                        frame_ms_p95: self.frame_times.quantile_ms(0.95),
                         cpu_ms: self.stats.cpu * 1e3,
                         real_time_factor: self.state.snapshot.last_run_factor.unwrap_or(0.0),
                         failure: self.state.failed().map(str::to_owned),
@@ -835,7 +874,8 @@ impl GuiApp {
 impl eframe::App for GuiApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.stats.update(frame.info().cpu_usage);
-        if self.shot.is_some() {
+        self.frame_times.tick(self.state.running());
+        if self.shot.is_some() || self.record.is_some() {
             self.state.sync_blocking();
         } else {
             self.state.sync();
@@ -868,6 +908,12 @@ impl eframe::App for GuiApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
 
         self.drive_shot(&ctx);
+        if let Some(job) = &mut self.record {
+            let ppp = ctx.pixels_per_point();
+            let r = self.view_rect;
+            let px = [r.min.x * ppp, r.min.y * ppp, r.max.x * ppp, r.max.y * ppp];
+            job.drive(&ctx, &self.state, px, &self.frame_times);
+        }
         if self.state.running() {
             // About 60 frames a second: the next frame is due one period after this one
             // began (a desktop's vsync paces the same; Xvfb has none).

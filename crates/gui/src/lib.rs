@@ -11,15 +11,19 @@
 
 pub mod app;
 pub mod camera;
+pub mod frame_times;
 pub mod mesh;
 pub mod obstacles;
 pub mod overlay;
+pub mod overlays3d;
+pub mod record_video;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
 pub mod sim_thread;
 pub mod state;
 pub mod timeline;
+pub mod view_controls;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -48,7 +52,23 @@ pub struct Options {
     pub collision_shapes: bool,
     /// Screenshot mode: once at `after`, show the recorded run at this instant (s).
     pub replay_at: Option<f64>,
+    /// Start with the camera at this standard view.
+    pub camera: Option<camera::Preset>,
+    /// The 3D view's toggles at the start (default: the ghost on, triads and axes off).
+    pub overlays: Option<overlays3d::Overlays>,
+    /// Multisample anti-aliasing samples asked of the window's GL (default
+    /// [`DEFAULT_MSAA`]).
+    pub msaa: Option<u16>,
+    /// Record mode: run to `after`, saving the 3D view every 1/`fps` simulated seconds as
+    /// PNG into this folder (a new name if it exists), then an MP4 if ffmpeg is on PATH.
+    pub record: Option<PathBuf>,
+    pub fps: Option<f64>,
 }
+
+/// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
+/// 1280 x 800 it took the seed's frame from 31 ms to 97 ms (2 cores), far over the 20 ms
+/// budget; the crossing cylinders that striped are fixed in the geometry instead.
+pub const DEFAULT_MSAA: u16 = 0;
 
 /// The scenario the options describe, loaded and validated as the CLI does.
 fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
@@ -58,22 +78,47 @@ fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
 
 /// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).
 pub fn run(opts: Options) -> anyhow::Result<()> {
+    if let Some(base) = &opts.record {
+        let outcome = record(&opts, base)?;
+        let fps = outcome.fps;
+        eprintln!(
+            "{}; frame median {} ms, 95th percentile {} ms",
+            record_video::assemble(&outcome.dir, outcome.frames, fps),
+            outcome
+                .frame_ms_median
+                .map_or("-".into(), |v| format!("{v:.1}")),
+            outcome
+                .frame_ms_p95
+                .map_or("-".into(), |v| format!("{v:.1}")),
+        );
+        if let Some(e) = outcome.error {
+            anyhow::bail!("the recording stopped: {e}");
+        }
+        return Ok(());
+    }
     match &opts.screenshot {
         Some(path) => {
             let capture = capture(&opts)?;
             save_png(path, &capture.image)?;
             eprintln!(
                 "screenshot of t = {:.3} s saved to {} (frame {:.1} ms, cpu {:.1} ms per frame, \
-                 real-time factor {:.2} over the run)",
+                 real-time factor {:.2} over the run; frame median {} ms, 95th percentile {} \
+                 ms while running)",
                 capture.sim_time,
                 path.display(),
                 capture.frame_ms,
                 capture.cpu_ms,
-                capture.real_time_factor
+                capture.real_time_factor,
+                capture
+                    .frame_ms_median
+                    .map_or("-".into(), |v| format!("{v:.1}")),
+                capture
+                    .frame_ms_p95
+                    .map_or("-".into(), |v| format!("{v:.1}")),
             );
             Ok(())
         }
-        None => open_window(opts, None),
+        None => open_window(opts, None, None),
     }
 }
 
@@ -88,7 +133,7 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
         result.clone(),
     );
     job.replay_at = opts.replay_at;
-    open_window(opts.clone(), Some(job))?;
+    open_window(opts.clone(), Some(job), None)?;
     let capture = result
         .lock()
         .map_err(|_| anyhow::anyhow!("screenshot state poisoned"))?
@@ -96,7 +141,33 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     capture.ok_or_else(|| anyhow::anyhow!("the window closed before the screenshot was taken"))
 }
 
-fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> {
+/// Record mode in-process (`opts.record` names the folder): the frames are written, the
+/// MP4 is not assembled (see [`record_video::assemble`]). Needs a display.
+pub fn record(opts: &Options, base: &Path) -> anyhow::Result<record_video::RecordOutcome> {
+    let fps = opts.fps.unwrap_or(record_video::DEFAULT_FPS);
+    if !(fps.is_finite() && (0.1..=1000.0).contains(&fps)) {
+        anyhow::bail!("--fps must be between 0.1 and 1000 frames per simulated second (got {fps})");
+    }
+    // Checked before the window opens: the scenario's errors come first, no empty folder.
+    scenario_of(opts)?;
+    let dir = record_video::fresh_folder(base)?;
+    let result = Arc::new(Mutex::new(None));
+    let job = record_video::RecordJob::new(dir, fps, opts.after.max(0.0), result.clone());
+    let mut opts = opts.clone();
+    opts.speed = Some(opts.speed.unwrap_or(sim_thread::Speed::Max));
+    open_window(opts, None, Some(job))?;
+    let outcome = result
+        .lock()
+        .map_err(|_| anyhow::anyhow!("recording state poisoned"))?
+        .take();
+    outcome.ok_or_else(|| anyhow::anyhow!("the window closed before the recording ended"))
+}
+
+fn open_window(
+    opts: Options,
+    shot: Option<app::ShotJob>,
+    record: Option<record_video::RecordJob>,
+) -> anyhow::Result<()> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         anyhow::bail!(
             "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Run on a desktop, or \
@@ -117,7 +188,7 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
             .with_min_inner_size([640.0, 480.0]),
         renderer: eframe::Renderer::Glow,
         depth_buffer: 24,
-        multisampling: 0,
+        multisampling: opts.msaa.unwrap_or(DEFAULT_MSAA),
         // Tests run this from a harness thread.
         event_loop_builder: Some(Box::new(|builder| {
             winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(builder, true);
@@ -129,6 +200,8 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
     let collision_shapes = opts.collision_shapes;
     // Without --size, a window opens to suit the screen it is on.
     let fit_to_screen = opts.size.is_none() && shot.is_none();
+    let (preset, overlays) = (opts.camera, opts.overlays.unwrap_or_default());
+    let mut record = record;
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -144,6 +217,9 @@ fn open_window(opts: Options, shot: Option<app::ShotJob>) -> anyhow::Result<()> 
                     state.collision_shapes = collision_shapes;
                     let mut app = app::GuiApp::new(cc, state, shot, speed);
                     app.fit_to_screen = fit_to_screen;
+                    app.view.initial_preset = preset;
+                    app.view.overlays = overlays;
+                    app.record = record.take();
                     Ok(Box::new(app))
                 }
                 Err(e) => {
