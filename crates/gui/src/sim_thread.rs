@@ -403,6 +403,11 @@ impl Worker {
             (Some(sim), true) => Some(sim.live_settings()),
             _ => None,
         };
+        let warned: Vec<String> = self
+            .sim
+            .iter()
+            .flat_map(|s| s.warnings().to_vec())
+            .collect();
         match command {
             Command::Play => {
                 if self.status == Status::Paused {
@@ -509,6 +514,12 @@ impl Worker {
         }
         if let Some(before) = before {
             self.record_change(&before);
+            // An obstacle moved into the arm before the first tick: say so at once.
+            if let Some(sim) = &self.sim {
+                for w in sim.warnings().iter().filter(|w| !warned.contains(w)) {
+                    self.notices.push(Notice::Error(format!("warning: {w}")));
+                }
+            }
         }
     }
 

@@ -247,3 +247,25 @@ fn the_live_real_time_factor_reads_the_pace_at_10x_and_at_max() {
         assert!(*f > 1.0, "{f} at {at:?}");
     }
 }
+
+/// The slider puts the wall into the arm before the first tick: the snapshot's warnings
+/// and a notice say so, and they go away when the wall is moved back.
+#[test]
+fn a_wall_moved_into_the_arm_before_the_start_is_warned_about() {
+    let mut state = AppState::new(sim::Scenario::seed(), None).unwrap();
+    assert!(state.snapshot.model_warnings.is_empty());
+    state.set_plane_offset(0.3);
+    wait_for(&mut state, "the warning", |s| {
+        s.snapshot
+            .model_warnings
+            .iter()
+            .any(|w| w.contains("inside the obstacle"))
+    });
+    assert!(state.notices.iter().any(
+        |n| matches!(n, Notice::Error(m) if m.starts_with("warning:") && m.contains("inside"))
+    ));
+    state.set_plane_offset(0.0);
+    wait_for(&mut state, "no warning", |s| {
+        s.snapshot.model_warnings.is_empty()
+    });
+}

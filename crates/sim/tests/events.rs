@@ -97,6 +97,10 @@ fn a_live_push_into_the_hand_moves_at_the_bounded_speed() {
     let (jump, jump_peak) = max_step(1e3, true);
     let sc = Scenario::seed();
     let allowed = sc.contact.stiffness * 0.05 * sc.controller.period + sc.contact.damping * 0.05;
+    eprintln!(
+        "largest normal-force step per tick after the push: {bounded:.1} N at 0.05 m/s, \
+         {jump:.1} N as a jump (no push: {baseline:.1} N); peaks {bounded_peak:.0} N, {jump_peak:.0} N"
+    );
     assert!(
         bounded <= baseline + allowed,
         "bounded: {bounded} N per tick, baseline {baseline}, allowed {allowed}"
