@@ -297,3 +297,33 @@ impl RecordJob {
         self.frames.request(ctx);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folders_are_never_reused() {
+        let root = std::env::temp_dir().join(format!("safetrack-rec-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let base = root.join("video");
+        assert_eq!(fresh_folder(&base).unwrap(), base);
+        assert_eq!(fresh_folder(&base).unwrap(), root.join("video-2"));
+        assert_eq!(fresh_folder(&base).unwrap(), root.join("video-3"));
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
+    fn crop_keeps_the_view_at_even_size() {
+        let w = 6;
+        let pixels = (0..w * 4)
+            .map(|i| egui::Color32::from_gray(i as u8))
+            .collect();
+        let image = egui::ColorImage::new([w, 4], pixels);
+        // x 1..6 (5 wide, cut to 4), y 1..4 (3 tall, cut to 2).
+        let c = crop_view(&image, [1.0, 1.0, 6.0, 4.0]);
+        assert_eq!(c.size, [4, 2]);
+        assert_eq!(c.pixels[0], egui::Color32::from_gray(7));
+        assert_eq!(c.pixels[4], egui::Color32::from_gray(13));
+    }
+}

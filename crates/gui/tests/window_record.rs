@@ -1,0 +1,54 @@
+//! `--record` in-process (Xvfb in CI): the seed run to 0.3 s at 10 frames per simulated
+//! second gives the frames of t = 0, 0.1, 0.2, 0.3 s, each a PNG of the 3D view's size
+//! (even width and height), written into a new folder because the asked one already holds
+//! a file, which is left as it was. One window per process (winit), so one test.
+
+use gui::Options;
+
+#[test]
+fn record_writes_one_png_per_frame_into_a_new_folder() {
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
+    }
+    let root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-record-test");
+    let _ = std::fs::remove_dir_all(&root);
+    let base = root.join("video");
+    std::fs::create_dir_all(&base).unwrap();
+    let keep = gui::record_video::frame_path(&base, 0);
+    std::fs::write(&keep, b"not a frame").unwrap();
+
+    let opts = Options {
+        after: 0.3,
+        fps: Some(10.0),
+        size: Some([1024.0, 640.0]),
+        record: Some(base.clone()),
+        ..Options::default()
+    };
+    let outcome = gui::record(&opts, &base).expect("the window opens and records");
+    assert_eq!(outcome.error, None);
+    assert_eq!(
+        outcome.dir,
+        root.join("video-2"),
+        "a new folder beside the existing one"
+    );
+    assert_eq!(outcome.frames, 4, "t = 0, 0.1, 0.2, 0.3 s");
+    assert_eq!(
+        std::fs::read(&keep).unwrap(),
+        b"not a frame",
+        "the old file is untouched"
+    );
+    let mut sizes = Vec::new();
+    for k in 0..4 {
+        let path = gui::record_video::frame_path(&outcome.dir, k);
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+        ));
+        let info = decoder.read_info().unwrap().info().clone();
+        assert!(info.width % 2 == 0 && info.height % 2 == 0, "{path:?}");
+        // The 3D view, not the window: narrower than the 1024-point window.
+        assert!(info.width > 300 && info.width < 1024, "{}", info.width);
+        sizes.push((info.width, info.height));
+    }
+    assert!(sizes.windows(2).all(|w| w[0] == w[1]), "{sizes:?}");
+    assert!(!gui::record_video::frame_path(&outcome.dir, 4).exists());
+}
