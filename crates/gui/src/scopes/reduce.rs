@@ -181,7 +181,9 @@ mod tests {
     fn band_holds_every_tick_and_the_line_is_the_mean() {
         let t = times(5000);
         let v: Vec<f64> = (0..5000)
-            .map(|i| (i as f64 * 0.01).sin() * 3.0 + if i % 2 == 0 { 1.0 } else { -1.0 })
+            .map(|i: usize| {
+                (i as f64 * 0.01).sin() * 3.0 + if i.is_multiple_of(2) { 1.0 } else { -1.0 }
+            })
             .collect();
         let e = envelope(&t, |i| v[i], 0..5000, 0.0, 5.0, 200);
         assert!(e.banded);
@@ -237,17 +239,17 @@ mod tests {
 
     #[test]
     fn two_tick_cycle_is_flagged_smooth_and_step_are_not() {
-        let cycle = |i: usize| 10.0 + if i % 2 == 0 { 0.5 } else { -0.5 };
+        let cycle = |i: usize| 10.0 + if i.is_multiple_of(2) { 0.5 } else { -0.5 };
         assert!(alternates(cycle, 500, ALTERNATION_WINDOW));
         // A cycle riding on a ramp still alternates.
-        let ramp = |i: usize| i as f64 * 0.1 + if i % 2 == 0 { 0.3 } else { -0.3 };
+        let ramp = |i: usize| i as f64 * 0.1 + if i.is_multiple_of(2) { 0.3 } else { -0.3 };
         assert!(alternates(ramp, 500, ALTERNATION_WINDOW));
         let smooth = |i: usize| (i as f64 * 0.05).sin() * 20.0;
         assert!(!alternates(smooth, 500, ALTERNATION_WINDOW));
         let step = |i: usize| if i < 470 { 0.0 } else { 5.0 };
         assert!(!alternates(step, 500, ALTERNATION_WINDOW));
         // Below the tolerance (1e-3 of the magnitude) a flicker is not a cycle.
-        let tiny = |i: usize| 100.0 + if i % 2 == 0 { 1e-5 } else { -1e-5 };
+        let tiny = |i: usize| 100.0 + if i.is_multiple_of(2) { 1e-5 } else { -1e-5 };
         assert!(!alternates(tiny, 500, ALTERNATION_WINDOW));
         // Noise from a fixed linear congruential sequence: flips on about 2/3 of the pairs.
         let mut x: u64 = 12345;
