@@ -18,12 +18,13 @@ pub struct OrbitCamera {
 impl Default for OrbitCamera {
     fn default() -> Self {
         // Looks at the arm from its side, slightly from above: the wall stands at the right
-        // of the arm, its face towards the hand, so the approach and the contact show.
+        // of the arm, its face towards the hand, so the approach and the contact show; the
+        // pedestal stands clear of the hint lines at the bottom of the view.
         Self {
-            target: Vector3::new(0.42, 0.05, 0.08),
+            target: Vector3::new(0.42, 0.05, -0.08),
             yaw: -1.75,
             pitch: 0.22,
-            distance: 2.55,
+            distance: 2.75,
             fov_y: 40f32.to_radians(),
         }
     }

@@ -35,6 +35,9 @@ pub const PLANE_THICKNESS: f32 = 0.02;
 /// Contact-force arrow length per newton (m/N), and its bounds.
 pub const ARROW_METRES_PER_NEWTON: f32 = 0.002;
 pub const ARROW_MAX_LENGTH: f32 = 0.8;
+/// About a forearm's width at the default camera: an 18 N arrow (3.6 cm at the scale
+/// above) would hide behind the hand.
+pub const ARROW_MIN_LENGTH: f32 = 0.15;
 
 /// One mesh fixed to a frame of the model.
 pub struct RobotVisual {
@@ -407,7 +410,8 @@ fn push_by_alpha(frame: &mut SceneFrame, item: DrawItem) {
 }
 
 /// A force arrow ending at `point` (m), along `force` (N, the force on the robot), at
-/// least 6 cm long so that a small force still shows; nothing under 0.5 N.
+/// least [`ARROW_MIN_LENGTH`] long so that a small force still shows (its value is written
+/// beside it, `overlay::force_labels`); nothing under 0.5 N.
 fn push_arrow(
     frame: &mut SceneFrame,
     fixed: &FixedMeshes,
@@ -420,7 +424,7 @@ fn push_arrow(
     if magnitude.is_nan() || magnitude <= 0.5 {
         return;
     }
-    let length = (magnitude * ARROW_METRES_PER_NEWTON).clamp(0.06, ARROW_MAX_LENGTH);
+    let length = (magnitude * ARROW_METRES_PER_NEWTON).clamp(ARROW_MIN_LENGTH, ARROW_MAX_LENGTH);
     let dir = force / magnitude;
     let rot = frame_with_z(dir);
     let start: Vector3<f32> = point.cast::<f32>() - dir * length;
