@@ -220,3 +220,45 @@ impl ViewControls {
         self.last_target = Some(camera.target);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dynamics::Pose;
+
+    fn world_with_frame_at(p: Vector3<f64>) -> WorldView {
+        let mut pose = Pose::IDENTITY;
+        pose.translation = p;
+        WorldView {
+            frame_poses: vec![Pose::IDENTITY, pose],
+            ..WorldView::default()
+        }
+    }
+
+    #[test]
+    fn follow_tracks_the_frame_and_keeps_a_pan() {
+        let mut view = ViewControls {
+            follow: Some(1),
+            ..ViewControls::default()
+        };
+        let mut cam = OrbitCamera::default();
+        view.follow(&mut cam, &world_with_frame_at(Vector3::new(0.5, 0.2, 0.3)));
+        assert!((cam.target - Vector3::new(0.5, 0.2, 0.3)).norm() < 1e-6);
+        // The user pans 10 cm along y; the frame then moves 20 cm along x.
+        cam.target.y += 0.1;
+        view.follow(&mut cam, &world_with_frame_at(Vector3::new(0.7, 0.2, 0.3)));
+        assert!(
+            (cam.target - Vector3::new(0.7, 0.3, 0.3)).norm() < 1e-6,
+            "{:?}",
+            cam.target
+        );
+        // A preset turns the eye, and following goes on around the same target.
+        cam.apply(Preset::Top);
+        view.follow(&mut cam, &world_with_frame_at(Vector3::new(0.7, 0.2, 0.3)));
+        assert!((cam.target - Vector3::new(0.7, 0.3, 0.3)).norm() < 1e-6);
+        // Not following: the target stays where it is.
+        view.follow = None;
+        view.follow(&mut cam, &world_with_frame_at(Vector3::zeros()));
+        assert!((cam.target - Vector3::new(0.7, 0.3, 0.3)).norm() < 1e-6);
+    }
+}

@@ -44,7 +44,10 @@ fn record_writes_one_png_per_frame_into_a_new_folder() {
             std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
         ));
         let info = decoder.read_info().unwrap().info().clone();
-        assert!(info.width.is_multiple_of(2) && info.height.is_multiple_of(2), "{path:?}");
+        assert!(
+            info.width.is_multiple_of(2) && info.height.is_multiple_of(2),
+            "{path:?}"
+        );
         // The 3D view, not the window: narrower than the 1024-point window.
         assert!(info.width > 300 && info.width < 1024, "{}", info.width);
         sizes.push((info.width, info.height));
