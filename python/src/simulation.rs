@@ -425,7 +425,8 @@ impl PySimulation {
     }
 
     /// Moves the plane to the scenario's point plus `metres` along its normal (positive
-    /// towards the robot) from the next tick on, overriding the keyframes.
+    /// towards the robot), overriding the keyframes: before the first tick at once, then at
+    /// most `live.max_offset_speed` per second from the next tick on.
     fn set_plane_offset(&mut self, py: Python<'_>, metres: f64) -> PyResult<()> {
         if !metres.is_finite() {
             return Err(error(
