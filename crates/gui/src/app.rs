@@ -51,6 +51,11 @@ pub struct Capture {
     pub scope_x_ticks: Vec<Vec<String>>,
     pub scope_y_ticks: Vec<Vec<String>>,
     pub scope_flags: Vec<String>,
+    /// Each scope's time range (s) as drawn, whether the scopes hold a zoom instead of
+    /// following the newest tick, and which value axes were zoomed.
+    pub scope_x_ranges: Vec<[f64; 2]>,
+    pub scope_held: bool,
+    pub scope_y_zoomed: Vec<bool>,
 }
 
 enum ShotStage {
@@ -69,6 +74,8 @@ pub struct ShotJob {
     pub result: Arc<Mutex<Option<Capture>>>,
     started: Instant,
     timeout: Duration,
+    /// A wheel turn to send over the first scope before the capture (points, Shift).
+    scope_wheel: Option<(f32, bool)>,
 }
 
 impl ShotJob {
@@ -81,7 +88,13 @@ impl ShotJob {
             result,
             started: Instant::now(),
             timeout: Duration::from_secs(600),
+            scope_wheel: None,
         }
+    }
+
+    pub fn with_scope_wheel(mut self, wheel: Option<(f32, bool)>) -> Self {
+        self.scope_wheel = wheel;
+        self
     }
 }
 
@@ -610,8 +623,10 @@ impl GuiApp {
                 }
             }
             ShotStage::Settling(n) => {
-                // A few frames so the plots' auto bounds and the layout settle.
-                if n >= 3 {
+                // A few frames so the plots' auto bounds and the layout settle (more when
+                // a scripted wheel turn's smoothed scroll has to play out).
+                let frames = if job.scope_wheel.is_some() { 30 } else { 3 };
+                if n >= frames {
                     let slot = job.image.clone();
                     ctx.request_screenshot(move |image| {
                         if let Ok(mut s) = slot.lock() {
@@ -710,6 +725,9 @@ impl GuiApp {
                         scope_x_ticks: drawn.x_ticks.clone(),
                         scope_y_ticks: drawn.y_ticks.clone(),
                         scope_flags: drawn.flags.clone(),
+                        scope_x_ranges: drawn.x_ranges.clone(),
+                        scope_held: self.scope_view.held,
+                        scope_y_zoomed: self.scope_view.y_zoomed.clone(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
@@ -725,6 +743,39 @@ impl GuiApp {
 }
 
 impl eframe::App for GuiApp {
+    /// Screenshot mode's scripted input: a wheel turn over the first scope once the run
+    /// reached its time (for the window tests of the scopes' zoom).
+    fn raw_input_hook(&mut self, _ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        let Some(job) = &mut self.shot else { return };
+        let Some((amount, shift)) = job.scope_wheel else {
+            return;
+        };
+        let Some(r) = self.scope_view.drawn.plot_rects.first() else {
+            return;
+        };
+        if let ShotStage::Settling(n @ 1..=3) = job.stage {
+            let modifiers = if shift {
+                egui::Modifiers::SHIFT
+            } else {
+                egui::Modifiers::NONE
+            };
+            raw_input
+                .events
+                .push(egui::Event::ModifiersChanged(modifiers));
+            let centre = egui::pos2((r[0] + r[2]) / 2.0, (r[1] + r[3]) / 2.0);
+            raw_input.events.push(egui::Event::PointerMoved(centre));
+            if n == 2 {
+                raw_input.events.push(egui::Event::MouseWheel {
+                    unit: egui::MouseWheelUnit::Point,
+                    delta: egui::vec2(0.0, amount),
+                    phase: egui::TouchPhase::Move,
+                    source: egui::MouseWheelSource::Wheel,
+                    modifiers,
+                });
+            }
+        }
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.stats.update(frame.info().cpu_usage);
         if self.shot.is_some() {

@@ -44,6 +44,9 @@ pub struct Options {
     pub speed: Option<sim_thread::Speed>,
     /// Start with the links' collision shapes drawn instead of their visuals.
     pub collision_shapes: bool,
+    /// Screenshot mode, for the window tests: before the capture, one wheel turn of this
+    /// many points over the first scope, with Shift held when the flag is set.
+    pub scope_wheel: Option<(f32, bool)>,
 }
 
 /// The scenario the options describe, loaded and validated as the CLI does.
@@ -80,11 +83,14 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     let result = Arc::new(Mutex::new(None));
     open_window(
         opts.clone(),
-        Some(app::ShotJob::new(
-            opts.after.max(0.0),
-            opts.speed.unwrap_or(sim_thread::Speed::Max),
-            result.clone(),
-        )),
+        Some(
+            app::ShotJob::new(
+                opts.after.max(0.0),
+                opts.speed.unwrap_or(sim_thread::Speed::Max),
+                result.clone(),
+            )
+            .with_scope_wheel(opts.scope_wheel),
+        ),
     )?;
     let capture = result
         .lock()

@@ -266,6 +266,8 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 drawn
                     .plot_rects
                     .push(rect4(response.transform.frame().to_owned()));
+                let b = response.transform.bounds();
+                drawn.x_ranges.push([b.min()[0], b.max()[0]]);
                 drawn.x_ticks.push(distinct(x_ticks.into_inner()));
                 drawn.y_ticks.push(distinct(y_ticks.into_inner()));
             });

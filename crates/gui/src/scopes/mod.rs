@@ -208,6 +208,8 @@ pub struct Drawn {
     pub y_ticks: Vec<Vec<String>>,
     /// The warnings shown on the scopes (e.g. "right_j3 alternates every tick").
     pub flags: Vec<String>,
+    /// Each scope's time range as drawn (s).
+    pub x_ranges: Vec<[f64; 2]>,
 }
 
 /// Most scope slots the panel holds.

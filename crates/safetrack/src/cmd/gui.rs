@@ -89,6 +89,7 @@ pub fn run(args: Args) -> Result<i32> {
         size: args.size,
         speed: args.speed,
         collision_shapes: args.collision_shapes,
+        scope_wheel: None,
     })?;
     Ok(0)
 }
