@@ -63,6 +63,9 @@ pub struct Options {
     /// PNG into this folder (a new name if it exists), then an MP4 if ffmpeg is on PATH.
     pub record: Option<PathBuf>,
     pub fps: Option<f64>,
+    /// Screenshot mode, for the window tests: before the capture, one wheel turn of this
+    /// many points over the first scope, with Shift held when the flag is set.
+    pub scope_wheel: Option<(f32, bool)>,
 }
 
 /// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
@@ -131,7 +134,8 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
         opts.after.max(0.0),
         opts.speed.unwrap_or(sim_thread::Speed::Max),
         result.clone(),
-    );
+    )
+    .with_scope_wheel(opts.scope_wheel);
     job.replay_at = opts.replay_at;
     open_window(opts.clone(), Some(job), None)?;
     let capture = result

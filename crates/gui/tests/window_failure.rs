@@ -34,12 +34,11 @@ fn a_diverging_run_shows_the_failure_banner() {
         capture.sim_time
     );
 
-    // The banner: a dark red strip across the top of the central area, just above the
-    // 3D view's rectangle.
+    // The banner: a dark red strip across the top of the 3D view, over it (the layout does
+    // not move when the loop fails), under the view's top line.
     let [w, _] = capture.image.size;
     let [x0, y0, x1, _] = capture.view_rect;
-    assert!(y0 > 20.0, "the banner pushes the view down");
-    let row = (y0 - 12.0) as usize;
+    let row = (y0 + 50.0) as usize;
     let red = (x0 as usize..x1 as usize)
         .filter(|&x| {
             let p = capture.image.pixels[row * w + x].to_srgba_unmultiplied();

@@ -140,6 +140,7 @@ pub fn run(args: Args) -> Result<i32> {
         msaa: args.msaa,
         record: args.record,
         fps: args.fps,
+        scope_wheel: None,
     })?;
     Ok(0)
 }
