@@ -952,6 +952,7 @@ impl eframe::App for GuiApp {
                     joint_names: &snap.joint_names,
                     tau_low: snap.settings.tau_low,
                     tau_stop: snap.settings.tau_stop,
+                    cursor: self.state.replay.cursor,
                 };
                 scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });

@@ -197,7 +197,7 @@ pub fn bar(
         if replay.live() {
             ui.label(RichText::new("live").strong());
         } else {
-            ui.label(RichText::new("replay").color(egui::Color32::from_rgb(240, 200, 90)));
+            ui.label(RichText::new("replay").color(crate::scopes::CURSOR_COLOR));
             if ui
                 .button("Live")
                 .on_hover_text("back to the loop's latest state")

@@ -1,7 +1,8 @@
 //! The timeline in a real window (Xvfb): run the seed to 2.5 s, put the replay cursor at
 //! 1.0 s, and check that the 3D view draws the recorded arm of that instant: its frames
 //! are where an independent headless run of the same scenario has them after as many
-//! ticks, not where the live arm is. One window per process, so one test.
+//! ticks, not where the live arm is; and every scope marks the cursor. One window per
+//! process, so one test.
 
 use gui::Options;
 
@@ -67,4 +68,32 @@ fn the_cursor_replays_the_recorded_arm() {
         moved > 0.05,
         "the arm moved {moved} m between the two instants"
     );
+
+    // Each scope draws the cursor's line where its time axis puts the cursor.
+    let [w, _] = capture.image.size;
+    let c = gui::scopes::CURSOR_COLOR;
+    assert_eq!(capture.scope_plot_rects.len(), 3, "the seed's three scopes");
+    for (rect, range) in capture.scope_plot_rects.iter().zip(&capture.scope_x_ranges) {
+        let [x0, y0, x1, y1] = *rect;
+        let at = x0 + ((cursor - range[0]) / (range[1] - range[0])) as f32 * (x1 - x0);
+        let column_hits = |x: usize| {
+            (y0 as usize + 2..y1 as usize - 2)
+                .filter(|&y| {
+                    let p = capture.image.pixels[y * w + x].to_srgba_unmultiplied();
+                    (p[0] as i32 - c.r() as i32).abs() < 40
+                        && (p[1] as i32 - c.g() as i32).abs() < 40
+                        && (p[2] as i32 - c.b() as i32).abs() < 50
+                })
+                .count()
+        };
+        let best = (at as usize - 2..=at as usize + 2)
+            .map(column_hits)
+            .max()
+            .unwrap();
+        let height = (y1 - y0) as usize;
+        assert!(
+            best * 2 > height,
+            "the cursor line at x = {at} spans the scope ({best} of {height} pixels)"
+        );
+    }
 }

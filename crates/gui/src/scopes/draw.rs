@@ -13,6 +13,9 @@ use super::kinds::{self, ScopeKind, Series};
 use super::reduce::{self, ALTERNATION_WINDOW};
 use super::{ScopeData, ScopeView, MAX_SLOTS};
 
+/// The replay cursor's line, the colour of the timeline's "replay" label.
+pub const CURSOR_COLOR: Color32 = Color32::from_rgb(240, 200, 90);
+
 /// Height of a slot's header: its chooser and warning (points).
 const HEADER_HEIGHT: f32 = 22.0;
 /// Height kept under the plots for the hover readout (points).
@@ -28,6 +31,9 @@ pub struct Context<'a> {
     pub joint_names: &'a [String],
     pub tau_low: f64,
     pub tau_stop: f64,
+    /// The timeline's replay cursor (s): marked on every scope, which then shows the window
+    /// around it instead of the newest ticks.
+    pub cursor: Option<f64>,
 }
 
 /// The zoom a wheel turn asks for: plain wheel zooms time, Shift+wheel the value axis
@@ -59,6 +65,15 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
         None => (t_start, t_end.max(t_start + 1e-3)),
     };
     let x1 = if x1 <= x0 { x0 + 1.0 } else { x1 };
+    let (x0, x1) = match cx.cursor {
+        // The same span, slid to hold the cursor in its middle, within the record.
+        Some(c) if c < x0 || c > x1 || view.window.is_some() => {
+            let half = 0.5 * (x1 - x0);
+            let lo = (c - half).max(t_start.min(x0));
+            (lo, lo + 2.0 * half)
+        }
+        _ => (x0, x1),
+    };
 
     // A wheel turn over a scope is seen before any scope is drawn, so no scope of this
     // frame pins the (linked) time axis back to the window the zoom just left.
@@ -248,6 +263,14 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         }
                         for s in &series {
                             draw_series(p, data, s, visible.clone(), a, b, columns);
+                        }
+                        if let Some(c) = cx.cursor {
+                            p.vline(
+                                egui_plot::VLine::new("replay cursor", c)
+                                    .color(CURSOR_COLOR)
+                                    .width(1.5)
+                                    .allow_hover(false),
+                            );
                         }
                         let r = p.response();
                         (

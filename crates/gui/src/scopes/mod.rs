@@ -5,7 +5,7 @@ mod draw;
 mod kinds;
 pub mod reduce;
 
-pub use draw::{show, Context};
+pub use draw::{show, Context, CURSOR_COLOR};
 pub use kinds::ScopeKind;
 
 /// What one control tick contributes to the scopes (from `sim::TickRecord`).
