@@ -6,8 +6,11 @@
 //! gains and thresholds, play / pause / step / reset at a chosen speed.
 //!
 //! Layout: [`sim_thread`] is the only module that touches the loop; [`state`] holds the
-//! application's logic without drawing; [`app`] draws; [`scene`], [`mesh`], [`camera`] and
-//! [`render3d`] make the 3D view; [`scopes`] the plots.
+//! application's logic without drawing; [`app`] lays out the window and [`panel`] draws
+//! the controls; [`scene`], [`mesh`], [`camera`], [`render3d`], [`overlays3d`],
+//! [`overlay`] and [`view_controls`] make the 3D view; [`timeline`] the record and its
+//! replay; [`scopes`] the plots; [`shot`] and [`record_video`] the screenshot and video
+//! modes.
 
 pub mod app;
 pub mod camera;
@@ -16,10 +19,12 @@ pub mod mesh;
 pub mod obstacles;
 pub mod overlay;
 pub mod overlays3d;
+pub mod panel;
 pub mod record_video;
 pub mod render3d;
 pub mod scene;
 pub mod scopes;
+pub mod shot;
 pub mod sim_thread;
 pub mod state;
 pub mod timeline;
@@ -31,7 +36,7 @@ use std::sync::{Arc, Mutex};
 use anyhow::Context as _;
 use eframe::egui;
 
-pub use app::Capture;
+pub use shot::Capture;
 
 /// What `safetrack gui` was asked to do.
 #[derive(Clone, Debug, Default)]
@@ -130,7 +135,7 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
 /// Wayland; Xvfb will do). A process can open a window only once.
 pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     let result = Arc::new(Mutex::new(None));
-    let mut job = app::ShotJob::new(
+    let mut job = shot::ShotJob::new(
         opts.after.max(0.0),
         opts.speed.unwrap_or(sim_thread::Speed::Max),
         result.clone(),
@@ -169,7 +174,7 @@ pub fn record(opts: &Options, base: &Path) -> anyhow::Result<record_video::Recor
 
 fn open_window(
     opts: Options,
-    shot: Option<app::ShotJob>,
+    shot: Option<shot::ShotJob>,
     record: Option<record_video::RecordJob>,
 ) -> anyhow::Result<()> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {

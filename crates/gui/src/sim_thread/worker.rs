@@ -1,283 +1,48 @@
-//! The one place the application touches the scenario loop: a thread that owns the
-//! `sim::Simulation` (the same loop `safetrack run` drives), ticks it at the chosen pace,
-//! applies the user's live changes between ticks, and publishes a snapshot plus the new
-//! ticks' samples behind a mutex. The UI only ever `try_lock`s that mutex, so it never
-//! waits on the simulation.
+//! The loop's thread: pacing, commands, guarded ticks, the replay's frames and exports.
 
-use std::collections::VecDeque;
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::PathBuf;
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
-use std::sync::{Arc, Mutex};
-use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
-
-use nalgebra::Vector3;
-use sim::scenario::EventSpec;
-use sim::{EstimatorKind, LiveSettings};
-
-use crate::obstacles::{ContactArrow, ObstaclePose};
-use crate::scene::{RobotScene, WorldView};
-use crate::scopes::Sample;
-use crate::timeline;
-
-/// How fast simulated time runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Speed {
-    /// A multiple of real time (0.1 .. 10).
-    RealTime(f64),
-    /// As fast as the machine allows.
-    Max,
-}
-
-/// What the user asks of the loop. Live changes take effect at the next tick.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    Play,
-    Pause,
-    /// One control period, then pause.
-    Step,
-    /// Back to t = 0 keeping the live settings.
-    Reset,
-    SetSpeed(Speed),
-    /// Run at the current speed until simulated time reaches the value, then pause.
-    RunUntil(f64),
-    SetScaling(bool),
-    SetGains {
-        wn: f64,
-        zeta: f64,
-    },
-    SetThresholds {
-        tau_low: f64,
-        tau_stop: f64,
-    },
-    SetEstimator(EstimatorKind),
-    /// Plane displacement along its normal from the scenario's point (m, + towards the
-    /// robot); overrides the scenario's keyframes.
-    SetPlaneOffset(f64),
-    /// Back to the scenario's plane motion.
-    ClearPlaneOffset,
-    /// Displaces `[[obstacles]]` entry `index` from its pose at t = 0 (m, world),
-    /// overriding its keyframes; `None` returns it to the scenario's motion.
-    SetObstacleOffset(usize, Option<Vector3<f64>>),
-    /// Load a scenario file (replaces the loop; settings come from the file).
-    Load(PathBuf),
-    /// Apply one `FIELD=VALUE` to the scenario and rebuild the loop.
-    ApplySet(String),
-    /// Write the run so far as `safetrack run` does (log.csv, summary.json, plots).
-    Export(PathBuf),
-    /// Continue the run this many seconds past its duration (at least 0.5 s).
-    Extend(f64),
-    /// Test hook: make the next tick panic inside the loop's thread.
-    #[doc(hidden)]
-    InjectPanic,
-    Shutdown,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum Status {
-    Paused,
-    Running,
-    /// The scenario's duration is reached.
-    Finished,
-    /// A NaN, a diverging state or a panic: the loop stopped; reset or load to go on.
-    Failed(String),
-}
-
-/// The estimators the menu offers.
-pub const ESTIMATORS: [EstimatorKind; 2] = [EstimatorKind::Seed, EstimatorKind::Momentum];
-
-/// Menu label of an estimator.
-pub fn estimator_label(kind: EstimatorKind) -> &'static str {
-    match kind {
-        EstimatorKind::Seed => "seed (u − ID of desired)",
-        EstimatorKind::Momentum => "momentum observer",
-    }
-}
-
-/// The latest state of the loop, for drawing.
-#[derive(Clone, Debug)]
-pub struct Snapshot {
-    /// Bumped at every reset, load or rebuild: the UI then clears its scopes.
-    pub generation: u64,
-    pub status: Status,
-    pub t: f64,
-    pub s: f64,
-    pub fs: f64,
-    pub normal_force: f64,
-    pub duration: f64,
-    /// Control period Δt (s).
-    pub period: f64,
-    pub ticks: u64,
-    /// Simulated seconds per wall second while running, over the last `RTF_SPAN` of wall
-    /// time (or since play or the last speed change, once that is `RTF_MIN_SPAN` long);
-    /// 0 before the first reading and when not running.
-    pub real_time_factor: f64,
-    /// Simulated seconds per wall second over the whole last stretch of running (from
-    /// play to pause, finish or the end of a run-until).
-    pub last_run_factor: Option<f64>,
-    pub world: WorldView,
-    pub settings: LiveSettings,
-    pub speed: Speed,
-    pub estimators: Vec<EstimatorKind>,
-    pub joint_names: Vec<String>,
-    /// What the URDF import found odd but loaded anyway, then the scenario's warnings
-    /// (`sim::Simulation::warnings`: joint limits, a start inside an obstacle, redone when
-    /// an obstacle is moved before the first tick).
-    pub model_warnings: Vec<String>,
-    pub scenario_name: String,
-    /// The scenario moves the plane by keyframes.
-    pub scripted_plane: bool,
-    /// The `[[obstacles]]` by name, and the slider's displacement of each (m, world) when
-    /// it holds one (`None`: the scenario's motion).
-    pub obstacle_names: Vec<String>,
-    pub obstacle_offsets: Vec<Option<Vector3<f64>>>,
-    /// ISO/TS 15066 verdict of every judged obstacle so far, and of the run.
-    pub verdicts: Vec<sim::iso::Verdict>,
-    pub iso_verdict: &'static str,
-    /// The link in contact now, and the one the estimator isolates (names).
-    pub contact_link: Option<String>,
-    pub contact_link_estimate: Option<String>,
-}
-
-/// A reply to a command that can fail or produce something (load, set, export).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Notice {
-    Info(String),
-    Error(String),
-}
-
-/// What the thread publishes.
-pub struct Shared {
-    pub snapshot: Snapshot,
-    /// Samples of the ticks since the UI last took them.
-    pub samples: Vec<Sample>,
-    /// A freshly built robot geometry, after start or load.
-    pub robot: Option<Arc<RobotScene>>,
-    pub notices: Vec<Notice>,
-    /// The drawn world at instants since the UI last took them, one every
-    /// [`timeline::FRAME_SPACING`] of simulated time, for the replay.
-    pub frames: Vec<(f64, WorldView)>,
-}
-
-/// The UI's handle on the simulation thread.
-pub struct SimHandle {
-    tx: Sender<Command>,
-    shared: Arc<Mutex<Shared>>,
-    thread: Option<JoinHandle<()>>,
-}
-
-/// Called by the thread after it publishes (e.g. to request a repaint).
-pub type Waker = Box<dyn Fn() + Send>;
-
-const MAX_PENDING_SAMPLES: usize = 400_000;
-/// Longest stretch of ticking between two looks at the command queue.
-const BATCH_WALL: Duration = Duration::from_millis(8);
-/// Shortest interval between two publications while running.
-const PUBLISH_EVERY: Duration = Duration::from_millis(8);
-/// The live real-time factor is simulated time over wall time across the last `RTF_SPAN`
-/// (a sliding window of samples taken every `RTF_SAMPLE`), first read once `RTF_MIN_SPAN`
-/// has passed since play or a speed change: long enough for several batches and sleeps,
-/// short enough that a short run at 10× or at max is measured while it runs.
-const RTF_SPAN: Duration = Duration::from_millis(500);
-const RTF_MIN_SPAN: Duration = Duration::from_millis(100);
-const RTF_SAMPLE: Duration = Duration::from_millis(5);
-
-impl SimHandle {
-    /// Builds the loop from `scenario` and starts the thread (paused at t = 0).
-    pub fn spawn(scenario: sim::Scenario, waker: Option<Waker>) -> anyhow::Result<Self> {
-        let mut worker = Worker::new(scenario)?;
-        let shared = Arc::new(Mutex::new(Shared {
-            snapshot: worker.snapshot(),
-            samples: Vec::new(),
-            robot: Some(worker.robot.clone()),
-            notices: std::mem::take(&mut worker.notices),
-            frames: std::mem::take(&mut worker.frames),
-        }));
-        worker.new_robot = false;
-        let (tx, rx) = mpsc::channel();
-        let thread_shared = shared.clone();
-        let thread = std::thread::Builder::new()
-            .name("safetrack-sim".into())
-            .spawn(move || worker.run(rx, thread_shared, waker))?;
-        Ok(Self {
-            tx,
-            shared,
-            thread: Some(thread),
-        })
-    }
-
-    pub fn send(&self, command: Command) {
-        // The thread only stops on Shutdown (sent by drop), so a send cannot fail before.
-        let _ = self.tx.send(command);
-    }
-
-    /// Runs `f` on the published state if the thread is not publishing right now.
-    pub fn try_with<R>(&self, f: impl FnOnce(&mut Shared) -> R) -> Option<R> {
-        match self.shared.try_lock() {
-            Ok(mut guard) => Some(f(&mut guard)),
-            Err(std::sync::TryLockError::WouldBlock) => None,
-            Err(std::sync::TryLockError::Poisoned(p)) => Some(f(&mut p.into_inner())),
-        }
-    }
-
-    /// Like [`Self::try_with`] but waits for the lock (tests and the screenshot mode).
-    pub fn with<R>(&self, f: impl FnOnce(&mut Shared) -> R) -> R {
-        let mut guard = self.shared.lock().unwrap_or_else(|p| p.into_inner());
-        f(&mut guard)
-    }
-}
-
-impl Drop for SimHandle {
-    fn drop(&mut self) {
-        let _ = self.tx.send(Command::Shutdown);
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
-}
+use super::*;
 
 /// Everything the thread owns.
-struct Worker {
-    scenario: sim::Scenario,
+pub(super) struct Worker {
+    pub(super) scenario: sim::Scenario,
     /// `None` after a panic inside the loop (its state is unknown); reset rebuilds it.
-    sim: Option<sim::Simulation>,
-    data: dynamics::Data,
-    robot: Arc<RobotScene>,
-    joint_names: Vec<String>,
-    model_warnings: Vec<String>,
-    floor_z: f64,
-    plane_anchor: Vector3<f64>,
+    pub(super) sim: Option<sim::Simulation>,
+    pub(super) data: dynamics::Data,
+    pub(super) robot: Arc<RobotScene>,
+    pub(super) joint_names: Vec<String>,
+    pub(super) model_warnings: Vec<String>,
+    pub(super) floor_z: f64,
+    pub(super) plane_anchor: Vector3<f64>,
     /// The last settings the loop held (to restore them into a rebuilt loop).
-    settings: LiveSettings,
+    pub(super) settings: LiveSettings,
     /// The scenario the current run started from: the loaded one, or after a reset the
     /// loaded one with the live settings kept (`sim::events::scenario_with_settings`).
-    run_base: sim::Scenario,
+    pub(super) run_base: sim::Scenario,
     /// Every live change since the run started, as `[[events]]` at the tick it took effect
     /// before: with `run_base` what Export writes as `scenario.toml`.
-    recorded: Vec<EventSpec>,
-    speed: Speed,
-    status: Status,
-    generation: u64,
-    stop_at: Option<f64>,
+    pub(super) recorded: Vec<EventSpec>,
+    pub(super) speed: Speed,
+    pub(super) status: Status,
+    pub(super) generation: u64,
+    pub(super) stop_at: Option<f64>,
     /// Pacing: simulated time and wall clock when the pace was last set.
-    anchor: (f64, Instant),
+    pub(super) anchor: (f64, Instant),
     /// (wall clock, simulated time) samples of the window, oldest first.
-    rtf_samples: VecDeque<(Instant, f64)>,
-    real_time_factor: f64,
-    running_since: Option<(f64, Instant)>,
-    last_run_factor: Option<f64>,
-    pending: Vec<Sample>,
-    notices: Vec<Notice>,
-    new_robot: bool,
-    panic_next: bool,
+    pub(super) rtf_samples: VecDeque<(Instant, f64)>,
+    pub(super) real_time_factor: f64,
+    pub(super) running_since: Option<(f64, Instant)>,
+    pub(super) last_run_factor: Option<f64>,
+    pub(super) pending: Vec<Sample>,
+    pub(super) notices: Vec<Notice>,
+    pub(super) new_robot: bool,
+    pub(super) panic_next: bool,
     /// Frames for the replay not yet published, and the time the next one is due (s).
-    frames: Vec<(f64, WorldView)>,
-    next_frame_t: f64,
+    pub(super) frames: Vec<(f64, WorldView)>,
+    pub(super) next_frame_t: f64,
 }
 
 impl Worker {
-    fn new(scenario: sim::Scenario) -> anyhow::Result<Self> {
+    pub(super) fn new(scenario: sim::Scenario) -> anyhow::Result<Self> {
         let simulation = sim::Simulation::new(&scenario)?;
         let model = simulation.model();
         let robot = Arc::new(RobotScene::from_simulation(&simulation));
@@ -319,7 +84,7 @@ impl Worker {
 
     /// After a (new) loop is built: the floor under the robot and the anchor of the drawn
     /// plane (the sphere at the initial configuration).
-    fn take_model_geometry(&mut self) {
+    pub(super) fn take_model_geometry(&mut self) {
         let Some(simulation) = &self.sim else {
             return;
         };
@@ -342,7 +107,12 @@ impl Worker {
         }
     }
 
-    fn run(mut self, rx: Receiver<Command>, shared: Arc<Mutex<Shared>>, waker: Option<Waker>) {
+    pub(super) fn run(
+        mut self,
+        rx: Receiver<Command>,
+        shared: Arc<Mutex<Shared>>,
+        waker: Option<Waker>,
+    ) {
         // Something to publish, and when it was last published: while running, at most
         // every PUBLISH_EVERY (the window draws at 60 Hz at best); at once otherwise.
         let mut changed = false;
@@ -400,7 +170,7 @@ impl Worker {
         }
     }
 
-    fn apply(&mut self, command: Command) {
+    pub(super) fn apply(&mut self, command: Command) {
         let now = Instant::now();
         let live = matches!(
             command,
@@ -556,7 +326,7 @@ impl Worker {
     /// Records the change from `before` to the loop's settings now as an event at the
     /// time of the next tick (merged into one event per tick). A finished run records
     /// nothing: no tick follows.
-    fn record_change(&mut self, before: &LiveSettings) {
+    pub(super) fn record_change(&mut self, before: &LiveSettings) {
         let Some(sim) = &self.sim else {
             return;
         };
@@ -585,7 +355,7 @@ impl Worker {
     /// changes merged into its `[[events]]` in time order. A change made between ticks
     /// came before the scenario's own events of the next tick, except at t = 0, where the
     /// scenario's events apply when the loop is built.
-    fn exported_scenario(&self) -> sim::Scenario {
+    pub(super) fn exported_scenario(&self) -> sim::Scenario {
         let mut sc = self.run_base.clone();
         let half = 0.5 * self.period();
         let mut keyed: Vec<(f64, u8, EventSpec)> =
@@ -602,7 +372,7 @@ impl Worker {
 
     /// A new loop from `scenario`, with its settings and geometry. Keeps the old loop (and
     /// says why) when the new scenario does not build.
-    fn replace_scenario(&mut self, scenario: sim::Scenario) -> bool {
+    pub(super) fn replace_scenario(&mut self, scenario: sim::Scenario) -> bool {
         match sim::Simulation::new(&scenario) {
             Ok(simulation) => {
                 self.robot = Arc::new(RobotScene::from_simulation(&simulation));
@@ -626,7 +396,7 @@ impl Worker {
     /// the scenario (its state may be anything) and the live settings restored. The changes
     /// recorded before are dropped: the run that follows starts from the settings they
     /// left, which become the exported scenario's body (offsets as events at t = 0).
-    fn reset(&mut self) {
+    pub(super) fn reset(&mut self) {
         self.run_base = sim::events::scenario_with_settings(&self.scenario, &self.settings);
         self.recorded.clear();
         let failed = matches!(self.status, Status::Failed(_));
@@ -650,7 +420,7 @@ impl Worker {
         self.after_reset();
     }
 
-    fn after_reset(&mut self) {
+    pub(super) fn after_reset(&mut self) {
         self.status = Status::Paused;
         self.stop_at = None;
         self.panic_next = false;
@@ -662,7 +432,7 @@ impl Worker {
     }
 
     /// Keeps the drawn world for the replay when the next frame is due.
-    fn record_frame(&mut self) {
+    pub(super) fn record_frame(&mut self) {
         let t = self.time();
         if self.sim.is_some() && t + 1e-9 >= self.next_frame_t {
             let world = self.world();
@@ -671,7 +441,7 @@ impl Worker {
         }
     }
 
-    fn export(&mut self, dir: PathBuf) {
+    pub(super) fn export(&mut self, dir: PathBuf) {
         match &self.sim {
             Some(simulation) => {
                 match report::write_run_as(&dir, simulation, &self.exported_scenario()) {
@@ -690,7 +460,7 @@ impl Worker {
         }
     }
 
-    fn reanchor(&mut self, now: Instant) {
+    pub(super) fn reanchor(&mut self, now: Instant) {
         let t = self.time();
         self.anchor = (t, now);
         // A new pace: the factor of the old one must not stay on screen (it did, showing
@@ -700,22 +470,22 @@ impl Worker {
         self.real_time_factor = 0.0;
     }
 
-    fn time(&self) -> f64 {
+    pub(super) fn time(&self) -> f64 {
         self.sim.as_ref().map_or(0.0, |s| s.time())
     }
 
-    fn period(&self) -> f64 {
+    pub(super) fn period(&self) -> f64 {
         self.sim
             .as_ref()
             .map_or(self.scenario.controller.period, |s| s.period())
     }
 
-    fn finished(&self) -> bool {
+    pub(super) fn finished(&self) -> bool {
         self.sim.as_ref().is_none_or(|s| s.finished())
     }
 
     /// Ticks for up to one batch at the current pace. Returns whether anything changed.
-    fn advance(&mut self) -> bool {
+    pub(super) fn advance(&mut self) -> bool {
         let start = Instant::now();
         let dt = self.period();
         let mut ticked = false;
@@ -763,7 +533,7 @@ impl Worker {
         ticked || self.status != Status::Running
     }
 
-    fn measure_rtf(&mut self) {
+    pub(super) fn measure_rtf(&mut self) {
         let now = Instant::now();
         let t = self.time();
         if self
@@ -790,7 +560,7 @@ impl Worker {
     }
 
     /// One control period, guarded: a panic or a non-finite / diverging state stops the loop.
-    fn tick_once(&mut self) {
+    pub(super) fn tick_once(&mut self) {
         let panic_now = std::mem::take(&mut self.panic_next);
         let Some(simulation) = self.sim.as_mut() else {
             return;
@@ -834,174 +604,13 @@ impl Worker {
         self.record_frame();
     }
 
-    fn fail(&mut self, message: String) {
+    pub(super) fn fail(&mut self, message: String) {
         self.status = Status::Failed(message);
         self.stop_at = None;
     }
-
-    /// The world as the view draws it, from the plant's current state.
-    fn world(&mut self) -> WorldView {
-        let mut world = WorldView {
-            sphere_radius: self.sim.as_ref().map_or(0.0, |s| s.sphere().radius),
-            floor_z: self.floor_z,
-            plane_anchor: self.plane_anchor,
-            ..WorldView::default()
-        };
-        let Some(simulation) = &self.sim else {
-            // No loop (it panicked): keep the frames where they were last drawn.
-            world.frame_poses = self.data.frame_pose.clone();
-            return world;
-        };
-        let model = simulation.model();
-        let qd = &simulation.record().q_desired;
-        if simulation.ticks_done() > 0
-            && qd.len() == model.dof()
-            && simulation.q().iter().all(|v| v.is_finite())
-            && qd.iter().all(|v| v.is_finite())
-        {
-            // The same kinematics data serves both poses: desired first, actual last, so
-            // `self.data` keeps the actual frames for a stopped loop (above).
-            dynamics::forward_kinematics(model, &mut self.data, qd);
-            world.desired_poses = self.data.frame_pose.clone();
-        }
-        let q = simulation.q();
-        if q.iter().all(|v| v.is_finite()) {
-            dynamics::forward_kinematics(model, &mut self.data, q);
-        }
-        world.frame_poses = self.data.frame_pose.clone();
-        let plane = simulation.plane();
-        world.plane_point = plane.point;
-        world.plane_normal = plane.normal;
-        let r = simulation.record();
-        world.sphere_centre = r.sphere_centre;
-        world.in_contact = r.in_contact;
-        world.contact_point = r.contact_point;
-        world.force = r.force;
-        world.wall = self.scenario.obstacle.enabled;
-        if let Some(cw) = simulation.collision_world() {
-            world.obstacles = cw
-                .obstacles
-                .iter()
-                .map(|o| {
-                    let (rotation, position) = o.pose();
-                    ObstaclePose { rotation, position }
-                })
-                .collect();
-        }
-        world.contacts = r
-            .contacts
-            .iter()
-            .map(|c| ContactArrow {
-                point: c.point,
-                force: c.force,
-            })
-            .collect();
-        world
-    }
-
-    /// The name of the link moved by joint `index` (the collision shapes' link name when
-    /// there are any, the joint's name otherwise).
-    fn link_name(&self, index: Option<usize>) -> Option<String> {
-        let index = index?;
-        let sim = self.sim.as_ref()?;
-        let shape = sim
-            .collision_world()
-            .and_then(|w| w.links.iter().find(|l| l.body == Some(index)));
-        Some(match shape {
-            Some(l) => l.link.clone(),
-            None => format!(
-                "{}'s link",
-                self.joint_names.get(index).map_or("?", String::as_str)
-            ),
-        })
-    }
-
-    fn snapshot(&mut self) -> Snapshot {
-        let world = self.world();
-        let (s, fs, normal_force) = match &self.sim {
-            Some(sim) if sim.ticks_done() > 0 => {
-                let r = sim.record();
-                (r.s, r.fs, r.normal_force)
-            }
-            _ => (0.0, 1.0, 0.0),
-        };
-        let (verdicts, iso_verdict) = match &self.sim {
-            Some(sim) => sim.verdicts(),
-            None => (Vec::new(), "-"),
-        };
-        let obstacles = self.sim.as_ref().and_then(|s| s.collision_world());
-        let obstacle_names = obstacles.map_or_else(Vec::new, |w| {
-            w.obstacles.iter().map(|o| o.name.clone()).collect()
-        });
-        let obstacle_offsets = obstacles.map_or_else(Vec::new, |w| {
-            w.obstacles.iter().map(|o| o.motion.offset()).collect()
-        });
-        let record = self
-            .sim
-            .as_ref()
-            .filter(|s| s.ticks_done() > 0)
-            .map(|s| s.record());
-        let contact_link = self.link_name(record.and_then(|r| r.contact_link));
-        let contact_link_estimate = self.link_name(record.and_then(|r| r.contact_link_estimate));
-        Snapshot {
-            generation: self.generation,
-            status: self.status.clone(),
-            t: self.time(),
-            s,
-            fs,
-            normal_force,
-            duration: self.scenario.simulation.duration,
-            period: self.period(),
-            ticks: self.sim.as_ref().map_or(0, |s| s.ticks_done() as u64),
-            real_time_factor: self.real_time_factor,
-            last_run_factor: self.last_run_factor,
-            world,
-            settings: self
-                .sim
-                .as_ref()
-                .map_or_else(|| self.settings.clone(), |s| s.live_settings()),
-            speed: self.speed,
-            estimators: ESTIMATORS.to_vec(),
-            joint_names: self.joint_names.clone(),
-            model_warnings: self
-                .model_warnings
-                .iter()
-                .cloned()
-                .chain(self.sim.iter().flat_map(|s| s.warnings().iter().cloned()))
-                .collect(),
-            scenario_name: self.scenario.source_name().to_owned(),
-            scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
-            obstacle_names,
-            obstacle_offsets,
-            verdicts,
-            iso_verdict,
-            contact_link,
-            contact_link_estimate,
-        }
-    }
-
-    fn publish(&mut self, shared: &Arc<Mutex<Shared>>) {
-        let snapshot = self.snapshot();
-        let mut guard = shared.lock().unwrap_or_else(|p| p.into_inner());
-        guard.snapshot = snapshot;
-        if guard.samples.is_empty() {
-            std::mem::swap(&mut guard.samples, &mut self.pending);
-        } else {
-            guard.samples.append(&mut self.pending);
-            if guard.samples.len() > MAX_PENDING_SAMPLES {
-                guard.samples.drain(..MAX_PENDING_SAMPLES / 4);
-            }
-        }
-        if self.new_robot {
-            guard.robot = Some(self.robot.clone());
-            self.new_robot = false;
-        }
-        guard.notices.append(&mut self.notices);
-        guard.frames.append(&mut self.frames);
-    }
 }
 
-fn sample_of(r: &sim::TickRecord) -> Sample {
+pub(super) fn sample_of(r: &sim::TickRecord) -> Sample {
     Sample {
         t: r.t,
         s: r.s,
