@@ -76,6 +76,16 @@ impl GuiApp {
         shot: Option<ShotJob>,
         initial_speed: Speed,
     ) -> Self {
+        if let Some(gl) = cc.gl.as_ref() {
+            // A software rasteriser (Mesa's llvmpipe, as under Xvfb) pays for every pixel:
+            // egui's feathered edges double the triangles of each shape and line, for a
+            // softness a CPU-drawn frame cannot afford (22 against 25 ms a frame measured at
+            // 1280x800, docs/guide/gui-3d-view.md). Text is unaffected.
+            if software_gl(gl) {
+                cc.egui_ctx
+                    .tessellation_options_mut(|o| o.feathering = false);
+            }
+        }
         let (renderer, renderer_error) = match cc.gl.as_ref() {
             Some(gl) => match Renderer3d::new(gl) {
                 Ok(r) => (Some(Arc::new(Mutex::new(r))), None),
@@ -491,4 +501,14 @@ impl eframe::App for GuiApp {
             }
         }
     }
+}
+
+/// The GL renders on the CPU (Mesa's llvmpipe or softpipe, or a software fallback).
+fn software_gl(gl: &eframe::glow::Context) -> bool {
+    use eframe::glow::HasContext as _;
+    // SAFETY: a string query on the context eframe made current for the app's creation.
+    let renderer = unsafe { gl.get_parameter_string(eframe::glow::RENDERER) }.to_lowercase();
+    ["llvmpipe", "softpipe", "software"]
+        .iter()
+        .any(|s| renderer.contains(s))
 }

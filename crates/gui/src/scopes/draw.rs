@@ -394,7 +394,16 @@ fn draw_series(
     if e.t.is_empty() {
         return;
     }
-    if e.banded {
+    // A band thinner than a pixel everywhere draws nothing a line does not: it is left out
+    // (seven torques' bands cost a software rasteriser a few ms a frame). The transform is
+    // last frame's; the band is a reading aid, so one frame's lag does not matter.
+    let value_per_pixel = p.transform().dvalue_dpos()[1].abs();
+    let visible_band = e
+        .min
+        .iter()
+        .zip(&e.max)
+        .any(|(lo, hi)| hi - lo > 1.5 * value_per_pixel);
+    if e.banded && visible_band {
         p.add(
             FilledArea::new(format!("{} band", s.name), &e.t, &e.min, &e.max)
                 .fill_color(s.color.gamma_multiply(0.35))
