@@ -208,7 +208,7 @@ fn open_window(
     let speed = opts.speed.unwrap_or(sim_thread::Speed::RealTime(1.0));
     let collision_shapes = opts.collision_shapes;
     // Without --size, a window opens to suit the screen it is on.
-    let fit_to_screen = opts.size.is_none() && shot.is_none();
+    let fit_to_screen = opts.size.is_none() && shot.is_none() && record.is_none();
     let (preset, overlays) = (opts.camera, opts.overlays.unwrap_or_default());
     let mut record = record;
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));

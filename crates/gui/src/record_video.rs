@@ -55,6 +55,20 @@ pub fn crop_view(image: &egui::ColorImage, view_rect_px: [f32; 4]) -> egui::Colo
     egui::ColorImage::new([cw, ch], pixels)
 }
 
+/// `image` cut to `size` from its top left, or padded there with black.
+pub fn fit_to(image: &egui::ColorImage, size: [usize; 2]) -> egui::ColorImage {
+    if image.size == size {
+        return image.clone();
+    }
+    let [w, h] = image.size;
+    let mut pixels = vec![egui::Color32::BLACK; size[0] * size[1]];
+    for y in 0..h.min(size[1]) {
+        let n = w.min(size[0]);
+        pixels[y * size[0]..y * size[0] + n].copy_from_slice(&image.pixels[y * w..y * w + n]);
+    }
+    egui::ColorImage::new(size, pixels)
+}
+
 pub fn frame_path(dir: &Path, index: usize) -> PathBuf {
     dir.join(format!("frame_{index:05}.png"))
 }
@@ -100,6 +114,9 @@ struct Frames {
     slot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     waiting: bool,
     error: Option<String>,
+    /// The first frame's size: every later frame is cut or padded to it (a video has one
+    /// size; the view's rectangle can change, e.g. when the user resizes the window).
+    size: Option<[usize; 2]>,
 }
 
 impl Frames {
@@ -111,6 +128,7 @@ impl Frames {
             slot: Arc::new(Mutex::new(None)),
             waiting: false,
             error: None,
+            size: None,
         }
     }
 
@@ -131,7 +149,9 @@ impl Frames {
         };
         self.waiting = false;
         let path = frame_path(&self.dir, self.written);
-        match crate::save_png(&path, &crop_view(&image, view_rect_px)) {
+        let frame = crop_view(&image, view_rect_px);
+        let size = *self.size.get_or_insert(frame.size);
+        match crate::save_png(&path, &fit_to(&frame, size)) {
             Ok(()) => self.written += 1,
             Err(e) => self.error = Some(format!("{e:#}")),
         }
@@ -289,8 +309,10 @@ impl RecordJob {
         if !arrived {
             return;
         }
-        // One drawn frame at the paused state before the readback.
-        if self.settle < 1 {
+        // One drawn frame at the paused state before the readback; before the first, a few
+        // more, while the panels take their sizes (the scopes' legends, the timeline appear
+        // with the first data), so that every frame of the video has one size.
+        if self.settle < if k == 0 { 6 } else { 1 } {
             self.settle += 1;
             return;
         }
@@ -311,6 +333,18 @@ mod tests {
         assert_eq!(fresh_folder(&base).unwrap(), root.join("video-2"));
         assert_eq!(fresh_folder(&base).unwrap(), root.join("video-3"));
         std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
+    fn frames_are_cut_or_padded_to_the_first_size() {
+        let image = egui::ColorImage::new([3, 2], vec![egui::Color32::WHITE; 6]);
+        let cut = fit_to(&image, [2, 1]);
+        assert_eq!((cut.size, cut.pixels.len()), ([2, 1], 2));
+        let padded = fit_to(&image, [4, 3]);
+        assert_eq!(padded.size, [4, 3]);
+        assert_eq!(padded.pixels[2], egui::Color32::WHITE);
+        assert_eq!(padded.pixels[3], egui::Color32::BLACK);
+        assert_eq!(padded.pixels[4 * 2], egui::Color32::BLACK);
     }
 
     #[test]

@@ -198,6 +198,11 @@ impl Renderer3d {
                 glow::ONE,
             );
             gl.depth_mask(false);
+            // Translucent surfaces a hair behind their depth: where one coincides with an
+            // opaque one (the ghost of a link turned about its own axis of symmetry covers
+            // the link's own surface) the opaque one wins instead of striping with it.
+            gl.enable(glow::POLYGON_OFFSET_FILL);
+            gl.polygon_offset(1.0, 4.0);
             // Closed translucent shapes: only the faces towards the eye (half the blending).
             gl.enable(glow::CULL_FACE);
             gl.cull_face(glow::BACK);
@@ -207,6 +212,7 @@ impl Renderer3d {
                 self.draw(gl, item, scene, frame, item.color[3]);
             }
             gl.disable(glow::CULL_FACE);
+            gl.disable(glow::POLYGON_OFFSET_FILL);
             gl.depth_mask(true);
             gl.disable(glow::DEPTH_TEST);
             gl.bind_vertex_array(None);
