@@ -329,7 +329,7 @@ impl GuiApp {
             if !snap.model_warnings.is_empty() {
                 ui.separator();
                 ui.label(
-                    RichText::new(format!("{} model warning(s)", snap.model_warnings.len()))
+                    RichText::new(format!("{} warning(s)", snap.model_warnings.len()))
                         .color(Color32::from_rgb(230, 190, 90)),
                 )
                 .on_hover_text(snap.model_warnings.join("\n"));

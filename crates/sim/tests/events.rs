@@ -158,3 +158,31 @@ fn a_start_inside_an_obstacle_is_warned_about() {
         "{w}"
     );
 }
+
+#[test]
+fn an_event_made_invalid_by_a_live_change_is_refused_and_reported() {
+    // Valid when loaded (tau_low 3 < tau_stop 6); a live change to tau_stop = 2.5 before it
+    // comes due makes its pair (3, 2.5) invalid.
+    let mut sc = seed(2.0);
+    sc.add_event_arg("1.0:scaling.tau_low=3").unwrap();
+    let mut sim = Simulation::new(&sc).unwrap();
+    sim.run_for(500);
+    sim.set_scaling_thresholds(1.0, 2.5).unwrap();
+    sim.run_for(1000);
+    let refused = sim.refused_events();
+    assert_eq!(refused.len(), 1, "{refused:?}");
+    assert_eq!(refused[0].0, 1.0);
+    assert!(
+        matches!(refused[0].1, control::ParamError::ThresholdOrder { .. }),
+        "{:?}",
+        refused[0].1
+    );
+    let live = sim.live_settings();
+    assert_eq!(
+        (live.tau_low, live.tau_stop),
+        (1.0, 2.5),
+        "the loop keeps its values"
+    );
+    sim.reset();
+    assert!(sim.refused_events().is_empty());
+}

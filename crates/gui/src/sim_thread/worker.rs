@@ -39,6 +39,8 @@ pub(super) struct Worker {
     /// Frames for the replay not yet published, and the time the next one is due (s).
     pub(super) frames: Vec<(f64, WorldView)>,
     pub(super) next_frame_t: f64,
+    /// Refused `[[events]]` already told to the user (`Simulation::refused_events`).
+    pub(super) refused_seen: usize,
 }
 
 impl Worker {
@@ -76,6 +78,7 @@ impl Worker {
             panic_next: false,
             frames: Vec::new(),
             next_frame_t: 0.0,
+            refused_seen: 0,
         };
         worker.take_model_geometry();
         worker.record_frame();
@@ -428,6 +431,7 @@ impl Worker {
         self.pending.clear();
         self.frames.clear();
         self.next_frame_t = 0.0;
+        self.refused_seen = 0;
         self.record_frame();
     }
 
@@ -580,6 +584,14 @@ impl Worker {
                 // The summary's wall_time_s: the time spent ticking, pauses excluded.
                 simulation.add_wall_time(started.elapsed().as_secs_f64());
                 self.pending.push(sample_of(simulation.record()));
+                let refused = simulation.refused_events();
+                for (t, e) in refused.iter().skip(self.refused_seen) {
+                    self.notices.push(Notice::Error(format!(
+                        "the scenario's event at t = {t} s was refused after the live \
+                         changes: {e}; the loop keeps the values it had"
+                    )));
+                }
+                self.refused_seen = refused.len();
                 if self.pending.len() > MAX_PENDING_SAMPLES {
                     self.pending.drain(..MAX_PENDING_SAMPLES / 4);
                 }

@@ -106,11 +106,27 @@ impl Simulation {
                 }
             }
             // Checked at load against the scenario's values; a live change in between
-            // (the GUI) may make a pair invalid, which then keeps the old one.
-            let _ = self.set_gains(wn, zeta);
-            let _ = self.set_scaling_thresholds(lo, hi);
+            // (the GUI) may make a pair invalid, which then keeps the old one and is
+            // reported (`refused_events`).
+            let t_event = self.events[self.next_event].t;
+            for result in [
+                self.set_gains(wn, zeta),
+                self.set_scaling_thresholds(lo, hi),
+            ] {
+                if let Err(SimError::Parameter(e)) = result {
+                    if self.refused_events.len() < self.refused_events.capacity() {
+                        self.refused_events.push((t_event, e));
+                    }
+                }
+            }
             self.next_event += 1;
         }
+    }
+
+    /// The `[[events]]` whose gains or thresholds were refused when they came due, with
+    /// their time (s), since the start or the last reset.
+    pub fn refused_events(&self) -> &[(f64, control::ParamError)] {
+        &self.refused_events
     }
 
     fn apply_change(&mut self, c: Change) {

@@ -119,6 +119,10 @@ pub struct Simulation {
     warnings: Vec<String>,
     /// The scenario's `[[events]]`, and the first one not yet applied.
     events: Vec<TimedEvent>,
+    /// Events whose gains or thresholds the loop refused when they came due (a live change
+    /// since the load made the pair invalid): the event's time (s) and why. Room for one
+    /// per event is made at the start, so the tick never grows it.
+    refused_events: Vec<(f64, control::ParamError)>,
     next_event: usize,
     /// Longest step of a live obstacle offset per tick (m): `live.max_offset_speed · Δt`.
     max_offset_step: f64,
@@ -242,6 +246,7 @@ impl Simulation {
                 (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
             ),
             warnings: Vec::new(),
+            refused_events: Vec::with_capacity(2 * events.len()),
             events,
             next_event: 0,
             max_offset_step: sc.live.max_offset_speed * c.period,
@@ -454,6 +459,7 @@ impl Simulation {
     /// `[[events]]` apply again from the first.
     pub fn reset(&mut self) {
         self.tick = 0;
+        self.refused_events.clear();
         self.state = RunState::Running;
         self.plant.reset();
         self.scaling.reset();
