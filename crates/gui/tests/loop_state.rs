@@ -6,35 +6,11 @@ use std::time::{Duration, Instant};
 use gui::sim_thread::{Speed, Status};
 use gui::state::AppState;
 
+mod common;
+use common::{run_to, wait_for};
+
 fn seed_state() -> AppState {
     AppState::new(sim::Scenario::seed(), None).expect("the seed scenario builds")
-}
-
-/// Syncs until `done` holds (or fails after a generous timeout).
-fn wait_for(state: &mut AppState, what: &str, done: impl Fn(&AppState) -> bool) {
-    let start = Instant::now();
-    loop {
-        state.sync_blocking();
-        if done(state) {
-            return;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(300),
-            "timed out waiting for {what}; status {:?} at t = {}",
-            state.snapshot.status,
-            state.snapshot.t
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-/// Runs as fast as possible to `t` and waits until the loop stopped (there, or earlier on
-/// a failure).
-fn run_to(state: &mut AppState, t: f64) {
-    state.run_until(t);
-    wait_for(state, &format!("t = {t}"), |s| {
-        s.failed().is_some() || (s.snapshot.status != Status::Running && s.snapshot.t + 1e-9 >= t)
-    });
 }
 
 /// Mean normal force over the scope's ticks with t in [t0, t1].

@@ -9,28 +9,12 @@ use std::time::{Duration, Instant};
 use gui::sim_thread::{Notice, Speed, Status};
 use gui::state::AppState;
 
-fn wait_for(state: &mut AppState, what: &str, done: impl Fn(&AppState) -> bool) {
-    let start = Instant::now();
-    loop {
-        state.sync_blocking();
-        if done(state) {
-            return;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(300),
-            "timed out waiting for {what}; status {:?} at t = {}",
-            state.snapshot.status,
-            state.snapshot.t
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
+mod common;
+use common::wait_for;
 
+/// Runs to `t`; the run must not fail on the way.
 fn run_to(state: &mut AppState, t: f64) {
-    state.run_until(t);
-    wait_for(state, &format!("t = {t}"), |s| {
-        s.failed().is_some() || (s.snapshot.status != Status::Running && s.snapshot.t + 1e-9 >= t)
-    });
+    common::run_to(state, t);
     assert!(state.failed().is_none(), "{:?}", state.failed());
 }
 

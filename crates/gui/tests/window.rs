@@ -2,6 +2,8 @@
 //! safetrack-gui`) and checks the frame: the robot and the plane are drawn where the camera
 //! looks, and the scopes hold the run's ticks. One window per process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 /// Channel-wise distance of two colours (0..255 per channel).
@@ -11,13 +13,7 @@ fn far_from(pixel: [u8; 4], colour: [u8; 3], by: i32) -> bool {
 
 #[test]
 fn window_draws_robot_plane_and_scopes() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!(
-            "this test opens a window and needs a display: run it as \
-             `xvfb-run -a cargo test -p safetrack-gui` (Debian packages: xvfb libgl1-mesa-dri \
-             libegl1 libxkbcommon-x11-0)"
-        );
-    }
+    common::require_display();
     let after = 1.8;
     let capture = gui::capture(&Options {
         after,

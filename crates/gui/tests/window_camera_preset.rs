@@ -5,15 +5,15 @@
 //! where the default side camera would put them. The image agrees: looking down, the
 //! highest shape's centre is drawn in its own colour. One window per process, one test.
 
+mod common;
+
 use gui::camera::{OrbitCamera, Preset};
 use gui::Options;
 use nalgebra::Vector3;
 
 #[test]
 fn top_preset_looks_down_on_the_robot() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let sets = vec!["obstacle.enabled=false".to_string()];
     let capture = gui::capture(&Options {
         sets: sets.clone(),

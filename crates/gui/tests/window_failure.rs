@@ -1,17 +1,13 @@
 //! A loop that blows up shows a banner over the 3D view and the window stays up (Xvfb in CI:
 //! `xvfb-run -a cargo test -p safetrack-gui`). Its own file: one window per process.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn a_diverging_run_shows_the_failure_banner() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!(
-            "this test opens a window and needs a display: run it as \
-             `xvfb-run -a cargo test -p safetrack-gui` (Debian packages: xvfb libgl1-mesa-dri \
-             libegl1 libxkbcommon-x11-0)"
-        );
-    }
+    common::require_display();
     // ωn = 1e4 rad/s cannot be held by a 1 ms controller: NaN within a few ticks.
     let capture = gui::capture(&Options {
         sets: vec!["controller.natural_frequency=10000".into()],

@@ -6,14 +6,14 @@
 //! opaque ghost colour. No wall, so that nothing else translucent is in the way. One
 //! window per process (winit), so one test.
 
+mod common;
+
 use gui::overlays3d::GHOST_COLOR;
 use gui::Options;
 
 #[test]
 fn window_draws_the_translucent_ghost_of_the_desired_pose() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let capture = gui::capture(&Options {
         sets: vec![
             "obstacle.enabled=false".into(),

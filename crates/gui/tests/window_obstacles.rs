@@ -4,13 +4,13 @@
 //! toggle, the contact points are where the view draws its arrows, and the panel's live
 //! verdict and contact link are the loop's. One window per process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn window_draws_obstacles_collision_shapes_and_contacts() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let scenario =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/forearm.toml");
     let capture = gui::capture(&Options {

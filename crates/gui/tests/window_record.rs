@@ -3,13 +3,13 @@
 //! (even width and height), written into a new folder because the asked one already holds
 //! a file, which is left as it was. One window per process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn record_writes_one_png_per_frame_into_a_new_folder() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-record-test");
     let _ = std::fs::remove_dir_all(&root);
     let base = root.join("video");

@@ -4,13 +4,13 @@
 //! newest ticks at the right), and both axes carry several readable tick labels at
 //! 1280x800. One window per process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn scopes_flag_the_two_tick_cycle_keep_legends_off_the_data_and_label_their_axes() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let capture = gui::capture(&Options {
         sets: vec!["scaling.law=linear".into()],
         after: 2.5,

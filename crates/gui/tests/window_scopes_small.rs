@@ -3,13 +3,13 @@
 //! the axes still carry several labels with the legends above the data. One window per
 //! process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn small_window_scopes_are_labelled_and_a_smooth_run_is_not_flagged() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let capture = gui::capture(&Options {
         after: 1.0,
         size: Some([1024.0, 640.0]),

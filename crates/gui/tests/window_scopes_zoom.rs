@@ -4,13 +4,13 @@
 //! hold that zoom instead of following, and no value axis was zoomed. One window per
 //! process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn plain_wheel_zooms_the_time_axis_of_every_scope() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let capture = gui::capture(&Options {
         after: 2.5,
         size: Some([1280.0, 800.0]),

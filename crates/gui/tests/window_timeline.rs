@@ -4,13 +4,13 @@
 //! ticks, not where the live arm is; and every scope marks the cursor. One window per
 //! process, so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn the_cursor_replays_the_recorded_arm() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window: run it under `xvfb-run -a cargo test -p safetrack-gui`");
-    }
+    common::require_display();
     let (after, cursor) = (2.5, 1.0);
     let capture = gui::capture(&Options {
         after,

@@ -4,13 +4,13 @@
 //! above blue, unlike the grey background, the grid and the red-and-black arm). One window
 //! per process (winit), so one test.
 
+mod common;
+
 use gui::Options;
 
 #[test]
 fn window_draws_both_obstacles() {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        panic!("this test opens a window and needs a display: run it under xvfb-run -a");
-    }
+    common::require_display();
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-two-obstacles");
     std::fs::create_dir_all(&dir).unwrap();
     let scenario = dir.join("two.toml");
