@@ -336,11 +336,24 @@ impl GuiApp {
             }
             if let Some(robot) = &self.state.robot {
                 ui.separator();
-                ui.label(format!(
-                    "{} visuals, {} triangles",
-                    robot.visuals.len(),
+                let drawn = if self.view.overlays.full_meshes {
+                    robot.full_triangles
+                } else {
                     robot.triangles
-                ));
+                };
+                let label = if robot.full_triangles > robot.triangles {
+                    format!(
+                        "{} visuals, {drawn} of {} triangles",
+                        robot.visuals.len(),
+                        robot.full_triangles
+                    )
+                } else {
+                    format!("{} visuals, {drawn} triangles", robot.visuals.len())
+                };
+                ui.label(label).on_hover_text(
+                    "triangles drawn, of the meshes' own; the STL meshes are simplified to \
+                     within 1 mm unless 'full meshes' is on",
+                );
             }
         });
     }
@@ -407,6 +420,11 @@ impl GuiApp {
 }
 
 impl eframe::App for GuiApp {
+    /// The panels' colour: they are drawn without a fill (see `ui`), over this.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     /// Screenshot mode's scripted input: a wheel turn over the first scope once the run
     /// reached its time (for the window tests of the scopes' zoom).
     fn raw_input_hook(&mut self, _ctx: &egui::Context, raw_input: &mut egui::RawInput) {
@@ -452,8 +470,15 @@ impl eframe::App for GuiApp {
 
         self.fit_window(&ctx);
         self.shortcuts(&ctx);
-        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        // The panels leave their background to the clear colour (see `clear_color`): on a
+        // software GL each filled panel is some 200 000 pixels through egui's textured
+        // fragment shader every frame.
+        let panel = egui::Frame::side_top_panel(&ctx.global_style()).fill(Color32::TRANSPARENT);
+        egui::Panel::bottom("status")
+            .frame(panel)
+            .show(ui, |ui| self.status_bar(ui));
         egui::Panel::left("controls")
+            .frame(panel)
             .default_size(300.0)
             .resizable(true)
             .show(ui, |ui| {
@@ -462,6 +487,7 @@ impl eframe::App for GuiApp {
                 });
             });
         egui::Panel::bottom("scopes")
+            .frame(panel)
             .default_size(270.0)
             .min_size(200.0)
             .resizable(true)
@@ -475,7 +501,9 @@ impl eframe::App for GuiApp {
                 };
                 scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });
-        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline(ui));
+        egui::Panel::bottom("timeline")
+            .frame(panel)
+            .show(ui, |ui| self.timeline(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.view3d(ui));
 
         self.drive_shot(&ctx);

@@ -7,7 +7,7 @@
 //!
 //! Layout: [`sim_thread`] is the only module that touches the loop; [`state`] holds the
 //! application's logic without drawing; [`app`] lays out the window and [`panel`] draws
-//! the controls; [`scene`], [`mesh`], [`camera`], [`render3d`], [`overlays3d`],
+//! the controls; [`scene`], [`mesh`], [`stl`], [`camera`], [`render3d`], [`overlays3d`],
 //! [`overlay`] and [`view_controls`] make the 3D view; [`timeline`] the record and its
 //! replay; [`scopes`] the plots; [`shot`] and [`record_video`] the screenshot and video
 //! modes.
@@ -27,6 +27,7 @@ pub mod scopes;
 pub mod shot;
 pub mod sim_thread;
 pub mod state;
+pub mod stl;
 pub mod timeline;
 pub mod view_controls;
 

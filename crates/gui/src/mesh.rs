@@ -1,10 +1,7 @@
 //! Triangle and line meshes on the CPU: tessellated primitives (box, cylinder, sphere, cone),
-//! the ground grid, and STL files. Everything here is plain data, uploaded once by the
+//! the ground grid (STL files are read in [`crate::stl`]). Everything here is plain data, uploaded once by the
 //! renderer and drawn with a per-instance model matrix.
 
-use std::collections::HashMap;
-use std::io::{Read, Seek};
-use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -33,7 +30,7 @@ pub struct CpuMesh {
 static NEXT_MESH_ID: AtomicU64 = AtomicU64::new(1);
 
 impl CpuMesh {
-    fn new(topology: Topology) -> Self {
+    pub(crate) fn new(topology: Topology) -> Self {
         Self {
             id: NEXT_MESH_ID.fetch_add(1, Ordering::Relaxed),
             topology,
@@ -51,7 +48,7 @@ impl CpuMesh {
         }
     }
 
-    fn push_vertex(&mut self, p: [f32; 3], n: [f32; 3]) -> u32 {
+    pub(crate) fn push_vertex(&mut self, p: [f32; 3], n: [f32; 3]) -> u32 {
         let index = self.positions.len() as u32;
         self.positions.push(p);
         self.normals.push(n);
@@ -225,78 +222,6 @@ pub fn grid(half_extent: f32, spacing: f32) -> CpuMesh {
     mesh
 }
 
-/// Reads an STL file (binary or ASCII), scaled per axis. Normals are smoothed across
-/// edges flatter than [`CREASE_ANGLE_DEG`] and kept sharp across steeper ones, so curved
-/// CAD surfaces shade smoothly, boxes keep their edges, and corners are shared between
-/// triangles (far fewer vertices to transform than one per triangle corner).
-pub fn load_stl(path: &Path, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
-    let mut file = std::io::BufReader::new(
-        std::fs::File::open(path)
-            .map_err(|e| anyhow::anyhow!("cannot open mesh {}: {e}", path.display()))?,
-    );
-    read_stl(&mut file, scale)
-        .map_err(|e| anyhow::anyhow!("cannot read STL mesh {}: {e}", path.display()))
-}
-
-/// Edges between faces whose normals differ by more than this stay sharp (degrees).
-pub const CREASE_ANGLE_DEG: f32 = 40.0;
-
-/// Reads STL data from any seekable reader; see [`load_stl`].
-pub fn read_stl<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
-    let stl = stl_io::read_stl(reader)?;
-    let positions: Vec<[f32; 3]> = stl
-        .vertices
-        .iter()
-        .map(|v| [v.0[0] * scale[0], v.0[1] * scale[1], v.0[2] * scale[2]])
-        .collect();
-    // A negative scale mirrors the mesh: keep the triangles front-facing.
-    let mirrored = scale[0] * scale[1] * scale[2] < 0.0;
-    // Faces with their area-weighted normal (the cross product of two edges).
-    let mut faces: Vec<([usize; 3], [f32; 3])> = Vec::with_capacity(stl.faces.len());
-    for face in &stl.faces {
-        let mut corners = face.vertices;
-        if let Some(&bad) = corners.iter().find(|&&v| v >= positions.len()) {
-            anyhow::bail!("a triangle refers to missing vertex {bad}");
-        }
-        if mirrored {
-            corners.swap(1, 2);
-        }
-        let [a, b, c] = corners.map(|v| positions[v]);
-        let cross = cross(sub(b, a), sub(c, a));
-        if length(cross) > 0.0 {
-            faces.push((corners, cross));
-        }
-    }
-    let mut incident: Vec<Vec<u32>> = vec![Vec::new(); positions.len()];
-    for (f, (corners, _)) in faces.iter().enumerate() {
-        for &v in corners {
-            incident[v].push(f as u32);
-        }
-    }
-    let cos_crease = CREASE_ANGLE_DEG.to_radians().cos();
-    let mut mesh = CpuMesh::new(Topology::Triangles);
-    let mut shared: HashMap<(usize, [i16; 3]), u32> = HashMap::new();
-    for (corners, own) in &faces {
-        let own_unit = normalize(*own);
-        for &v in corners {
-            let mut sum = [0.0f32; 3];
-            for &g in &incident[v] {
-                let other = faces[g as usize].1;
-                if dot(own_unit, normalize(other)) >= cos_crease {
-                    sum = [sum[0] + other[0], sum[1] + other[1], sum[2] + other[2]];
-                }
-            }
-            let normal = normalize(sum);
-            let key = (v, normal.map(|c| (c * 4096.0).round() as i16));
-            let index = *shared
-                .entry(key)
-                .or_insert_with(|| mesh.push_vertex(positions[v], normal));
-            mesh.indices.push(index);
-        }
-    }
-    Ok(mesh)
-}
-
 /// A closed convex surface from its triangles (counter-clockwise seen from outside),
 /// each face flat-shaded: a collision hull drawn as the contact sees it.
 pub fn flat_triangles(vertices: &[[f32; 3]], triangles: &[[u32; 3]]) -> CpuMesh {
@@ -318,11 +243,11 @@ pub use dynamics::resolve_mesh_path;
 /// A mesh shared between the scene description and the renderer.
 pub type SharedMesh = Arc<CpuMesh>;
 
-fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+pub(crate) fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+pub(crate) fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -330,15 +255,15 @@ fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
     ]
 }
 
-fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+pub(crate) fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-fn length(a: [f32; 3]) -> f32 {
+pub(crate) fn length(a: [f32; 3]) -> f32 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
-fn normalize(a: [f32; 3]) -> [f32; 3] {
+pub(crate) fn normalize(a: [f32; 3]) -> [f32; 3] {
     let l = length(a);
     if l > 0.0 {
         [a[0] / l, a[1] / l, a[2] / l]
@@ -353,10 +278,10 @@ pub fn to_array(v: &Vector3<f64>) -> [f32; 3] {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn check_outward(name: &str, mesh: &CpuMesh) {
+    pub(crate) fn check_outward(name: &str, mesh: &CpuMesh) {
         // Every triangle's winding agrees with its vertex normals, and for convex shapes
         // centred at the origin the normals point away from the centre.
         for tri in mesh.indices.chunks(3) {
@@ -395,66 +320,6 @@ mod tests {
         let g = grid(1.0, 0.5);
         assert_eq!(g.topology, Topology::Lines);
         assert_eq!(g.primitive_count(), 10);
-    }
-
-    #[test]
-    fn ascii_stl_loads_scaled() {
-        let text = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
-                    vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        let mesh = read_stl(&mut std::io::Cursor::new(text.as_bytes()), [2.0, 2.0, 2.0]).unwrap();
-        assert_eq!(mesh.primitive_count(), 1);
-        assert_eq!(mesh.positions[1], [2.0, 0.0, 0.0]);
-        assert_eq!(mesh.normals[0], [0.0, 0.0, 1.0]);
-    }
-
-    /// ASCII STL text of triangles.
-    fn stl_text(triangles: &[[[f32; 3]; 3]]) -> String {
-        let mut text = String::from("solid t\n");
-        for t in triangles {
-            text.push_str("facet normal 0 0 0\nouter loop\n");
-            for v in t {
-                text.push_str(&format!("vertex {} {} {}\n", v[0], v[1], v[2]));
-            }
-            text.push_str("endloop\nendfacet\n");
-        }
-        text.push_str("endsolid t\n");
-        text
-    }
-
-    #[test]
-    fn stl_corners_are_shared_across_smooth_edges_only() {
-        // Two triangles folded along the x axis by `angle`.
-        let fold = |angle: f32| {
-            let (s, c) = angle.to_radians().sin_cos();
-            stl_text(&[
-                [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 1.0, 0.0]],
-                [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.5, -c, s]],
-            ])
-        };
-        let gentle = read_stl(&mut std::io::Cursor::new(fold(10.0)), [1.0; 3]).unwrap();
-        assert_eq!(
-            gentle.positions.len(),
-            4,
-            "the shared edge's corners are shared"
-        );
-        let sharp = read_stl(&mut std::io::Cursor::new(fold(90.0)), [1.0; 3]).unwrap();
-        assert_eq!(sharp.positions.len(), 6, "a 90° edge stays sharp");
-        check_outward("fold", &sharp);
-        // A box from STL: every corner has three sharp faces.
-        let b = cuboid([1.0, 1.0, 1.0]);
-        let tris: Vec<[[f32; 3]; 3]> = b
-            .indices
-            .chunks(3)
-            .map(|t| [0, 1, 2].map(|k| b.positions[t[k] as usize]))
-            .collect();
-        let from_stl = read_stl(&mut std::io::Cursor::new(stl_text(&tris)), [1.0; 3]).unwrap();
-        assert_eq!(from_stl.primitive_count(), 12);
-        assert_eq!(from_stl.positions.len(), 24);
-        check_outward("stl box", &from_stl);
-        // Mirrored by a negative scale, the triangles still face outwards.
-        let mirrored =
-            read_stl(&mut std::io::Cursor::new(stl_text(&tris)), [-1.0, 1.0, 1.0]).unwrap();
-        check_outward("mirrored box", &mirrored);
     }
 
     #[test]

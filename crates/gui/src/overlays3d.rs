@@ -26,6 +26,8 @@ pub struct Overlays {
     pub ghost: bool,
     pub triads: bool,
     pub joint_axes: bool,
+    /// Draw the STL meshes as the files have them, not simplified for drawing.
+    pub full_meshes: bool,
 }
 
 impl Default for Overlays {
@@ -34,6 +36,7 @@ impl Default for Overlays {
             ghost: true,
             triads: false,
             joint_axes: false,
+            full_meshes: false,
         }
     }
 }
@@ -91,7 +94,7 @@ pub fn push_overlays(
             }
             let pose = &world.desired_poses[v.frame];
             frame.translucent.push(DrawItem {
-                mesh: v.mesh.clone(),
+                mesh: v.drawn(overlays.full_meshes).clone(),
                 model: pose_matrix(pose) * v.origin,
                 color: GHOST_COLOR,
             });

@@ -18,6 +18,7 @@ use crate::obstacles::{
 };
 use crate::overlays3d::{push_overlays, Overlays};
 use crate::render3d::{DrawItem, SceneFrame};
+use crate::stl;
 
 /// Default colour of a visual without a material.
 pub const DEFAULT_ROBOT_COLOR: [f32; 4] = [0.62, 0.62, 0.66, 1.0];
@@ -44,8 +45,22 @@ pub struct RobotVisual {
     pub frame: usize,
     /// Mesh placement in the frame (includes the URDF origin).
     pub origin: Matrix4<f32>,
+    /// What is drawn: an STL simplified within [`crate::stl::DRAW_TOLERANCE_M`].
     pub mesh: SharedMesh,
+    /// The STL as the file has it, where the simplified one has fewer triangles (drawn
+    /// with the view's "full meshes" toggle).
+    pub full: Option<SharedMesh>,
     pub color: [f32; 4],
+}
+
+impl RobotVisual {
+    /// The mesh to draw, the file's own when `full` is asked for.
+    pub fn drawn(&self, full: bool) -> &SharedMesh {
+        match (&self.full, full) {
+            (Some(m), true) => m,
+            _ => &self.mesh,
+        }
+    }
 }
 
 /// The robot's geometry and the scenario's obstacles, built once per loaded loop.
@@ -57,7 +72,9 @@ pub struct RobotScene {
     pub obstacles: Vec<ObstacleVisual>,
     /// Mesh files that could not be found or read (the rest still draws).
     pub warnings: Vec<String>,
+    /// Triangles of the visuals as drawn, and as the files have them.
     pub triangles: usize,
+    pub full_triangles: usize,
     /// Every frame's name (indexed by frame id), for the camera's "follow" choice.
     pub frame_names: Vec<String>,
     /// Each moving joint's child frame and its axis in that frame (unit).
@@ -78,17 +95,25 @@ fn primitive(shape: &Shape) -> Option<ShapeDesc> {
 }
 
 /// Reads a model's shapes once: STL files shared between the shapes that use them.
+/// A shape's drawn parts, and for an STL also the file's own mesh when it has more
+/// triangles than the drawn one.
+type ReadParts = (Vec<Part>, Option<SharedMesh>);
+
 struct ShapeReader<'a> {
     base_dir: Option<&'a std::path::Path>,
-    files: HashMap<(PathBuf, [u32; 3]), SharedMesh>,
+    files: HashMap<(PathBuf, [u32; 3]), (SharedMesh, Option<SharedMesh>)>,
     warnings: Vec<String>,
 }
 
 impl ShapeReader<'_> {
-    /// The meshes of one shape; an STL is read as drawn, or as its convex hull (`hull`).
-    fn parts(&mut self, shape: &Shape, hull: bool) -> Vec<Part> {
+    /// The meshes of one shape; an STL is read simplified for drawing (with the file's own
+    /// mesh beside it), or as its convex hull (`hull`).
+    fn parts(&mut self, shape: &Shape, hull: bool) -> ReadParts {
         let Shape::Mesh { filename, scale } = shape else {
-            return primitive(shape).map_or_else(Vec::new, |d| shape_parts(&d));
+            return (
+                primitive(shape).map_or_else(Vec::new, |d| shape_parts(&d)),
+                None,
+            );
         };
         let Some(path) = mesh::resolve_mesh_path(filename, self.base_dir) else {
             self.warnings.push(format!(
@@ -98,37 +123,44 @@ impl ShapeReader<'_> {
                         .display()
                         .to_string())
             ));
-            return Vec::new();
+            return (Vec::new(), None);
         };
         if hull {
             return match Geom::stl_hull(&path, [scale.x, scale.y, scale.z]) {
-                Ok(desc) => shape_parts(&desc),
+                Ok(desc) => (shape_parts(&desc), None),
                 Err(e) => {
                     self.warnings.push(format!("mesh {}: {e}", path.display()));
-                    Vec::new()
+                    (Vec::new(), None)
                 }
             };
         }
         let scale = mesh::to_array(scale);
         let key = (path.clone(), scale.map(f32::to_bits));
-        if let Some(m) = self.files.get(&key) {
-            return vec![Part {
-                mesh: m.clone(),
+        let whole = |(drawn, full): &(SharedMesh, Option<SharedMesh>)| {
+            let part = Part {
+                mesh: drawn.clone(),
                 local: Matrix4::identity(),
-            }];
+            };
+            (vec![part], full.clone())
+        };
+        if let Some(read) = self.files.get(&key) {
+            return whole(read);
         }
-        match mesh::load_stl(&path, scale) {
-            Ok(m) => {
-                let m = Arc::new(m);
-                self.files.insert(key, m.clone());
-                vec![Part {
-                    mesh: m,
-                    local: Matrix4::identity(),
-                }]
+        match stl::load(&path, scale) {
+            Ok(surface) => {
+                let simple = surface.simplified(stl::DRAW_TOLERANCE_M);
+                let read = if simple.triangles.len() < surface.triangles.len() {
+                    (Arc::new(simple.mesh()), Some(Arc::new(surface.mesh())))
+                } else {
+                    (Arc::new(surface.mesh()), None)
+                };
+                let parts = whole(&read);
+                self.files.insert(key, read);
+                parts
             }
             Err(e) => {
                 self.warnings.push(format!("{e:#}"));
-                Vec::new()
+                (Vec::new(), None)
             }
         }
     }
@@ -150,7 +182,7 @@ impl RobotScene {
             files: HashMap::new(),
             warnings: Vec::new(),
         };
-        let mut triangles = 0;
+        let (mut triangles, mut full_triangles) = (0, 0);
         let mut place =
             |geometries: &[dynamics::Geometry], hull: bool, reader: &mut ShapeReader| {
                 let mut out = Vec::new();
@@ -164,14 +196,17 @@ impl RobotScene {
                         (false, Some(c)) => [c[0] as f32, c[1] as f32, c[2] as f32, 1.0],
                         (false, None) => DEFAULT_ROBOT_COLOR,
                     };
-                    for part in reader.parts(&g.shape, hull) {
+                    let (parts, full) = reader.parts(&g.shape, hull);
+                    for part in parts {
                         if !hull {
                             triangles += part.mesh.primitive_count();
+                            full_triangles += full.as_ref().unwrap_or(&part.mesh).primitive_count();
                         }
                         out.push(RobotVisual {
                             frame: g.frame,
                             origin: origin * part.local,
                             mesh: part.mesh,
+                            full: full.clone(),
                             color,
                         });
                     }
@@ -193,6 +228,7 @@ impl RobotScene {
             obstacles: Vec::new(),
             warnings: reader.warnings,
             triangles,
+            full_triangles,
             frame_names: model.frames().iter().map(|f| f.name.clone()).collect(),
             hand_frame: joint_axes.last().map(|&(f, _)| f),
             joint_axes,
@@ -477,7 +513,7 @@ pub fn build_frame(
                 continue;
             };
             frame.opaque.push(DrawItem {
-                mesh: v.mesh.clone(),
+                mesh: v.drawn(overlays.full_meshes).clone(),
                 model: pose_matrix(pose) * v.origin,
                 color: v.color,
             });

@@ -97,6 +97,11 @@ impl ViewControls {
                     .on_hover_text("x red, y green, z blue at every frame (8 cm)");
                 ui.toggle_value(&mut self.overlays.joint_axes, "joint axes")
                     .on_hover_text("a pale yellow line along each moving joint's axis");
+                ui.toggle_value(&mut self.overlays.full_meshes, "full meshes")
+                    .on_hover_text(
+                        "draw the STL meshes as the files have them; by default they are \
+                         simplified to within 1 mm (faster on a software GL)",
+                    );
                 ui.separator();
                 self.record_controls(ui, t);
             },

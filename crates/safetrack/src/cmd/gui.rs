@@ -43,6 +43,10 @@ pub struct Args {
     pub joint_axes: bool,
     #[arg(long)]
     pub no_ghost: bool,
+    /// Draw the STL meshes as the files have them (by default they are simplified for
+    /// drawing, to within 1 mm of the file's surface).
+    #[arg(long)]
+    pub full_meshes: bool,
     /// Multisample anti-aliasing samples (0, 2, 4, 8) asked of the GL; default 0 (costly
     /// on a software GL). The window fails to open if the GL offers no such format.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(0..=16))]
@@ -136,6 +140,7 @@ pub fn run(args: Args) -> Result<i32> {
             ghost: !args.no_ghost,
             triads: args.triads,
             joint_axes: args.joint_axes,
+            full_meshes: args.full_meshes,
         }),
         msaa: args.msaa,
         record: args.record,
