@@ -189,7 +189,7 @@ impl GuiApp {
             }
         }
         if response.double_clicked() {
-            self.camera = OrbitCamera::default();
+            self.view.reset_view(&mut self.camera);
         }
         self.view
             .follow(&mut self.camera, &self.state.snapshot.world);
@@ -254,13 +254,21 @@ impl GuiApp {
                 }
             ),
         };
-        ui.painter().text(
-            rect.left_top() + egui::vec2(10.0, 8.0),
-            egui::Align2::LEFT_TOP,
-            overlay,
-            egui::FontId::monospace(14.0),
-            Color32::from_gray(235),
-        );
+        // One line that fits the view: at 1024 x 640 the 14 pt line is wider than the view,
+        // so the font shrinks to fit (not below 9 pt).
+        let colour = Color32::from_gray(235);
+        let room = (rect.width() - 20.0).max(1.0);
+        let mut galley =
+            ui.painter()
+                .layout_no_wrap(overlay.clone(), egui::FontId::monospace(14.0), colour);
+        if galley.size().x > room {
+            let size = (14.0 * room / galley.size().x).max(9.0);
+            galley = ui
+                .painter()
+                .layout_no_wrap(overlay, egui::FontId::monospace(size), colour);
+        }
+        ui.painter()
+            .galley(rect.left_top() + egui::vec2(10.0, 8.0), galley, colour);
         let world = self.state.shown_world();
         overlay::force_labels(ui.painter(), rect, &self.camera, world);
         let mut x = rect.left() + 10.0;

@@ -208,6 +208,15 @@ impl ViewControls {
         }
     }
 
+    /// The double-click: the default camera, and while following, centred on the followed
+    /// frame again (the pan's offset dropped; taken for a pan, the jump of the target
+    /// would otherwise have become the offset).
+    pub fn reset_view(&mut self, camera: &mut OrbitCamera) {
+        *camera = OrbitCamera::default();
+        self.follow_offset = Vector3::zeros();
+        self.last_target = None;
+    }
+
     /// Moves the camera's target with the followed frame; call after the view's input.
     pub fn follow(&mut self, camera: &mut OrbitCamera, world: &WorldView) {
         let Some(origin) = self
@@ -238,6 +247,31 @@ mod tests {
             frame_poses: vec![Pose::IDENTITY, pose],
             ..WorldView::default()
         }
+    }
+
+    #[test]
+    fn a_reset_while_following_centres_the_followed_frame() {
+        let mut view = ViewControls {
+            follow: Some(1),
+            ..ViewControls::default()
+        };
+        let mut cam = OrbitCamera::default();
+        let at = Vector3::new(0.5, 0.2, 0.3);
+        view.follow(&mut cam, &world_with_frame_at(at));
+        cam.target.y += 0.1;
+        view.follow(&mut cam, &world_with_frame_at(at));
+        view.reset_view(&mut cam);
+        view.follow(&mut cam, &world_with_frame_at(at));
+        assert!(
+            (cam.target - at.cast::<f32>()).norm() < 1e-6,
+            "{:?}",
+            cam.target
+        );
+        let default = OrbitCamera::default();
+        assert_eq!(
+            (cam.distance, cam.yaw, cam.pitch),
+            (default.distance, default.yaw, default.pitch)
+        );
     }
 
     #[test]
