@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Runs every test of safetrack on a fresh Debian machine: installs what the tests need
-# (a virtual display and Mesa's software OpenGL for the GUI tests, Pinocchio as an
-# independent oracle for the dynamics), then runs each step below even when an earlier one
-# failed, and ends with the list of the failed steps (exit 1 if any). Reads nothing outside
-# the repository; the checks against the reference Sawyer are tools/oracle/shared_checks.sh.
+# (a virtual display and Mesa's software OpenGL for the GUI tests, ffmpeg for the video
+# test, Pinocchio as an independent oracle for the dynamics), then runs each step below
+# even when an earlier one failed, and ends with the list of the failed steps (exit 1 if
+# any). Reads nothing outside the repository; the checks against the reference Sawyer are
+# tools/oracle/shared_checks.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need_apt=()
 command -v xvfb-run >/dev/null 2>&1 || need_apt+=(xvfb xauth)
+# ffmpeg turns a recorded PNG sequence into an MP4 (crates/gui/tests/record_mp4.rs).
+command -v ffmpeg >/dev/null 2>&1 || need_apt+=(ffmpeg)
 for pkg in libgl1-mesa-dri libegl1 libxkbcommon-x11-0 libx11-xcb1 libxcursor1 libxi6; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
