@@ -159,6 +159,43 @@ fn a_run_changed_live_exports_a_scenario_that_reproduces_its_summary() {
     assert_eq!(summary_lines(&again), summary_lines(&second));
 }
 
+/// A scenario event half a period before a tick applies at that tick, after a live change
+/// made just before it: the export keeps that order (the event last, so its gain wins).
+#[test]
+fn a_live_change_and_a_scenario_event_of_one_tick_export_in_the_order_they_applied() {
+    // Tick 2000 (t = 2.0 s at 1 ms) is the first whose time is at least 1.9996 - 0.0005.
+    let sets = [
+        "simulation.duration=3".to_string(),
+        r#"events=[{ t = 1.9996, set = { "controller.natural_frequency" = 14.0 } }]"#.into(),
+    ];
+    let sc = sim::Scenario::load(None, &sets).unwrap();
+    let mut state = AppState::new(sc, None).unwrap();
+    state.set_speed(Speed::Max);
+    run_to(&mut state, 2.0);
+    state.fields.wn = "6".into();
+    state.submit_gains().unwrap();
+    run_to(&mut state, 3.0);
+    wait_for(&mut state, "the end", |s| {
+        s.snapshot.status == Status::Finished
+    });
+    let tmp = TempDir::new("same-tick");
+    let exported = tmp.0.join("exported");
+    export_to(&mut state, &exported);
+    let wn = column(&exported, "natural_frequency");
+    assert_eq!(
+        (wn[1999], wn[2000], wn[2999]),
+        (10.0, 14.0, 14.0),
+        "the live run"
+    );
+    let body = sim::Scenario::from_file(exported.join("scenario.toml")).unwrap();
+    let times: Vec<f64> = body.events.iter().map(|e| e.t).collect();
+    assert_eq!(times, [2.0, 2.0], "{:?}", body.events);
+    let again = tmp.0.join("again");
+    replay(&exported.join("scenario.toml"), &again);
+    assert_eq!(column(&again, "natural_frequency"), wn);
+    assert_eq!(summary_lines(&again), summary_lines(&exported));
+}
+
 /// At 10× for about a second the factor reads what the loop did: 10 within 20 % if the
 /// machine keeps up, else the simulated time over the wall time measured here.
 #[test]

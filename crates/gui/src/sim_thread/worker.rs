@@ -355,21 +355,35 @@ impl Worker {
     }
 
     /// The scenario that reproduces the run so far: the run's base with the recorded
-    /// changes merged into its `[[events]]` in time order. A change made between ticks
-    /// came before the scenario's own events of the next tick, except at t = 0, where the
-    /// scenario's events apply when the loop is built.
+    /// changes merged into its `[[events]]` in the order the loop applied them. Both are
+    /// ordered by the tick they apply at: an event at `t` applies at the first tick whose
+    /// time is at least `t` less half a period (`Simulation`'s rule), a change at the tick
+    /// the loop was about to run. Within one tick a change made between ticks came before
+    /// the scenario's own events, except at t = 0, where the scenario's events apply when
+    /// the loop is built. A scenario event that the order puts after a change of its tick
+    /// but whose `t` is earlier gets the change's `t`: the same tick, and the list stays in
+    /// time order.
     pub(super) fn exported_scenario(&self) -> sim::Scenario {
         let mut sc = self.run_base.clone();
-        let half = 0.5 * self.period();
-        let mut keyed: Vec<(f64, u8, EventSpec)> =
-            sc.events.drain(..).map(|e| (e.t, 1, e)).collect();
-        keyed.extend(
-            self.recorded
-                .iter()
-                .map(|e| (e.t, if e.t < half { 2 } else { 0 }, e.clone())),
-        );
-        keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        sc.events = keyed.into_iter().map(|(_, _, e)| e).collect();
+        let dt = self.period();
+        let tick_of = |t: f64| (t / dt - 0.5).ceil().max(0.0) as u64;
+        let mut keyed: Vec<(u64, u8, EventSpec)> =
+            sc.events.drain(..).map(|e| (tick_of(e.t), 1, e)).collect();
+        keyed.extend(self.recorded.iter().map(|e| {
+            let tick = (e.t / dt).round() as u64;
+            (tick, if tick == 0 { 2 } else { 0 }, e.clone())
+        }));
+        // Stable: the scenario's events of one tick keep their order.
+        keyed.sort_by_key(|(tick, rank, _)| (*tick, *rank));
+        let mut t_prev = f64::NEG_INFINITY;
+        sc.events = keyed
+            .into_iter()
+            .map(|(_, _, mut e)| {
+                e.t = e.t.max(t_prev);
+                t_prev = e.t;
+                e
+            })
+            .collect();
         sc
     }
 
