@@ -254,21 +254,16 @@ impl GuiApp {
                 }
             ),
         };
-        // One line that fits the view: at 1024 x 640 the 14 pt line is wider than the view,
-        // so the font shrinks to fit (not below 9 pt).
-        let colour = Color32::from_gray(235);
-        let room = (rect.width() - 20.0).max(1.0);
-        let mut galley =
-            ui.painter()
-                .layout_no_wrap(overlay.clone(), egui::FontId::monospace(14.0), colour);
-        if galley.size().x > room {
-            let size = (14.0 * room / galley.size().x).max(9.0);
-            galley = ui
-                .painter()
-                .layout_no_wrap(overlay, egui::FontId::monospace(size), colour);
-        }
+        let room = rect.width() - 20.0;
+        let top = fitted_line(
+            ui.painter(),
+            overlay,
+            egui::FontId::monospace(14.0),
+            Color32::from_gray(235),
+            room,
+        );
         ui.painter()
-            .galley(rect.left_top() + egui::vec2(10.0, 8.0), galley, colour);
+            .galley(rect.left_top() + egui::vec2(10.0, 8.0), top, Color32::WHITE);
         let world = self.state.shown_world();
         overlay::force_labels(ui.painter(), rect, &self.camera, world);
         let mut x = rect.left() + 10.0;
@@ -282,14 +277,17 @@ impl GuiApp {
             );
             x = drawn.right() + 14.0;
         }
-        ui.painter().text(
-            rect.left_bottom() + egui::vec2(10.0, -8.0),
-            egui::Align2::LEFT_BOTTOM,
+        let hint = fitted_line(
+            ui.painter(),
             "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view   \
-             space: play/pause   S: step   R: reset   Left/Right: replay step",
+             space: play/pause   S: step   R: reset   Left/Right: replay step"
+                .into(),
             egui::FontId::proportional(12.0),
             Color32::from_gray(170),
+            room,
         );
+        let at = rect.left_bottom() + egui::vec2(10.0, -8.0 - hint.size().y);
+        ui.painter().galley(at, hint, Color32::WHITE);
     }
 
     fn status_bar(&self, ui: &mut egui::Ui) {
@@ -425,6 +423,24 @@ impl GuiApp {
             self.state.reset();
         }
     }
+}
+
+/// `text` on one line no wider than `room` (points): the font shrinks to fit, not below
+/// 9 pt (at 1024 x 640 the view's top line and its hint line are wider than the view).
+fn fitted_line(
+    painter: &egui::Painter,
+    text: String,
+    font: egui::FontId,
+    colour: Color32,
+    room: f32,
+) -> std::sync::Arc<egui::Galley> {
+    let galley = painter.layout_no_wrap(text.clone(), font.clone(), colour);
+    let width = galley.size().x;
+    if width <= room.max(1.0) {
+        return galley;
+    }
+    let size = (font.size * room.max(1.0) / width).max(9.0);
+    painter.layout_no_wrap(text, egui::FontId::new(size, font.family), colour)
 }
 
 impl eframe::App for GuiApp {
