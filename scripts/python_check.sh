@@ -26,7 +26,9 @@ py="$venv/bin/python"
 "$py" -m pip install --quiet numpy pytest pin matplotlib pyarrow ray
 
 echo "== clippy (python/)"
-CARGO_TARGET_DIR="$target/python" cargo clippy --quiet --manifest-path python/Cargo.toml \
+# In the root's target folder, with the root's dev profile (python/Cargo.toml): most
+# dependencies are then the ones the root workspace's clippy already checked.
+CARGO_TARGET_DIR="$target" cargo clippy --quiet --manifest-path python/Cargo.toml \
   --all-targets -- -D warnings
 
 echo "== pip install ./python"
