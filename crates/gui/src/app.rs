@@ -356,10 +356,11 @@ impl GuiApp {
                 } else {
                     format!("{} visuals, {drawn} triangles", robot.visuals.len())
                 };
-                ui.label(label).on_hover_text(
+                ui.label(label).on_hover_text(format!(
                     "triangles drawn, of the meshes' own; the STL meshes are simplified to \
-                     within 1 mm unless 'full meshes' is on",
-                );
+                     within {} mm unless 'full meshes' is on",
+                    crate::stl::DRAW_MAX_DEVIATION_M * 1e3
+                ));
             }
         });
     }
@@ -434,12 +435,13 @@ fn fitted_line(
     colour: Color32,
     room: f32,
 ) -> std::sync::Arc<egui::Galley> {
+    let room = room.max(1.0);
     let galley = painter.layout_no_wrap(text.clone(), font.clone(), colour);
     let width = galley.size().x;
-    if width <= room.max(1.0) {
+    if width <= room {
         return galley;
     }
-    let size = (font.size * room.max(1.0) / width).max(9.0);
+    let size = (font.size * room / width).max(9.0);
     painter.layout_no_wrap(text, egui::FontId::new(size, font.family), colour)
 }
 

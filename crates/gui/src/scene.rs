@@ -94,11 +94,11 @@ fn primitive(shape: &Shape) -> Option<ShapeDesc> {
     })
 }
 
-/// Reads a model's shapes once: STL files shared between the shapes that use them.
 /// A shape's drawn parts, and for an STL also the file's own mesh when it has more
 /// triangles than the drawn one.
 type ReadParts = (Vec<Part>, Option<SharedMesh>);
 
+/// Reads a model's shapes once: STL files shared between the shapes that use them.
 struct ShapeReader<'a> {
     base_dir: Option<&'a std::path::Path>,
     files: HashMap<(PathBuf, [u32; 3]), (SharedMesh, Option<SharedMesh>)>,

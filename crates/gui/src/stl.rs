@@ -148,16 +148,16 @@ impl Surface {
     }
 }
 
-/// The drawn mesh of STL data (no simplification); see [`Surface::mesh`].
-pub fn read_mesh<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
-    Ok(read(reader, scale)?.mesh())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::cuboid;
     use crate::mesh::tests::check_outward;
+
+    /// The drawn mesh of STL data, not simplified.
+    fn read_mesh<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
+        Ok(read(reader, scale)?.mesh())
+    }
 
     #[test]
     fn ascii_stl_loads_scaled() {

@@ -81,8 +81,7 @@ impl ViewControls {
                                 let label = robot.frame_names.get(f).map_or("?", String::as_str);
                                 if ui.selectable_label(current == f, label).clicked() {
                                     self.follow = Some(f);
-                                    self.follow_offset = Vector3::zeros();
-                                    self.last_target = None;
+                                    self.drop_pan();
                                 }
                             }
                         });
@@ -98,10 +97,11 @@ impl ViewControls {
                 ui.toggle_value(&mut self.overlays.joint_axes, "joint axes")
                     .on_hover_text("a pale yellow line along each moving joint's axis");
                 ui.toggle_value(&mut self.overlays.full_meshes, "full meshes")
-                    .on_hover_text(
+                    .on_hover_text(format!(
                         "draw the STL meshes as the files have them; by default they are \
-                         simplified to within 1 mm (faster on a software GL)",
-                    );
+                         simplified to within {} mm (faster on a software GL)",
+                        crate::stl::DRAW_MAX_DEVIATION_M * 1e3
+                    ));
                 ui.separator();
                 self.record_controls(ui, t);
             },
@@ -178,6 +178,11 @@ impl ViewControls {
         } else {
             None
         };
+        self.drop_pan();
+    }
+
+    /// Forgets the pan made while following: the target is the followed frame's origin.
+    fn drop_pan(&mut self) {
         self.follow_offset = Vector3::zeros();
         self.last_target = None;
     }
@@ -213,8 +218,7 @@ impl ViewControls {
     /// would otherwise have become the offset).
     pub fn reset_view(&mut self, camera: &mut OrbitCamera) {
         *camera = OrbitCamera::default();
-        self.follow_offset = Vector3::zeros();
-        self.last_target = None;
+        self.drop_pan();
     }
 
     /// Moves the camera's target with the followed frame; call after the view's input.

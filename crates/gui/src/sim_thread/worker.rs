@@ -370,7 +370,7 @@ impl Worker {
         let mut keyed: Vec<(u64, u8, EventSpec)> =
             sc.events.drain(..).map(|e| (tick_of(e.t), 1, e)).collect();
         keyed.extend(self.recorded.iter().map(|e| {
-            let tick = (e.t / dt).round() as u64;
+            let tick = tick_of(e.t);
             (tick, if tick == 0 { 2 } else { 0 }, e.clone())
         }));
         // Stable: the scenario's events of one tick keep their order.
