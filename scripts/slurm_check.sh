@@ -4,7 +4,8 @@
 # sweep of the same file, row for row, wall times aside. Installs Debian's slurm-wlm and
 # munge if missing; writes its own munge key and slurm.conf in a temporary folder; starts
 # munged, slurmctld and slurmd and stops them (only those it started) on exit. Where Slurm
-# cannot start here it prints why and exits 0 (a skip); every other failure exits 1.
+# cannot start here it prints why and exits 77, which scripts/test.sh lists as not run
+# (never as passed); every other failure exits 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo="$(pwd)"
@@ -12,8 +13,8 @@ SPEC="${SLURM_CHECK_SPEC:-sweeps/seed_grid.toml}"
 TASKS=4
 
 skip() {
-  echo "slurm check skipped: $*"
-  exit 0
+  echo "slurm check NOT RUN: $*"
+  exit 77
 }
 
 SUDO=""
@@ -30,9 +31,8 @@ fi
 # The binary: SAFETRACK_BIN, else the debug build of this checkout (the one test.sh builds).
 if [ -z "${SAFETRACK_BIN:-}" ]; then
   cargo build -q -p safetrack
-  target="$(cargo metadata --format-version 1 --no-deps |
-    python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
-  SAFETRACK_BIN="$target/debug/safetrack"
+  source scripts/steps.sh
+  SAFETRACK_BIN="$(target_dir)/debug/safetrack"
 fi
 [ -x "$SAFETRACK_BIN" ] || { echo "no safetrack binary at $SAFETRACK_BIN"; exit 1; }
 

@@ -23,7 +23,7 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need_apt[@]}" >/dev/null
 fi
 source "scripts/steps.sh"
-ensure_pinocchio
+ensure_venv
 
 
 # A fresh clone has nothing beside it, so tracked files must not name the folder that CI
@@ -44,12 +44,27 @@ no_path_outside() {
 }
 
 crosscheck() {
-  local target
-  target="$(cargo metadata --format-version 1 --no-deps |
-    python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')" &&
-    cargo build -q --workspace &&
-    SAFETRACK_BIN="$target/debug/safetrack" python3 tools/oracle/crosscheck.py
+  cargo build -q --workspace &&
+    SAFETRACK_BIN="$(target_dir)/debug/safetrack" "$PY" tools/oracle/crosscheck.py
 }
+
+# The full tier: every test of the workspace, the ones the fast tier (plain `cargo test
+# --workspace`) leaves out included (#[ignore]d with their reason: they open windows, or
+# take minutes). A test that needs root is left out when this is not root, and listed as
+# not run (exit 77 from this step after the others ran).
+full_cargo_test() {
+  local skip=() status=0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "   not root: the tests that need root (mount) are not run: ${ROOT_TESTS[*]}"
+    for t in "${ROOT_TESTS[@]}"; do skip+=(--skip "$t"); done
+  fi
+  xvfb-run -a -s "-screen 0 1600x1000x24" \
+    cargo test --workspace --no-fail-fast -- --include-ignored "${skip[@]}" || status=$?
+  [ "$status" -ne 0 ] && return "$status"
+  [ ${#skip[@]} -eq 0 ] || return 77
+}
+# The tests that need root: they say so in their #[ignore] reason.
+ROOT_TESTS=(an_output_folder_that_is_a_mount_point_is_written)
 
 step "no path outside the repository" no_path_outside
 step "cross-check of 'safetrack dynamics' against Pinocchio (in-repo models)" crosscheck
@@ -59,7 +74,7 @@ step "a real one-node Slurm runs scripts/sweep.sbatch as a 4-task array; the mer
 step "benchmarks, run once each as smoke tests" cargo test --workspace --benches --no-fail-fast --profile dev
 step "python package" scripts/python_check.sh
 # Last, so that cargo test's own summary closes the test output.
-step "cargo test (workspace, under a virtual display for the GUI tests)" \
-  xvfb-run -a -s "-screen 0 1600x1000x24" cargo test --workspace --no-fail-fast
+step "cargo test, full tier (workspace, ignored tests included, under a virtual display)" \
+  full_cargo_test
 
 finish test.sh

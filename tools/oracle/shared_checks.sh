@@ -20,21 +20,20 @@ ref="$(realpath "$ref")"
 cd "$(dirname "$0")/../.."
 
 source "scripts/steps.sh"
-ensure_pinocchio
+ensure_venv
 
 
 step "fixtures regenerated from $ref equal the committed ones" \
-  python3 tools/oracle/make_fixtures.py --reference "$ref" --check
+  "$PY" tools/oracle/make_fixtures.py --reference "$ref" --check
 
-target="$(cargo metadata --format-version 1 --no-deps |
-  python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
+target="$(target_dir)"
 bin="$target/debug/safetrack"
 echo "== build safetrack"
 if cargo build -q -p safetrack; then
   step "cross-check of the reference Sawyer" \
-    python3 tools/oracle/crosscheck.py --bin "$bin" --urdf "$ref" --remove-body head
+    "$PY" tools/oracle/crosscheck.py --bin "$bin" --urdf "$ref" --remove-body head
   step "cross-check of builtin:sawyer against Pinocchio on the reference" \
-    python3 tools/oracle/crosscheck.py --bin "$bin" --urdf builtin:sawyer --pin-urdf "$ref" \
+    "$PY" tools/oracle/crosscheck.py --bin "$bin" --urdf builtin:sawyer --pin-urdf "$ref" \
     --remove-body head
 else
   # An older binary may still be there: checking it would prove nothing.

@@ -12,6 +12,7 @@ fn far_from(pixel: [u8; 4], colour: [u8; 3], by: i32) -> bool {
 }
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn window_draws_robot_plane_and_scopes() {
     common::require_display();
     let after = 1.8;

@@ -12,6 +12,7 @@ use gui::Options;
 use nalgebra::Vector3;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn top_preset_looks_down_on_the_robot() {
     common::require_display();
     let sets = vec!["obstacle.enabled=false".to_string()];

@@ -6,6 +6,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn a_diverging_run_shows_the_failure_banner() {
     common::require_display();
     // ωn = 1e4 rad/s cannot be held by a 1 ms controller: NaN within a few ticks.

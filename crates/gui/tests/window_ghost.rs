@@ -12,6 +12,7 @@ use gui::overlays3d::GHOST_COLOR;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn window_draws_the_translucent_ghost_of_the_desired_pose() {
     common::require_display();
     let capture = gui::capture(&Options {

@@ -9,6 +9,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn window_draws_obstacles_collision_shapes_and_contacts() {
     common::require_display();
     let scenario =

@@ -8,6 +8,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn record_writes_one_png_per_frame_into_a_new_folder() {
     common::require_display();
     let root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-record-test");

@@ -9,6 +9,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn scopes_flag_the_two_tick_cycle_keep_legends_off_the_data_and_label_their_axes() {
     common::require_display();
     let capture = gui::capture(&Options {

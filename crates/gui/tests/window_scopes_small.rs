@@ -8,6 +8,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn small_window_scopes_are_labelled_and_a_smooth_run_is_not_flagged() {
     common::require_display();
     let capture = gui::capture(&Options {

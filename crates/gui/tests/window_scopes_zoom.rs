@@ -9,6 +9,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn plain_wheel_zooms_the_time_axis_of_every_scope() {
     common::require_display();
     let capture = gui::capture(&Options {

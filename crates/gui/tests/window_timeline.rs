@@ -9,6 +9,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn the_cursor_replays_the_recorded_arm() {
     common::require_display();
     let (after, cursor) = (2.5, 1.0);

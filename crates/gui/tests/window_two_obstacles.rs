@@ -9,6 +9,7 @@ mod common;
 use gui::Options;
 
 #[test]
+#[ignore = "opens a window, needs a display: the full tier (scripts/test.sh) runs it under Xvfb"]
 fn window_draws_both_obstacles() {
     common::require_display();
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("gui-two-obstacles");

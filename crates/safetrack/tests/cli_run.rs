@@ -542,32 +542,26 @@ fn a_killed_run_leaves_staging_that_the_next_run_removes() {
     assert!(res.join("summary.json").is_file());
 }
 
-/// A tmpfs mounted at `path`, unmounted when dropped; `None` (with the reason printed) if
-/// this machine does not let us mount.
+/// A tmpfs mounted at `path`, unmounted when dropped. Mounting needs root: the test that
+/// uses it is #[ignore]d (plain `cargo test` does not run it) and the full tier
+/// (scripts/test.sh) runs it as root, or lists it as not run; here a refused mount fails.
 struct Tmpfs(std::path::PathBuf);
 
 impl Tmpfs {
-    fn mount(path: &Path) -> Option<Tmpfs> {
+    fn mount(path: &Path) -> Tmpfs {
         std::fs::create_dir_all(path).unwrap();
         let out = Command::new("mount")
             .args(["-t", "tmpfs", "-o", "size=64m", "tmpfs"])
             .arg(path)
-            .output();
-        match out {
-            Ok(o) if o.status.success() => Some(Tmpfs(path.to_path_buf())),
-            Ok(o) => {
-                println!(
-                    "skipped: cannot mount a tmpfs at {}: {}",
-                    path.display(),
-                    String::from_utf8_lossy(&o.stderr).trim()
-                );
-                None
-            }
-            Err(e) => {
-                println!("skipped: cannot run mount: {e}");
-                None
-            }
-        }
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run mount (this test needs root): {e}"));
+        assert!(
+            out.status.success(),
+            "cannot mount a tmpfs at {} (this test needs root): {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+        Tmpfs(path.to_path_buf())
     }
 }
 
@@ -578,11 +572,10 @@ impl Drop for Tmpfs {
 }
 
 #[test]
+#[ignore = "needs root (mounts a tmpfs): the full tier, scripts/test.sh, runs it as root"]
 fn an_output_folder_that_is_a_mount_point_is_written() {
     let tmp = tempfile::tempdir().unwrap();
-    let Some(_mnt) = Tmpfs::mount(&tmp.path().join("mnt")) else {
-        return;
-    };
+    let _mnt = Tmpfs::mount(&tmp.path().join("mnt"));
     std::fs::write(tmp.path().join("mnt/notes.txt"), "mine").unwrap();
     short(tmp.path(), &["run", "--out", "mnt"]);
     assert!(tmp.path().join("mnt/summary.json").is_file());
@@ -596,9 +589,7 @@ fn an_output_folder_that_is_a_mount_point_is_written() {
     );
 
     // A run folder of a comparison that is a mount point: reached by copying.
-    let Some(_sub) = Tmpfs::mount(&tmp.path().join("cmp/scaling_on")) else {
-        return;
-    };
+    let _sub = Tmpfs::mount(&tmp.path().join("cmp/scaling_on"));
     std::fs::write(tmp.path().join("cmp/scaling_on/notes.txt"), "mine").unwrap();
     short(tmp.path(), &["compare", "--out", "cmp"]);
     let on = tmp.path().join("cmp/scaling_on");
