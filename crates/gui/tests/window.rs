@@ -1,5 +1,5 @@
-//! Renders the application in a real window (Xvfb in CI: `xvfb-run -a cargo test -p
-//! safetrack-gui`) and checks the frame: the robot and the plane are drawn where the camera
+//! Renders the application in a real window (Xvfb in CI: `xvfb-run -a cargo
+//! test -p safetrack-gui -- --include-ignored`) and checks the frame: the robot and the plane are drawn where the camera
 //! looks, and the scopes hold the run's ticks. One window per process (winit), so one test.
 
 mod common;

@@ -1,5 +1,5 @@
 //! A loop that blows up shows a banner over the 3D view and the window stays up (Xvfb in CI:
-//! `xvfb-run -a cargo test -p safetrack-gui`). Its own file: one window per process.
+//! `xvfb-run -a cargo test -p safetrack-gui -- --include-ignored`). Its own file: one window per process.
 
 mod common;
 

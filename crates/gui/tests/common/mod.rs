@@ -12,7 +12,7 @@ pub fn require_display() {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         panic!(
             "this test opens a window and needs a display: run it as \
-             `xvfb-run -a cargo test -p safetrack-gui` (Debian packages: xvfb libgl1-mesa-dri \
+             `xvfb-run -a cargo test -p safetrack-gui -- --include-ignored` (Debian packages: xvfb libgl1-mesa-dri \
              libegl1 libxkbcommon-x11-0)"
         );
     }
