@@ -254,6 +254,23 @@ impl PySimulation {
         d.set_item("penetration", r.penetration)?;
         d.set_item("normal_force", r.normal_force)?;
         d.set_item("normal_force_estimate", r.normal_force_estimate)?;
+        // Links by name (None when nothing touches), as the summary names them.
+        let model = self.sim.model();
+        let name = |b: Option<usize>| b.map(|b| sim::body_name(model, Some(b)));
+        d.set_item("contact_link", name(r.contact_link))?;
+        d.set_item("contact_link_estimate", name(r.contact_link_estimate))?;
+        // Each judged obstacle's contact at this tick: its contact force (the largest
+        // patch's normal force, N), the sum of its patches (N) and the link of the largest.
+        let obstacles = PyDict::new(py);
+        for (o, sample) in self.sim.log().obstacle_names().iter().zip(&r.obstacles) {
+            let e = PyDict::new(py);
+            e.set_item("force", sample.force)?;
+            e.set_item("force_sum", sample.force_sum)?;
+            e.set_item("link", name(sample.body))?;
+            e.set_item("approach_speed", sample.approach_speed)?;
+            obstacles.set_item(o, e)?;
+        }
+        d.set_item("obstacles", obstacles)?;
         for (k, v) in [
             ("q", &r.q),
             ("qdot", &r.qdot),

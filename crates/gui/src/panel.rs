@@ -367,7 +367,7 @@ fn contact_status(ui: &mut egui::Ui, snap: &Snapshot) {
         return;
     }
     let colour = |v: &str| match v {
-        "fail" => Color32::from_rgb(255, 110, 100),
+        "fail" | "invalid" => Color32::from_rgb(255, 110, 100),
         "pass" => Color32::from_rgb(120, 220, 130),
         _ => Color32::from_gray(200),
     };
@@ -381,12 +381,12 @@ fn contact_status(ui: &mut egui::Ui, snap: &Snapshot) {
             ui.label(format!("{} ({})", v.name, v.region));
             ui.label(format!(
                 "peak {:.0}/{} N",
-                v.peak_force,
+                v.peak_contact_force,
                 limit(v.transient_limit)
             ));
             ui.label(format!(
                 "0.5 s {:.0}/{} N",
-                v.max_mean_force_0_5s,
+                v.max_mean_contact_force_0_5s,
                 limit(v.quasi_static_limit)
             ));
             ui.colored_label(colour(v.verdict), v.verdict);

@@ -264,7 +264,7 @@ fn the_sliders_move_a_chosen_obstacle_and_the_panel_follows_the_contact() {
         Some(nalgebra::Vector3::new(0.0, 0.0, 0.30))
     );
     assert!(state.snapshot.world.contacts.is_empty());
-    assert_eq!(state.snapshot.verdicts[0].peak_force, 0.0);
+    assert_eq!(state.snapshot.verdicts[0].peak_contact_force, 0.0);
 
     // Back to the scenario from the start: the elbow presses into it by t = 1.3 s, the
     // panel names the link in contact and the estimate, and the verdict counts the force.
@@ -287,7 +287,7 @@ fn the_sliders_move_a_chosen_obstacle_and_the_panel_follows_the_contact() {
         state.snapshot.contact_link_estimate.as_deref(),
         Some(link.as_str())
     );
-    assert!(state.snapshot.verdicts[0].peak_force > 1.0);
+    assert!(state.snapshot.verdicts[0].peak_contact_force > 1.0);
 }
 
 #[test]

@@ -96,10 +96,17 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
             .and_then(|(_, s)| find(s))
             .expect("named from the first run");
         rows.push((
-            format!("{}: peak / max 0.5 s mean force (N)", label(&first)),
+            format!(
+                "{}: peak / max 0.5 s mean contact force (N)",
+                label(&first)
+            ),
             Box::new(move |s: &Summary| {
                 find(s).map_or("-".into(), |v| {
-                    format!("{:.1} / {:.1}", v.peak_force, v.max_mean_force_0_5s)
+                    let link = v.link.as_deref().map_or(String::new(), |l| format!(" ({l})"));
+                    format!(
+                        "{:.1} / {:.1}{link}",
+                        v.peak_contact_force, v.max_mean_contact_force_0_5s
+                    )
                 })
             }),
         ));
@@ -108,6 +115,7 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
             Box::new(move |s: &Summary| {
                 f2(s).map_or("-".into(), |v| match (v.verdict, v.quasi_static_margin) {
                     ("no_limit", _) => "no limit (object)".into(),
+                    ("invalid", _) => "invalid (the run diverged)".into(),
                     (verdict, Some(q)) => format!(
                         "{verdict} (margins {:.0} / {:.0} N)",
                         v.transient_margin.unwrap_or(0.0),

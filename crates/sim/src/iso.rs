@@ -94,38 +94,73 @@ impl Region {
     }
 }
 
-/// One obstacle judged over a run.
+/// One obstacle judged over a run. Every force here is the obstacle's contact force, the
+/// one figure of a run (see [`ObstacleForces::observe`]): the largest patch force, the
+/// normal force one link presses the obstacle with at one place, sampled at each control
+/// tick (N).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Verdict {
     pub name: String,
     pub region: &'static str,
-    /// Largest contact force on the obstacle over any control period (N): the transient.
-    pub peak_force: f64,
-    /// Largest mean contact force over any 0.5 s (N): the quasi-static figure.
-    pub max_mean_force_0_5s: f64,
+    /// The link whose patch carried the peak (by name); `None` if never touched.
+    pub link: Option<String>,
+    /// Largest contact force over the run (N): the transient figure.
+    pub peak_contact_force: f64,
+    /// Time of that tick (s); `None` if never touched.
+    pub peak_time: Option<f64>,
+    /// Largest mean of the contact force over any 0.5 s (N): the quasi-static figure.
+    pub max_mean_contact_force_0_5s: f64,
+    /// Relative normal speed of the link's surface towards the obstacle's at the first tick
+    /// of contact (m/s, positive closing); `None` if never touched. The transient peak
+    /// follows from it (power and force limiting).
+    pub first_contact_speed: Option<f64>,
     /// The region's limits (N); `None` for an object.
     pub transient_limit: Option<f64>,
     pub quasi_static_limit: Option<f64>,
-    /// Limit minus figure (N): negative fails.
+    /// Limit minus figure (N): negative fails. `transient_margin` is the transient limit
+    /// minus the peak, `quasi_static_margin` the quasi-static limit minus the 0.5 s mean.
     pub transient_margin: Option<f64>,
     pub quasi_static_margin: Option<f64>,
-    /// `"pass"`, `"fail"`, or `"no_limit"` for an object.
+    /// `"pass"`, `"fail"`, `"no_limit"` for an object, or `"invalid"` for a run that
+    /// diverged (its forces say nothing about the robot).
     pub verdict: &'static str,
 }
 
 /// Running figures of one obstacle, O(1) per tick and allocation-free: the peak and a
-/// sliding 0.5 s window (a ring of the last window's per-period forces).
+/// sliding 0.5 s window (a ring of the last window's per-tick forces).
 #[derive(Clone, Debug)]
 pub struct ObstacleForces {
     pub name: String,
     pub region: Region,
     peak: f64,
+    peak_time: Option<f64>,
+    /// The body whose patch carried the peak.
+    peak_body: Option<usize>,
+    first_speed: Option<f64>,
     ring: Vec<f64>,
     head: usize,
     filled: usize,
     sum: f64,
     best_mean: f64,
     touched: bool,
+}
+
+/// One obstacle's contact at one control tick, from the contacts at the tick's state. A
+/// patch is one link's contact with the obstacle (the points of all the link's shapes);
+/// its force is the sum of their normal forces (N). Friction is left out: it slides along
+/// the body and does not press it, and the limits of ISO/TS 15066 are on the pressing
+/// force.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ObstacleSample {
+    /// The obstacle's contact force (N): the largest patch force, what presses the body at
+    /// one place. Two links pressing from opposite sides do not cancel.
+    pub force: f64,
+    /// The sum of the patch forces (N): all that presses the obstacle.
+    pub force_sum: f64,
+    /// The body of that patch (the index of the joint moving it), `None` for the base.
+    pub body: Option<usize>,
+    /// Relative normal speed at the patch (m/s, positive closing).
+    pub approach_speed: f64,
 }
 
 impl ObstacleForces {
@@ -135,6 +170,9 @@ impl ObstacleForces {
             name: name.to_string(),
             region,
             peak: 0.0,
+            peak_time: None,
+            peak_body: None,
+            first_speed: None,
             ring: vec![0.0; window_ticks.max(1)],
             head: 0,
             filled: 0,
@@ -145,18 +183,21 @@ impl ObstacleForces {
     }
 
     pub fn reset(&mut self) {
-        self.peak = 0.0;
-        self.ring.fill(0.0);
-        self.head = 0;
-        self.filled = 0;
-        self.sum = 0.0;
-        self.best_mean = 0.0;
-        self.touched = false;
+        let n = self.ring.len();
+        *self = Self::new(&std::mem::take(&mut self.name), self.region, n);
     }
 
-    /// Takes in the force on the obstacle over one control period (N).
-    pub fn observe(&mut self, force: f64) {
-        self.peak = self.peak.max(force);
+    /// Takes in the tick at `t` (s).
+    pub fn observe(&mut self, t: f64, tick: &ObstacleSample) {
+        let force = tick.force;
+        if force > 0.0 && !self.touched {
+            self.first_speed = Some(tick.approach_speed);
+        }
+        if force > self.peak {
+            self.peak = force;
+            self.peak_time = Some(t);
+            self.peak_body = tick.body;
+        }
         self.touched |= force > 0.0;
         let n = self.ring.len();
         self.sum += force - self.ring[self.head];
@@ -169,7 +210,9 @@ impl ObstacleForces {
         self.best_mean = self.best_mean.max(mean);
     }
 
-    pub fn verdict(&self) -> Verdict {
+    /// The verdict so far; `valid` is false for a run that diverged (`"invalid"`), and
+    /// `link_name` names a body.
+    pub fn verdict(&self, valid: bool, link_name: impl Fn(Option<usize>) -> String) -> Verdict {
         let (tl, ql) = (
             self.region.transient_limit(),
             self.region.quasi_static_limit(),
@@ -177,6 +220,7 @@ impl ObstacleForces {
         let tm = tl.map(|l| l - self.peak);
         let qm = ql.map(|l| l - self.best_mean);
         let verdict = match (tl, ql) {
+            _ if !valid => "invalid",
             (None, None) => "no_limit",
             _ if tl == Some(0.0) && self.touched => "fail",
             _ if tl == Some(0.0) => "pass",
@@ -186,8 +230,11 @@ impl ObstacleForces {
         Verdict {
             name: self.name.clone(),
             region: self.region.word(),
-            peak_force: self.peak,
-            max_mean_force_0_5s: self.best_mean,
+            link: self.touched.then(|| link_name(self.peak_body)),
+            peak_contact_force: self.peak,
+            peak_time: self.peak_time,
+            max_mean_contact_force_0_5s: self.best_mean,
+            first_contact_speed: self.first_speed,
             transient_limit: tl,
             quasi_static_limit: ql,
             transient_margin: tm,
@@ -197,10 +244,13 @@ impl ObstacleForces {
     }
 }
 
-/// The run's verdict over its obstacles: `"fail"` if any fails, `"pass"` if any region was
-/// judged and none failed, `"no_limit"` when every obstacle is an object.
-pub fn overall(verdicts: &[Verdict]) -> &'static str {
-    if verdicts.iter().any(|v| v.verdict == "fail") {
+/// The run's verdict over its obstacles: `"invalid"` if the run diverged (any obstacle
+/// then is), `"fail"` if any fails, `"pass"` if any region was judged and none failed,
+/// `"no_limit"` when every obstacle is an object.
+pub fn overall(verdicts: &[Verdict], valid: bool) -> &'static str {
+    if !valid {
+        "invalid"
+    } else if verdicts.iter().any(|v| v.verdict == "fail") {
         "fail"
     } else if verdicts.iter().any(|v| v.verdict == "pass") {
         "pass"
@@ -231,28 +281,58 @@ mod tests {
         // passes the quasi-static test of the lower arm (mean 8 N) but fails its 320 N.
         let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
         for k in 0..2000 {
-            f.observe(if (100..110).contains(&k) { 400.0 } else { 0.0 });
+            let force = if (100..110).contains(&k) { 400.0 } else { 0.0 };
+            f.observe_at(&tick(k, force));
         }
-        let v = f.verdict();
-        assert_eq!(v.peak_force, 400.0);
-        assert!((v.max_mean_force_0_5s - 8.0).abs() < 1e-9);
+        let v = f.verdict(true, name);
+        assert_eq!(v.peak_contact_force, 400.0);
+        assert_eq!(v.peak_time, Some(0.1));
+        assert_eq!(v.first_contact_speed, Some(0.25));
+        assert_eq!(v.link.as_deref(), Some("link3"));
+        assert!((v.max_mean_contact_force_0_5s - 8.0).abs() < 1e-9);
         assert_eq!(v.verdict, "fail");
         assert!((v.transient_margin.unwrap() + 80.0).abs() < 1e-9);
         // 170 N held for a second: the 0.5 s mean fails the 160 N quasi-static limit.
         let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
-        for _ in 0..1000 {
-            f.observe(170.0);
+        for k in 0..1000 {
+            f.observe_at(&tick(k, 170.0));
         }
-        assert_eq!(f.verdict().verdict, "fail");
+        assert_eq!(f.verdict(true, name).verdict, "fail");
         let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
-        for _ in 0..1000 {
-            f.observe(150.0);
+        for k in 0..1000 {
+            f.observe_at(&tick(k, 150.0));
         }
-        assert_eq!(f.verdict().verdict, "pass");
+        assert_eq!(f.verdict(true, name).verdict, "pass");
+        // A diverged run is never a pass.
+        assert_eq!(f.verdict(false, name).verdict, "invalid");
+        let v = [f.verdict(true, name)];
+        assert_eq!((overall(&v, true), overall(&v, false)), ("pass", "invalid"));
         let mut f = ObstacleForces::new("cheek", Region::Face, 500);
-        f.observe(0.5);
-        assert_eq!(f.verdict().verdict, "fail");
+        f.observe_at(&tick(0, 0.5));
+        assert_eq!(f.verdict(true, name).verdict, "fail");
         let o = ObstacleForces::new("box", Region::Object, 500);
-        assert_eq!(o.verdict().verdict, "no_limit");
+        assert_eq!(o.verdict(true, name).verdict, "no_limit");
+        assert_eq!(o.verdict(true, name).link, None);
+    }
+
+    /// Tick `k` of 1 ms periods on link 3, closing at 0.25 m/s.
+    fn tick(k: usize, force: f64) -> (f64, ObstacleSample) {
+        let s = ObstacleSample {
+            force,
+            force_sum: force,
+            body: Some(3),
+            approach_speed: 0.25,
+        };
+        (k as f64 * 1e-3, s)
+    }
+
+    impl ObstacleForces {
+        fn observe_at(&mut self, (t, s): &(f64, ObstacleSample)) {
+            self.observe(*t, s);
+        }
+    }
+
+    fn name(body: Option<usize>) -> String {
+        format!("link{}", body.unwrap_or(0))
     }
 }

@@ -71,7 +71,7 @@ pub use obstacle::Obstacle;
 pub use plant::{JointFriction, Plant};
 pub use record::TickRecord;
 pub use scenario::{Scenario, ScenarioError};
-pub use simulation::{load_model, Diverged, RunState, SimError, Simulation};
+pub use simulation::{body_name, load_model, Diverged, RunState, SimError, Simulation};
 pub use stats::Summary;
 
 #[cfg(test)]

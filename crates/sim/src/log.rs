@@ -10,13 +10,17 @@ pub struct Log {
     obstacle_names: Vec<String>,
     /// The `[[obstacles]]` entries, in the order of their `offset_*` columns.
     movable_names: Vec<String>,
+    /// The unit of the link columns: which link each index names.
+    link_unit: String,
     data: Vec<f64>,
 }
 
 /// Columns after the per-joint ones: the true and the estimated (isolated) contact link,
-/// as the index of the joint that moves it (−1 for none), then `force_OBSTACLE` for each
-/// obstacle judged (the `[obstacle]` plane, `wall`, first when there is one): the contact
-/// force on it averaged over the period that ended at `t` (N).
+/// as the index of the joint that moves it (−1 for none; `log.units.json` names each
+/// index), then for each obstacle judged (the `[obstacle]` plane, `wall`, first when there
+/// is one) `force_OBSTACLE`, its contact force at `t` (the largest patch's normal force,
+/// N), then `force_sum_OBSTACLE`, the sum of its patches (N), then `link_OBSTACLE`, the
+/// link of its largest patch (an index as above).
 pub const CONTACT_LINK_COLUMNS: [&str; 2] = ["contact_link", "contact_link_estimate"];
 
 /// Columns after the `force_OBSTACLE` ones: the live settings in force over the tick
@@ -123,6 +127,8 @@ impl Log {
         }
         columns.extend(CONTACT_LINK_COLUMNS.iter().map(|c| c.to_string()));
         columns.extend(obstacle_names.iter().map(|o| format!("force_{o}")));
+        columns.extend(obstacle_names.iter().map(|o| format!("force_sum_{o}")));
+        columns.extend(obstacle_names.iter().map(|o| format!("link_{o}")));
         columns.extend(LIVE_COLUMNS.iter().map(|c| c.to_string()));
         for o in movable {
             columns.extend(["x", "y", "z"].map(|a| format!("offset_{o}_{a}")));
@@ -133,8 +139,21 @@ impl Log {
             joint_names: joint_names.iter().map(|j| j.to_string()).collect(),
             obstacle_names: obstacle_names.iter().map(|o| o.to_string()).collect(),
             movable_names: movable.iter().map(|o| o.to_string()).collect(),
+            link_unit: "link index (joint order), -1 for none".to_string(),
             data: Vec::with_capacity(rows * width),
         }
+    }
+
+    /// Names the links the link columns' indices stand for (in `log.units.json`): body
+    /// `i` is `names[i]`.
+    pub fn with_link_names(mut self, names: &[String]) -> Self {
+        let list: Vec<String> = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| format!("{i} {n}"))
+            .collect();
+        self.link_unit = format!("link index: -1 none, {}", list.join(", "));
+        self
     }
 
     /// The obstacles judged, in the order of their `force_*` columns.
@@ -147,13 +166,16 @@ impl Log {
     }
 
     /// (column, unit) for every column, in order: what `log.units.json` holds.
-    pub fn column_units(&self) -> Vec<(&str, &'static str)> {
+    pub fn column_units(&self) -> Vec<(&str, &str)> {
         let per_joint = GROUP_UNITS
             .iter()
             .flat_map(|u| std::iter::repeat_n(*u, self.joint_names.len()));
-        let tail = ["1", "1"]
+        let link = self.link_unit.as_str();
+        let n = self.obstacle_names.len();
+        let tail = [link, link]
             .into_iter()
-            .chain(std::iter::repeat_n("N", self.obstacle_names.len()))
+            .chain(std::iter::repeat_n("N", 2 * n))
+            .chain(std::iter::repeat_n(link, n))
             .chain(LIVE_UNITS)
             .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()));
         self.columns
@@ -249,10 +271,17 @@ impl Log {
         let link = |l: Option<usize>| l.map_or(-1.0, |b| b as f64);
         self.data
             .extend_from_slice(&[link(r.contact_link), link(r.contact_link_estimate)]);
-        // One value per obstacle this log was made for, whatever the record holds.
-        for i in 0..self.obstacle_names.len() {
-            self.data
-                .push(r.obstacle_force.get(i).copied().unwrap_or(0.0));
+        // Values for each obstacle this log was made for, whatever the record holds.
+        let n = self.obstacle_names.len();
+        let sample = |i: usize| r.obstacles.get(i).copied().unwrap_or_default();
+        for i in 0..n {
+            self.data.push(sample(i).force);
+        }
+        for i in 0..n {
+            self.data.push(sample(i).force_sum);
+        }
+        for i in 0..n {
+            self.data.push(link(sample(i).body));
         }
         let l = &r.live;
         let estimator = match l.estimator {

@@ -71,8 +71,6 @@ pub struct Plant {
     plane_on: bool,
     /// Whole-arm contact, when the scenario has obstacles or self-collision.
     world: Option<CollisionWorld>,
-    /// Force on each of the world's obstacles averaged like `force_mean` (N, world).
-    obstacle_force_mean: Vec<Vector3<f64>>,
 }
 
 impl Plant {
@@ -104,7 +102,6 @@ impl Plant {
             force_mean: Vector3::zeros(),
             plane_on: true,
             world: None,
-            obstacle_force_mean: Vec::new(),
             model,
         }
     }
@@ -112,8 +109,6 @@ impl Plant {
     /// Adds whole-arm contact against `world`'s obstacles; `plane_on` keeps (or removes)
     /// the hand sphere's plane.
     pub fn set_world(&mut self, world: Option<CollisionWorld>, plane_on: bool) {
-        self.obstacle_force_mean =
-            vec![Vector3::zeros(); world.as_ref().map_or(0, |w| w.obstacles.len())];
         self.world = world;
         self.plane_on = plane_on;
     }
@@ -133,11 +128,6 @@ impl Plant {
         self.plane_on
     }
 
-    /// The force on each world obstacle averaged over the last [`Plant::advance`] like
-    /// [`Plant::mean_contact_force`] (N, world, as it acts on the links).
-    pub fn mean_obstacle_forces(&self) -> &[Vector3<f64>] {
-        &self.obstacle_force_mean
-    }
 
     /// Back to rest at the initial configuration, time 0.
     pub fn reset(&mut self) {
@@ -207,8 +197,9 @@ impl Plant {
         &self.tau_contact_mean
     }
 
-    /// The contact force averaged over the last [`Plant::advance`] like
-    /// [`Plant::mean_external_torque`] (N, world).
+    /// The contact force on the robot from the hand sphere's plane and every obstacle,
+    /// averaged over the last [`Plant::advance`] like [`Plant::mean_external_torque`] (N,
+    /// world).
     pub fn mean_contact_force(&self) -> Vector3<f64> {
         self.force_mean
     }
@@ -220,7 +211,6 @@ impl Plant {
         let t0 = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
-        self.obstacle_force_mean.fill(Vector3::zeros());
         for k in 0..self.substeps {
             self.step_from(t0 + f64::from(k) * h, u, h, obstacle);
         }
@@ -229,9 +219,6 @@ impl Plant {
             *t *= scale;
         }
         self.force_mean *= scale;
-        for f in &mut self.obstacle_force_mean {
-            *f *= scale;
-        }
         self.t = t0 + dt;
     }
 
@@ -241,7 +228,6 @@ impl Plant {
         let t = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
-        self.obstacle_force_mean.fill(Vector3::zeros());
         self.step_from(t, u, h, obstacle);
         self.t = t + h;
     }
@@ -262,7 +248,6 @@ impl Plant {
             force_mean,
             plane_on,
             world,
-            obstacle_force_mean,
             ..
         } = self;
         let weights = stepper.stage_weights();
@@ -291,8 +276,8 @@ impl Plant {
             *force_mean += cs.force * w;
             if let Some(world) = world.as_mut() {
                 world.evaluate(model, data, vs, ts, Some(tau_stage));
-                for (m, f) in obstacle_force_mean.iter_mut().zip(world.obstacle_forces()) {
-                    *m += f * w;
+                for f in world.obstacle_forces() {
+                    *force_mean += f * w;
                 }
             }
             stage += 1;

@@ -2,7 +2,9 @@
 
 use nalgebra::Vector3;
 
+use crate::collision::Other;
 use crate::contact::ContactState;
+use crate::iso::ObstacleSample;
 use crate::plant::Plant;
 
 /// Everything that happened in one control tick `i`, at time `t_i = i Δt`: the loop's
@@ -41,10 +43,15 @@ pub struct TickRecord {
     pub force_estimate: Vector3<f64>,
     /// `n·F̂` (N).
     pub normal_force_estimate: f64,
-    /// Normal contact force fn (N) and full contact force F (N).
+    /// The run's contact force (N): the largest of the obstacles' contact forces
+    /// (`obstacles[k].force`, the largest patch's normal force) at t_i; the one figure the
+    /// summary's `peak_contact_force`, the closing-window figures and the verdicts take.
+    /// For the seed (the hand sphere on the wall) it is the sphere's normal force.
     pub normal_force: f64,
+    /// Sum of the contact points' forces, each on the link it is recorded for (N).
     pub force: Vector3<f64>,
-    /// Contact force averaged over the period that ended at t_i, like `tau_ext_true` (N).
+    /// Contact force averaged over the period that ended at t_i, like `tau_ext_true` (N):
+    /// the hand sphere's and the whole arm's.
     pub force_mean: Vector3<f64>,
     /// Contact point pc = c - r n (m), also when apart (the sphere point nearest the plane).
     pub contact_point: Vector3<f64>,
@@ -65,9 +72,10 @@ pub struct TickRecord {
     /// The survey's threshold rule alone: the most distal joint whose momentum-observer
     /// residual exceeds `collision.isolation_threshold`.
     pub contact_link_threshold: Option<usize>,
-    /// Force on each obstacle judged (`wall` first when the plane is on) over the period
-    /// that ended at t_i (N).
-    pub obstacle_force: Vec<f64>,
+    /// Each judged obstacle's contact at t_i (`wall` first when the plane is on): its
+    /// contact force (the largest patch's), the sum of its patches, the link of the
+    /// largest, and the approach speed there.
+    pub obstacles: Vec<ObstacleSample>,
     /// Whole-arm contact points at t_i (world frame), for viewers.
     pub contacts: Vec<crate::collision::ContactPoint>,
     /// The live settings in force over tick i (after the events due at t_i).
@@ -125,7 +133,7 @@ impl TickRecord {
             contact_link: None,
             contact_link_estimate: None,
             contact_link_threshold: None,
-            obstacle_force: vec![0.0; obstacles],
+            obstacles: vec![ObstacleSample::default(); obstacles],
             contacts: Vec::with_capacity(contacts),
             live: LiveRow {
                 scaling_enabled: false,
@@ -146,19 +154,21 @@ impl TickRecord {
     pub(crate) fn clear(&mut self) {
         *self = Self::with_room(
             self.q.len(),
-            self.obstacle_force.len(),
+            self.obstacles.len(),
             self.contacts.capacity(),
             self.obstacle_offsets.len(),
         );
     }
 
     /// Adds the whole-arm contacts of the plant's last [`Plant::sense`] to the hand
-    /// sphere's figures already in the record (normal force, force, in contact, depth), names
-    /// the link in contact, and takes each judged obstacle's force over the period.
+    /// sphere's figures already in the record (force, in contact, depth), names the link
+    /// in contact, and takes each judged obstacle's contact: the run's contact force is
+    /// the largest of theirs.
     pub(crate) fn take_whole_arm(&mut self, hand: &ContactState, plant: &Plant) {
         let model = plant.model();
         let mut best = 0.0;
         self.contact_link = None;
+        self.obstacles.fill(ObstacleSample::default());
         if hand.in_contact {
             best = hand.normal_force;
             self.contact_link = model.frame_body(plant.contact().sphere.frame);
@@ -166,34 +176,77 @@ impl TickRecord {
         self.contacts.clear();
         let mut k = 0;
         if plant.plane_on() {
-            self.obstacle_force[0] = plant.mean_contact_force().norm();
+            if hand.in_contact {
+                // The wall's one patch: the hand sphere, closing along −n.
+                self.obstacles[0] = ObstacleSample {
+                    force: hand.normal_force,
+                    force_sum: hand.normal_force,
+                    body: self.contact_link,
+                    approach_speed: -hand.point_velocity.dot(&self.plane_normal),
+                };
+            }
             k = 1;
         }
-        let Some(world) = plant.world() else {
-            return;
-        };
-        for c in world.contacts() {
-            self.normal_force += c.normal_force;
-            self.force += c.force;
-            self.in_contact = true;
-            if c.depth > self.penetration {
-                self.penetration = c.depth;
-                self.contact_point = c.point;
+        if let Some(world) = plant.world() {
+            for c in world.contacts() {
+                self.force += c.force;
+                self.in_contact = true;
+                if c.depth > self.penetration {
+                    self.penetration = c.depth;
+                    self.contact_point = c.point;
+                }
+                let body = world.links[c.link].body;
+                if body.is_some() && c.normal_force > best {
+                    best = c.normal_force;
+                    self.contact_link = body;
+                }
+                if self.contacts.len() < self.contacts.capacity() {
+                    self.contacts.push(*c);
+                }
             }
-            let body = world.links[c.link].body;
-            if body.is_some() && c.normal_force > best {
-                best = c.normal_force;
-                self.contact_link = body;
-            }
-            if self.contacts.len() < self.contacts.capacity() {
-                self.contacts.push(*c);
-            }
+            gather_patches(world, &mut self.obstacles[k..]);
         }
-        for (slot, f) in self.obstacle_force[k..]
-            .iter_mut()
-            .zip(plant.mean_obstacle_forces())
+        self.normal_force = self.obstacles.iter().map(|o| o.force).fold(0.0, f64::max);
+    }
+}
+
+/// Each obstacle's patches from the world's contacts: a patch is one body's points on
+/// that obstacle (all of the body's shapes), its force the sum of their normal forces.
+/// Allocation-free: the few contacts of a tick are scanned once per (obstacle, body) pair
+/// seen first.
+fn gather_patches(world: &crate::collision::CollisionWorld, out: &mut [ObstacleSample]) {
+    let contacts = world.contacts();
+    let body_of = |c: &crate::collision::ContactPoint| world.links[c.link].body;
+    for (i, c) in contacts.iter().enumerate() {
+        let Other::Obstacle(oi) = c.other else {
+            continue;
+        };
+        let body = body_of(c);
+        let first = !contacts[..i]
+            .iter()
+            .any(|d| d.other == c.other && body_of(d) == body);
+        if !first {
+            continue;
+        }
+        let (mut force, mut speed_weighted) = (0.0, 0.0);
+        for d in contacts[i..]
+            .iter()
+            .filter(|d| d.other == c.other && body_of(d) == body)
         {
-            *slot = f.norm();
+            force += d.normal_force;
+            speed_weighted += d.normal_force * d.approach_speed;
+        }
+        let o = &mut out[oi];
+        o.force_sum += force;
+        if force > o.force {
+            o.force = force;
+            o.body = body;
+            // The patch's speed, weighted by where it presses.
+            o.approach_speed = if force > 0.0 {
+                speed_weighted / force
+            } else {
+                c.approach_speed
+            };
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::iso::{self, ObstacleForces, Region, Verdict};
 use crate::record::TickRecord;
 use crate::scenario::{Scenario, LEGACY_WALL_NAME};
 
-/// The obstacles a run is judged on, in the order of the record's `obstacle_force`: the
+/// The obstacles a run is judged on, in the order of the record's `obstacles`: the
 /// `[obstacle]` plane (`wall`) when it is on, then the `[[obstacles]]`.
 pub fn judged_obstacles(sc: &Scenario) -> Vec<(String, Region)> {
     let wall = sc
@@ -33,13 +33,15 @@ pub struct Summary {
     pub status: &'static str,
     /// Time of the tick after which the run was found diverged (s).
     pub diverged_at: Option<f64>,
-    /// Largest normal force over all ticks (N).
+    /// Largest contact force over all ticks (N): the largest of the obstacles'
+    /// `peak_contact_force` (an obstacle's contact force is its largest patch's normal
+    /// force, sampled at each control tick).
     pub peak_contact_force: f64,
-    /// Normal force at the last tick (N): one sample of a signal that may oscillate; see
+    /// Contact force at the last tick (N): one sample of a signal that may oscillate; see
     /// the closing-window figures below.
     pub final_contact_force: f64,
-    /// Mean, largest normal force (N) and share of ticks in contact over the last 0.5 s of
-    /// the run (the sustained contact).
+    /// Mean, largest contact force (N) and share of ticks in contact over the last 0.5 s
+    /// of the run (the sustained contact).
     pub mean_contact_force_last_0_5s: f64,
     pub max_contact_force_last_0_5s: f64,
     pub contact_fraction_last_0_5s: f64,
@@ -68,12 +70,14 @@ pub struct Summary {
     pub wall_time_s: f64,
     pub scaling_enabled: bool,
     pub joint_names: Vec<String>,
-    /// ISO/TS 15066 verdict of each obstacle (`wall` first when the plane is on): peak
-    /// (transient) force, largest 0.5 s mean (quasi-static) force, both limits (N), the
-    /// margins (N) and `pass` / `fail` / `no_limit`. Pressure limits are not judged (a
-    /// contact point has no area).
+    /// ISO/TS 15066 verdict of each obstacle (`wall` first when the plane is on): the
+    /// link that touched, the peak (transient) contact force and its time, the largest
+    /// 0.5 s mean (quasi-static), the approach speed at first contact, both limits (N),
+    /// the margins (N) and `pass` / `fail` / `no_limit` / `invalid`. Pressure limits are
+    /// not judged (a contact point has no area).
     pub obstacles: Vec<Verdict>,
-    /// `fail` if any obstacle fails, `pass` if any body region was judged, else `no_limit`.
+    /// `invalid` if the run diverged, else `fail` if any obstacle fails, `pass` if any
+    /// body region was judged, else `no_limit`.
     pub iso_verdict: &'static str,
     /// Ticks a moving link was in contact while isolation ran (the momentum observer on:
     /// see `Estimator::isolates`), and the share of them where the isolated link was the
@@ -214,10 +218,19 @@ impl Stats {
         self.window_force_max = 0.0;
     }
 
-    /// The verdict of every judged obstacle, and of the run.
-    pub fn verdicts(&self) -> (Vec<Verdict>, &'static str) {
-        let v: Vec<Verdict> = self.obstacles.iter().map(ObstacleForces::verdict).collect();
-        let overall = iso::overall(&v);
+    /// The verdict of every judged obstacle, and of the run; `valid` is false for a run
+    /// that diverged. `link_name` names a body (the index of the joint moving it).
+    pub fn verdicts(
+        &self,
+        valid: bool,
+        link_name: impl Fn(Option<usize>) -> String,
+    ) -> (Vec<Verdict>, &'static str) {
+        let v: Vec<Verdict> = self
+            .obstacles
+            .iter()
+            .map(|o| o.verdict(valid, &link_name))
+            .collect();
+        let overall = iso::overall(&v, valid);
         (v, overall)
     }
 
@@ -238,8 +251,8 @@ impl Stats {
     /// (only those ticks count towards the isolation shares).
     pub fn observe(&mut self, r: &TickRecord, isolating: bool) {
         self.peak_force = self.peak_force.max(r.normal_force);
-        for (o, f) in self.obstacles.iter_mut().zip(&r.obstacle_force) {
-            o.observe(*f);
+        for (o, sample) in self.obstacles.iter_mut().zip(&r.obstacles) {
+            o.observe(r.t, sample);
         }
         if isolating && r.contact_link.is_some() {
             self.isolation_ticks += 1;

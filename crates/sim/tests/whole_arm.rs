@@ -32,10 +32,10 @@ fn a_forearm_in_the_elbows_way_fails_without_scaling_and_passes_with_it() {
     let (v_off, v_on) = (verdict(&off, "forearm"), verdict(&on, "forearm"));
     assert_eq!(v_off.region, "lower_arm");
     assert_eq!(v_off.verdict, "fail", "{v_off:?}");
-    assert!(v_off.max_mean_force_0_5s > 160.0, "{v_off:?}");
+    assert!(v_off.max_mean_contact_force_0_5s > 160.0, "{v_off:?}");
     assert_eq!(v_on.verdict, "pass", "{v_on:?}");
-    assert!(v_on.peak_force < 320.0 && v_on.max_mean_force_0_5s < 160.0);
-    assert!(v_on.peak_force > 1.0, "the forearm is touched: {v_on:?}");
+    assert!(v_on.peak_contact_force < 320.0 && v_on.max_mean_contact_force_0_5s < 160.0);
+    assert!(v_on.peak_contact_force > 1.0, "the forearm is touched: {v_on:?}");
     assert_eq!((off.iso_verdict, on.iso_verdict), ("fail", "pass"));
 }
 
@@ -56,7 +56,7 @@ fn isolation_names_the_contact_link_in_each_shipped_scenario() {
 fn the_box_on_the_table_is_hit_and_objects_have_no_limit() {
     let s = run("box_on_table.toml", &["scaling.enabled=false"]);
     let b = verdict(&s, "box");
-    assert!(b.peak_force > 10.0, "{b:?}");
+    assert!(b.peak_contact_force > 10.0, "{b:?}");
     assert_eq!((b.verdict, b.quasi_static_limit), ("no_limit", None));
     assert_eq!(s.iso_verdict, "no_limit");
 }
@@ -67,7 +67,7 @@ fn a_hand_moving_into_the_still_wrist_is_felt_only_once_it_arrives() {
     let t = s.first_contact_time.unwrap();
     // The hand starts 0.2 m away and covers it between t = 1 s and 2 s.
     assert!(t > 1.0 && t < 2.0, "first contact at {t}");
-    assert!(verdict(&s, "hand").peak_force > 1.0);
+    assert!(verdict(&s, "hand").peak_contact_force > 1.0);
 }
 
 /// A world of one obstacle on `model`, at the model's state `q`.

@@ -105,7 +105,8 @@ pub fn print_summary(s: &Summary) {
     outln!(
         "peak contact force {:.1} N, final {:.1} N (mean {:.1} N over the last 0.5 s), \
          first contact {first}, {} contact onsets, max tick torque jump {:.2} N·m, \
-         final time stamp {:.3} s (fs {:.3}), final joint error {:.4} rad, {} ticks in {:.3} s",
+         final time stamp {:.3} s (fs {:.3}), final joint error {:.4} rad, {} ticks in {:.3} s; \
+         ISO/TS 15066: {}",
         s.peak_contact_force,
         s.final_contact_force,
         s.mean_contact_force_last_0_5s,
@@ -115,8 +116,22 @@ pub fn print_summary(s: &Summary) {
         s.final_fs,
         s.final_joint_error,
         s.ticks,
-        s.wall_time_s
+        s.wall_time_s,
+        iso_line(s)
     );
+}
+
+/// The run's verdict with each obstacle's: `fail (forearm fail, wall no_limit)`.
+fn iso_line(s: &Summary) -> String {
+    if s.obstacles.is_empty() {
+        return s.iso_verdict.to_string();
+    }
+    let each: Vec<String> = s
+        .obstacles
+        .iter()
+        .map(|o| format!("{} {}", o.name, o.verdict))
+        .collect();
+    format!("{} ({})", s.iso_verdict, each.join(", "))
 }
 
 pub fn run(args: Args) -> Result<i32> {

@@ -105,6 +105,9 @@ pub struct ContactPoint {
     /// Force on the link (N) and its normal part (N).
     pub force: Vector3<f64>,
     pub normal_force: f64,
+    /// Speed at which the link's surface closes on the other side's along the normal
+    /// (m/s, −n·v_rel; positive approaching).
+    pub approach_speed: f64,
 }
 
 /// The link shapes, the obstacles and the pairs to test, with room for every contact
@@ -429,6 +432,7 @@ impl CollisionWorld {
                     depth: p.depth,
                     force: f,
                     normal_force: fn_,
+                    approach_speed: -p.normal.dot(&rel),
                 });
             }
         }

@@ -143,6 +143,16 @@ pub fn load_model(sc: &Scenario) -> Result<Model, ScenarioError> {
     Ok(model)
 }
 
+/// The name of a body (the index of the joint moving it; `None` for the fixed base): its
+/// link, the first frame riding on it.
+pub fn body_name(model: &Model, body: Option<usize>) -> String {
+    model
+        .frames()
+        .iter()
+        .find(|f| f.body == body)
+        .map_or_else(|| "base".to_string(), |f| f.name.clone())
+}
+
 /// The plant's robot: the model plus the payload of `[plant]`, which the controller and
 /// the estimators do not know about (a model error, as a real hand picking something up).
 fn plant_model(sc: &Scenario, mut model: Model) -> Result<Model, ScenarioError> {
@@ -213,7 +223,8 @@ impl Simulation {
         let rows = total_ticks.div_ceil(log_every).min(LOG_ROWS_PREALLOCATED);
         let judged_names: Vec<&str> = judged.iter().map(|(n, _)| n.as_str()).collect();
         let movable: Vec<&str> = sc.obstacles.iter().map(|o| o.name.as_str()).collect();
-        let log = Log::for_run(&names, &judged_names, &movable, rows);
+        let bodies: Vec<String> = (0..n).map(|b| body_name(plant.model(), Some(b))).collect();
+        let log = Log::for_run(&names, &judged_names, &movable, rows).with_link_names(&bodies);
 
         let mut sim = Simulation {
             scenario: sc.clone(),
@@ -578,7 +589,9 @@ impl Simulation {
     /// The ISO/TS 15066 verdict of every judged obstacle so far, and of the run (cheap:
     /// the figures are running ones), for live displays.
     pub fn verdicts(&self) -> (Vec<crate::iso::Verdict>, &'static str) {
-        self.stats.verdicts()
+        let model = self.plant.model();
+        self.stats
+            .verdicts(self.diverged().is_none(), |b| body_name(model, b))
     }
     /// The run's summary so far.
     pub fn summary(&self) -> Summary {
@@ -593,7 +606,7 @@ impl Simulation {
             .sqrt();
         let (mean_window, max_window, contact_window) = self.stats.closing_window();
         let diverged_at = self.diverged().map(|d| d.t);
-        let (obstacles, iso_verdict) = self.stats.verdicts();
+        let (obstacles, iso_verdict) = self.verdicts();
         let (isolation_contact_ticks, isolation_agreement, isolation_agreement_threshold_rule) =
             self.stats.isolation();
         Summary {
