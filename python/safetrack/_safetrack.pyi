@@ -21,8 +21,13 @@ class Model:
     """A robot model and its dynamics workspace (joint order: ``joint_names``)."""
 
     @staticmethod
-    def load(spec: Union[str, os.PathLike[str]]) -> Model:
-        """``"builtin:sawyer"`` or the path of a URDF file."""
+    def load(
+        spec: Union[str, os.PathLike[str]],
+        package_dirs: Optional[Sequence[Union[str, os.PathLike[str]]]] = None,
+    ) -> Model:
+        """``"builtin:sawyer"`` or the path of a URDF file; ``package_dirs``: folders
+        ``package://`` meshes are looked up in first. A mesh that cannot be found or read
+        is a ``UserWarning`` (the dynamics need none)."""
     def remove_body(self, name: str) -> None:
         """Removes link ``name`` and its whole subtree."""
     @property

@@ -376,13 +376,27 @@ impl PyModel {
 
 #[pymethods]
 impl PyModel {
-    /// Loads a robot: `"builtin:sawyer"` or the path of a URDF file.
+    /// Loads a robot: `"builtin:sawyer"` or the path of a URDF file. `package_dirs`: the
+    /// folders `package://` mesh names are looked up in first (then `ROS_PACKAGE_PATH`,
+    /// then the folders above the URDF). The dynamics need no mesh: one that cannot be
+    /// found or read is a `UserWarning`, and the model loads.
     #[staticmethod]
-    fn load(py: Python<'_>, spec: PathBuf) -> PyResult<Self> {
+    #[pyo3(signature = (spec, package_dirs = None))]
+    fn load(py: Python<'_>, spec: PathBuf, package_dirs: Option<Vec<PathBuf>>) -> PyResult<Self> {
         let spec = spec.to_string_lossy().into_owned();
-        let model = py
-            .detach(|| Model::load(&spec))
+        let (model, unread) = py
+            .detach(|| {
+                let mut model = Model::load(&spec)?;
+                model.package_dirs = package_dirs.unwrap_or_default();
+                let unread = sim::mesh_file::model_mesh_warnings(&model);
+                Ok((model, unread))
+            })
             .map_err(|e| model_error(py, &e))?;
+        let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        for w in unread {
+            let text = std::ffi::CString::new(w.replace('\0', "")).expect("no NUL left");
+            PyErr::warn(py, &category, &text, 1)?;
+        }
         Ok(Self {
             engine: Engine::new(model),
         })

@@ -235,3 +235,26 @@ def test_no_panic_reaches_python(sawyer, tmp_path):
         assert np.isfinite(out).all()
     except st.ModelError as e:
         assert "not finite" in str(e)
+
+
+def test_an_unreadable_mesh_warns_and_the_model_loads(tmp_path):
+    # The dynamics never need a mesh: a COLLADA visual that is not COLLADA, and a
+    # package:// collision mesh that is nowhere, are one UserWarning each.
+    (tmp_path / "broken.dae").write_text("<not collada/>")
+    path = tmp_path / "r.urdf"
+    path.write_text(
+        '<robot name="r"><link name="base"/><link name="arm">'
+        '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+        '<visual><geometry><mesh filename="broken.dae"/></geometry></visual>'
+        '<collision><geometry><mesh filename="package://nopkg/arm.stl"/></geometry></collision>'
+        '</link><joint name="j" type="revolute"><parent link="base"/><child link="arm"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint></robot>'
+    )
+    with pytest.warns(UserWarning) as caught:
+        m = st.Model.load(path, package_dirs=[tmp_path / "pkgs"])
+    assert m.dof == 1
+    texts = [str(w.message) for w in caught]
+    assert len(texts) == 2, texts
+    assert any("broken.dae" in t and "COLLADA" in t for t in texts), texts
+    assert any(str(tmp_path / "pkgs" / "nopkg" / "arm.stl") in t for t in texts), texts
+

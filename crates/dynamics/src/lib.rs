@@ -36,7 +36,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
 pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
-pub use mesh_path::resolve_mesh_path;
+pub use mesh_path::{resolve_mesh_path, PackageSearch};
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,

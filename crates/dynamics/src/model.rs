@@ -140,6 +140,9 @@ pub struct Model {
     pub source_name: String,
     /// Folder of the URDF file, to resolve relative and `package://` mesh names.
     pub base_dir: Option<PathBuf>,
+    /// Folders `package://` mesh names are looked up in first (see [`Model::resolve_mesh`]):
+    /// `--package-dir`, then a scenario's `robot.package_dirs`.
+    pub package_dirs: Vec<PathBuf>,
     /// Load-time warnings (physically odd but harmless input, ignored tags).
     pub warnings: Vec<String>,
 
@@ -179,6 +182,7 @@ impl Model {
             name,
             source_name,
             base_dir,
+            package_dirs: Vec::new(),
             warnings,
             links,
             joints,
@@ -195,6 +199,17 @@ impl Model {
         };
         model.compile()?;
         Ok(model)
+    }
+
+    /// The file a URDF mesh name refers to: [`crate::mesh_path`]'s order, through
+    /// [`Model::package_dirs`], `ROS_PACKAGE_PATH`, then upward from [`Model::base_dir`].
+    /// The error is one line listing where it looked.
+    pub fn resolve_mesh(&self, filename: &str) -> Result<PathBuf, String> {
+        crate::mesh_path::resolve_mesh_path(
+            filename,
+            self.base_dir.as_deref(),
+            &crate::mesh_path::PackageSearch::from_env(&self.package_dirs),
+        )
     }
 
     fn err(&self, kind: ErrorKind, element: String, message: String) -> ModelError {

@@ -357,9 +357,9 @@ impl GuiApp {
                     format!("{} visuals, {drawn} triangles", robot.visuals.len())
                 };
                 ui.label(label).on_hover_text(format!(
-                    "triangles drawn, of the meshes' own; the STL meshes are simplified to \
+                    "triangles drawn, of the meshes' own; the meshes are simplified to \
                      within {} mm unless 'full meshes' is on",
-                    crate::stl::DRAW_MAX_DEVIATION_M * 1e3
+                    crate::surface::DRAW_MAX_DEVIATION_M * 1e3
                 ));
             }
         });

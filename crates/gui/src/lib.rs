@@ -27,7 +27,7 @@ pub mod scopes;
 pub mod shot;
 pub mod sim_thread;
 pub mod state;
-pub mod stl;
+pub mod surface;
 pub mod timeline;
 pub mod view_controls;
 
@@ -46,6 +46,8 @@ pub struct Options {
     pub scenario: Option<PathBuf>,
     /// `FIELD=VALUE` overrides, applied in order.
     pub sets: Vec<String>,
+    /// `--package-dir` folders, looked up before the scenario's `robot.package_dirs`.
+    pub package_dirs: Vec<PathBuf>,
     /// Screenshot mode: run for `after` simulated seconds, save one PNG here, exit.
     pub screenshot: Option<PathBuf>,
     pub after: f64,
@@ -82,7 +84,9 @@ pub const DEFAULT_MSAA: u16 = 0;
 /// The scenario the options describe, loaded and validated as the CLI does.
 fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
     // Scenario errors name the file or the --set, the line and the field themselves.
-    Ok(sim::Scenario::load(opts.scenario.as_deref(), &opts.sets)?)
+    let mut sc = sim::Scenario::load(opts.scenario.as_deref(), &opts.sets)?;
+    sc.add_package_dirs(&opts.package_dirs);
+    Ok(sc)
 }
 
 /// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).

@@ -1,5 +1,5 @@
 //! Triangle and line meshes on the CPU: tessellated primitives (box, cylinder, sphere, cone),
-//! the ground grid (STL files are read in [`crate::stl`]). Everything here is plain data, uploaded once by the
+//! the ground grid (mesh files are read in [`crate::surface`]). Everything here is plain data, uploaded once by the
 //! renderer and drawn with a per-instance model matrix.
 
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -237,9 +237,6 @@ pub fn flat_triangles(vertices: &[[f32; 3]], triangles: &[[u32; 3]]) -> CpuMesh 
     mesh
 }
 
-/// The one rule for where a URDF's mesh file is, shared with the collision shapes.
-pub use dynamics::resolve_mesh_path;
-
 /// A mesh shared between the scene description and the renderer.
 pub type SharedMesh = Arc<CpuMesh>;
 
@@ -320,20 +317,5 @@ pub(crate) mod tests {
         let g = grid(1.0, 0.5);
         assert_eq!(g.topology, Topology::Lines);
         assert_eq!(g.primitive_count(), 10);
-    }
-
-    #[test]
-    fn package_paths_resolve_upward() {
-        let root = std::env::temp_dir().join(format!("safetrack-gui-pkg-{}", std::process::id()));
-        let urdf_dir = root.join("my_pkg").join("urdf");
-        std::fs::create_dir_all(urdf_dir.join("../meshes")).unwrap();
-        let mesh = root.join("my_pkg/meshes/a.stl");
-        std::fs::write(&mesh, b"solid x\nendsolid x\n").unwrap();
-        let found = resolve_mesh_path("package://my_pkg/meshes/a.stl", Some(&urdf_dir)).unwrap();
-        assert_eq!(found.canonicalize().unwrap(), mesh.canonicalize().unwrap());
-        let rel = resolve_mesh_path("../meshes/a.stl", Some(&urdf_dir)).unwrap();
-        assert_eq!(rel.canonicalize().unwrap(), mesh.canonicalize().unwrap());
-        assert!(resolve_mesh_path("package://other/meshes/a.stl", Some(&urdf_dir)).is_none());
-        std::fs::remove_dir_all(&root).unwrap();
     }
 }

@@ -26,7 +26,7 @@ pub struct Overlays {
     pub ghost: bool,
     pub triads: bool,
     pub joint_axes: bool,
-    /// Draw the STL meshes as the files have them, not simplified for drawing.
+    /// Draw the meshes as the files have them, not simplified for drawing.
     pub full_meshes: bool,
 }
 

@@ -18,7 +18,7 @@ use crate::obstacles::{
 };
 use crate::overlays3d::{push_overlays, Overlays};
 use crate::render3d::{DrawItem, SceneFrame};
-use crate::stl;
+use crate::surface;
 
 /// Default colour of a visual without a material.
 pub const DEFAULT_ROBOT_COLOR: [f32; 4] = [0.62, 0.62, 0.66, 1.0];
@@ -45,9 +45,9 @@ pub struct RobotVisual {
     pub frame: usize,
     /// Mesh placement in the frame (includes the URDF origin).
     pub origin: Matrix4<f32>,
-    /// What is drawn: an STL simplified within [`crate::stl::DRAW_TOLERANCE_M`].
+    /// What is drawn: a mesh file simplified within [`crate::surface::DRAW_TOLERANCE_M`].
     pub mesh: SharedMesh,
-    /// The STL as the file has it, where the simplified one has fewer triangles (drawn
+    /// The mesh as the file has it, where the simplified one has fewer triangles (drawn
     /// with the view's "full meshes" toggle).
     pub full: Option<SharedMesh>,
     pub color: [f32; 4],
@@ -66,11 +66,12 @@ impl RobotVisual {
 /// The robot's geometry and the scenario's obstacles, built once per loaded loop.
 pub struct RobotScene {
     pub visuals: Vec<RobotVisual>,
-    /// The links' `<collision>` shapes (an STL as its convex hull, as the contact sees it).
+    /// The links' `<collision>` shapes (a mesh as its convex hull, as the contact sees it).
     pub collisions: Vec<RobotVisual>,
     /// The `[[obstacles]]`, in the collision world's order.
     pub obstacles: Vec<ObstacleVisual>,
-    /// Mesh files that could not be found or read (the rest still draws).
+    /// Mesh files that could not be found or read (the rest still draws; a visual that
+    /// cannot be read is drawn as its link's collision shapes), one line each.
     pub warnings: Vec<String>,
     /// Triangles of the visuals as drawn, and as the files have them.
     pub triangles: usize,
@@ -94,45 +95,33 @@ fn primitive(shape: &Shape) -> Option<ShapeDesc> {
     })
 }
 
-/// A shape's drawn parts, and for an STL also the file's own mesh when it has more
+/// A shape's drawn parts, and for a mesh file also the file's own mesh when it has more
 /// triangles than the drawn one.
 type ReadParts = (Vec<Part>, Option<SharedMesh>);
 
-/// Reads a model's shapes once: STL files shared between the shapes that use them.
+/// Reads a model's shapes once: mesh files shared between the shapes that use them.
 struct ShapeReader<'a> {
-    base_dir: Option<&'a std::path::Path>,
+    model: &'a Model,
     files: HashMap<(PathBuf, [u32; 3]), (SharedMesh, Option<SharedMesh>)>,
     warnings: Vec<String>,
 }
 
 impl ShapeReader<'_> {
-    /// The meshes of one shape; an STL is read simplified for drawing (with the file's own
-    /// mesh beside it), or as its convex hull (`hull`).
-    fn parts(&mut self, shape: &Shape, hull: bool) -> ReadParts {
+    /// The meshes of one shape; a mesh file is read simplified for drawing (with the file's
+    /// own mesh beside it), or as its convex hull (`hull`). The error (a mesh file not found
+    /// or not readable) is one line naming the file.
+    fn parts(&mut self, shape: &Shape, hull: bool) -> Result<ReadParts, String> {
         let Shape::Mesh { filename, scale } = shape else {
-            return (
+            return Ok((
                 primitive(shape).map_or_else(Vec::new, |d| shape_parts(&d)),
                 None,
-            );
-        };
-        let Some(path) = mesh::resolve_mesh_path(filename, self.base_dir) else {
-            self.warnings.push(format!(
-                "mesh \"{filename}\" not found (looked relative to {})",
-                self.base_dir
-                    .map_or("nowhere: the model has no folder".into(), |d| d
-                        .display()
-                        .to_string())
             ));
-            return (Vec::new(), None);
         };
+        let path = self.model.resolve_mesh(filename)?;
         if hull {
-            return match Geom::stl_hull(&path, [scale.x, scale.y, scale.z]) {
-                Ok(desc) => (shape_parts(&desc), None),
-                Err(e) => {
-                    self.warnings.push(format!("mesh {}: {e}", path.display()));
-                    (Vec::new(), None)
-                }
-            };
+            return Geom::mesh_hull(&path, [scale.x, scale.y, scale.z])
+                .map(|desc| (shape_parts(&desc), None))
+                .map_err(|e| format!("mesh {}: {e}", path.display()));
         }
         let scale = mesh::to_array(scale);
         let key = (path.clone(), scale.map(f32::to_bits));
@@ -144,30 +133,23 @@ impl ShapeReader<'_> {
             (vec![part], full.clone())
         };
         if let Some(read) = self.files.get(&key) {
-            return whole(read);
+            return Ok(whole(read));
         }
-        match stl::load(&path, scale) {
-            Ok(surface) => {
-                let simple = surface.simplified(stl::DRAW_TOLERANCE_M);
-                let read = if simple.triangles.len() < surface.triangles.len() {
-                    (Arc::new(simple.mesh()), Some(Arc::new(surface.mesh())))
-                } else {
-                    (Arc::new(surface.mesh()), None)
-                };
-                let parts = whole(&read);
-                self.files.insert(key, read);
-                parts
-            }
-            Err(e) => {
-                self.warnings.push(format!("{e:#}"));
-                (Vec::new(), None)
-            }
-        }
+        let surface = surface::load(&path, scale).map_err(|e| format!("{e:#}"))?;
+        let simple = surface.simplified(surface::DRAW_TOLERANCE_M);
+        let read = if simple.triangles.len() < surface.triangles.len() {
+            (Arc::new(simple.mesh()), Some(Arc::new(surface.mesh())))
+        } else {
+            (Arc::new(surface.mesh()), None)
+        };
+        let parts = whole(&read);
+        self.files.insert(key, read);
+        Ok(parts)
     }
 }
 
 impl RobotScene {
-    /// Tessellates the model's visual and collision shapes (loading its STL meshes), and
+    /// Tessellates the model's visual and collision shapes (loading its mesh files), and
     /// the loop's obstacles.
     pub fn from_simulation(simulation: &sim::Simulation) -> Self {
         let mut scene = Self::from_model(simulation.model());
@@ -175,46 +157,84 @@ impl RobotScene {
         scene
     }
 
-    /// The model's shapes alone, no obstacles.
+    /// The model's shapes alone, no obstacles. A visual whose mesh cannot be found or read
+    /// is drawn as its link's collision shapes (in the visual's colour), said in
+    /// [`RobotScene::warnings`].
     pub fn from_model(model: &Model) -> Self {
         let mut reader = ShapeReader {
-            base_dir: model.base_dir.as_deref(),
+            model,
             files: HashMap::new(),
             warnings: Vec::new(),
         };
-        let (mut triangles, mut full_triangles) = (0, 0);
-        let mut place =
-            |geometries: &[dynamics::Geometry], hull: bool, reader: &mut ShapeReader| {
-                let mut out = Vec::new();
-                for (i, g) in geometries.iter().enumerate() {
-                    let mut origin = pose_matrix(&g.origin);
-                    if !hull {
-                        origin *= coincidence_inflation(geometries, i);
-                    }
-                    let color = match (hull, g.rgba) {
-                        (true, _) => COLLISION_COLOR,
-                        (false, Some(c)) => [c[0] as f32, c[1] as f32, c[2] as f32, 1.0],
-                        (false, None) => DEFAULT_ROBOT_COLOR,
-                    };
-                    let (parts, full) = reader.parts(&g.shape, hull);
-                    for part in parts {
-                        if !hull {
-                            triangles += part.mesh.primitive_count();
-                            full_triangles += full.as_ref().unwrap_or(&part.mesh).primitive_count();
-                        }
-                        out.push(RobotVisual {
-                            frame: g.frame,
-                            origin: origin * part.local,
-                            mesh: part.mesh,
-                            full: full.clone(),
-                            color,
-                        });
-                    }
+        let link = |g: &dynamics::Geometry| model.frames()[g.frame].name.clone();
+        let mut collisions = Vec::new();
+        for g in model.collisions() {
+            match reader.parts(&g.shape, true) {
+                Ok((parts, _)) => {
+                    collisions.extend(parts.into_iter().map(|part| RobotVisual {
+                        frame: g.frame,
+                        origin: pose_matrix(&g.origin) * part.local,
+                        mesh: part.mesh,
+                        full: None,
+                        color: COLLISION_COLOR,
+                    }))
                 }
-                out
+                Err(e) => reader
+                    .warnings
+                    .push(format!("link \"{}\" collision: {e}", link(g))),
+            }
+        }
+        let (mut triangles, mut full_triangles) = (0, 0);
+        let mut visuals = Vec::new();
+        let mut substituted = Vec::new();
+        let geometries = model.visuals();
+        for (i, g) in geometries.iter().enumerate() {
+            let origin = pose_matrix(&g.origin) * coincidence_inflation(geometries, i);
+            let color = g.rgba.map_or(DEFAULT_ROBOT_COLOR, |c| {
+                [c[0] as f32, c[1] as f32, c[2] as f32, 1.0]
+            });
+            let (parts, full) = match reader.parts(&g.shape, false) {
+                Ok(read) => read,
+                Err(e) => {
+                    let stand_in: Vec<&RobotVisual> =
+                        collisions.iter().filter(|c| c.frame == g.frame).collect();
+                    let instead = if stand_in.is_empty() {
+                        "not drawn: the link has no collision shape to draw instead"
+                    } else {
+                        "drawn as its collision shape"
+                    };
+                    reader
+                        .warnings
+                        .push(format!("link \"{}\" visual: {e}; {instead}", link(g)));
+                    // Once per link, however many of its visuals fail.
+                    if !substituted.contains(&g.frame) {
+                        substituted.push(g.frame);
+                        for c in stand_in {
+                            triangles += c.mesh.primitive_count();
+                            full_triangles += c.mesh.primitive_count();
+                            visuals.push(RobotVisual {
+                                color,
+                                mesh: c.mesh.clone(),
+                                full: None,
+                                ..*c
+                            });
+                        }
+                    }
+                    continue;
+                }
             };
-        let visuals = place(model.visuals(), false, &mut reader);
-        let collisions = place(model.collisions(), true, &mut reader);
+            for part in parts {
+                triangles += part.mesh.primitive_count();
+                full_triangles += full.as_ref().unwrap_or(&part.mesh).primitive_count();
+                visuals.push(RobotVisual {
+                    frame: g.frame,
+                    origin: origin * part.local,
+                    mesh: part.mesh,
+                    full: full.clone(),
+                    color,
+                });
+            }
+        }
         let joint_axes: Vec<(usize, Vector3<f32>)> = model
             .joints()
             .filter_map(|j| {
@@ -615,5 +635,81 @@ mod tests {
         assert_eq!(frame.lines.len(), 1);
         // Sphere plus the two arrow parts.
         assert_eq!(frame.opaque.len(), 3);
+    }
+
+    /// A fresh folder under the system's temporary one.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("safetrack-gui-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// Extent of a mesh's used corners (m).
+    fn extent(m: &crate::mesh::CpuMesh) -> [f32; 3] {
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for &i in &m.indices {
+            for k in 0..3 {
+                lo[k] = lo[k].min(m.positions[i as usize][k]);
+                hi[k] = hi[k].max(m.positions[i as usize][k]);
+            }
+        }
+        [0, 1, 2].map(|k| hi[k] - lo[k])
+    }
+
+    fn mesh_arm(dir: &std::path::Path) -> Model {
+        let arm = sim::mesh_file::samples::write_mesh_arm(dir).unwrap();
+        let mut model = Model::load(arm.urdf.to_str().unwrap()).unwrap();
+        model.package_dirs = vec![arm.packages];
+        model
+    }
+
+    #[test]
+    fn collada_and_obj_visuals_load_into_drawable_boxes() {
+        let dir = scratch("mesh-visuals");
+        let scene = RobotScene::from_model(&mesh_arm(&dir));
+        assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+        assert_eq!(scene.visuals.len(), 2);
+        assert_eq!(scene.collisions.len(), 2);
+        let box_m = sim::mesh_file::samples::ARM_LINK_BOX.map(|x| x as f32);
+        for v in scene.visuals.iter().chain(&scene.collisions) {
+            // A box's 12 triangles: nothing for meshoptimizer to take away.
+            assert_eq!(v.mesh.primitive_count(), 12);
+            let e = extent(&v.mesh);
+            for k in 0..3 {
+                assert!((e[k] - box_m[k]).abs() < 1e-6, "extent {e:?}");
+            }
+        }
+        assert_eq!(scene.triangles, 24);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_visual_that_cannot_be_read_is_drawn_as_its_collision_shape() {
+        let dir = scratch("mesh-fallback");
+        let mut model = mesh_arm(&dir);
+        // upper's visual names a file that is not COLLADA; its collision mesh is fine.
+        let urdf = std::fs::read_to_string(model.source_name.as_str()).unwrap();
+        let visual = urdf.replacen("upper.dae", "upper_visual.dae", 1);
+        std::fs::write(&model.source_name, visual).unwrap();
+        let broken = model.package_dirs[0].join("arm_description/meshes/upper_visual.dae");
+        std::fs::write(&broken, "<COLLADA version=\"1.4.1\"><nonsense").unwrap();
+        let dirs = model.package_dirs.clone();
+        model = Model::load(&model.source_name).unwrap();
+        model.package_dirs = dirs;
+        let scene = RobotScene::from_model(&model);
+        assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+        let w = &scene.warnings[0];
+        assert!(w.starts_with("link \"upper\" visual: mesh "), "{w}");
+        assert!(w.contains("upper_visual.dae") && w.ends_with("drawn as its collision shape"), "{w}");
+        // Still two links drawn: upper as its hull (the box: 12 triangles, same extent).
+        assert_eq!(scene.visuals.len(), 2);
+        let upper = model.frame_id("upper").unwrap();
+        let drawn: Vec<&RobotVisual> = scene.visuals.iter().filter(|v| v.frame == upper).collect();
+        assert_eq!(drawn.len(), 1);
+        assert_eq!(drawn[0].mesh.primitive_count(), 12);
+        assert_eq!(drawn[0].color, DEFAULT_ROBOT_COLOR, "in the visual's colour");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -98,9 +98,9 @@ impl ViewControls {
                     .on_hover_text("a pale yellow line along each moving joint's axis");
                 ui.toggle_value(&mut self.overlays.full_meshes, "full meshes")
                     .on_hover_text(format!(
-                        "draw the STL meshes as the files have them; by default they are \
+                        "draw the meshes as the files have them; by default they are \
                          simplified to within {} mm (faster on a software GL)",
-                        crate::stl::DRAW_MAX_DEVIATION_M * 1e3
+                        crate::surface::DRAW_MAX_DEVIATION_M * 1e3
                     ));
                 ui.separator();
                 self.record_controls(ui, t);

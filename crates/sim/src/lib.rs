@@ -50,6 +50,7 @@ pub mod integrator;
 pub mod iso;
 pub mod live;
 pub mod log;
+pub mod mesh_file;
 pub mod noise;
 pub mod obstacle;
 pub mod plant;

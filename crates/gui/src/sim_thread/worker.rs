@@ -47,7 +47,7 @@ impl Worker {
     pub(super) fn new(scenario: sim::Scenario) -> anyhow::Result<Self> {
         let simulation = sim::Simulation::new(&scenario)?;
         let model = simulation.model();
-        let robot = Arc::new(RobotScene::from_simulation(&simulation));
+        let robot = robot_scene(&simulation);
         let data = dynamics::Data::new(model);
         let now = Instant::now();
         let settings = simulation.live_settings();
@@ -104,7 +104,9 @@ impl Worker {
         for w in &self.robot.warnings {
             self.notices.push(Notice::Error(w.clone()));
         }
+        // The status bar's warnings: the model's, then the meshes that could not be drawn.
         self.model_warnings = model.warnings.clone();
+        self.model_warnings.extend(self.robot.warnings.iter().cloned());
         for w in simulation.warnings() {
             self.notices.push(Notice::Error(format!("warning: {w}")));
         }
@@ -392,7 +394,7 @@ impl Worker {
     pub(super) fn replace_scenario(&mut self, scenario: sim::Scenario) -> bool {
         match sim::Simulation::new(&scenario) {
             Ok(simulation) => {
-                self.robot = Arc::new(RobotScene::from_simulation(&simulation));
+                self.robot = robot_scene(&simulation);
                 self.run_base = scenario.clone();
                 self.recorded.clear();
                 self.scenario = scenario;
@@ -649,4 +651,14 @@ pub(super) fn sample_of(r: &sim::TickRecord) -> Sample {
         normal_force: r.normal_force,
         normal_force_estimate: r.normal_force_estimate,
     }
+}
+
+/// The drawn robot of a loop; the meshes it could not read are said on stderr too, once
+/// per load (the status bar keeps them).
+fn robot_scene(simulation: &sim::Simulation) -> Arc<RobotScene> {
+    let scene = RobotScene::from_simulation(simulation);
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Arc::new(scene)
 }

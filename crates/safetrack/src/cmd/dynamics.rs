@@ -47,14 +47,18 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<i32> {
     let model = args.model.load()?;
+    // The dynamics need no mesh: one that cannot be read is said, and the work goes on.
+    for w in sim::mesh_file::model_mesh_warnings(&model) {
+        eprintln!("warning: {w}");
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.info {
         let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
         // Self-collision leaves out the pairs the model touches by construction, judged at
         // q = 0 here (a scenario judges them at its q0).
-        let mut world = sim::collision::CollisionWorld::of_links(&model)
-            .map_err(|m| anyhow::anyhow!("{}: {m}", model.source_name))?;
+        // Shapes that cannot be made (their meshes, warned about above) are left out.
+        let (mut world, _unread) = sim::collision::CollisionWorld::of_links(&model);
         let excluded: Vec<_> = world
             .excluded_pairs(&model, &vec![0.0; model.dof()])
             .into_iter()

@@ -14,6 +14,11 @@ pub struct Args {
     /// Override one scenario field, e.g. --set scaling.enabled=false (repeatable).
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub sets: Vec<String>,
+    /// A folder `package://PKG/...` mesh names are looked up in (repeatable): the folder of
+    /// package PKG, or one holding PKG/. Searched first, then the scenario's
+    /// `robot.package_dirs`, `ROS_PACKAGE_PATH`, and the folders above the URDF.
+    #[arg(long = "package-dir", value_name = "DIR")]
+    pub package_dir: Vec<PathBuf>,
     /// Run the scenario for --after simulated seconds, save the window as PNG, and exit.
     #[arg(long, value_name = "FILE.png", group = "headless")]
     pub screenshot: Option<PathBuf>,
@@ -43,7 +48,7 @@ pub struct Args {
     pub joint_axes: bool,
     #[arg(long)]
     pub no_ghost: bool,
-    /// Draw the STL meshes as the files have them (by default they are simplified for
+    /// Draw the meshes as the files have them (by default they are simplified for
     /// drawing, to within 1 mm of the file's surface).
     #[arg(long)]
     pub full_meshes: bool,
@@ -129,6 +134,7 @@ pub fn run(args: Args) -> Result<i32> {
     gui::run(gui::Options {
         scenario: args.scenario,
         sets: args.sets,
+        package_dirs: args.package_dir,
         screenshot: args.screenshot,
         after: args.after,
         size: args.size,

@@ -12,6 +12,11 @@ pub struct ModelArgs {
     /// Remove a body and its subtree (repeatable), like MATLAB's removeBody.
     #[arg(long = "remove-body", value_name = "NAME")]
     pub remove_body: Vec<String>,
+    /// A folder `package://PKG/...` mesh names are looked up in (repeatable): the folder of
+    /// package PKG, or one holding PKG/. Searched first, then `ROS_PACKAGE_PATH`, then the
+    /// folders above the URDF.
+    #[arg(long = "package-dir", value_name = "DIR")]
+    pub package_dir: Vec<std::path::PathBuf>,
     /// Gravity in the world frame, m/s², as X,Y,Z.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub gravity: Option<String>,
@@ -24,6 +29,7 @@ impl ModelArgs {
         // "{:#}" would print its `source` a second time, so pass the text only.
         let one_line = |e: dynamics::ModelError| anyhow::Error::msg(e.to_string());
         let mut model = Model::load(&self.urdf).map_err(one_line)?;
+        model.package_dirs = self.package_dir.clone();
         for name in &self.remove_body {
             model.remove_body(name).map_err(one_line)?;
         }

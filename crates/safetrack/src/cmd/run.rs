@@ -45,6 +45,11 @@ pub struct Input {
     /// the scenario's `[[events]]` in time order, after the `--set`s.
     #[arg(long = "event", value_name = "T:KEY=VALUE")]
     pub event: Vec<String>,
+    /// A folder `package://PKG/...` mesh names are looked up in (repeatable): the folder of
+    /// package PKG, or one holding PKG/. Searched first, then the scenario's
+    /// `robot.package_dirs`, `ROS_PACKAGE_PATH`, and the folders above the URDF.
+    #[arg(long = "package-dir", value_name = "DIR")]
+    pub package_dir: Vec<PathBuf>,
     /// No progress bar, even on a terminal (`--quiet`, a global flag: set by `main`).
     #[arg(skip)]
     pub quiet: bool,
@@ -55,6 +60,7 @@ impl Input {
     /// receive a file over the scenario file itself.
     pub fn load(&self, out: &Path, layout: Layout) -> Result<Scenario> {
         let mut sc = Scenario::load(self.scenario.as_deref(), &self.set)?;
+        sc.add_package_dirs(&self.package_dir);
         for e in &self.event {
             sc.add_event_arg(e)?;
         }

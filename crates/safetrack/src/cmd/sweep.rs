@@ -41,6 +41,10 @@ pub struct Args {
     /// file's [report] metric, else mean_contact_force_last_0_5s).
     #[arg(long, value_name = "NAME")]
     pub metric: Option<String>,
+    /// A folder `package://PKG/...` mesh names are looked up in (repeatable), before the
+    /// base scenario's `robot.package_dirs`; see `safetrack run --help`.
+    #[arg(long = "package-dir", value_name = "DIR")]
+    pub package_dir: Vec<PathBuf>,
     /// No progress bar (`--quiet`, a global flag: set by `main`).
     #[arg(skip)]
     pub quiet: bool,
@@ -91,6 +95,7 @@ pub fn run(args: Args) -> Result<i32> {
         }
     };
     let mut spec = Spec::from_file(spec_path)?;
+    spec.base.add_package_dirs(&args.package_dir);
     if let Some(m) = &args.metric {
         spec.report.metric = Some(m.clone());
     }

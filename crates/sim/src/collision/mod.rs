@@ -139,7 +139,7 @@ impl CollisionWorld {
     /// the configuration `q0` for the exclusion of pairs overlapping there.
     pub fn new(model: &Model, sc: &Scenario, q0: &[f64]) -> Result<Self, ScenarioError> {
         let law = ContactLaw::from(&sc.contact);
-        let links = link_shapes(model, |name| sc.collision.selects(name))
+        let links = link_shapes(model, |name| sc.collision.selects(name), None)
             .map_err(|m| sc.error_at("collision.links", m))?;
         let mut obstacles = Vec::new();
         for (i, o) in sc.obstacles.iter().enumerate() {
@@ -196,10 +196,14 @@ impl CollisionWorld {
     }
 
     /// Every link's collision shapes and no obstacle: what `safetrack dynamics --info`
-    /// lists the self-collision exclusions of. Errors name the link and the shape.
-    pub fn of_links(model: &Model) -> Result<Self, String> {
-        let links = link_shapes(model, |_| true)?;
-        Ok(CollisionWorld {
+    /// lists the self-collision exclusions of. A shape that cannot be made (a mesh that
+    /// cannot be read) is left out, its reason (naming the link and the shape) in the list
+    /// beside the world: the dynamics never need a mesh.
+    pub fn of_links(model: &Model) -> (Self, Vec<String>) {
+        let mut unread = Vec::new();
+        let links = link_shapes(model, |_| true, Some(&mut unread))
+            .expect("with a list for them, unreadable shapes are not errors");
+        let world = CollisionWorld {
             warm: Vec::new(),
             contacts: Vec::new(),
             obstacle_force: Vec::new(),
@@ -213,7 +217,8 @@ impl CollisionWorld {
                 friction: 0.0,
                 slip_velocity: 1.0,
             },
-        })
+        };
+        (world, unread)
     }
 
     /// Pairs of links left out of self-collision: those on one body or on a parent and
@@ -510,16 +515,32 @@ fn add_jt_force(
 }
 
 /// The collision shapes of the links `selected` names; an error names the link and shape.
-fn link_shapes(model: &Model, selected: impl Fn(&str) -> bool) -> Result<Vec<LinkShape>, String> {
+/// With `unread`, a shape that cannot be made (an unreadable mesh) is left out and its
+/// error pushed there instead.
+fn link_shapes(
+    model: &Model,
+    selected: impl Fn(&str) -> bool,
+    mut unread: Option<&mut Vec<String>>,
+) -> Result<Vec<LinkShape>, String> {
     let mut links = Vec::new();
     for (k, g) in model.collisions().iter().enumerate() {
         let frame = &model.frames()[g.frame];
         if !selected(&frame.name) {
             continue;
         }
-        let geom = link_shape(model, g)
-            .and_then(Geom::new)
-            .map_err(|m| format!("link \"{}\" collision shape {k}: {m}", frame.name))?;
+        let geom = match link_shape(model, g).and_then(Geom::new) {
+            Ok(geom) => geom,
+            Err(m) => {
+                let m = format!("link \"{}\" collision shape {k}: {m}", frame.name);
+                match unread.as_deref_mut() {
+                    Some(unread) => {
+                        unread.push(m);
+                        continue;
+                    }
+                    None => return Err(m),
+                }
+            }
+        };
         links.push(LinkShape {
             link: frame.name.clone(),
             frame: g.frame,
@@ -532,6 +553,10 @@ fn link_shapes(model: &Model, selected: impl Fn(&str) -> bool) -> Result<Vec<Lin
     Ok(links)
 }
 
+/// What to do about a link mesh that cannot be used, after the reason.
+pub const MESH_FIX: &str = "convert it to one of those, give the link a primitive \
+    <collision> (box, cylinder, sphere), or leave the link out of collision.links";
+
 /// A URDF collision shape as a collision shape; meshes are read as their convex hull.
 fn link_shape(model: &Model, g: &dynamics::Geometry) -> Result<ShapeDesc, String> {
     use dynamics::Shape as S;
@@ -541,10 +566,14 @@ fn link_shape(model: &Model, g: &dynamics::Geometry) -> Result<ShapeDesc, String
         S::Capsule { radius, length } => ShapeDesc::Capsule(*radius, *length),
         S::Sphere { radius } => ShapeDesc::Sphere(*radius),
         S::Mesh { filename, scale } => {
-            let path = dynamics::resolve_mesh_path(filename, model.base_dir.as_deref())
-                .ok_or_else(|| format!("mesh \"{filename}\" not found"))?;
-            Geom::stl_hull(&path, [scale.x, scale.y, scale.z])
-                .map_err(|m| format!("mesh {}: {m}", path.display()))?
+            let path = model.resolve_mesh(filename)?;
+            Geom::mesh_hull(&path, [scale.x, scale.y, scale.z]).map_err(|m| {
+                format!(
+                    "mesh {}: {m}; the formats read are {}: {MESH_FIX}",
+                    path.display(),
+                    crate::mesh_file::MESH_FORMATS
+                )
+            })?
         }
     })
 }
@@ -562,8 +591,16 @@ fn obstacle_shape(sc: &Scenario, o: &ObstacleBodySpec) -> Result<ShapeDesc, (Str
                 Some(d) if !std::path::Path::new(&o.mesh).is_absolute() => d.join(&o.mesh),
                 _ => std::path::PathBuf::from(&o.mesh),
             };
-            Geom::stl_hull(&path, o.scale.unwrap_or([1.0; 3]))
-                .map_err(|m| ("mesh".to_string(), format!("{}: {m}", path.display())))?
+            Geom::mesh_hull(&path, o.scale.unwrap_or([1.0; 3])).map_err(|m| {
+                (
+                    "mesh".to_string(),
+                    format!(
+                        "{}: {m} (the formats read are {})",
+                        path.display(),
+                        crate::mesh_file::MESH_FORMATS
+                    ),
+                )
+            })?
         }
     })
 }

@@ -142,25 +142,13 @@ impl Geom {
         })
     }
 
-    /// Reads an STL file's vertices, scaled, for a hull.
-    pub fn stl_hull(path: &Path, scale: [f64; 3]) -> Result<ShapeDesc, String> {
-        let mut file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
-        let stl = stl_io::read_stl(&mut file).map_err(|e| format!("not a readable STL: {e}"))?;
-        let points: Vec<Vector3<f64>> = stl
-            .vertices
-            .iter()
-            .map(|v| {
-                Vector3::new(
-                    f64::from(v.0[0]) * scale[0],
-                    f64::from(v.0[1]) * scale[1],
-                    f64::from(v.0[2]) * scale[2],
-                )
-            })
-            .collect();
-        if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
-            return Err("holds a non-finite vertex".into());
-        }
-        Ok(ShapeDesc::Hull(points))
+    /// Reads a mesh file (STL, OBJ or COLLADA: [`crate::mesh_file`]), scaled, for a hull
+    /// of its corners. The error says what is wrong with the file.
+    pub fn mesh_hull(path: &Path, scale: [f64; 3]) -> Result<ShapeDesc, String> {
+        let mesh = crate::mesh_file::read_mesh(path, scale)?;
+        Ok(ShapeDesc::Hull(
+            mesh.positions.iter().map(|&p| Vector3::from(p)).collect(),
+        ))
     }
 
     /// The surface of a convex hull as triangles (vertices in the shape frame, m), for

@@ -65,7 +65,7 @@ pub enum ShapeKind {
     Sphere,
     Capsule,
     Cylinder,
-    /// An STL file, collided as its convex hull.
+    /// A mesh file (STL, OBJ or COLLADA), collided as its convex hull.
     Mesh,
 }
 
@@ -100,7 +100,8 @@ pub struct ObstacleBodySpec {
     /// Full edge lengths (m) of a box, as URDF's `size`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub size: Option<[f64; 3]>,
-    /// STL file of a mesh (relative to the scenario file), collided as its convex hull.
+    /// Mesh file, STL, OBJ or COLLADA (relative to the scenario file), collided as its
+    /// convex hull.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub mesh: String,
     /// Scale of the mesh along its x, y, z.
@@ -222,7 +223,7 @@ impl Scenario {
                     if o.mesh.trim().is_empty() {
                         return e(
                             f("mesh"),
-                            "is missing; a mesh obstacle needs an STL file".into(),
+                            "is missing; a mesh obstacle needs a mesh file (STL, OBJ or COLLADA)".into(),
                         );
                     }
                     if let Some(s) = o.scale {

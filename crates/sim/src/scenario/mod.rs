@@ -102,8 +102,16 @@ struct Origin {
 pub struct Robot {
     /// URDF path (relative to the scenario file) or `builtin:NAME`.
     pub urdf: String,
-    /// Bodies removed with their subtrees, in order (as MATLAB's `removeBody`).
-    pub remove_bodies: Vec<String>,
+    /// Bodies removed with their subtrees, in order (as MATLAB's `removeBody`). When left
+    /// out: `["head"]` for `builtin:sawyer` (the seed's 7-joint arm), none for any other
+    /// robot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub remove_bodies: Option<Vec<String>>,
+    /// Folders `package://PKG/...` mesh names are looked up in (relative to the scenario
+    /// file), before `ROS_PACKAGE_PATH` and the folders above the URDF: each is package
+    /// PKG when it is named PKG, else holds it as PKG/. `--package-dir DIR` adds folders
+    /// before these.
+    pub package_dirs: Vec<String>,
     /// Gravity in the world frame (m/s²).
     pub gravity: [f64; 3],
 }
@@ -311,6 +319,18 @@ pub struct EventSpec {
     pub set: toml::Table,
 }
 
+impl Robot {
+    /// The bodies removed: `remove_bodies` as given, else the robot's own default
+    /// (`["head"]` for `builtin:sawyer`, nothing for a URDF of the user's).
+    pub fn removed_bodies(&self) -> Vec<String> {
+        match &self.remove_bodies {
+            Some(list) => list.clone(),
+            None if self.urdf == "builtin:sawyer" => vec!["head".into()],
+            None => Vec::new(),
+        }
+    }
+}
+
 /// The seed's start configuration (rad).
 pub const SEED_Q0: [f64; 7] = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
 
@@ -318,7 +338,8 @@ impl Default for Robot {
     fn default() -> Self {
         Self {
             urdf: "builtin:sawyer".into(),
-            remove_bodies: vec!["head".into()],
+            remove_bodies: None,
+            package_dirs: Vec::new(),
             gravity: [0.0, 0.0, -9.80665],
         }
     }
@@ -557,6 +578,35 @@ impl Scenario {
         self.origin.dir.as_deref()
     }
 
+    /// The folders `package://` mesh names are looked up in first, in order: those added
+    /// by [`Scenario::add_package_dirs`] (`--package-dir`), then `robot.package_dirs`, a
+    /// relative one joined to the scenario's folder.
+    pub fn package_dir_paths(&self) -> Vec<PathBuf> {
+        self.robot
+            .package_dirs
+            .iter()
+            .map(|d| match &self.origin.dir {
+                Some(dir) if !Path::new(d).is_absolute() => dir.join(d),
+                _ => PathBuf::from(d),
+            })
+            .collect()
+    }
+
+    /// Puts `dirs` (`--package-dir`, relative to the working folder) before
+    /// `robot.package_dirs`, as absolute paths so that they keep their meaning in the
+    /// `scenario.toml` a run writes.
+    pub fn add_package_dirs(&mut self, dirs: &[PathBuf]) {
+        let given = dirs.iter().map(|d| {
+            std::path::absolute(d)
+                .unwrap_or_else(|_| d.clone())
+                .display()
+                .to_string()
+        });
+        let mut all: Vec<String> = given.collect();
+        all.append(&mut self.robot.package_dirs);
+        self.robot.package_dirs = all;
+    }
+
     /// The URDF to load: `builtin:NAME` as is, a relative path joined to the scenario's
     /// folder.
     pub fn urdf_location(&self) -> String {
@@ -604,6 +654,40 @@ mod tests {
                 assert!(got.contains_key(key), "seed.toml lacks {section}.{key}");
             }
         }
+    }
+
+    #[test]
+    fn remove_bodies_defaults_to_the_robots_own() {
+        // Left out: the built-in Sawyer loses its head (the seed's arm), a URDF of the
+        // user's nothing; given, the list as given.
+        assert_eq!(Scenario::seed().robot.removed_bodies(), ["head"]);
+        let own = Scenario::from_toml_str("[robot]\nurdf = \"my.urdf\"\n", "x.toml").unwrap();
+        assert_eq!(own.robot.removed_bodies(), Vec::<String>::new());
+        let given = "[robot]\nurdf = \"my.urdf\"\nremove_bodies = [\"gripper\"]\n";
+        let given = Scenario::from_toml_str(given, "x.toml").unwrap();
+        assert_eq!(given.robot.removed_bodies(), ["gripper"]);
+        // A --set of the URDF on the seed keeps the rule (the default is not written out).
+        let mut sc = Scenario::seed();
+        sc.apply_set("robot.urdf=my.urdf").unwrap();
+        assert_eq!(sc.robot.removed_bodies(), Vec::<String>::new());
+        let back = Scenario::from_toml_str(&Scenario::seed().to_toml_string(), "x").unwrap();
+        assert_eq!(back.robot.removed_bodies(), ["head"]);
+    }
+
+    #[test]
+    fn package_dirs_are_relative_to_the_scenario_and_the_cli_ones_come_first() {
+        let mut sc = Scenario::from_toml_str("[robot]\npackage_dirs = [\"pkgs\", \"/abs\"]\n", "x")
+            .unwrap();
+        sc.origin.dir = Some(PathBuf::from("/scenarios"));
+        sc.add_package_dirs(&[PathBuf::from("/cli")]);
+        assert_eq!(
+            sc.package_dir_paths(),
+            [
+                PathBuf::from("/cli"),
+                PathBuf::from("/scenarios/pkgs"),
+                PathBuf::from("/abs")
+            ]
+        );
     }
 
     #[test]

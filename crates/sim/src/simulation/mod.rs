@@ -128,12 +128,13 @@ pub struct Simulation {
     max_offset_step: f64,
 }
 
-/// Loads the robot a scenario names: the URDF, the removed bodies, gravity. Errors point
-/// at the scenario field.
+/// Loads the robot a scenario names: the URDF, the removed bodies, gravity, the folders
+/// its `package://` meshes are looked up in. Errors point at the scenario field.
 pub fn load_model(sc: &Scenario) -> Result<Model, ScenarioError> {
     let mut model =
         Model::load(&sc.urdf_location()).map_err(|e| sc.error_at("robot.urdf", e.to_string()))?;
-    for (i, body) in sc.robot.remove_bodies.iter().enumerate() {
+    model.package_dirs = sc.package_dir_paths();
+    for (i, body) in sc.robot.removed_bodies().iter().enumerate() {
         model
             .remove_body(body)
             .map_err(|e| sc.error_at(&format!("robot.remove_bodies[{i}]"), e.message))?;

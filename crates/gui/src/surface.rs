@@ -1,14 +1,16 @@
-//! STL files for drawing: read (binary or ASCII) into a surface with shared corners,
-//! simplified for drawing within a bound on how far the surface may move, and shaded with
-//! normals that are smooth across gentle edges and sharp across steep ones.
+//! Mesh files for drawing: read (STL, OBJ or COLLADA, by [`sim::mesh_file`], the reader
+//! the collision hulls use) into a surface with shared corners, simplified for drawing
+//! within a bound on how far the surface may move, and shaded with normals that are smooth
+//! across gentle edges and sharp across steep ones.
 //!
 //! Why simplify: the 3D view is drawn by the CPU on machines without a GPU (Mesa's
 //! llvmpipe), where the cost follows the triangles. The reference Sawyer's meshes have
 //! 101 432 triangles, far more than a link a few pixels wide shows.
 
 use std::collections::HashMap;
-use std::io::{Read, Seek};
 use std::path::Path;
+
+use sim::mesh_file::TriMesh;
 
 use crate::mesh::{cross, dot, length, normalize, sub, CpuMesh, Topology};
 
@@ -35,45 +37,29 @@ pub struct Surface {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// Reads an STL file, scaled per axis; see [`read`].
-pub fn load(path: &Path, scale: [f32; 3]) -> anyhow::Result<Surface> {
-    let mut file = std::io::BufReader::new(
-        std::fs::File::open(path)
-            .map_err(|e| anyhow::anyhow!("cannot open mesh {}: {e}", path.display()))?,
-    );
-    read(&mut file, scale)
-        .map_err(|e| anyhow::anyhow!("cannot read STL mesh {}: {e}", path.display()))
-}
-
-/// Reads STL data from any seekable reader, scaled per axis. A negative scale mirrors the
-/// mesh; its triangles are turned so that they still face outwards. Triangles of zero area
-/// are left out.
-pub fn read<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Result<Surface> {
-    let stl = stl_io::read_stl(reader)?;
-    let positions: Vec<[f32; 3]> = stl
-        .vertices
-        .iter()
-        .map(|v| [v.0[0] * scale[0], v.0[1] * scale[1], v.0[2] * scale[2]])
-        .collect();
-    let mirrored = scale[0] * scale[1] * scale[2] < 0.0;
-    let mut triangles = Vec::with_capacity(stl.faces.len());
-    for face in &stl.faces {
-        let mut corners = face.vertices;
-        if let Some(&bad) = corners.iter().find(|&&v| v >= positions.len()) {
-            anyhow::bail!("a triangle refers to missing vertex {bad}");
-        }
-        if mirrored {
-            corners.swap(1, 2);
-        }
-        let [a, b, c] = corners.map(|v| positions[v]);
-        if length(cross(sub(b, a), sub(c, a))) > 0.0 {
-            triangles.push(corners.map(|v| v as u32));
+impl From<TriMesh> for Surface {
+    fn from(m: TriMesh) -> Self {
+        Surface {
+            positions: m.positions.iter().map(|p| p.map(|x| x as f32)).collect(),
+            triangles: m.triangles,
         }
     }
-    Ok(Surface {
-        positions,
-        triangles,
-    })
+}
+
+/// Reads a mesh file, scaled per axis; the error names the file. See [`parse`].
+pub fn load(path: &Path, scale: [f32; 3]) -> anyhow::Result<Surface> {
+    sim::mesh_file::read_mesh(path, scale.map(f64::from))
+        .map(Surface::from)
+        .map_err(|e| anyhow::anyhow!("mesh {}: {e}", path.display()))
+}
+
+/// Parses mesh bytes, of the format `name`'s extension tells, scaled per axis. A negative
+/// scale mirrors the mesh; its triangles are turned so that they still face outwards.
+/// Triangles of zero area are left out.
+pub fn parse(bytes: &[u8], name: &str, scale: [f32; 3]) -> anyhow::Result<Surface> {
+    sim::mesh_file::parse_mesh(bytes, Path::new(name), scale.map(f64::from))
+        .map(Surface::from)
+        .map_err(|e| anyhow::anyhow!("mesh {name}: {e}"))
 }
 
 impl Surface {
@@ -154,16 +140,16 @@ mod tests {
     use crate::mesh::cuboid;
     use crate::mesh::tests::check_outward;
 
-    /// The drawn mesh of STL data, not simplified.
-    fn read_mesh<R: Read + Seek>(reader: &mut R, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
-        Ok(read(reader, scale)?.mesh())
+    /// The drawn mesh of ASCII STL text, not simplified.
+    fn read_mesh(text: impl AsRef<[u8]>, scale: [f32; 3]) -> anyhow::Result<CpuMesh> {
+        Ok(parse(text.as_ref(), "t.stl", scale)?.mesh())
     }
 
     #[test]
     fn ascii_stl_loads_scaled() {
         let text = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
                     vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
-        let mesh = read_mesh(&mut std::io::Cursor::new(text.as_bytes()), [2.0, 2.0, 2.0]).unwrap();
+        let mesh = read_mesh(text.as_bytes(), [2.0, 2.0, 2.0]).unwrap();
         assert_eq!(mesh.primitive_count(), 1);
         assert_eq!(mesh.positions[1], [2.0, 0.0, 0.0]);
         assert_eq!(mesh.normals[0], [0.0, 0.0, 1.0]);
@@ -200,31 +186,31 @@ mod tests {
                 [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.5, -c, s]],
             ])
         };
-        let gentle = read_mesh(&mut std::io::Cursor::new(fold(10.0)), [1.0; 3]).unwrap();
+        let gentle = read_mesh(fold(10.0), [1.0; 3]).unwrap();
         assert_eq!(
             gentle.positions.len(),
             4,
             "the shared edge's corners are shared"
         );
-        let sharp = read_mesh(&mut std::io::Cursor::new(fold(90.0)), [1.0; 3]).unwrap();
+        let sharp = read_mesh(fold(90.0), [1.0; 3]).unwrap();
         assert_eq!(sharp.positions.len(), 6, "a 90° edge stays sharp");
         check_outward("fold", &sharp);
         // A box from STL: every corner has three sharp faces.
         let tris = triangles_of(&cuboid([1.0, 1.0, 1.0]));
-        let from_stl = read_mesh(&mut std::io::Cursor::new(stl_text(&tris)), [1.0; 3]).unwrap();
+        let from_stl = read_mesh(stl_text(&tris), [1.0; 3]).unwrap();
         assert_eq!(from_stl.primitive_count(), 12);
         assert_eq!(from_stl.positions.len(), 24);
         check_outward("stl box", &from_stl);
         // Mirrored by a negative scale, the triangles still face outwards.
         let mirrored =
-            read_mesh(&mut std::io::Cursor::new(stl_text(&tris)), [-1.0, 1.0, 1.0]).unwrap();
+            read_mesh(stl_text(&tris), [-1.0, 1.0, 1.0]).unwrap();
         check_outward("mirrored box", &mirrored);
     }
 
     /// A closed sphere of radius `r` as STL triangles, `n` stacks and 2n slices (UV).
     fn sphere_surface(r: f32, n: usize) -> Surface {
         let tris = triangles_of(&crate::mesh::sphere(r, n, 2 * n));
-        read(&mut std::io::Cursor::new(stl_text(&tris)), [1.0; 3]).unwrap()
+        parse(stl_text(&tris).as_bytes(), "t.stl", [1.0; 3]).unwrap()
     }
 
     /// Distance from `p` to triangle `t` (for points near it; exact for the projection
@@ -310,7 +296,7 @@ mod tests {
     fn a_surface_coarser_than_the_tolerance_is_kept() {
         // A box cannot lose a triangle without moving its surface by far more than 1 mm.
         let tris = triangles_of(&cuboid([0.2, 0.1, 0.05]));
-        let b = read(&mut std::io::Cursor::new(stl_text(&tris)), [1.0; 3]).unwrap();
+        let b = parse(stl_text(&tris).as_bytes(), "t.stl", [1.0; 3]).unwrap();
         assert_eq!(b.simplified(DRAW_TOLERANCE_M).triangles.len(), 12);
     }
 }

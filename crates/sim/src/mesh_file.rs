@@ -1,0 +1,298 @@
+//! Mesh files as robot descriptions ship them: STL (binary or ASCII), Wavefront OBJ and
+//! COLLADA, read by `mesh-loader` into one triangle surface. The one home of mesh reading:
+//! the collision hulls ([`crate::collision::Geom::mesh_hull`]) and the GUI's drawing both
+//! read through [`read_mesh`], so what is drawn and what collides come from the same
+//! positions.
+//!
+//! Safety as for the URDF itself (`dynamics::Model::from_urdf_file`): only regular files
+//! are opened (a FIFO or `/dev/zero` neither blocks nor streams forever), at most
+//! [`MAX_MESH_BYTES`] of them; an OBJ's material library is never opened (the colour
+//! comes from the URDF); a panic inside the parser on malformed input becomes an error.
+//!
+//! COLLADA: `<unit meter="...">` is applied (a file in millimetres comes out in metres)
+//! and so are the node transforms of the visual scene; `<up_axis>` is ignored, as RViz
+//! ignores it, so a Y_UP file is taken as drawn in the URDF's frame.
+
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::io::Read;
+use std::path::Path;
+
+/// The formats read, as messages name them.
+pub const MESH_FORMATS: &str = "STL, OBJ and COLLADA (.stl, .obj, .dae)";
+
+/// Largest mesh file read (bytes): 64 MiB, as for a URDF. The reference Sawyer's largest
+/// mesh is 1.6 MB; a COLLADA file's XML tree takes several times its size in memory.
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
+
+/// A triangle surface read from a file: positions (m, the mesh's frame, scaled) and
+/// counter-clockwise triangles seen from outside (turned when a negative scale mirrors
+/// the mesh). Corners are shared where the file repeats a position exactly; only corners
+/// of triangles are kept; triangles of zero area are left out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriMesh {
+    pub positions: Vec<[f64; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// A mesh format, from the file name's extension (any case), else from the first bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    Stl,
+    Obj,
+    Collada,
+}
+
+impl MeshFormat {
+    fn name(self) -> &'static str {
+        match self {
+            MeshFormat::Stl => "STL",
+            MeshFormat::Obj => "OBJ",
+            MeshFormat::Collada => "COLLADA",
+        }
+    }
+
+    /// The format of `bytes` named `path`: by extension, else by content (ASCII STL's
+    /// `solid`, COLLADA's `<COLLADA`). `None` when neither tells.
+    pub fn detect(path: &Path, bytes: &[u8]) -> Option<MeshFormat> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("stl") => return Some(MeshFormat::Stl),
+            Some("obj") => return Some(MeshFormat::Obj),
+            Some("dae") => return Some(MeshFormat::Collada),
+            _ => {}
+        }
+        let head = &bytes[..bytes.len().min(1024)];
+        let text = String::from_utf8_lossy(head);
+        if text.trim_start().starts_with("solid") {
+            Some(MeshFormat::Stl)
+        } else if text.contains("<COLLADA") {
+            Some(MeshFormat::Collada)
+        } else {
+            None
+        }
+    }
+}
+
+/// Reads a mesh file, scaled per axis (the URDF's `scale`). The error is one line saying
+/// what is wrong with the file (the caller names the file and who asked for it).
+pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<TriMesh, String> {
+    let bytes = read_bounded(path)?;
+    parse_mesh(&bytes, path, scale)
+}
+
+/// One warning per mesh file of `model` (visual or collision) that cannot be found or
+/// read, each one line naming the model, the links that use it, the mesh and why. For the
+/// commands that need no mesh (the dynamics, `Model.load` in Python): they work on and
+/// warn. Each file is read once, however many shapes use it.
+pub fn model_mesh_warnings(model: &dynamics::Model) -> Vec<String> {
+    // (file name, scale bits) -> (problem if any, users as `link "NAME" visual`), in the
+    // order first met.
+    type Key = (String, [u64; 3]);
+    let mut files: Vec<(Key, Option<String>, Vec<String>)> = Vec::new();
+    let shapes = model
+        .visuals()
+        .iter()
+        .map(|g| ("visual", g))
+        .chain(model.collisions().iter().map(|g| ("collision", g)));
+    for (kind, g) in shapes {
+        let dynamics::Shape::Mesh { filename, scale } = &g.shape else {
+            continue;
+        };
+        let scale = [scale.x, scale.y, scale.z];
+        let key = (filename.clone(), scale.map(f64::to_bits));
+        let user = format!("link \"{}\" {kind}", model.frames()[g.frame].name);
+        if let Some((_, _, users)) = files.iter_mut().find(|(k, _, _)| *k == key) {
+            users.push(user);
+            continue;
+        }
+        let problem = match model.resolve_mesh(filename) {
+            Err(e) => Some(e),
+            Ok(path) => read_mesh(&path, scale)
+                .err()
+                .map(|e| format!("mesh {}: {e}", path.display())),
+        };
+        files.push((key, problem, vec![user]));
+    }
+    files
+        .into_iter()
+        .filter_map(|(_, problem, users)| {
+            Some(format!(
+                "{}: {}: {} (the formats read are {MESH_FORMATS}; the dynamics do not need it)",
+                model.source_name,
+                users.join(", "),
+                problem?
+            ))
+        })
+        .collect()
+}
+
+/// Reads at most [`MAX_MESH_BYTES`] of a regular file.
+fn read_bounded(path: &Path) -> Result<Vec<u8>, String> {
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot be read: {e}"))?;
+    check_regular(&meta)?;
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot be read: {e}"))?;
+    // What was opened may not be what was looked at (the path replaced in between).
+    let meta = file
+        .metadata()
+        .map_err(|e| format!("cannot be read: {e}"))?;
+    check_regular(&meta)?;
+    let mut bytes = Vec::with_capacity(meta.len().min(MAX_MESH_BYTES + 1) as usize);
+    // `take` bounds the read even if the file grows meanwhile or lies about its size.
+    file.take(MAX_MESH_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot be read: {e}"))?;
+    if bytes.len() as u64 > MAX_MESH_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+fn check_regular(meta: &std::fs::Metadata) -> Result<(), String> {
+    if !meta.is_file() {
+        return Err("is not a regular file (a folder, a FIFO or a device is not read)".into());
+    }
+    if meta.len() > MAX_MESH_BYTES {
+        return Err(too_large(meta.len()));
+    }
+    Ok(())
+}
+
+fn too_large(len: u64) -> String {
+    format!(
+        "is {:.1} MiB, over the {} MiB a mesh file may be",
+        len as f64 / (1 << 20) as f64,
+        MAX_MESH_BYTES >> 20
+    )
+}
+
+/// Parses mesh bytes whose format `path`'s extension (or the bytes) tells; see
+/// [`read_mesh`].
+pub fn parse_mesh(bytes: &[u8], path: &Path, scale: [f64; 3]) -> Result<TriMesh, String> {
+    let format = MeshFormat::detect(path, bytes).ok_or_else(|| {
+        format!(
+            "is of no format read: the ones read are {MESH_FORMATS}, told by the extension \
+             (or an ASCII STL's \"solid\", a COLLADA file's \"<COLLADA\")"
+        )
+    })?;
+    // Messages of the parser name the file by its name only: the caller shows the path.
+    let short = Path::new(path.file_name().unwrap_or(path.as_os_str()));
+    let loader = mesh_loader::Loader::default();
+    let scene = quietly(|| match format {
+        MeshFormat::Stl => loader.load_stl_from_slice(bytes, short),
+        MeshFormat::Collada => loader.load_collada_from_slice(bytes, short),
+        // The material library is not read (the URDF gives the colour): a reader that
+        // refuses every file, which mesh-loader takes as "no materials".
+        MeshFormat::Obj => loader.load_obj_from_slice_with_reader(bytes, short, |_: &Path| {
+            Err(std::io::Error::other("material libraries are not read"))
+        }),
+    })
+    .and_then(|r| r.map_err(|e| one_line(&e.to_string())))
+    .map_err(|m| format!("is not a readable {} file: {m}", format.name()))?;
+    let mesh = surface(&scene.meshes, scale)?;
+    if mesh.triangles.is_empty() {
+        return Err(format!(
+            "holds no triangles (read as {}, {} mesh(es))",
+            format.name(),
+            scene.meshes.len()
+        ));
+    }
+    Ok(mesh)
+}
+
+/// The meshes of a file as one surface: corners welded where their positions are equal
+/// (bit for bit, -0 as 0), scaled; see [`TriMesh`].
+fn surface(meshes: &[mesh_loader::Mesh], scale: [f64; 3]) -> Result<TriMesh, String> {
+    let mirrored = scale[0] * scale[1] * scale[2] < 0.0;
+    let mut welded: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut positions: Vec<[f64; 3]> = Vec::new();
+    let mut triangles = Vec::new();
+    for m in meshes {
+        for face in &m.faces {
+            let mut corners = [0u32; 3];
+            for (k, &v) in face.iter().enumerate() {
+                let p = m.vertices.get(v as usize).ok_or_else(|| {
+                    format!(
+                        "a triangle refers to vertex {v} of a mesh with {}",
+                        m.vertices.len()
+                    )
+                })?;
+                // + 0.0 turns -0 into 0, so the two weld.
+                let key = p.map(|c| (c + 0.0).to_bits());
+                let next = positions.len() as u32;
+                corners[k] = *welded.entry(key).or_insert_with(|| {
+                    positions.push([0, 1, 2].map(|i| f64::from(p[i]) * scale[i]));
+                    next
+                });
+            }
+            if mirrored {
+                corners.swap(1, 2);
+            }
+            let [a, b, c] = corners.map(|v| positions[v as usize]);
+            if area2(a, b, c) > 0.0 {
+                triangles.push(corners);
+            }
+        }
+    }
+    if positions.iter().flatten().any(|x| !x.is_finite()) {
+        return Err("holds a non-finite vertex (after scaling)".into());
+    }
+    Ok(TriMesh {
+        positions,
+        triangles,
+    })
+}
+
+/// Twice the area of triangle a b c.
+fn area2(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    let (u, v) = ([0, 1, 2].map(|i| b[i] - a[i]), [0, 1, 2].map(|i| c[i] - a[i]));
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+}
+
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+thread_local! {
+    /// Set while this thread parses a mesh: its panics are caught and become errors, so
+    /// the panic hook stays quiet for them.
+    static QUIET: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Runs the parser, a panic (mesh-loader indexes its arrays with the file's indices)
+/// becoming the error "the parser failed: ...". The process's panic hook is wrapped once
+/// so that such a caught panic prints nothing; every other panic prints as before.
+fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(false));
+    result.map_err(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        format!("the parser failed on it ({})", one_line(&what))
+    })
+}
+
+pub mod samples;
+#[cfg(test)]
+mod tests;

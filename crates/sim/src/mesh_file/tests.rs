@@ -1,0 +1,128 @@
+use super::samples::*;
+use super::*;
+
+const SIZE: [f64; 3] = [0.2, 0.1, 0.05];
+
+/// Smallest and largest corner of the positions the triangles use (m).
+fn bounds(m: &TriMesh) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for t in &m.triangles {
+        for &v in t {
+            for k in 0..3 {
+                lo[k] = lo[k].min(m.positions[v as usize][k]);
+                hi[k] = hi[k].max(m.positions[v as usize][k]);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+/// The enclosed volume (m³), positive when the triangles face outwards.
+fn signed_volume(m: &TriMesh) -> f64 {
+    m.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| m.positions[v as usize]);
+            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0]))
+                / 6.0
+        })
+        .sum()
+}
+
+fn check_box(what: &str, m: &TriMesh, size: [f64; 3]) {
+    assert_eq!(m.triangles.len(), 12, "{what}: triangles");
+    assert_eq!(m.positions.len(), 8, "{what}: corners welded");
+    let (lo, hi) = bounds(m);
+    for k in 0..3 {
+        assert!((hi[k] - lo[k] - size[k].abs()).abs() < 1e-7, "{what}: extent {k}");
+        assert!((hi[k] + lo[k]).abs() < 1e-7, "{what}: centred {k}");
+    }
+    let v = size[0] * size[1] * size[2];
+    assert!(
+        (signed_volume(m) - v.abs()).abs() < 1e-9,
+        "{what}: volume {} (faces outwards: {})",
+        signed_volume(m),
+        v.abs()
+    );
+}
+
+#[test]
+fn every_format_reads_the_same_box() {
+    let p = |name: &str| Path::new(name).to_path_buf();
+    let stl = parse_mesh(box_stl_ascii(SIZE).as_bytes(), &p("b.stl"), [1.0; 3]).unwrap();
+    check_box("ascii stl", &stl, SIZE);
+    let bin = parse_mesh(&box_stl_binary(SIZE), &p("b.STL"), [1.0; 3]).unwrap();
+    check_box("binary stl", &bin, SIZE);
+    let obj = parse_mesh(box_obj(SIZE).as_bytes(), &p("b.obj"), [1.0; 3]).unwrap();
+    check_box("obj quads", &obj, SIZE);
+    let dae = parse_mesh(box_collada(SIZE, 1.0).as_bytes(), &p("b.dae"), [1.0; 3]).unwrap();
+    check_box("collada", &dae, SIZE);
+    // Written in millimetres with <unit meter="0.001">: read in metres.
+    let mm = parse_mesh(box_collada(SIZE, 0.001).as_bytes(), &p("b.DAE"), [1.0; 3]).unwrap();
+    check_box("collada in mm", &mm, SIZE);
+    // The format from the content when the extension does not tell.
+    let sniffed = parse_mesh(box_collada(SIZE, 1.0).as_bytes(), &p("mesh"), [1.0; 3]).unwrap();
+    check_box("collada without extension", &sniffed, SIZE);
+}
+
+#[test]
+fn scale_applies_per_axis_and_a_mirror_still_faces_outwards() {
+    let m = parse_mesh(box_obj(SIZE).as_bytes(), Path::new("b.obj"), [2.0, -1.0, 3.0]).unwrap();
+    check_box("mirrored", &m, [0.4, -0.1, 0.15]);
+}
+
+#[test]
+fn bad_files_are_one_line_errors() {
+    let err = |bytes: &[u8], name: &str| parse_mesh(bytes, Path::new(name), [1.0; 3]).unwrap_err();
+    // A binary STL cut short (not a whole number of 50-byte triangles).
+    let cut = box_stl_binary(SIZE);
+    let e = err(&cut[..cut.len() - 7], "b.stl");
+    assert!(e.starts_with("is not a readable STL file"), "{e}");
+    let e = err(b"<COLLADA", "b.dae");
+    assert!(e.starts_with("is not a readable COLLADA file"), "{e}");
+    // A triangle index past the positions: mesh-loader indexes with it (and panics); the
+    // panic is caught and becomes the message.
+    let bad = box_collada(SIZE, 1.0).replace("<p>0 2 1 ", "<p>0 2 99 ");
+    let e = err(bad.as_bytes(), "b.dae");
+    assert!(e.starts_with("is not a readable COLLADA file"), "{e}");
+    let e = err(b"\x00\x01binary", "b.ply");
+    assert!(e.contains("STL, OBJ and COLLADA"), "{e}");
+    let e = err(b"# nothing\nv 0 0 0\n", "b.obj");
+    assert!(e.starts_with("holds no triangles"), "{e}");
+    for e in [e] {
+        assert!(!e.contains('\n'));
+    }
+    let e = parse_mesh(box_obj(SIZE).as_bytes(), Path::new("b.obj"), [1e308; 3]).unwrap_err();
+    assert!(e.contains("non-finite"), "{e}");
+}
+
+#[test]
+fn only_regular_files_of_bounded_size_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = read_mesh(dir.path(), [1.0; 3]).unwrap_err();
+    assert!(e.contains("not a regular file"), "{e}");
+    #[cfg(unix)]
+    {
+        let e = read_mesh(Path::new("/dev/zero"), [1.0; 3]).unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
+        let fifo = dir.path().join("pipe.stl");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            // Refused by its type before it is opened: this returns, it does not block.
+            let e = read_mesh(&fifo, [1.0; 3]).unwrap_err();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+    }
+    // A sparse file one byte over the bound: refused by its size, nothing read.
+    let big = dir.path().join("big.stl");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(MAX_MESH_BYTES + 1)
+        .unwrap();
+    let e = read_mesh(&big, [1.0; 3]).unwrap_err();
+    assert!(e.contains("over the 64 MiB"), "{e}");
+    let e = read_mesh(&dir.path().join("missing.dae"), [1.0; 3]).unwrap_err();
+    assert!(e.starts_with("cannot be read"), "{e}");
+}
