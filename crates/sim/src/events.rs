@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use crate::estimator::EstimatorKind;
 use crate::live::LiveSettings;
-use crate::scenario::{EventSpec, Scenario, ScenarioError};
+use crate::scenario::{ranges, EventSpec, Scenario, ScenarioError};
 
 /// One live setting changed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,7 +87,11 @@ pub fn parse_change(key: &str, value: &toml::Value, obstacles: &[&str]) -> Resul
             }
         },
         "obstacle.offset" if scripted => Change::PlaneOffset(None),
-        "obstacle.offset" => Change::PlaneOffset(Some(finite("m")?)),
+        "obstacle.offset" => {
+            let x = finite("m")?;
+            ranges::coordinate(x).map_err(|m| format!("\"{key}\" {m}"))?;
+            Change::PlaneOffset(Some(x))
+        }
         _ => {
             let name = key
                 .strip_prefix("obstacles.")
@@ -115,6 +119,7 @@ pub fn parse_change(key: &str, value: &toml::Value, obstacles: &[&str]) -> Resul
                 .and_then(|a| a.iter().map(number).collect());
             match v {
                 Some(v) if v.iter().all(|x| x.is_finite()) => {
+                    ranges::position(&v).map_err(|m| format!("\"{key}\" {m}"))?;
                     Change::ObstacleOffset(index, Some(Vector3::new(v[0], v[1], v[2])))
                 }
                 _ => {
@@ -404,6 +409,12 @@ mod tests {
                 3,
                 "events[0].set",
                 "tau_stop",
+            ),
+            (
+                "[[events]]\nt = 2.0\nset = { \"obstacle.offset\" = 1e200 }\n",
+                3,
+                "events[0].set",
+                "\"obstacle.offset\" is 1e200 m, must be finite and within ±1e3 m",
             ),
             (
                 "[[events]]\nt = 2.0\nset = { \"obstacles.box.offset\" = [0, 0, 0] }\n",

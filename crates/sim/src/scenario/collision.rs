@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Scenario, ScenarioError};
+use super::{ranges, Scenario, ScenarioError};
 use crate::iso::Region;
 
 /// Which links of the robot carry their URDF `<collision>` shapes into the simulation.
@@ -138,6 +138,30 @@ pub struct ObstacleBodySpec {
     pub slip_velocity: Option<f64>,
 }
 
+/// The fields of an `[[obstacles]]` entry, in the struct's order: what
+/// `--set obstacles.NAME.FIELD` and a sweep axis of that name may set (an optional field
+/// left out of the file is not serialised, so the list is kept here; a test checks it
+/// against the struct).
+pub const OBSTACLE_FIELDS: [&str; 17] = [
+    "name",
+    "shape",
+    "radius",
+    "length",
+    "size",
+    "mesh",
+    "scale",
+    "position",
+    "rpy",
+    "normal",
+    "keyframes",
+    "region",
+    "stiffness",
+    "damping",
+    "ramp",
+    "friction",
+    "slip_velocity",
+];
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -186,9 +210,11 @@ impl Scenario {
                     ),
                 );
             }
+            // A physical range of `ranges`, located at `obstacles[i].k`.
+            let range = |k: &str, r: Result<(), String>| r.map_err(|m| self.error_at(&f(k), m));
             let positive = |k: &str, v: f64| {
                 if v.is_finite() && v > 0.0 {
-                    Ok(())
+                    range(k, ranges::length(v))
                 } else {
                     e(
                         f(k),
@@ -216,6 +242,7 @@ impl Scenario {
                                 format!("entry {k} is {} m, must be positive", s[k]),
                             );
                         }
+                        range("size", ranges::lengths(&s))?;
                     }
                 },
                 ShapeKind::Mesh => {
@@ -232,6 +259,7 @@ impl Scenario {
                                 format!("entry {k} is {}, must be positive", s[k]),
                             );
                         }
+                        range("scale", ranges::scale(&s))?;
                     }
                 }
                 ShapeKind::Plane => {
@@ -239,6 +267,7 @@ impl Scenario {
                         if n.iter().any(|v| !v.is_finite()) || n.iter().all(|v| *v == 0.0) {
                             return e(f("normal"), "must be a finite non-zero vector".into());
                         }
+                        range("normal", ranges::direction(&n))?;
                     }
                 }
             }
@@ -253,7 +282,11 @@ impl Scenario {
                     return e(f(k), format!("entry {j} is {}, must be finite", v[j]));
                 }
             }
+            range("position", ranges::position(&o.position))?;
             let mut prev_t = 0.0;
+            // The previous key's position (the pose at t = 0 first): Motion::from_spec
+            // moves linearly from it.
+            let mut prev_p = o.position;
             for (k, kf) in o.keyframes.iter().enumerate() {
                 let kf_field = |x: &str| f(&format!("keyframes[{k}].{x}"));
                 if !(kf.t.is_finite() && kf.t >= prev_t) {
@@ -265,6 +298,7 @@ impl Scenario {
                         ),
                     );
                 }
+                let dt = kf.t - prev_t;
                 prev_t = kf.t;
                 for (x, v) in [("position", kf.position), ("rpy", kf.rpy)] {
                     if let Some(v) = v {
@@ -275,6 +309,14 @@ impl Scenario {
                             );
                         }
                     }
+                }
+                if let Some(p) = kf.position {
+                    range(&format!("keyframes[{k}].position"), ranges::position(&p))?;
+                    range(
+                        &format!("keyframes[{k}].t"),
+                        ranges::segment_speed(&prev_p, &p, dt),
+                    )?;
+                    prev_p = p;
                 }
                 if kf.position.is_none() && kf.rpy.is_none() {
                     return e(
@@ -294,6 +336,12 @@ impl Scenario {
                         return e(f(k), format!("is {v}, must be positive"));
                     }
                 }
+            }
+            if let Some(ramp) = o.ramp {
+                range("ramp", ranges::length(ramp))?;
+            }
+            if let Some(slip) = o.slip_velocity {
+                range("slip_velocity", ranges::speed(slip))?;
             }
             if let Some(mu) = o.friction {
                 if !(mu.is_finite() && mu >= 0.0) {
@@ -385,6 +433,34 @@ mod tests {
                 "[[obstacles]]\nname = \"a\"\nshape = \"cone\"\n",
                 "bad.toml:3: obstacles[0].shape",
             ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 1e200\n",
+                "bad.toml:4: obstacles[0].radius: is 1e200 m, must be from 1e-6 to 1e3 m",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"box\"\nsize = [0.1, 1e-7, 0.1]\n",
+                "bad.toml:4: obstacles[0].size: entry 1 is 1e-7 m, must be from 1e-6",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nposition = [0, 2e3, 0]\n",
+                "bad.toml:5: obstacles[0].position: entry 1 is 2000.0 m, must be finite and within ±1e3 m",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nkeyframes = [{ t = 1.0, position = [0, 0, 5e3] }]\n",
+                "obstacles[0].keyframes[0].position: entry 2 is 5000.0 m",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nkeyframes = [{ t = 1e-4, position = [1, 0, 0] }]\n",
+                "obstacles[0].keyframes[0].t: moves 1.0 m in 0.0001 s since the previous pose, 1.000e4 m/s; at most 1e3 m/s",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nslip_velocity = 1e9\n",
+                "bad.toml:5: obstacles[0].slip_velocity: is 1000000000.0 m/s, must be positive and at most 1e3 m/s",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"plane\"\nnormal = [1e-200, 0, 0]\n",
+                "bad.toml:4: obstacles[0].normal: must be a finite non-zero vector",
+            ),
             ("[collision]\nlinks = \"some\"\n", "bad.toml:2: collision.links: is \"some\""),
             (
                 "[collision]\nisolation_threshold = -1.0\n",
@@ -399,6 +475,23 @@ mod tests {
             );
             assert!(!e.contains('\n'));
         }
+    }
+
+    /// Every field serialised (all set) is listed, and nothing else: a field added to the
+    /// struct and not to the list could not be `--set` by name.
+    #[test]
+    fn the_obstacle_field_list_is_the_struct() {
+        let text = "[[obstacles]]\nname = \"a\"\nshape = \"mesh\"\nradius = 0.1\nlength = 0.2\n\
+                    size = [1, 1, 1]\nmesh = \"m.stl\"\nscale = [1, 1, 1]\nnormal = [0, 0, 1]\n\
+                    keyframes = [{ t = 1, position = [0, 0, 0] }]\nstiffness = 1\ndamping = 1\n\
+                    ramp = 1\nfriction = 1\nslip_velocity = 1\n";
+        let sc = Scenario::from_toml_str(text, "all.toml").unwrap();
+        let t = toml::Table::try_from(&sc.obstacles[0]).unwrap();
+        let mut serialised: Vec<&str> = t.keys().map(String::as_str).collect();
+        let mut listed = super::OBSTACLE_FIELDS.to_vec();
+        serialised.sort_unstable();
+        listed.sort_unstable();
+        assert_eq!(serialised, listed);
     }
 
     #[test]

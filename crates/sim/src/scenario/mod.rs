@@ -17,10 +17,13 @@ use crate::integrator::Integrator;
 
 mod collision;
 mod overrides;
+pub mod ranges;
 mod validate;
 
 pub use crate::iso::Region;
-pub use collision::{CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe, ShapeKind};
+pub use collision::{
+    CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe, ShapeKind, OBSTACLE_FIELDS,
+};
 
 /// The name the `[obstacle]` plane goes by in verdicts, tables and the GUI.
 pub const LEGACY_WALL_NAME: &str = "wall";

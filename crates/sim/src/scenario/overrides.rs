@@ -3,7 +3,7 @@
 
 use toml::de::{DeTable, DeValue};
 
-use super::{Scenario, ScenarioError};
+use super::{Scenario, ScenarioError, OBSTACLE_FIELDS};
 
 impl Scenario {
     /// Applies one override `FIELD=VALUE`, e.g. `scaling.enabled=false` or
@@ -27,6 +27,18 @@ impl Scenario {
         let value = value.trim();
         let parsed = parse_set_value(value).map_err(|m| err(field, m))?;
         let mut root = toml::Table::try_from(&*self).expect("a scenario always serialises");
+        if field.starts_with("obstacles.") || field.starts_with("obstacles[") {
+            let (index, key) = self.obstacle_field(field).map_err(|m| err(field, m))?;
+            let Some(toml::Value::Array(list)) = root.get_mut("obstacles") else {
+                unreachable!("obstacle_field found entry {index}")
+            };
+            let Some(toml::Value::Table(entry)) = list.get_mut(index) else {
+                unreachable!("every [[obstacles]] entry serialises as a table")
+            };
+            entry.insert(key.to_string(), parsed);
+            // Recorded by index, as validation names the field (`obstacles[0].radius`).
+            return self.replace_from(root, &format!("obstacles[{index}].{key}"), field, &shown);
+        }
         let parts: Vec<&str> = field.split('.').collect();
         let unknown = |table: &toml::Table, depth: usize| {
             let prefix = parts[..depth].join(".");
@@ -61,32 +73,101 @@ impl Scenario {
             Some(slot) => *slot = parsed,
             None => return Err(unknown(table, sections.len())),
         }
+        self.replace_from(root, field, field, &shown)
+    }
+
+    /// `self` replaced by the scenario `root` holds, recording the override of `recorded`
+    /// (the field as errors name it) by the argument `shown`; a value of the wrong type is
+    /// an error of `field` as the user wrote it, and leaves `self` as it was.
+    fn replace_from(
+        &mut self,
+        root: toml::Table,
+        recorded: &str,
+        field: &str,
+        shown: &str,
+    ) -> Result<(), ScenarioError> {
         let origin = std::mem::take(&mut self.origin);
         match toml::Value::Table(root).try_into::<Scenario>() {
             Ok(mut sc) => {
                 sc.origin = origin;
-                sc.origin.overrides.push((field.to_string(), shown.clone()));
+                sc.origin
+                    .overrides
+                    .push((recorded.to_string(), shown.to_string()));
                 *self = sc;
                 Ok(())
             }
             Err(e) => {
                 self.origin = origin;
-                Err(err(field, one_line(e.message())))
+                Err(ScenarioError {
+                    source_name: format!("--set {shown}"),
+                    line: None,
+                    field: self::shown(field),
+                    message: escape_controls(&one_line(e.message())),
+                })
             }
         }
+    }
+
+    /// `obstacles.NAME.FIELD`: the `[[obstacles]]` entry named NAME (a name may hold dots:
+    /// the longest name that fits is taken) and its FIELD, one of [`OBSTACLE_FIELDS`]. The
+    /// error lists the names or the fields there are.
+    fn obstacle_field<'f>(&self, field: &'f str) -> Result<(usize, &'f str), String> {
+        let names: Vec<&str> = self.obstacles.iter().map(|o| o.name.as_str()).collect();
+        let there_are = || {
+            if names.is_empty() {
+                "the scenario has no [[obstacles]]".to_string()
+            } else {
+                format!("the [[obstacles]] are {}", names.join(", "))
+            }
+        };
+        let Some(rest) = field.strip_prefix("obstacles.") else {
+            let example = names.first().copied().unwrap_or("NAME");
+            return Err(format!(
+                "address an obstacle by name, e.g. obstacles.{example}.region; {}",
+                there_are()
+            ));
+        };
+        let found = names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| rest == **n || rest.starts_with(&format!("{n}.")))
+            .max_by_key(|(_, n)| n.len());
+        let Some((index, name)) = found else {
+            let name = rest.split('.').next().unwrap_or(rest);
+            return Err(format!("no obstacle \"{name}\"; {}", there_are()));
+        };
+        let key = rest[name.len()..].trim_start_matches('.');
+        let known = OBSTACLE_FIELDS.join(", ");
+        if key.is_empty() {
+            return Err(format!(
+                "is the obstacle \"{name}\"; set one of its fields: {known}"
+            ));
+        }
+        if key == "offset" {
+            return Err(format!(
+                "the offset is a live setting, not a field: use --event \
+                 T:obstacles.{name}.offset=[x, y, z] or an [[events]] entry"
+            ));
+        }
+        if !OBSTACLE_FIELDS.contains(&key) {
+            return Err(format!(
+                "obstacle \"{name}\" has no field \"{key}\"; known: {known}"
+            ));
+        }
+        Ok((index, key))
     }
 
     /// An error about `field`, located in the file (line) or in the `--set` that set it.
     pub fn error_at(&self, field: &str, message: impl Into<String>) -> ScenarioError {
         let message = message.into();
-        let top = field.split('[').next().unwrap_or(field);
-        if let Some((_, arg)) = self
-            .origin
-            .overrides
-            .iter()
-            .rev()
-            .find(|(f, _)| f == top || top.starts_with(&format!("{f}.")))
-        {
+        // The override of this field or of a section or list holding it.
+        let holds = |f: &str| {
+            field == f
+                || field
+                    .strip_prefix(f)
+                    .is_some_and(|rest| rest.starts_with(['.', '[']))
+        };
+        if let Some((_, arg)) = self.origin.overrides.iter().rev().find(|(f, _)| holds(f)) {
             return ScenarioError {
                 source_name: format!("--set {arg}"),
                 line: None,
@@ -305,6 +386,86 @@ mod tests {
             .to_string();
         assert!(!e.contains('\n'), "{e:?}");
         assert!(e.contains("right_h\\nd"), "{e}");
+    }
+
+    fn forearm() -> Scenario {
+        Scenario::from_file(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/forearm.toml"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn obstacles_are_set_by_name() {
+        let mut sc = forearm();
+        sc.apply_set("obstacles.forearm.position=[0.5, 0.1, 0.6]")
+            .unwrap();
+        sc.apply_set("obstacles.forearm.region=hands_fingers")
+            .unwrap();
+        sc.apply_set("obstacles.forearm.radius=0.05").unwrap();
+        // An optional field left out of the file (not serialised) is settable too.
+        sc.apply_set("obstacles.forearm.stiffness=5e4").unwrap();
+        let o = &sc.obstacles[0];
+        assert_eq!(o.position, [0.5, 0.1, 0.6]);
+        assert_eq!(o.region, Region::HandsFingers);
+        assert_eq!(o.radius, 0.05);
+        assert_eq!(o.stiffness, Some(5e4));
+        // A name holding dots: the longest name that fits.
+        sc.obstacles.push(ObstacleBodySpec {
+            name: "forearm.left".into(),
+            ..sc.obstacles[0].clone()
+        });
+        sc.apply_set("obstacles.forearm.left.radius=0.07").unwrap();
+        assert_eq!(
+            (sc.obstacles[0].radius, sc.obstacles[1].radius),
+            (0.05, 0.07)
+        );
+        // Validation names the entry by index and the --set that gave the value.
+        sc.apply_set("obstacles.forearm.radius=1e200").unwrap();
+        let e = sc.validate().unwrap_err();
+        assert_eq!(e.source_name, "--set obstacles.forearm.radius=1e200");
+        assert_eq!(e.field, "obstacles[0].radius");
+        assert!(e.message.contains("from 1e-6 to 1e3 m"), "{e}");
+    }
+
+    #[test]
+    fn unknown_obstacle_names_and_fields_list_what_there_is() {
+        let mut sc = forearm();
+        let before = sc.clone();
+        for (arg, needle) in [
+            (
+                "obstacles.chest.radius=0.1",
+                "no obstacle \"chest\"; the [[obstacles]] are forearm",
+            ),
+            (
+                "obstacles.forearm.radiuss=0.1",
+                "obstacle \"forearm\" has no field \"radiuss\"; known: name, shape, radius",
+            ),
+            ("obstacles.forearm=1", "set one of its fields: name, shape"),
+            (
+                "obstacles.forearm.offset=[0, 0, 0]",
+                "--event T:obstacles.forearm.offset",
+            ),
+            (
+                "obstacles[0].region=chest",
+                "by name, e.g. obstacles.forearm.region",
+            ),
+            ("obstacles.forearm.radius=\"big\"", "invalid type"),
+        ] {
+            let e = sc.apply_set(arg).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("--set {arg}: ")), "{e}");
+            assert!(e.contains(needle), "{arg}: {e}");
+            assert!(!e.contains('\n'));
+        }
+        assert_eq!(sc, before);
+        let e = Scenario::seed()
+            .apply_set("obstacles.forearm.radius=0.1")
+            .unwrap_err();
+        assert!(
+            e.message.contains("the scenario has no [[obstacles]]"),
+            "{e}"
+        );
     }
 
     #[test]

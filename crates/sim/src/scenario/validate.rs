@@ -4,7 +4,7 @@
 
 use control::params::{self, ParamError};
 
-use super::{Scenario, ScenarioError, MAX_TICKS};
+use super::{ranges, Scenario, ScenarioError, MAX_TICKS};
 
 impl Scenario {
     /// Checks everything that does not need the robot model: finite numbers, positive
@@ -30,6 +30,8 @@ impl Scenario {
         let non_negative = |f: &str, v: f64, unit: &'static str| {
             params::non_negative("", v, unit).map_err(|err| self.error_at(f, err.problem()))
         };
+        // A physical range of `ranges` (lengths, positions, speeds), located at `f`.
+        let range = |f: &str, r: Result<(), String>| r.map_err(|m| self.error_at(f, m));
 
         let r = &self.robot;
         if r.urdf.trim().is_empty() {
@@ -83,15 +85,20 @@ impl Scenario {
             );
         }
         finite("contact.offset", &k.offset)?;
+        range("contact.offset", ranges::position(&k.offset))?;
         positive("contact.radius", k.radius, "m")?;
+        range("contact.radius", ranges::length(k.radius))?;
         non_negative("contact.stiffness", k.stiffness, "N/m")?;
         non_negative("contact.damping", k.damping, "N·s/m")?;
         positive("contact.ramp", k.ramp, "m")?;
+        range("contact.ramp", ranges::length(k.ramp))?;
         non_negative("contact.friction", k.friction, "dimensionless")?;
         positive("contact.slip_velocity", k.slip_velocity, "m/s")?;
+        range("contact.slip_velocity", ranges::speed(k.slip_velocity))?;
 
         let o = &self.obstacle;
         finite("obstacle.point", &o.point)?;
+        range("obstacle.point", ranges::position(&o.point))?;
         finite("obstacle.normal", &o.normal)?;
         let n2: f64 = o.normal.iter().map(|v| v * v).sum();
         if n2.sqrt() < 1e-12 {
@@ -100,11 +107,14 @@ impl Scenario {
                 "is zero; give a direction pointing towards the robot".into(),
             );
         }
+        range("obstacle.normal", ranges::direction(&o.normal))?;
         let mut t_prev = f64::NEG_INFINITY;
+        let mut p_prev = o.point;
         for (i, kf) in o.keyframes.iter().enumerate() {
             let f = format!("obstacle.keyframes[{i}]");
             non_negative(&format!("{f}.t"), kf.t, "s")?;
             finite(&format!("{f}.point"), &kf.point)?;
+            range(&format!("{f}.point"), ranges::position(&kf.point))?;
             if kf.t <= t_prev {
                 return e(
                     &format!("{f}.t"),
@@ -114,7 +124,14 @@ impl Scenario {
                     ),
                 );
             }
+            // The plane moves from `point` at t = 0 to the first keyframe, then on.
+            let dt = kf.t - t_prev.max(0.0);
+            range(
+                &format!("{f}.t"),
+                ranges::segment_speed(&p_prev, &kf.point, dt),
+            )?;
             t_prev = kf.t;
+            p_prev = kf.point;
         }
 
         let m = &self.simulation;
@@ -149,11 +166,16 @@ impl Scenario {
         positive("plant.coulomb_velocity", p.coulomb_velocity, "rad/s")?;
         non_negative("plant.payload_mass", p.payload_mass, "kg")?;
         finite("plant.payload_offset", &p.payload_offset)?;
+        range("plant.payload_offset", ranges::position(&p.payload_offset))?;
 
         let n = &self.sensors;
         non_negative("sensors.position_noise", n.position_noise, "rad")?;
         non_negative("sensors.velocity_noise", n.velocity_noise, "rad/s")?;
         positive("live.max_offset_speed", self.live.max_offset_speed, "m/s")?;
+        range(
+            "live.max_offset_speed",
+            ranges::speed(self.live.max_offset_speed),
+        )?;
         self.validate_collision()?;
         self.timed_events().map(|_| ())
     }
@@ -236,6 +258,61 @@ mod tests {
             (Some(4), "obstacle.keyframes[1].t"),
             "{e}"
         );
+    }
+
+    /// Sizes, positions and speeds beyond the physical range (`ranges`) are errors of
+    /// their field: 1e200 m made the collision library panic.
+    #[test]
+    fn lengths_positions_and_speeds_out_of_range_are_located() {
+        for (text, line, field, needle) in [
+            (
+                "[contact]\nradius = 1e200\n",
+                2,
+                "contact.radius",
+                "is 1e200 m, must be from 1e-6 to 1e3 m",
+            ),
+            (
+                "[contact]\noffset = [0, 0, 1e4]\n",
+                2,
+                "contact.offset",
+                "entry 2 is 10000.0 m",
+            ),
+            ("[contact]\nramp = 1e-9\n", 2, "contact.ramp", "is 1e-9 m"),
+            (
+                "[obstacle]\npoint = [1e300, 0, 0]\n",
+                2,
+                "obstacle.point",
+                "within ±1e3 m",
+            ),
+            (
+                "[obstacle]\nnormal = [1e200, 0, 0]\n",
+                2,
+                "obstacle.normal",
+                "finite non-zero",
+            ),
+            (
+                "[obstacle]\nkeyframes = [{ t = 0.001, point = [10, 0, 0] }]\n",
+                2,
+                "obstacle.keyframes[0].t",
+                "m/s; at most 1e3 m/s",
+            ),
+            (
+                "[plant]\npayload_offset = [0, -1e5, 0]\n",
+                2,
+                "plant.payload_offset",
+                "entry 1",
+            ),
+            (
+                "[live]\nmax_offset_speed = 1e4\n",
+                2,
+                "live.max_offset_speed",
+                "at most 1e3 m/s",
+            ),
+        ] {
+            let e = invalid(text);
+            assert_eq!((e.line, e.field.as_str()), (Some(line), field), "{e}");
+            assert!(e.message.contains(needle), "{e}");
+        }
     }
 
     #[test]

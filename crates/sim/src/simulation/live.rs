@@ -245,7 +245,9 @@ impl Simulation {
     /// (positive = towards the robot), overriding keyframes: before the first tick at
     /// once (the start's warnings redone), then at most `live.max_offset_speed`.
     pub fn set_plane_offset(&mut self, metres: f64) {
-        if !metres.is_finite() {
+        // Beyond the physical range (±1e3 m) is a typo, not a placement: ignored as a
+        // non-finite one is (events refuse it with an error before the run).
+        if crate::scenario::ranges::coordinate(metres).is_err() {
             return;
         }
         self.obstacle.request_offset(Some(metres));
@@ -274,9 +276,10 @@ impl Simulation {
     /// Moves `[[obstacles]]` entry `index` to its pose at t = 0 displaced by `offset` (m,
     /// world), overriding its keyframes (the GUI's slider): before the first tick at once,
     /// then at most `live.max_offset_speed`; `None` returns it to its scripted motion at
-    /// once. Ignored for an index out of range or a non-finite offset.
+    /// once. Ignored for an index out of range or an offset not finite or beyond the
+    /// physical range (±1e3 m per entry, `scenario::ranges`).
     pub fn set_obstacle_offset(&mut self, index: usize, offset: Option<Vector3<f64>>) {
-        if offset.is_some_and(|o| !o.iter().all(|x| x.is_finite())) {
+        if offset.is_some_and(|o| crate::scenario::ranges::position(o.as_slice()).is_err()) {
             return;
         }
         let at_start = self.tick == 0;
