@@ -8,9 +8,11 @@
 //!   `results.csv` and `sweep.md` (or, for a shard, `shards/K-of-N.parquet`).
 //! - [`merge::merge`] joins the shards of a cluster's job array.
 //!
-//! A row is the case id, the swept values, `status` (`ok`, `diverged`, `invalid`) and
-//! `message`, then every field of `sim::Summary` flattened generically (objects `a.b`,
-//! arrays `a[0]`), so a field added to the summary is a column with no change here; and
+//! A row is the case id, the swept values, `status` (`ok`, `diverged`, `invalid`, or
+//! `error` for a run that panicked) and `message`, then every field of `sim::Summary`
+//! flattened generically (objects `a.b`, arrays `a[0]`), so a field added to the summary
+//! is a column with no change here (a key that is also a scenario section, `obstacles`,
+//! under `summary.`: see [`table::summary_column`]); and
 //! two columns of the sweep's own: `min_fs` (the lowest fs over every tick) and
 //! `false_slowdown` (fs fell below 0.95 in a run that touched nothing).
 
@@ -18,6 +20,7 @@ pub mod cases;
 pub mod journal;
 pub mod merge;
 pub mod page;
+mod panics;
 mod plots;
 pub mod run;
 pub mod spec;

@@ -41,6 +41,9 @@ pub struct Outcome {
     pub ok: u64,
     pub diverged: u64,
     pub invalid: u64,
+    /// Cases whose run panicked (a bug of safetrack): each a row with status `error` and
+    /// the panic's message; done, so a resume does not run them again.
+    pub error: u64,
     /// Wall time of the run phase (s), and the sum of the cases' loop times in it (s).
     pub wall_s: f64,
     pub loop_s: f64,
@@ -180,6 +183,7 @@ fn run_in_pool(
         ok: count("ok"),
         diverged: count("diverged"),
         invalid: count("invalid"),
+        error: count("error"),
         wall_s,
         loop_s,
         table: table_path,
@@ -188,7 +192,9 @@ fn run_in_pool(
 }
 
 /// The row of a case [`Spec::prepare`] has checked: run if it is valid, else a row with
-/// status `invalid` and the reason.
+/// status `invalid` and the reason. A run that panics (a bug: bad input is an error
+/// before the run, never a panic) is a row with status `error` and the panic's message,
+/// and the sweep goes on.
 fn prepared_row(
     spec: &Spec,
     case: &Case,
@@ -196,7 +202,10 @@ fn prepared_row(
     logs: Option<PathBuf>,
 ) -> Result<Row, SweepError> {
     match prepared.as_ref().map(|()| case.scenario(&spec.base)) {
-        Ok(Ok(sc)) => run_case(case, &sc, logs),
+        Ok(Ok(sc)) => match crate::panics::catch(|| run_case(case, &sc, logs)) {
+            Ok(row) => row,
+            Err(panic) => Ok(case_row(case, "error", &panic)),
+        },
         Ok(Err(e)) => Ok(case_row(case, "invalid", &e.to_string())),
         Err(message) => Ok(case_row(case, "invalid", message)),
     }
@@ -270,6 +279,12 @@ fn case_row(case: &Case, status: &str, message: &str) -> Row {
 /// the two columns the trade-off needs that the summary has no field for: the lowest fs
 /// over every tick, and whether fs fell below 0.95 in a run that never touched anything.
 pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row, SweepError> {
+    // Test hook: no valid input is known to panic any more (sizes, positions and speeds
+    // are range-checked), so the unit tests of the panic path ask for one by this seed.
+    #[cfg(test)]
+    if sc.sensors.seed == tests::PANIC_SEED {
+        panic!("test hook: sensors.seed = {}", tests::PANIC_SEED);
+    }
     let mut sim = match Simulation::new(sc) {
         Ok(s) => s,
         Err(e) => return Ok(case_row(case, "invalid", &e.to_string())),
@@ -289,6 +304,9 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row
         o.remove("units");
         // The summary's status is the row's (ok or diverged).
         o.remove("status");
+        for (key, value) in std::mem::take(o) {
+            o.insert(crate::table::summary_column(&key), value);
+        }
     }
     flatten_into(&mut row, "", &json);
     row.insert("min_fs".into(), Cell::Float(min_fs));
@@ -305,4 +323,147 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row
         report::write_run(&dir, &sim).map_err(|e| SweepError::Other(format!("{e}")))?;
     }
     Ok(row)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// `sensors.seed` that makes [`run_case`] panic (the test hook).
+    pub const PANIC_SEED: u64 = 0x5afe_7ac4;
+
+    fn status(rows: &[Row], id: i64) -> (String, String) {
+        let r = rows
+            .iter()
+            .find(|r| r.get("case_id") == Some(&Cell::Int(id)))
+            .expect("a row per case");
+        (r["status"].text(), r["message"].text())
+    }
+
+    /// One case panics: its row is `error` with the panic's message, the others run, and
+    /// a resume takes the errored case as done (it is not run again, nor is the sweep
+    /// ended by it).
+    #[test]
+    fn a_panicking_case_is_an_error_row_and_the_sweep_goes_on_also_on_resume() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = format!(
+            "[axes]\n\"simulation.duration\" = [0.02]\n\"sensors.seed\" = [1, {PANIC_SEED}, 3]\n"
+        );
+        let spec = Spec::from_str_at(&text, &dir.path().join("s.toml")).unwrap();
+        let out = dir.path().join("out");
+        let opts = Options {
+            jobs: Some(2),
+            ..Options::default()
+        };
+        let first = run(&spec, &out, &opts, |_, _| {}, |_, _| {}).unwrap();
+        assert_eq!((first.ok, first.error, first.done_now), (2, 1, 3));
+        let (rows, _) = crate::table::read_parquet(&first.table).unwrap();
+        assert_eq!(status(&rows, 0).0, "ok");
+        assert_eq!(status(&rows, 2).0, "ok");
+        let (st, message) = status(&rows, 1);
+        assert_eq!(st, "error");
+        assert!(
+            message.starts_with("panicked: test hook: sensors.seed = ") && message.contains("run.rs:"),
+            "{message}"
+        );
+        // The errored case's swept values are in its row, as for any other.
+        let seed = rows[1].get("sensors.seed").cloned();
+        assert_eq!(seed, Some(Cell::Int(PANIC_SEED as i64)));
+
+        // Interrupted after the errored case alone: the resume runs the other two only.
+        let journal = out.join("journal.jsonl");
+        let lines: Vec<String> = std::fs::read_to_string(&journal)
+            .unwrap()
+            .lines()
+            .map(String::from)
+            .collect();
+        let header_and_error: Vec<&String> = lines
+            .iter()
+            .filter(|l| !l.contains("\"case_id\"") || l.contains("\"error\""))
+            .collect();
+        assert_eq!(header_and_error.len(), 2, "{lines:?}");
+        let kept: String = header_and_error.iter().map(|l| format!("{l}\n")).collect();
+        std::fs::write(&journal, kept).unwrap();
+        let resumed = run(&spec, &out, &opts, |_, _| {}, |_, _| {}).unwrap();
+        assert_eq!(
+            (resumed.skipped, resumed.done_now, resumed.ok, resumed.error),
+            (1, 2, 2, 1)
+        );
+        // Once more: everything is done, nothing runs.
+        let again = run(&spec, &out, &opts, |_, _| {}, |_, _| {}).unwrap();
+        assert_eq!((again.skipped, again.done_now, again.error), (3, 0, 1));
+    }
+
+    fn text(row: &Row, column: &str) -> String {
+        row.get(column)
+            .unwrap_or_else(|| panic!("no column {column} in {:?}", row.keys()))
+            .text()
+    }
+
+    /// Sweeping the whole `obstacles` list wrote the swept `obstacles[0].name` and the
+    /// summary's verdict list `obstacles[0].name` under one name, the summary's winning
+    /// (`wall`, the plane, comes first in it): the swept value was lost.
+    #[test]
+    fn swept_obstacles_and_the_summary_verdicts_never_share_a_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "[axes]\n\"simulation.duration\" = [0.02]\n\"obstacles\" = [[{ name = \"ball\", \
+                    shape = \"sphere\", radius = 0.05, position = [2.0, 0.0, 0.0], region = \"chest\" }]]\n";
+        let spec = Spec::from_str_at(text, &dir.path().join("s.toml")).unwrap();
+        let row = run_one(&spec, 0).unwrap();
+        assert_eq!(text(&row, "status"), "ok");
+        assert_eq!(text(&row, "obstacles[0].name"), "ball");
+        assert_eq!(text(&row, "obstacles[0].radius"), "0.05");
+        assert_eq!(text(&row, "summary.obstacles[0].name"), "wall");
+        assert_eq!(text(&row, "summary.obstacles[1].name"), "ball");
+        // The summary's other keys keep their names.
+        assert!(row.contains_key("peak_contact_force"));
+        let cols = crate::table::columns(&[row], &spec.fields());
+        let swept: Vec<&String> = cols.iter().filter(|c| c.starts_with("obstacles[")).collect();
+        assert!(swept.iter().all(|c| !c.contains("verdict")), "{swept:?}");
+    }
+
+    /// The mechanism: no summary key's column, and no column of the sweep's own, starts
+    /// with a scenario section, the first part of every swept field.
+    #[test]
+    fn summary_columns_never_start_with_a_scenario_section() {
+        let sections: Vec<String> = toml::Table::try_from(Scenario::default())
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        assert!(sections.iter().any(|s| s == "obstacles"));
+        assert!(!sections.iter().any(|s| s == "summary"));
+        let own = ["case_id", "status", "message", "min_fs", "false_slowdown"];
+        let summary = sim::stats::SUMMARY_UNITS.iter().map(|(k, _)| *k);
+        for key in summary.chain(own) {
+            let column = crate::table::summary_column(key);
+            let first = column.split(['.', '[']).next().unwrap();
+            assert!(!sections.iter().any(|s| s == first), "{key} as {column}");
+        }
+        assert_eq!(
+            crate::table::summary_column("obstacles"),
+            "summary.obstacles"
+        );
+    }
+
+    /// An axis over one obstacle's position by name: each case runs with its own, and the
+    /// forearm in the elbow's path is touched where the one moved away is not.
+    #[test]
+    fn an_axis_over_an_obstacle_position_by_name_gives_each_case_its_own() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/forearm.toml");
+        let text = format!(
+            "scenario = \"{base}\"\n[axes]\n\"simulation.duration\" = [1.2]\n\
+             \"obstacles.forearm.position\" = [[0.45, 0.15, 0.55], [0.45, 1.5, 0.55]]\n"
+        );
+        let spec = Spec::from_str_at(&text, &dir.path().join("s.toml")).unwrap();
+        let near = run_one(&spec, 0).unwrap();
+        let far = run_one(&spec, 1).unwrap();
+        assert_eq!(text(&near, "obstacles.forearm.position[1]"), "0.15");
+        assert_eq!(text(&far, "obstacles.forearm.position[1]"), "1.5");
+        let peak = |r: &Row| r["summary.obstacles[0].peak_force"].as_f64().unwrap();
+        assert!(peak(&near) > 1.0, "{}", peak(&near));
+        assert_eq!(peak(&far), 0.0);
+        assert_eq!(text(&far, "contact_onsets"), "0");
+    }
 }

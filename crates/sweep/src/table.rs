@@ -107,6 +107,53 @@ pub fn flatten_into(row: &mut Row, name: &str, value: &serde_json::Value) {
     }
 }
 
+/// The prefix of a summary key that is also a scenario section (see [`summary_column`]).
+pub const SUMMARY_PREFIX: &str = "summary.";
+
+/// The sections of a scenario (`robot`, …, `obstacles`, `events`): the first part of
+/// every swept field's name.
+fn scenario_sections() -> &'static [String] {
+    static SECTIONS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    SECTIONS.get_or_init(|| {
+        toml::Table::try_from(sim::Scenario::default())
+            .expect("a scenario serialises")
+            .keys()
+            .cloned()
+            .collect()
+    })
+}
+
+/// The column of summary key `key`: the key itself, or `summary.KEY` when a scenario
+/// section has that name. Swept fields are named by the scenario (`obstacles.forearm.
+/// position`, a whole `obstacles` list as `obstacles[0].radius`), and the summary's
+/// per-obstacle verdicts are its `obstacles` list: under one name the row's summary
+/// cells overwrote the swept ones. With the prefix the two never share a name, whatever
+/// keys the summary gains.
+pub fn summary_column(key: &str) -> String {
+    if scenario_sections().iter().any(|s| s == key) {
+        format!("{SUMMARY_PREFIX}{key}")
+    } else {
+        key.to_string()
+    }
+}
+
+/// The summary key a column belongs to (`summary.obstacles[0].peak_force` →
+/// `obstacles`, `peak_abs_torque[2]` → `peak_abs_torque`), for its rank and its unit;
+/// `None` for a swept field (its first part is a scenario section).
+fn summary_key(name: &str) -> Option<&str> {
+    let is_section = |n: &str| scenario_sections().iter().any(|s| s == first_part(n));
+    match name.strip_prefix(SUMMARY_PREFIX) {
+        Some(rest) if is_section(rest) => Some(first_part(rest)),
+        _ if is_section(name) => None,
+        _ => Some(first_part(name)),
+    }
+}
+
+/// `a` of `a.b[0]` or `a[0].b`.
+fn first_part(name: &str) -> &str {
+    name.split(['[', '.']).next().unwrap_or(name)
+}
+
 /// A row's cells from its JSON object form (the journal's lines).
 pub fn row_from_json(o: &serde_json::Map<String, serde_json::Value>) -> Row {
     let mut row = Row::new();
@@ -142,8 +189,8 @@ pub fn columns(rows: &[Row], fields: &[String]) -> Vec<String> {
         if let Some(i) = fields.iter().position(|f| f == base) {
             return (1, i, parts(name));
         }
-        let top = name.split(['[', '.']).next().unwrap_or(name);
-        if let Some(i) = known.iter().position(|k| *k == top) {
+        let top = summary_key(name);
+        if let Some(i) = known.iter().position(|k| Some(*k) == top) {
             return (2, i, parts(name));
         }
         (3, 0, parts(name))
@@ -241,9 +288,8 @@ pub fn to_batch(rows: &[Row], meta: &TableMeta) -> Result<RecordBatch, SweepErro
                 c => Some(c.text()),
             }))),
         };
-        let top = name.split(['[', '.']).next().unwrap_or(name);
         let mut field = Field::new(name, ty, true);
-        if let Some(unit) = meta.units.get(top) {
+        if let Some(unit) = summary_key(name).and_then(|k| meta.units.get(k)) {
             field = field.with_metadata(HashMap::from([("unit".to_string(), unit.clone())]));
         }
         fields.push(field);
