@@ -155,13 +155,22 @@ mod tests {
             ros_package_path: vec![root.join("ros")],
         };
         // 1: a named folder that holds the package.
-        assert_eq!(resolve_mesh_path(name, Some(&urdf_dir), &search), Ok(named.clone()));
+        assert_eq!(
+            resolve_mesh_path(name, Some(&urdf_dir), &search),
+            Ok(named.clone())
+        );
         // A named folder that is the package itself.
         search.dirs = vec![root.join("ros/my_pkg")];
-        assert_eq!(resolve_mesh_path(name, Some(&urdf_dir), &search), Ok(ros.clone()));
+        assert_eq!(
+            resolve_mesh_path(name, Some(&urdf_dir), &search),
+            Ok(ros.clone())
+        );
         // 2: ROS_PACKAGE_PATH before the upward search.
         search.dirs.clear();
-        assert_eq!(resolve_mesh_path(name, Some(&urdf_dir), &search), Ok(ros.clone()));
+        assert_eq!(
+            resolve_mesh_path(name, Some(&urdf_dir), &search),
+            Ok(ros.clone())
+        );
         // 3: the upward search from the URDF's folder.
         search.ros_package_path.clear();
         let found = resolve_mesh_path(name, Some(&urdf_dir), &search).unwrap();
@@ -171,7 +180,10 @@ mod tests {
         touch(&root.join("my_pkg/meshes/a.dae"));
         std::fs::create_dir_all(&inside).unwrap();
         let found = resolve_mesh_path(name, Some(&inside), &search).unwrap();
-        assert_eq!(found, root.join("my_pkg/meshes/a.dae").canonicalize().unwrap());
+        assert_eq!(
+            found,
+            root.join("my_pkg/meshes/a.dae").canonicalize().unwrap()
+        );
         // Relative names are relative to the URDF's folder.
         let rel = resolve_mesh_path("../my_pkg/meshes/a.dae", Some(&urdf_dir), &search);
         assert_eq!(rel, Ok(urdf_dir.join("../my_pkg/meshes/a.dae")));
@@ -199,7 +211,10 @@ mod tests {
         let e = resolve_mesh_path("package://pkg/m/x.dae", Some(&urdf_dir), &none).unwrap_err();
         assert!(e.contains("ROS_PACKAGE_PATH is unset or empty"), "{e}");
         let e = resolve_mesh_path("meshes/x.stl", Some(&urdf_dir), &none).unwrap_err();
-        assert!(e.contains(&urdf_dir.join("meshes/x.stl").display().to_string()), "{e}");
+        assert!(
+            e.contains(&urdf_dir.join("meshes/x.stl").display().to_string()),
+            "{e}"
+        );
         std::fs::remove_dir_all(&root).unwrap();
     }
 

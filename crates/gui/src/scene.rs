@@ -170,15 +170,13 @@ impl RobotScene {
         let mut collisions = Vec::new();
         for g in model.collisions() {
             match reader.parts(&g.shape, true) {
-                Ok((parts, _)) => {
-                    collisions.extend(parts.into_iter().map(|part| RobotVisual {
-                        frame: g.frame,
-                        origin: pose_matrix(&g.origin) * part.local,
-                        mesh: part.mesh,
-                        full: None,
-                        color: COLLISION_COLOR,
-                    }))
-                }
+                Ok((parts, _)) => collisions.extend(parts.into_iter().map(|part| RobotVisual {
+                    frame: g.frame,
+                    origin: pose_matrix(&g.origin) * part.local,
+                    mesh: part.mesh,
+                    full: None,
+                    color: COLLISION_COLOR,
+                })),
                 Err(e) => reader
                     .warnings
                     .push(format!("link \"{}\" collision: {e}", link(g))),
@@ -702,14 +700,20 @@ mod tests {
         assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
         let w = &scene.warnings[0];
         assert!(w.starts_with("link \"upper\" visual: mesh "), "{w}");
-        assert!(w.contains("upper_visual.dae") && w.ends_with("drawn as its collision shape"), "{w}");
+        assert!(
+            w.contains("upper_visual.dae") && w.ends_with("drawn as its collision shape"),
+            "{w}"
+        );
         // Still two links drawn: upper as its hull (the box: 12 triangles, same extent).
         assert_eq!(scene.visuals.len(), 2);
         let upper = model.frame_id("upper").unwrap();
         let drawn: Vec<&RobotVisual> = scene.visuals.iter().filter(|v| v.frame == upper).collect();
         assert_eq!(drawn.len(), 1);
         assert_eq!(drawn[0].mesh.primitive_count(), 12);
-        assert_eq!(drawn[0].color, DEFAULT_ROBOT_COLOR, "in the visual's colour");
+        assert_eq!(
+            drawn[0].color, DEFAULT_ROBOT_COLOR,
+            "in the visual's colour"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

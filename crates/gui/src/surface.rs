@@ -202,8 +202,7 @@ mod tests {
         assert_eq!(from_stl.positions.len(), 24);
         check_outward("stl box", &from_stl);
         // Mirrored by a negative scale, the triangles still face outwards.
-        let mirrored =
-            read_mesh(stl_text(&tris), [-1.0, 1.0, 1.0]).unwrap();
+        let mirrored = read_mesh(stl_text(&tris), [-1.0, 1.0, 1.0]).unwrap();
         check_outward("mirrored box", &mirrored);
     }
 

@@ -96,13 +96,13 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
             .and_then(|(_, s)| find(s))
             .expect("named from the first run");
         rows.push((
-            format!(
-                "{}: peak / max 0.5 s mean contact force (N)",
-                label(&first)
-            ),
+            format!("{}: peak / max 0.5 s mean contact force (N)", label(&first)),
             Box::new(move |s: &Summary| {
                 find(s).map_or("-".into(), |v| {
-                    let link = v.link.as_deref().map_or(String::new(), |l| format!(" ({l})"));
+                    let link = v
+                        .link
+                        .as_deref()
+                        .map_or(String::new(), |l| format!(" ({l})"));
                     format!(
                         "{:.1} / {:.1}{link}",
                         v.peak_contact_force, v.max_mean_contact_force_0_5s

@@ -35,11 +35,17 @@ fn dynamics_info_reads_collada_and_obj_meshes_through_package_dirs() {
     let arm = write_mesh_arm(dir.path()).unwrap();
     let urdf = arm.urdf.to_str().unwrap();
     let pkgs = arm.packages.to_str().unwrap();
-    let (code, out, err) = safetrack(&["dynamics", "--urdf", urdf, "--package-dir", pkgs, "--info"], &[]);
+    let (code, out, err) = safetrack(
+        &["dynamics", "--urdf", urdf, "--package-dir", pkgs, "--info"],
+        &[],
+    );
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "no warning: {err}");
     let i = info(&out);
-    assert_eq!((i["dof"].as_u64(), i["collision_shapes"].as_u64()), (Some(2), Some(2)));
+    assert_eq!(
+        (i["dof"].as_u64(), i["collision_shapes"].as_u64()),
+        (Some(2), Some(2))
+    );
     // Through ROS_PACKAGE_PATH alone (an empty and a missing entry are skipped).
     let ros = format!(":{}:{}", dir.path().join("nowhere").display(), pkgs);
     let (code, out, err) = safetrack(
@@ -61,7 +67,11 @@ fn package_dir_comes_before_ros_package_path() {
     let first = dir.path().join("first");
     let broken = first.join("arm_description/meshes/upper.dae");
     std::fs::create_dir_all(broken.parent().unwrap()).unwrap();
-    std::fs::write(&broken, box_collada([0.1; 3], 1.0).replace("</COLLADA>", "")).unwrap();
+    std::fs::write(
+        &broken,
+        box_collada([0.1; 3], 1.0).replace("</COLLADA>", ""),
+    )
+    .unwrap();
     let (code, out, err) = safetrack(
         &[
             "dynamics",
@@ -119,7 +129,10 @@ fn the_dynamics_answer_without_the_meshes_and_say_where_they_looked() {
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 2, "one line per mesh file: {stderr}");
     assert!(lines[0].contains("package://arm_description/meshes/upper.dae\" not found"));
-    assert!(lines[0].contains("a folder arm_description at or above"), "{stderr}");
+    assert!(
+        lines[0].contains("a folder arm_description at or above"),
+        "{stderr}"
+    );
     assert!(lines[1].contains("fore.obj"), "{stderr}");
 }
 

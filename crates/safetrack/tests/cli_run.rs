@@ -162,6 +162,10 @@ fn a_diverging_run_is_written_then_reported_with_one_line_and_exit_1() {
     }
     let summary = read_json(&dir.join("summary.json"));
     assert_eq!(summary["status"], "diverged");
+    assert_eq!(
+        summary["iso_verdict"], "invalid",
+        "a diverged run is never judged pass"
+    );
     let at = summary["diverged_at"].as_f64().unwrap();
     assert!(at > 0.0 && at < 0.1, "{at}");
     // Every tick up to the bad one is in the log, the bad one last.

@@ -139,7 +139,10 @@ fn rows_equal_the_summaries_of_individual_runs() {
             if k == "wall_time_s" || k.starts_with("units.") {
                 continue;
             }
-            let cell = &row[k];
+            // A summary key named like a scenario section (`obstacles`) is `summary.KEY`.
+            let first = k.split(['.', '[']).next().unwrap();
+            let column = k.replacen(first, &sweep::table::summary_column(first), 1);
+            let cell = &row[&column];
             match v {
                 serde_json::Value::Number(n) => {
                     // The table's text reads back exactly; serde_json's default reader of

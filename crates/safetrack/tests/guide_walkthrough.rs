@@ -574,9 +574,11 @@ fn what_the_numbers_mean_runs_and_covers_every_key_and_column() {
             .iter()
             .find_map(|j| column.strip_suffix(&format!("_{j}")));
         let row = joint.map_or(column.clone(), |g| format!("{g}_JOINT"));
+        // A link column's unit is `index: LEGEND`; the page gives the unit, not the legend.
+        let unit = unit.as_str().unwrap().split(':').next().unwrap();
         assert_eq!(
             unit_in_page(&md, &row),
-            Some(no_unit_as_one(unit.as_str().unwrap())),
+            Some(no_unit_as_one(unit)),
             "{name} gives log.csv's `{column}` another unit than log.units.json"
         );
     }

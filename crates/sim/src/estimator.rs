@@ -65,6 +65,9 @@ pub struct Estimator {
     /// isolation threshold (N·m).
     world: Option<CollisionWorld>,
     isolation_threshold: f64,
+    /// Per body, its point nearest an obstacle within reach (m, world) this tick.
+    near: Vec<Option<Vector3<f64>>>,
+    isolated: bool,
 }
 
 /// How far from an obstacle (m) the isolated link's nearest point is still looked for.
@@ -90,6 +93,8 @@ impl Estimator {
             jac: Matrix6xX::zeros(n),
             world: None,
             isolation_threshold: f64::INFINITY,
+            near: vec![None; n],
+            isolated: false,
         })
     }
 
@@ -119,46 +124,61 @@ impl Estimator {
     /// Isolation and identification of this tick at the measured `q`, time `t` (s):
     /// (the threshold rule's link, the isolated link, F̂ there (N, world)).
     ///
-    /// Without whole-arm contact the link is the threshold rule's and F̂ is taken at the
-    /// hand sphere facing `plane`. With it, the threshold rule gives the most proximal link
-    /// the residual allows; a force on a more distal link whose line passes through the
-    /// axes of the joints between (a push across the forearm, through its roll axis) leaves
-    /// the same residual pattern. So each candidate, that link and every link beyond it
-    /// with a shape within reach of an obstacle, is tried with its point nearest an
-    /// obstacle: F̂ by least squares through its Jacobian there, and the candidate whose
-    /// `Jᵀ F̂` best reproduces the residual on every joint is the one isolated.
+    /// The seed's rule, and the one wherever no link near an obstacle can be the link: the
+    /// link is the threshold rule's and F̂ is taken at the hand sphere facing `plane`.
+    /// With whole-arm contact the threshold rule gives the most proximal link the residual
+    /// allows; a force on a more distal link whose line passes through the axes of the
+    /// joints between (a push across the forearm, through its roll axis) leaves the same
+    /// residual pattern. So each candidate, that link and every link beyond it with a
+    /// shape within reach of an obstacle (or, when `plane_on`, the hand sphere within reach
+    /// of the plane), is tried with its point nearest the obstacle: F̂ by least squares
+    /// through its Jacobian there, and the candidate whose `Jᵀ F̂` best reproduces the
+    /// residual on every joint is the one isolated. The plane alone is no reason to leave
+    /// the seed's rule, so an obstacle out of reach changes nothing: the seed with a
+    /// sphere 3 m away identifies as the seed does, bit for bit.
     pub fn identify(
         &mut self,
         q: &[f64],
         plane: &Plane,
+        plane_on: bool,
         t: f64,
     ) -> (Option<usize>, Option<usize>, Vector3<f64>) {
         let first = self.threshold_link();
-        if self.world.is_none() {
-            return (first, first, self.force(q, plane));
+        let hand = self.model.frames()[self.sphere.frame].body;
+        let hand_point = dynamics::frame_pose_at(&self.model, &mut self.data, q, self.sphere.frame)
+            .transform_point(&self.sphere.offset)
+            - plane.normal * self.sphere.radius;
+        // Each body's point nearest an obstacle within reach, at the measured q.
+        self.near.fill(None);
+        if let Some(world) = self.world.as_mut() {
+            world.place_obstacles(t);
+            world.place_links(&self.data);
+            for (b, near) in self.near.iter_mut().enumerate() {
+                *near = world.nearest_point(b, IDENTIFICATION_REACH);
+            }
         }
-        let Some(k) = first else {
-            return (None, None, Vector3::zeros());
+        let near_any_obstacle = self.near.iter().any(Option::is_some);
+        self.isolated = self.kind == EstimatorKind::Momentum || near_any_obstacle;
+        let (Some(k), true) = (first, near_any_obstacle) else {
+            let link = if self.isolated { first } else { None };
+            return (first, link, self.force(q, plane));
         };
-        dynamics::frame_pose_at(&self.model, &mut self.data, q, 0);
-        let world = self.world.as_mut().expect("checked above");
-        world.place_obstacles(t);
-        world.place_links(&self.data);
         let mut best = (k, Vector3::zeros(), f64::INFINITY);
         for b in k..self.model.dof() {
             if !self.descends_from(b, k) {
                 continue;
             }
-            let Some(point) = self
-                .world
-                .as_ref()
-                .and_then(|w| w.nearest_point(b, IDENTIFICATION_REACH))
-            else {
-                continue;
-            };
-            let (f, err) = self.fit(b, &point);
-            if err < best.2 {
-                best = (b, f, err);
+            let near_plane = plane_on
+                && hand == Some(b)
+                && (hand_point - plane.point).dot(&plane.normal) < IDENTIFICATION_REACH;
+            for point in self.near[b]
+                .into_iter()
+                .chain(near_plane.then_some(hand_point))
+            {
+                let (f, err) = self.fit(b, &point);
+                if err < best.2 {
+                    best = (b, f, err);
+                }
             }
         }
         if best.2.is_infinite() {
@@ -167,6 +187,13 @@ impl Estimator {
             best = (k, self.fit(k, &origin).0, 0.0);
         }
         (first, Some(best.0), best.1)
+    }
+
+    /// Whether the last [`Estimator::identify`] isolated a link: the momentum observer
+    /// feeds the reaction, or a link was within reach of an obstacle. The run's isolation
+    /// share judges these ticks only.
+    pub fn isolated(&self) -> bool {
+        self.isolated
     }
 
     /// Whether body `b` is `k` or beyond it in the tree.

@@ -139,20 +139,21 @@ impl Log {
             joint_names: joint_names.iter().map(|j| j.to_string()).collect(),
             obstacle_names: obstacle_names.iter().map(|o| o.to_string()).collect(),
             movable_names: movable.iter().map(|o| o.to_string()).collect(),
-            link_unit: "link index (joint order), -1 for none".to_string(),
+            link_unit: "index: -1 none".to_string(),
             data: Vec::with_capacity(rows * width),
         }
     }
 
-    /// Names the links the link columns' indices stand for (in `log.units.json`): body
-    /// `i` is `names[i]`.
+    /// Names the links the link columns' indices stand for: their unit in `log.units.json`
+    /// is `index` with its legend after a colon (`index: -1 none, 0 right_l0, ...`), body
+    /// `i` being `names[i]`.
     pub fn with_link_names(mut self, names: &[String]) -> Self {
         let list: Vec<String> = names
             .iter()
             .enumerate()
             .map(|(i, n)| format!("{i} {n}"))
             .collect();
-        self.link_unit = format!("link index: -1 none, {}", list.join(", "));
+        self.link_unit = format!("index: -1 none, {}", list.join(", "));
         self
     }
 

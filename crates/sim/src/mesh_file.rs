@@ -240,6 +240,15 @@ fn surface(meshes: &[mesh_loader::Mesh], scale: [f64; 3]) -> Result<TriMesh, Str
     if positions.iter().flatten().any(|x| !x.is_finite()) {
         return Err("holds a non-finite vertex (after scaling)".into());
     }
+    // A vertex farther than any position a scenario may name (m, the mesh's frame) is a
+    // wrong unit or scale, and would overflow the geometry's distance queries.
+    let far = crate::scenario::ranges::MAX_POSITION_M;
+    if let Some(x) = positions.iter().flatten().find(|x| x.abs() > far) {
+        return Err(format!(
+            "holds a vertex {x:.3e} m from its origin (after scaling), over the {far} m a \
+             mesh may reach: check the file's unit and the URDF's scale"
+        ));
+    }
     Ok(TriMesh {
         positions,
         triangles,
@@ -248,7 +257,10 @@ fn surface(meshes: &[mesh_loader::Mesh], scale: [f64; 3]) -> Result<TriMesh, Str
 
 /// Twice the area of triangle a b c.
 fn area2(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    let (u, v) = ([0, 1, 2].map(|i| b[i] - a[i]), [0, 1, 2].map(|i| c[i] - a[i]));
+    let (u, v) = (
+        [0, 1, 2].map(|i| b[i] - a[i]),
+        [0, 1, 2].map(|i| c[i] - a[i]),
+    );
     let n = [
         u[1] * v[2] - u[2] * v[1],
         u[2] * v[0] - u[0] * v[2],

@@ -128,7 +128,6 @@ impl Plant {
         self.plane_on
     }
 
-
     /// Back to rest at the initial configuration, time 0.
     pub fn reset(&mut self) {
         self.q.copy_from_slice(&self.q_init);

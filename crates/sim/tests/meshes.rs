@@ -162,6 +162,9 @@ fn package_names_are_not_found_without_the_package_folder() {
     std::fs::write(&path, text).unwrap();
     let sc = Scenario::load(Some(&path), &[]).unwrap();
     let e = Simulation::new(&sc).map(|_| ()).unwrap_err().to_string();
-    assert!(e.contains("mesh \"package://arm_description/meshes/upper.dae\" not found"), "{e}");
+    assert!(
+        e.contains("mesh \"package://arm_description/meshes/upper.dae\" not found"),
+        "{e}"
+    );
     assert!(e.contains("--package-dir DIR or robot.package_dirs"), "{e}");
 }

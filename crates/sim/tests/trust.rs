@@ -81,6 +81,12 @@ fn a_diverging_run_stops_at_that_tick_with_a_diverged_summary() {
         assert_eq!(s.diverged_at, Some(d.t));
         assert!(s.peak_contact_force.is_finite());
         assert!(s.ticks < 5000, "{set}: {} ticks", s.ticks);
+        // A diverged run's forces say nothing about the robot: never "pass".
+        assert_eq!(s.iso_verdict, "invalid", "{set}");
+        assert!(!s.obstacles.is_empty());
+        assert!(s.obstacles.iter().all(|o| o.verdict == "invalid"), "{set}");
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["iso_verdict"], "invalid");
     }
     let mut sim = Simulation::new(&scenario(&["controller.natural_frequency=1e4"])).unwrap();
     let d = sim.run_to_end(|_, _| {}).unwrap_err();

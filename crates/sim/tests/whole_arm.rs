@@ -35,7 +35,10 @@ fn a_forearm_in_the_elbows_way_fails_without_scaling_and_passes_with_it() {
     assert!(v_off.max_mean_contact_force_0_5s > 160.0, "{v_off:?}");
     assert_eq!(v_on.verdict, "pass", "{v_on:?}");
     assert!(v_on.peak_contact_force < 320.0 && v_on.max_mean_contact_force_0_5s < 160.0);
-    assert!(v_on.peak_contact_force > 1.0, "the forearm is touched: {v_on:?}");
+    assert!(
+        v_on.peak_contact_force > 1.0,
+        "the forearm is touched: {v_on:?}"
+    );
     assert_eq!((off.iso_verdict, on.iso_verdict), ("fail", "pass"));
 }
 
@@ -215,4 +218,61 @@ fn isolation_is_judged_only_where_the_momentum_observer_runs() {
         "seed with the momentum observer: isolated right in {share:.3} of {} ticks",
         observed.isolation_contact_ticks
     );
+}
+
+/// Every column of `a`'s log, by name, as `b` has it: bit for bit (NaN equal to NaN).
+fn same_columns(a: &sim::Log, b: &sim::Log) {
+    assert_eq!(a.rows(), b.rows());
+    for name in a.columns() {
+        let (x, y) = (a.series(name), b.series(name));
+        let same = x
+            .iter()
+            .zip(&y)
+            .all(|(p, q)| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan()));
+        assert!(same, "log column {name} differs");
+    }
+}
+
+fn run_log(sc: &Scenario) -> sim::Log {
+    let mut sim = Simulation::new(sc).unwrap();
+    sim.run_to_end(|_, _| {}).unwrap();
+    sim.log().clone()
+}
+
+#[test]
+fn an_untouched_obstacle_anywhere_leaves_every_column_of_the_seed_as_it_was() {
+    let seed = Scenario::seed();
+    let alone = run_log(&seed);
+    for (shape, at) in [
+        ("shape = \"sphere\"\nradius = 0.1", "[3.0, 0.0, 0.5]"),
+        (
+            "shape = \"box\"\nsize = [0.2, 0.2, 0.2]",
+            "[0.0, -2.0, 0.2]",
+        ),
+    ] {
+        let mut sc = seed.clone();
+        sc.obstacles = Scenario::from_toml_str(
+            &format!("[[obstacles]]\nname = \"far\"\n{shape}\nposition = {at}\n"),
+            "t.toml",
+        )
+        .unwrap()
+        .obstacles;
+        let with = run_log(&sc);
+        // The log with the obstacle has its columns too (force_far, ...); every column of
+        // the seed's, the estimates and the contact link included, is the seed's.
+        same_columns(&alone, &with);
+        assert!(with.columns().iter().any(|c| c == "force_far"));
+        assert!(with.series("force_far").iter().all(|f| *f == 0.0));
+    }
+}
+
+#[test]
+fn a_reset_runs_the_forearm_again_from_row_0() {
+    let sc = Scenario::load(Some(&scenario("forearm.toml")), &[]).unwrap();
+    let first = run_log(&sc);
+    let mut sim = Simulation::new(&sc).unwrap();
+    sim.run_to_end(|_, _| {}).unwrap();
+    sim.reset();
+    sim.run_to_end(|_, _| {}).unwrap();
+    same_columns(&first, sim.log());
 }

@@ -363,7 +363,8 @@ pub(crate) mod tests {
         let (st, message) = status(&rows, 1);
         assert_eq!(st, "error");
         assert!(
-            message.starts_with("panicked: test hook: sensors.seed = ") && message.contains("run.rs:"),
+            message.starts_with("panicked: test hook: sensors.seed = ")
+                && message.contains("run.rs:"),
             "{message}"
         );
         // The errored case's swept values are in its row, as for any other.
@@ -394,7 +395,7 @@ pub(crate) mod tests {
         assert_eq!((again.skipped, again.done_now, again.error), (3, 0, 1));
     }
 
-    fn text(row: &Row, column: &str) -> String {
+    fn cell(row: &Row, column: &str) -> String {
         row.get(column)
             .unwrap_or_else(|| panic!("no column {column} in {:?}", row.keys()))
             .text()
@@ -410,15 +411,18 @@ pub(crate) mod tests {
                     shape = \"sphere\", radius = 0.05, position = [2.0, 0.0, 0.0], region = \"chest\" }]]\n";
         let spec = Spec::from_str_at(text, &dir.path().join("s.toml")).unwrap();
         let row = run_one(&spec, 0).unwrap();
-        assert_eq!(text(&row, "status"), "ok");
-        assert_eq!(text(&row, "obstacles[0].name"), "ball");
-        assert_eq!(text(&row, "obstacles[0].radius"), "0.05");
-        assert_eq!(text(&row, "summary.obstacles[0].name"), "wall");
-        assert_eq!(text(&row, "summary.obstacles[1].name"), "ball");
+        assert_eq!(cell(&row, "status"), "ok");
+        assert_eq!(cell(&row, "obstacles[0].name"), "ball");
+        assert_eq!(cell(&row, "obstacles[0].radius"), "0.05");
+        assert_eq!(cell(&row, "summary.obstacles[0].name"), "wall");
+        assert_eq!(cell(&row, "summary.obstacles[1].name"), "ball");
         // The summary's other keys keep their names.
         assert!(row.contains_key("peak_contact_force"));
         let cols = crate::table::columns(&[row], &spec.fields());
-        let swept: Vec<&String> = cols.iter().filter(|c| c.starts_with("obstacles[")).collect();
+        let swept: Vec<&String> = cols
+            .iter()
+            .filter(|c| c.starts_with("obstacles["))
+            .collect();
         assert!(swept.iter().all(|c| !c.contains("verdict")), "{swept:?}");
     }
 
@@ -459,11 +463,35 @@ pub(crate) mod tests {
         let spec = Spec::from_str_at(&text, &dir.path().join("s.toml")).unwrap();
         let near = run_one(&spec, 0).unwrap();
         let far = run_one(&spec, 1).unwrap();
-        assert_eq!(text(&near, "obstacles.forearm.position[1]"), "0.15");
-        assert_eq!(text(&far, "obstacles.forearm.position[1]"), "1.5");
-        let peak = |r: &Row| r["summary.obstacles[0].peak_force"].as_f64().unwrap();
+        assert_eq!(cell(&near, "obstacles.forearm.position[1]"), "0.15");
+        assert_eq!(cell(&far, "obstacles.forearm.position[1]"), "1.5");
+        let peak = |r: &Row| {
+            r["summary.obstacles[0].peak_contact_force"]
+                .as_f64()
+                .unwrap()
+        };
         assert!(peak(&near) > 1.0, "{}", peak(&near));
         assert_eq!(peak(&far), 0.0);
-        assert_eq!(text(&far, "contact_onsets"), "0");
+        assert_eq!(cell(&far, "contact_onsets"), "0");
+    }
+
+    /// A diverged case is a `diverged` row whose verdicts are `invalid`: a filter on
+    /// `iso_verdict == "pass"` never counts it as safe.
+    #[test]
+    fn a_diverged_case_is_never_a_pass_row() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "[axes]\n\"simulation.duration\" = [0.2]\n\"controller.natural_frequency\" = [10.0, 1e4]\n";
+        let spec = Spec::from_str_at(text, &dir.path().join("s.toml")).unwrap();
+        let calm = run_one(&spec, 0).unwrap();
+        let wild = run_one(&spec, 1).unwrap();
+        assert_eq!(cell(&calm, "status"), "ok");
+        assert_eq!(
+            cell(&calm, "iso_verdict"),
+            "no_limit",
+            "the seed's wall is an object"
+        );
+        assert_eq!(cell(&wild, "status"), "diverged");
+        assert_eq!(cell(&wild, "iso_verdict"), "invalid");
+        assert_eq!(cell(&wild, "summary.obstacles[0].verdict"), "invalid");
     }
 }

@@ -137,7 +137,7 @@ pub fn summary_column(key: &str) -> String {
     }
 }
 
-/// The summary key a column belongs to (`summary.obstacles[0].peak_force` →
+/// The summary key a column belongs to (`summary.obstacles[0].peak_contact_force` →
 /// `obstacles`, `peak_abs_torque[2]` → `peak_abs_torque`), for its rank and its unit;
 /// `None` for a swept field (its first part is a scenario section).
 fn summary_key(name: &str) -> Option<&str> {

@@ -106,7 +106,8 @@ impl Worker {
         }
         // The status bar's warnings: the model's, then the meshes that could not be drawn.
         self.model_warnings = model.warnings.clone();
-        self.model_warnings.extend(self.robot.warnings.iter().cloned());
+        self.model_warnings
+            .extend(self.robot.warnings.iter().cloned());
         for w in simulation.warnings() {
             self.notices.push(Notice::Error(format!("warning: {w}")));
         }

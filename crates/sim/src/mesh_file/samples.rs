@@ -42,7 +42,11 @@ pub fn box_collada(size: [f64; 3], unit_m: f64) -> String {
         .iter()
         .flat_map(|c| c.map(|x| format!("{}", x / unit_m)))
         .collect();
-    let indices: Vec<String> = BOX_TRIANGLES.iter().flatten().map(|i| i.to_string()).collect();
+    let indices: Vec<String> = BOX_TRIANGLES
+        .iter()
+        .flatten()
+        .map(|i| i.to_string())
+        .collect();
     format!(
         r##"<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">

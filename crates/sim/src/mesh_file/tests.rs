@@ -36,7 +36,10 @@ fn check_box(what: &str, m: &TriMesh, size: [f64; 3]) {
     assert_eq!(m.positions.len(), 8, "{what}: corners welded");
     let (lo, hi) = bounds(m);
     for k in 0..3 {
-        assert!((hi[k] - lo[k] - size[k].abs()).abs() < 1e-7, "{what}: extent {k}");
+        assert!(
+            (hi[k] - lo[k] - size[k].abs()).abs() < 1e-7,
+            "{what}: extent {k}"
+        );
         assert!((hi[k] + lo[k]).abs() < 1e-7, "{what}: centred {k}");
     }
     let v = size[0] * size[1] * size[2];
@@ -69,7 +72,12 @@ fn every_format_reads_the_same_box() {
 
 #[test]
 fn scale_applies_per_axis_and_a_mirror_still_faces_outwards() {
-    let m = parse_mesh(box_obj(SIZE).as_bytes(), Path::new("b.obj"), [2.0, -1.0, 3.0]).unwrap();
+    let m = parse_mesh(
+        box_obj(SIZE).as_bytes(),
+        Path::new("b.obj"),
+        [2.0, -1.0, 3.0],
+    )
+    .unwrap();
     check_box("mirrored", &m, [0.4, -0.1, 0.15]);
 }
 
@@ -91,11 +99,9 @@ fn bad_files_are_one_line_errors() {
     assert!(e.contains("STL, OBJ and COLLADA"), "{e}");
     let e = err(b"# nothing\nv 0 0 0\n", "b.obj");
     assert!(e.starts_with("holds no triangles"), "{e}");
-    for e in [e] {
-        assert!(!e.contains('\n'));
-    }
+    assert!(!e.contains('\n'));
     let e = parse_mesh(box_obj(SIZE).as_bytes(), Path::new("b.obj"), [1e308; 3]).unwrap_err();
-    assert!(e.contains("non-finite"), "{e}");
+    assert!(e.contains("over the 1000 m a mesh may reach"), "{e}");
 }
 
 #[test]

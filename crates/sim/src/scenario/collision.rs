@@ -250,7 +250,8 @@ impl Scenario {
                     if o.mesh.trim().is_empty() {
                         return e(
                             f("mesh"),
-                            "is missing; a mesh obstacle needs a mesh file (STL, OBJ or COLLADA)".into(),
+                            "is missing; a mesh obstacle needs a mesh file (STL, OBJ or COLLADA)"
+                                .into(),
                         );
                     }
                     if let Some(s) = o.scale {

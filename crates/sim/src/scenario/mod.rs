@@ -679,8 +679,8 @@ mod tests {
 
     #[test]
     fn package_dirs_are_relative_to_the_scenario_and_the_cli_ones_come_first() {
-        let mut sc = Scenario::from_toml_str("[robot]\npackage_dirs = [\"pkgs\", \"/abs\"]\n", "x")
-            .unwrap();
+        let mut sc =
+            Scenario::from_toml_str("[robot]\npackage_dirs = [\"pkgs\", \"/abs\"]\n", "x").unwrap();
         sc.origin.dir = Some(PathBuf::from("/scenarios"));
         sc.add_package_dirs(&[PathBuf::from("/cli")]);
         assert_eq!(

@@ -295,7 +295,8 @@ impl Simulation {
         let contact = self.plant.sense(&plane, t); // the truth, for the record only
         self.sensing.measure(self.plant.q(), self.plant.v());
         let ts = self.control(dt, t); // estimate (reads z⁻¹) → reaction → desired → τ̂, u
-        let isolated = self.estimator.identify(self.sensing.last().q, &plane, t); // links, F̂
+        let plane_on = self.scenario.obstacle.enabled;
+        let isolated = (self.estimator).identify(self.sensing.last().q, &plane, plane_on, t); // links, F̂
         self.snapshot(t, &ts, &plane, &contact, isolated);
         self.plant.advance(&self.signals.u, dt, &self.obstacle);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
@@ -353,7 +354,7 @@ impl Simulation {
 
     /// Statistics and the log take the record; the plant's new state is checked.
     fn close_tick(&mut self) {
-        self.stats.observe(&self.record, self.estimator.isolates());
+        self.stats.observe(&self.record, self.estimator.isolated());
         if self.logging && self.tick.is_multiple_of(self.log_every) {
             self.log.record(&self.record);
         }
