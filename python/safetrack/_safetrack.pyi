@@ -91,6 +91,15 @@ class Model:
         self, q: ArrayLike, frame: str, point: Optional[ArrayLike] = None
     ) -> F64:
         """(N, 6, dof)."""
+    def reflected_mass(
+        self, q: ArrayLike, frame: str, direction: ArrayLike, point: Optional[ArrayLike] = None
+    ) -> float:
+        """Reflected mass (kg) at `point` (frame coordinates, m) along `direction` (world):
+        (uᵀ J M⁻¹ Jᵀ u)⁻¹; inf where no joint moves the point that way."""
+    def reflected_mass_batch(
+        self, q: ArrayLike, frame: str, direction: ArrayLike, point: Optional[ArrayLike] = None
+    ) -> F64:
+        """(N,)."""
 
 class Scenario:
     """A validated scenario (a TOML file or the built-in seed, with overrides)."""

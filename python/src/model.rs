@@ -37,6 +37,8 @@ enum Algo {
     ForwardDynamics,
     FrameTransform(FrameId),
     FrameJacobian(FrameId, Vector3<f64>),
+    /// Frame, point (m, frame coordinates), direction (world, unit).
+    ReflectedMass(FrameId, Vector3<f64>, Vector3<f64>),
 }
 
 impl Algo {
@@ -50,6 +52,7 @@ impl Algo {
             Algo::ForwardDynamics => "forward_dynamics",
             Algo::FrameTransform(_) => "frame_transform",
             Algo::FrameJacobian(..) => "frame_jacobian",
+            Algo::ReflectedMass(..) => "reflected_mass",
         }
     }
 
@@ -63,6 +66,7 @@ impl Algo {
             Algo::MassMatrix | Algo::CoriolisMatrix => vec![dof, dof],
             Algo::FrameTransform(_) => vec![4, 4],
             Algo::FrameJacobian(..) => vec![6, dof],
+            Algo::ReflectedMass(..) => vec![],
         }
     }
 }
@@ -128,6 +132,9 @@ impl Engine {
             Algo::FrameJacobian(frame, point) => {
                 dynamics::frame_jacobian(m, d, s.q, frame, &point, &mut self.jac);
                 push_row_major(self.jac.as_slice(), 6, n, out)
+            }
+            Algo::ReflectedMass(frame, point, direction) => {
+                out.push(dynamics::reflected_mass(m, d, s.q, frame, &point, &direction));
             }
         }
     }
@@ -226,7 +233,12 @@ impl PyModel {
     }
 
     fn finite_result(py: Python<'_>, algo: Algo, out: &[f64]) -> PyResult<()> {
-        match out.iter().position(|x| !x.is_finite()) {
+        // An infinite reflected mass is an answer: no joint moves the point that way.
+        let bad = |x: &f64| match algo {
+            Algo::ReflectedMass(..) => x.is_nan(),
+            _ => !x.is_finite(),
+        };
+        match out.iter().position(bad) {
             None => Ok(()),
             Some(i) => Err(error(
                 py,
@@ -287,6 +299,9 @@ impl PyModel {
         let mut out = Vec::with_capacity(shape.iter().product());
         self.engine.eval(algo, &state, &mut out);
         Self::finite_result(py, algo, &out)?;
+        if shape.is_empty() {
+            return Ok(pyo3::types::PyFloat::new(py, out[0]).into_any());
+        }
         if shape.len() == 1 {
             return Ok(vector(py, &out));
         }
@@ -355,6 +370,27 @@ impl PyModel {
         let mut shape = vec![rows];
         shape.extend(one);
         array(py, &shape, out)
+    }
+
+    /// The reflected-mass request: the frame by name, the point, a non-zero direction.
+    fn reflected(
+        &self,
+        py: Python<'_>,
+        frame: &str,
+        direction: &Bound<'_, PyAny>,
+        point: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Algo> {
+        let f = self.frame(py, frame)?;
+        let p = self.point(point)?;
+        let d = floats(direction, "direction", &[Dim::Is(3)])?;
+        let d = d.as_slice();
+        let u = Vector3::new(d[0], d[1], d[2]);
+        if !(u.iter().all(|x| x.is_finite()) && u.norm() > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "direction: {d:?} is not a finite, non-zero direction"
+            )));
+        }
+        Ok(Algo::ReflectedMass(f, p, u))
     }
 
     fn point(&self, point: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
@@ -561,6 +597,37 @@ impl PyModel {
         let f = self.frame(py, frame)?;
         let p = self.point(point)?;
         self.one(py, Algo::FrameJacobian(f, p), q, None, None, None)
+    }
+
+    /// The robot's reflected mass (kg) at `point` (frame coordinates, m; default the
+    /// frame origin) of `frame` along `direction` (world; any length): the mass the arm
+    /// presents to an impact there, `(uᵀ J M⁻¹ Jᵀ u)⁻¹` with J the point's translational
+    /// Jacobian. `inf` where no joint moves the point along `direction`.
+    #[pyo3(signature = (q, frame, direction, point=None))]
+    fn reflected_mass<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        direction: &Bound<'py, PyAny>,
+        point: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let algo = self.reflected(py, frame, direction, point)?;
+        self.one(py, algo, q, None, None, None)
+    }
+
+    /// `reflected_mass` for N states: Q (N, dof), one frame, point and direction: (N,).
+    #[pyo3(signature = (q, frame, direction, point=None))]
+    fn reflected_mass_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        direction: &Bound<'py, PyAny>,
+        point: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let algo = self.reflected(py, frame, direction, point)?;
+        self.batch(py, algo, q, None, None, None)
     }
 
     /// `inverse_dynamics` for N states: Q, V, A of shape (N, dof), FEXT (N, dof, 6).

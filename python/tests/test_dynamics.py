@@ -115,6 +115,28 @@ def test_jacobian_at_a_point(pair: Pair):
         close(m.frame_jacobian(s["q"], pair.jac_frame, point=point), expected, "J at a point")
 
 
+def test_reflected_mass_matches_pinocchio(pair: Pair):
+    """m_R = (uᵀ J M⁻¹ Jᵀ u)⁻¹ against Pinocchio's frame Jacobian and M⁻¹
+    (`Oracle.reflected_mass`), single and batched."""
+    m = pair.model
+    point = np.array([0.02, 0.03, -0.04])  # frame coordinates (m)
+    qs, expected = [], []
+    for k in range(5):
+        s = pair.state()
+        u = pair.rng.normal(size=3)
+        theirs = pair.oracle.reflected_mass(s["q"][pair.perm], pair.jac_frame, point, u)
+        ours = m.reflected_mass(s["q"], pair.jac_frame, u, point=point)
+        assert isinstance(ours, float)
+        assert abs(ours - theirs) <= 1e-10 * theirs, (ours, theirs)
+        qs.append(s["q"])
+        expected.append(m.reflected_mass(s["q"], pair.jac_frame, [0.0, 0.0, 1.0], point=point))
+    batch = m.reflected_mass_batch(np.array(qs), pair.jac_frame, [0.0, 0.0, 1.0], point=point)
+    assert batch.shape == (5,)
+    np.testing.assert_array_equal(batch, expected)
+    with pytest.raises(ValueError, match="direction"):
+        m.reflected_mass(qs[0], pair.jac_frame, [0.0, 0.0, 0.0])
+
+
 def pinocchio_fext(pair: Pair, q_pin, wrenches):
     """Our world wrenches about the origin, per moving body (our joint order), as
     Pinocchio's per-joint local forces."""

@@ -6,8 +6,9 @@
 
 Pipes random states as JSON lines into `safetrack dynamics --urdf ... --remove-body ...`,
 evaluates the same states with Pinocchio and compares inverse dynamics, mass matrix,
-gravity torque, velocity product, Coriolis matrix, forward dynamics and the pose of every
-link frame (joints mapped by name). Prints the largest relative error of each quantity
+gravity torque, velocity product, Coriolis matrix, forward dynamics, the pose of every
+link frame (joints mapped by name) and the reflected mass at a random point of a random
+link along a random direction (against Pinocchio's Jacobian and M⁻¹). Prints the largest relative error of each quantity
 and exits non-zero on any disagreement beyond --tol, any error line, or mismatched names.
 
 The binary is --bin, else $SAFETRACK_BIN, else release/safetrack in $CARGO_TARGET_DIR or
@@ -100,10 +101,23 @@ def crosscheck(cmd: list[str], spec: str, pin_urdf: str, remove: list[str], stat
 
     rng = np.random.default_rng(seed)
     inputs, expected = [], []
+    # The reflected mass at a random point of a random moving link along a random
+    # direction, one per state.
+    movers = [l for l in oracle.link_names if l in info["frames"] and l in oracle.frame_ids
+              and oracle.model.frames[oracle.frame_ids[l]].parentJoint > 0]
     for _ in range(states):
         s = oracle.random_state(rng)
-        inputs.append(json.dumps({k: s[k][inverse].tolist() for k in ("q", "v", "a", "tau")}))
-        expected.append(oracle.evaluate(s["q"], s["v"], s["a"], s["tau"]))
+        line = {k: s[k][inverse].tolist() for k in ("q", "v", "a", "tau")}
+        pin_out = oracle.evaluate(s["q"], s["v"], s["a"], s["tau"])
+        if movers:
+            link = movers[rng.integers(len(movers))]
+            point = rng.uniform(-0.1, 0.1, 3)
+            direction = rng.normal(size=3)
+            line["reflected_mass"] = [{"frame": link, "point": point.tolist(),
+                                       "direction": direction.tolist()}]
+            pin_out["reflected_mass"] = oracle.reflected_mass(s["q"], link, point, direction)
+        inputs.append(json.dumps(line))
+        expected.append(pin_out)
     run = subprocess.run(base, input="\n".join(inputs) + "\n", capture_output=True, text=True)
     lines = [line for line in run.stdout.splitlines() if line.strip()]
     if run.returncode != 0:
@@ -112,6 +126,7 @@ def crosscheck(cmd: list[str], spec: str, pin_urdf: str, remove: list[str], stat
         problems.append(f"{len(lines)} output lines for {states} input lines")
 
     worst = {name: 0.0 for name, _ in QUANTITIES}
+    worst["reflected mass"] = 0.0
     worst["frame translation"] = 0.0
     worst["frame rotation"] = 0.0
     for k, (line, pin_out) in enumerate(zip(lines, expected)):
@@ -129,6 +144,15 @@ def crosscheck(cmd: list[str], spec: str, pin_urdf: str, remove: list[str], stat
             ours = np.asarray(out[name], dtype=float)
             ours = ours[perm] if kind == "vector" else ours[np.ix_(perm, perm)]
             worst[name] = max(worst[name], rel_error(ours, pin_out[name]))
+        if "reflected_mass" in pin_out:
+            ours = (out.get("reflected_mass") or [None])[0]
+            theirs = pin_out["reflected_mass"]
+            if ours is None or not np.isfinite(theirs):
+                same = ours is None and not np.isfinite(theirs)
+                worst["reflected mass"] = max(worst["reflected mass"], 0.0 if same else np.inf)
+            else:
+                worst["reflected mass"] = max(worst["reflected mass"],
+                                              abs(ours - theirs) / max(abs(theirs), 1e-300))
         frames = out.get("frames", {})
         for link, pose in pin_out["frames"].items():
             if link not in frames:

@@ -146,6 +146,27 @@ class Oracle:
         self.self_check(q, v, out)
         return out
 
+    def reflected_mass(self, q, link: str, point, direction) -> float:
+        """(uᵀ J M⁻¹ Jᵀ u)⁻¹ (kg) at `point` (m, the link's frame) along `direction`
+        (world), J the point's translational Jacobian, from Pinocchio's frame Jacobian and
+        its M⁻¹ (computeMinverse): an implementation independent of safetrack's."""
+        m, d = self.model, self.data
+        fid = self.frame_ids[link]
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        j = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        r = d.oMf[fid].rotation @ np.asarray(point, dtype=float)
+        # v_point = v_origin + ω × r = v_origin − r × ω.
+        skew = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+        jl = j[:3] - skew @ j[3:]
+        minv = pin.computeMinverse(m, d, q)
+        minv = np.triu(minv) + np.triu(minv, 1).T
+        u = np.asarray(direction, dtype=float)
+        u = u / np.linalg.norm(u)
+        w = jl.T @ u
+        inv = float(w @ minv @ w)
+        return 1.0 / inv if inv > 0 else float("inf")
+
     def self_check(self, q, v, out):
         """Pinocchio against itself: C v = nle - g, and M' - 2C skew-symmetric."""
         cv = out["coriolis_matrix"] @ v

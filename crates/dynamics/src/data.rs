@@ -38,6 +38,10 @@ pub struct Data {
     pub(crate) bias_acc: Vec<Motion>,
     // Composite inertias for CRBA.
     pub(crate) composite: Vec<Inertia>,
+    // Reflected mass: a Cholesky factor of M, Jᵀu and M⁻¹ Jᵀu.
+    pub(crate) chol: DMatrix<f64>,
+    pub(crate) rhs: DVector<f64>,
+    pub(crate) sol: DVector<f64>,
 }
 
 impl Data {
@@ -64,6 +68,9 @@ impl Data {
             u_tau: vec![0.0; n],
             bias_acc: vec![Motion::ZERO; n],
             composite: vec![Inertia::ZERO; n],
+            chol: DMatrix::zeros(n, n),
+            rhs: DVector::zeros(n),
+            sol: DVector::zeros(n),
         }
     }
 }

@@ -6,6 +6,12 @@
 //! m, rad/s, N·m...); all but `q` optional (zero). Output: `joint_names`,
 //! `inverse_dynamics`, `mass_matrix`, `gravity_torque`, `velocity_product`,
 //! `coriolis_matrix`, `forward_dynamics` and the world pose of every frame.
+//!
+//! `"reflected_mass": [{"frame": "right_hand", "point": [x, y, z], "direction": [x, y, z]},
+//! ...]` asks for the robot's reflected mass at `point` (m, the frame's coordinates; zero
+//! when left out) along `direction` (world, any length) at `q`, for each entry: the
+//! answer's `reflected_mass` is the list of masses (kg), `null` where no joint can move
+//! the point along the direction (the mass is infinite).
 
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Map, Value};
@@ -34,7 +40,7 @@ impl std::fmt::Display for LineError {
 
 impl std::error::Error for LineError {}
 
-const KEYS: [&str; 4] = ["q", "v", "a", "tau"];
+const KEYS: [&str; 5] = ["q", "v", "a", "tau", "reflected_mass"];
 
 /// Answers one input line (without its line ending). `Ok(None)` for a blank line, which
 /// has no answer.
@@ -137,6 +143,93 @@ fn rows(what: &str, m: &DMatrix<f64>) -> Result<Value, LineError> {
     ))
 }
 
+/// A 3-vector `key` of request `at` (`"reflected_mass"[i]`), or `default` when left out.
+fn three(
+    entry: &Map<String, Value>,
+    key: &str,
+    at: usize,
+    default: Option<[f64; 3]>,
+) -> Result<nalgebra::Vector3<f64>, LineError> {
+    let place = format!("\"reflected_mass\"[{at}].{key}");
+    let Some(value) = entry.get(key) else {
+        return default
+            .map(nalgebra::Vector3::from)
+            .ok_or_else(|| other(format!("{place} is missing: give 3 numbers")));
+    };
+    let items: Option<Vec<f64>> = value
+        .as_array()
+        .filter(|a| a.len() == 3)
+        .map(|a| a.iter().filter_map(Value::as_f64).collect());
+    match items {
+        Some(v) if v.len() == 3 => Ok(nalgebra::Vector3::new(v[0], v[1], v[2])),
+        _ => Err(other(format!(
+            "{place} is {}, not 3 numbers",
+            clip(&value.to_string())
+        ))),
+    }
+}
+
+/// The answers to `"reflected_mass"`: one mass (kg) per request, `null` for an infinite
+/// one. See the module's documentation.
+fn reflected_masses(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    requests: &Value,
+) -> Result<Value, LineError> {
+    let list = requests.as_array().ok_or_else(|| {
+        other(
+            "\"reflected_mass\" must be a list of {\"frame\", \"point\", \"direction\"} objects"
+                .into(),
+        )
+    })?;
+    let mut out = Vec::with_capacity(list.len());
+    for (i, entry) in list.iter().enumerate() {
+        let entry = entry.as_object().ok_or_else(|| {
+            other(format!(
+                "\"reflected_mass\"[{i}] must be an object with \"frame\" and \"direction\""
+            ))
+        })?;
+        if let Some(k) = entry
+            .keys()
+            .find(|k| !["frame", "point", "direction"].contains(&k.as_str()))
+        {
+            return Err(other(format!(
+                "\"reflected_mass\"[{i}]: unknown key \"{}\" (known: frame, point, direction)",
+                clip(k)
+            )));
+        }
+        let name = entry.get("frame").and_then(Value::as_str).ok_or_else(|| {
+            other(format!(
+                "\"reflected_mass\"[{i}].frame is missing: give a frame name"
+            ))
+        })?;
+        let frame = model.frame_id(name).ok_or_else(|| {
+            let near = crate::nearest_names(name, model.frames().iter().map(|f| f.name.as_str()));
+            other(format!(
+                "\"reflected_mass\"[{i}].frame \"{}\" is not a frame of the model (nearest: {})",
+                clip(name),
+                near.join(", ")
+            ))
+        })?;
+        let point = three(entry, "point", i, Some([0.0; 3]))?;
+        let direction = three(entry, "direction", i, None)?;
+        if direction.norm() == 0.0 {
+            return Err(other(format!(
+                "\"reflected_mass\"[{i}].direction is zero: give a direction"
+            )));
+        }
+        let m = crate::reflected_mass(model, data, q, frame, &point, &direction);
+        if m.is_nan() {
+            return Err(other(format!(
+                "result is not finite (reflected_mass[{i}] is NaN); the state is too large for double precision"
+            )));
+        }
+        out.push(if m.is_finite() { json!(m) } else { Value::Null });
+    }
+    Ok(Value::Array(out))
+}
+
 fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, LineError> {
     let value: Value = serde_json::from_str(line)
         .map_err(|e| other(format!("not JSON: {}", clip_quotes(&e.to_string()))))?;
@@ -146,7 +239,7 @@ fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, LineErr
     for key in obj.keys() {
         if !KEYS.contains(&key.as_str()) {
             return Err(other(format!(
-                "unknown key \"{}\" (known: q, v, a, tau)",
+                "unknown key \"{}\" (known: q, v, a, tau, reflected_mass)",
                 clip(key)
             )));
         }
@@ -173,6 +266,10 @@ fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, LineErr
         "forward_dynamics",
         crate::forward_dynamics(model, data, &q, &v, &tau, None),
     )?;
+    let reflected = match obj.get("reflected_mass") {
+        None => None,
+        Some(requests) => Some(reflected_masses(model, data, &q, requests)?),
+    };
     crate::forward_kinematics(model, data, &q);
     let mut frames = Map::new();
     for (f, frame) in model.frames().iter().enumerate() {
@@ -189,7 +286,7 @@ fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, LineErr
             }),
         );
     }
-    Ok(json!({
+    let mut answer = json!({
         "joint_names": model.joint_names(),
         "inverse_dynamics": id,
         "mass_matrix": m,
@@ -198,5 +295,9 @@ fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, LineErr
         "coriolis_matrix": c,
         "forward_dynamics": fd,
         "frames": frames,
-    }))
+    });
+    if let Some(masses) = reflected {
+        answer["reflected_mass"] = masses;
+    }
+    Ok(answer)
 }

@@ -23,6 +23,7 @@ pub mod jsonl;
 mod kinematics;
 mod mesh_path;
 mod model;
+mod reflected;
 mod rnea;
 pub mod spatial;
 mod urdf;
@@ -41,6 +42,7 @@ pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,
 };
+pub use reflected::reflected_mass;
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
 pub use urdf::{builtin_urdf, MAX_URDF_BYTES};

@@ -84,6 +84,32 @@ impl Region {
         })
     }
 
+    /// The region's body model of Annex A (Table A.3): its effective spring constant K
+    /// (N/m; the table gives N/mm) and effective mass m_H (kg). `None` for an object.
+    /// The two-body model of a free (transient) impact takes them with the robot's
+    /// reflected mass m_R: reduced mass μ = (1/m_R + 1/m_H)⁻¹, peak force F = v √(μ K).
+    pub fn body_model(self) -> Option<BodyModel> {
+        let (k_n_per_mm, mass) = match self {
+            Region::Object => return None,
+            Region::SkullForehead => (150.0, 4.4),
+            Region::Face => (75.0, 4.4),
+            Region::Neck => (50.0, 1.2),
+            Region::BackShoulders => (35.0, 40.0),
+            Region::Chest => (25.0, 40.0),
+            Region::Abdomen => (10.0, 40.0),
+            Region::Pelvis => (25.0, 40.0),
+            Region::UpperArm => (30.0, 3.0),
+            Region::LowerArm => (40.0, 2.0),
+            Region::HandsFingers => (75.0, 0.6),
+            Region::ThighsKnees => (50.0, 75.0),
+            Region::LowerLegs => (60.0, 75.0),
+        };
+        Some(BodyModel {
+            stiffness: k_n_per_mm * 1e3,
+            mass,
+        })
+    }
+
     /// Maximum permissible transient force (N): twice the quasi-static one (A.3.2), zero
     /// where transient contact is not permissible (face, skull and forehead).
     pub fn transient_limit(self) -> Option<f64> {
@@ -91,6 +117,32 @@ impl Region {
             Region::Face | Region::SkullForehead => Some(0.0),
             r => r.quasi_static_limit().map(|f| 2.0 * f),
         }
+    }
+}
+
+/// A body region's model for a free impact (ISO/TS 15066 Annex A).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyModel {
+    /// Effective spring constant K (N/m).
+    pub stiffness: f64,
+    /// Effective mass m_H (kg).
+    pub mass: f64,
+}
+
+impl BodyModel {
+    /// Reduced mass μ = (1/m_R + 1/m_H)⁻¹ (kg) with a robot of reflected mass `m_r` (kg).
+    pub fn reduced_mass(&self, m_r: f64) -> f64 {
+        1.0 / (1.0 / m_r + 1.0 / self.mass)
+    }
+
+    /// The peak force of a free impact at relative speed `v` (m/s): F = v √(μ K) (N).
+    pub fn impact_force(&self, m_r: f64, v: f64) -> f64 {
+        v * (self.reduced_mass(m_r) * self.stiffness).sqrt()
+    }
+
+    /// The speed (m/s) at which a free impact reaches `force` (N): v = F / √(μ K).
+    pub fn permissible_speed(&self, m_r: f64, force: f64) -> f64 {
+        force / (self.reduced_mass(m_r) * self.stiffness).sqrt()
     }
 }
 
@@ -121,6 +173,16 @@ pub struct Verdict {
     /// minus the peak, `quasi_static_margin` the quasi-static limit minus the 0.5 s mean.
     pub transient_margin: Option<f64>,
     pub quasi_static_margin: Option<f64>,
+    /// Power and force limiting, at the first contact: the robot's reflected mass at the
+    /// patch along its normal (kg), the permissible speed there by the region's body model
+    /// and transient limit (m/s), and the speed ratio `first_contact_speed /
+    /// permissible_speed`: over 1, the two-body model predicts the transient limit is
+    /// exceeded, and the arm must arrive this many times slower to pass. `None` for an
+    /// object or an obstacle never touched (the ratio also where no contact is
+    /// permissible: the face, the skull).
+    pub reflected_mass: Option<f64>,
+    pub permissible_speed: Option<f64>,
+    pub speed_ratio: Option<f64>,
     /// `"pass"`, `"fail"`, `"no_limit"` for an object, or `"invalid"` for a run that
     /// diverged (its forces say nothing about the robot).
     pub verdict: &'static str,
@@ -137,6 +199,7 @@ pub struct ObstacleForces {
     /// The body whose patch carried the peak.
     peak_body: Option<usize>,
     first_speed: Option<f64>,
+    first_reflected_mass: Option<f64>,
     ring: Vec<f64>,
     head: usize,
     filled: usize,
@@ -161,6 +224,12 @@ pub struct ObstacleSample {
     pub body: Option<usize>,
     /// Relative normal speed at the patch (m/s, positive closing).
     pub approach_speed: f64,
+    /// The patch's deepest point and its contact normal (m, world; unit).
+    pub point: nalgebra::Vector3<f64>,
+    pub normal: nalgebra::Vector3<f64>,
+    /// The robot's reflected mass at that point along the normal (kg), filled by the
+    /// loop at the first tick of contact only (it costs a mass matrix).
+    pub reflected_mass: Option<f64>,
 }
 
 impl ObstacleForces {
@@ -173,6 +242,7 @@ impl ObstacleForces {
             peak_time: None,
             peak_body: None,
             first_speed: None,
+            first_reflected_mass: None,
             ring: vec![0.0; window_ticks.max(1)],
             head: 0,
             filled: 0,
@@ -192,6 +262,7 @@ impl ObstacleForces {
         let force = tick.force;
         if force > 0.0 && !self.touched {
             self.first_speed = Some(tick.approach_speed);
+            self.first_reflected_mass = tick.reflected_mass;
         }
         if force > self.peak {
             self.peak = force;
@@ -208,6 +279,11 @@ impl ObstacleForces {
         // length, which still bounds what any 0.5 s could hold.
         let mean = self.sum.max(0.0) / n as f64;
         self.best_mean = self.best_mean.max(mean);
+    }
+
+    /// Touched in a tick observed so far.
+    pub fn touched(&self) -> bool {
+        self.touched
     }
 
     /// The verdict so far; `valid` is false for a run that diverged (`"invalid"`), and
@@ -227,7 +303,19 @@ impl ObstacleForces {
             _ if tm.is_some_and(|m| m < 0.0) || qm.is_some_and(|m| m < 0.0) => "fail",
             _ => "pass",
         };
+        let body = self.region.body_model();
+        let permissible = match (body, self.first_reflected_mass, tl) {
+            (Some(b), Some(m_r), Some(f)) => Some(b.permissible_speed(m_r, f)),
+            _ => None,
+        };
+        let speed_ratio = match (self.first_speed, permissible) {
+            (Some(v), Some(p)) if p > 0.0 => Some(v / p),
+            _ => None,
+        };
         Verdict {
+            reflected_mass: body.and(self.first_reflected_mass),
+            permissible_speed: permissible,
+            speed_ratio,
             name: self.name.clone(),
             region: self.region.word(),
             link: self.touched.then(|| link_name(self.peak_body)),
@@ -315,6 +403,31 @@ mod tests {
         assert_eq!(o.verdict(true, name).link, None);
     }
 
+    /// The body model's figures by hand: a lower arm (K = 40 N/mm, m_H = 2 kg) hit by an
+    /// arm of 4 kg reflected mass: μ = 4/3 kg, √(μ K) = √(53 333) = 230.9 N·s/m, so
+    /// 320 N is reached at 1.386 m/s.
+    #[test]
+    fn the_permissible_speed_is_the_two_body_models() {
+        let b = Region::LowerArm.body_model().unwrap();
+        assert_eq!((b.stiffness, b.mass), (40_000.0, 2.0));
+        assert!((b.reduced_mass(4.0) - 4.0 / 3.0).abs() < 1e-12);
+        let v = b.permissible_speed(4.0, 320.0);
+        assert!((v - 320.0 / (4.0f64 / 3.0 * 40_000.0).sqrt()).abs() < 1e-12);
+        assert!((v - 1.3856).abs() < 1e-4, "{v}");
+        assert!((b.impact_force(4.0, v) - 320.0).abs() < 1e-9);
+        assert_eq!(Region::Object.body_model(), None);
+        // The verdict of a touch at 0.25 m/s with 4 kg reflected.
+        let mut f = ObstacleForces::new("arm", Region::LowerArm, 500);
+        f.observe_at(&tick(0, 10.0));
+        let v = f.verdict(true, name);
+        assert_eq!(v.reflected_mass, Some(4.0));
+        let p = v.permissible_speed.unwrap();
+        assert!((p - 1.3856).abs() < 1e-4);
+        assert!((v.speed_ratio.unwrap() - 0.25 / p).abs() < 1e-12);
+        let o = ObstacleForces::new("box", Region::Object, 500);
+        assert_eq!(o.verdict(true, name).permissible_speed, None);
+    }
+
     /// Tick `k` of 1 ms periods on link 3, closing at 0.25 m/s.
     fn tick(k: usize, force: f64) -> (f64, ObstacleSample) {
         let s = ObstacleSample {
@@ -322,6 +435,8 @@ mod tests {
             force_sum: force,
             body: Some(3),
             approach_speed: 0.25,
+            reflected_mass: Some(4.0),
+            ..ObstacleSample::default()
         };
         (k as f64 * 1e-3, s)
     }

@@ -183,6 +183,9 @@ impl TickRecord {
                     force_sum: hand.normal_force,
                     body: self.contact_link,
                     approach_speed: -hand.point_velocity.dot(&self.plane_normal),
+                    point: hand.point,
+                    normal: self.plane_normal,
+                    reflected_mass: None,
                 };
             }
             k = 1;
@@ -229,18 +232,24 @@ fn gather_patches(world: &crate::collision::CollisionWorld, out: &mut [ObstacleS
             continue;
         }
         let (mut force, mut speed_weighted) = (0.0, 0.0);
+        let mut deepest = c;
         for d in contacts[i..]
             .iter()
             .filter(|d| d.other == c.other && body_of(d) == body)
         {
             force += d.normal_force;
             speed_weighted += d.normal_force * d.approach_speed;
+            if d.depth > deepest.depth {
+                deepest = d;
+            }
         }
         let o = &mut out[oi];
         o.force_sum += force;
         if force > o.force {
             o.force = force;
             o.body = body;
+            o.point = deepest.point;
+            o.normal = deepest.normal;
             // The patch's speed, weighted by where it presses.
             o.approach_speed = if force > 0.0 {
                 speed_weighted / force

@@ -190,6 +190,11 @@ impl Stats {
         }
     }
 
+    /// Whether judged obstacle `k` has been touched in an earlier tick.
+    pub fn obstacle_touched(&self, k: usize) -> bool {
+        self.obstacles.get(k).is_some_and(ObstacleForces::touched)
+    }
+
     /// Judges these obstacles, over sliding windows of `window_ticks` periods (0.5 s).
     pub fn with_obstacles(mut self, judged: &[(String, Region)], window_ticks: usize) -> Self {
         self.obstacles = judged

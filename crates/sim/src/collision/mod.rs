@@ -406,10 +406,7 @@ impl CollisionWorld {
         other_velocity: &Vector3<f64>,
         mut tau: Option<&mut [f64]>,
     ) -> Vector3<f64> {
-        let (deepest, total) = pts
-            .iter()
-            .filter(|p| p.depth > 0.0)
-            .fold((0.0_f64, 0.0), |(m, s), p| (m.max(p.depth), s + p.depth));
+        let (deepest, total) = deepest_and_total(pts);
         if total <= 0.0 {
             return Vector3::zeros();
         }
@@ -462,6 +459,31 @@ impl CollisionWorld {
         }
         best.map(|(_, p)| p)
     }
+}
+
+/// The deepest of the pair's penetrating points' depths and the sum of them (m): the law
+/// is evaluated at the first, and each point takes its depth over the second as its share.
+fn deepest_and_total(pts: &[PairPoint]) -> (f64, f64) {
+    pts.iter()
+        .filter(|p| p.depth > 0.0)
+        .fold((0.0_f64, 0.0), |(m, s), p| (m.max(p.depth), s + p.depth))
+}
+
+/// Total normal force (N) of one pair's contact patch at zero relative velocity: what
+/// [`CollisionWorld::evaluate`] applies to the pair's points `pts` (from [`pair_points`],
+/// world frame, depths in m) summed over them, each point's share of `law` evaluated at the
+/// deepest depth. So it is `law.stiffness` × the deepest depth however many points the
+/// patch has (the damper needs a relative velocity), 0 when no point penetrates. Lets a
+/// test check the law on a patch without a model. Allocation-free.
+pub fn patch_normal_force(law: &ContactLaw, pts: &[PairPoint]) -> f64 {
+    let (deepest, total) = deepest_and_total(pts);
+    if total <= 0.0 {
+        return 0.0;
+    }
+    pts.iter()
+        .filter(|p| p.depth > 0.0)
+        .map(|p| law.force(deepest, &p.normal, &Vector3::zeros()).0 * (p.depth / total))
+        .sum()
 }
 
 /// Broad phase against an obstacle: the link's bounding sphere (about its shape frame)

@@ -126,6 +126,10 @@ pub struct Simulation {
     next_event: usize,
     /// Longest step of a live obstacle offset per tick (m): `live.max_offset_speed · Δt`.
     max_offset_step: f64,
+    /// The reflected mass at a first touch: a workspace on the plant's model, and a frame
+    /// on each body (the points are taken in its coordinates).
+    reflect: dynamics::Data,
+    body_frame: Vec<dynamics::FrameId>,
 }
 
 /// Loads the robot a scenario names: the URDF, the removed bodies, gravity, the folders
@@ -227,7 +231,15 @@ impl Simulation {
         let bodies: Vec<String> = (0..n).map(|b| body_name(plant.model(), Some(b))).collect();
         let log = Log::for_run(&names, &judged_names, &movable, rows).with_link_names(&bodies);
 
+        let body_frame = (0..n)
+            .map(|b| {
+                let frames = plant.model().frames();
+                frames.iter().position(|f| f.body == Some(b)).unwrap_or(0)
+            })
+            .collect();
         let mut sim = Simulation {
+            reflect: dynamics::Data::new(plant.model()),
+            body_frame,
             scenario: sc.clone(),
             dt: c.period,
             total_ticks,
@@ -349,7 +361,31 @@ impl Simulation {
         r.contact_link_threshold = threshold_link;
         r.contact_link_estimate = isolated_link;
         r.take_whole_arm(contact, &self.plant);
+        self.reflected_mass_at_first_touch();
         self.record_live(t);
+    }
+
+    /// At the first tick an obstacle is touched: the robot's reflected mass at its patch's
+    /// deepest point along the contact normal, at the true q (the mass the impact met, for
+    /// the permissible speed of ISO/TS 15066's power and force limiting). Once per
+    /// obstacle and run: it costs a mass matrix and a 7×7 solve, allocation-free.
+    fn reflected_mass_at_first_touch(&mut self) {
+        for (k, o) in self.record.obstacles.iter_mut().enumerate() {
+            o.reflected_mass = None;
+            let Some(body) = o.body.filter(|_| o.force > 0.0) else {
+                continue;
+            };
+            if self.stats.obstacle_touched(k) {
+                continue;
+            }
+            let model = self.plant.model();
+            let q = self.plant.q();
+            let frame = self.body_frame[body];
+            let pose = dynamics::frame_pose_at(model, &mut self.reflect, q, frame);
+            let local = pose.inverse().transform_point(&o.point);
+            let m = dynamics::reflected_mass(model, &mut self.reflect, q, frame, &local, &o.normal);
+            o.reflected_mass = (m.is_finite() && m > 0.0).then_some(m);
+        }
     }
 
     /// Statistics and the log take the record; the plant's new state is checked.
