@@ -54,6 +54,14 @@ fn bench(c: &mut Criterion) {
             black_box(dynamics::coriolis_matrix(&model, &mut data, &q, &v));
         })
     });
+    c.bench_function("reflected_mass", |b| {
+        let (p, u) = (Vector3::new(0.02, 0.0, 0.05), Vector3::new(0.3, -0.8, 0.5));
+        b.iter(|| {
+            black_box(dynamics::reflected_mass(
+                &model, &mut data, &q, hand, &p, &u,
+            ))
+        })
+    });
     c.bench_function("frame_jacobian", |b| {
         b.iter(|| {
             dynamics::frame_jacobian(&model, &mut data, &q, hand, &Vector3::zeros(), &mut jac);

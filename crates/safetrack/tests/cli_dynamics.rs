@@ -190,6 +190,7 @@ fn bench_prints_every_timing() {
         "velocity_product_ns",
         "fk_ns",
         "jacobian_ns",
+        "reflected_mass_ns",
         "plant_step_ns",
         "plant_step_all_links_ns",
         "control_tick_ns",
@@ -267,4 +268,61 @@ fn wrong_length_names_the_joints_and_how_to_drop_the_head() {
     // Without the head the same mistake gets no hint about it.
     let (_, out, _) = safetrack(&["dynamics", "--remove-body", "head"], "{\"q\": [0, 0]}\n");
     assert!(!out.contains("--remove-body"), "{out}");
+}
+
+/// The reflected mass of the first joint's link, pushed along the tangent of its
+/// rotation at a point r from the axis: only joint 0 moves the point, so J = (ω × r) e₀ᵀ
+/// and m_R = 1 / (r² (M⁻¹)₀₀), with (M⁻¹)₀₀ taken from forward dynamics (ABA, another
+/// algorithm than the CRBA and Cholesky solve of the request): q̈ with τ = e₀ minus q̈
+/// with τ = 0, at rest. A frame on the base has no finite mass (`null`); bad requests
+/// are one located line each.
+#[test]
+fn reflected_mass_requests_are_answered_and_checked() {
+    let probe = format!("{{\"q\": {Q0}}}\n{{\"q\": {Q0}, \"tau\": [1, 0, 0, 0, 0, 0, 0]}}\n");
+    let (_, out, _) = safetrack(&["dynamics", "--remove-body", "head"], &probe);
+    let probes: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let first = &probes[0];
+    let qdd0 = |k: usize| probes[k]["forward_dynamics"][0].as_f64().unwrap();
+    let minv00 = qdd0(1) - qdd0(0);
+    // right_l0 turns about the world z axis through the base; a point 0.5 m out along
+    // the l0 frame's x, pushed along the direction it moves (ω × r).
+    let pose = &first["frames"]["right_l0"];
+    let rot: Vec<Vec<f64>> = serde_json::from_value(pose["rotation"].clone()).unwrap();
+    let t: Vec<f64> = serde_json::from_value(pose["translation"].clone()).unwrap();
+    let r = [rot[0][0] * 0.5 + t[0], rot[1][0] * 0.5 + t[1]];
+    let radius = (r[0] * r[0] + r[1] * r[1]).sqrt();
+    let tangent = [-r[1] / radius, r[0] / radius, 0.0];
+    let input = format!(
+        "{{\"q\": {Q0}, \"reflected_mass\": [{{\"frame\": \"right_l0\", \"point\": [0.5, 0, 0], \
+         \"direction\": {tangent:?}}}, {{\"frame\": \"base\", \"direction\": [1, 0, 0]}}]}}\n\
+         {{\"q\": {Q0}, \"reflected_mass\": [{{\"frame\": \"right_hnd\", \"direction\": [1, 0, 0]}}]}}\n\
+         {{\"q\": {Q0}, \"reflected_mass\": [{{\"frame\": \"right_l0\", \"direction\": [0, 0, 0]}}]}}\n\
+         {{\"q\": {Q0}, \"reflected_mass\": [{{\"frame\": \"right_l0\", \"direction\": [1, 0]}}]}}\n"
+    );
+    let (code, out, _) = safetrack(&["dynamics", "--remove-body", "head"], &input);
+    assert_eq!(code, 1);
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let masses = lines[0]["reflected_mass"].as_array().unwrap();
+    let m = masses[0].as_f64().unwrap();
+    let expected = 1.0 / (radius * radius * minv00);
+    assert!(
+        (m - expected).abs() < 1e-9 * expected,
+        "{m} against {expected}"
+    );
+    assert!(masses[1].is_null(), "the base presents no finite mass");
+    let error = |k: usize| lines[k]["error"].as_str().unwrap().to_string();
+    assert!(
+        error(1).contains("\"reflected_mass\"[0].frame \"right_hnd\" is not a frame")
+            && error(1).contains("right_hand"),
+        "{}",
+        error(1)
+    );
+    assert!(error(2).contains("direction is zero"), "{}", error(2));
+    assert!(error(3).contains("not 3 numbers"), "{}", error(3));
 }

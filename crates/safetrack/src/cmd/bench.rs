@@ -106,6 +106,17 @@ pub fn run(args: Args) -> Result<i32> {
             black_box(&jac);
         }),
     );
+    // The mass the arm presents at a point of the tip along a direction (power and force
+    // limiting); target: at most 1.5 µs on the Sawyer.
+    let (point, direction) = (Vector3::new(0.02, 0.0, 0.05), Vector3::new(0.3, -0.8, 0.5));
+    put(
+        "reflected_mass_ns",
+        time_per_call(&states, passes, |q, _, _| {
+            black_box(dynamics::reflected_mass(
+                &model, &mut data, q, tip, &point, &direction,
+            ));
+        }),
+    );
     // The loop's own costs, on the seed scenario (built-in Sawyer, wall in contact).
     let round = |ns: f64| (ns * 10.0).round() / 10.0;
     put(
