@@ -194,6 +194,44 @@ impl TrajectoryScaling {
             .unwrap_or_else(|| self.step_towards(fs_target, dt))
     }
 
+    /// [`TrajectoryScaling::update_towards`] with fs never above `cap` (power and force
+    /// limiting under the discrete strategies).
+    pub fn update_towards_capped(&mut self, fs_target: f64, cap: f64, dt: f64) -> TimeStamp {
+        if let Some(ts) = self.begin_tick(dt) {
+            return ts;
+        }
+        let step = self.rate * dt;
+        let fs = self.fs + (fs_target.min(cap) - self.fs).clamp(-step, step);
+        self.advance_to(fs.min(cap), dt)
+    }
+
+    /// [`TrajectoryScaling::update`] with the target capped at `cap` (power and force
+    /// limiting: the fastest rate at which the path keeps to the permissible speeds). The
+    /// cap acts whether or not the torque-driven scaling is enabled; it goes through the
+    /// scenario's law (the second-order one smooths it). Once this has run, s is
+    /// integrated (never `t` plus an offset again).
+    pub fn update_capped(&mut self, tau_ext: &[f64], cap: f64, dt: f64) -> TimeStamp {
+        if let Some(ts) = self.begin_tick(dt) {
+            return ts;
+        }
+        let m = tau_ext.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let target = if self.enabled {
+            linear_target(m, self.tau_low, self.tau_stop).min(cap)
+        } else {
+            cap
+        };
+        // The law moves fs towards the capped target; the cap is also a ceiling, since the
+        // law's lag (about 2ζ/ω) would arrive late where the path speeds up towards the
+        // body. The cap is a continuous function of the state, so the ceiling does not
+        // chatter.
+        let step = self.rate * dt;
+        let fs = match self.law {
+            ScalingLaw::Linear => self.fs + (target - self.fs).clamp(-step, step),
+            ScalingLaw::SecondOrder => self.reaction.update(target, self.fs, self.rate, dt),
+        };
+        self.advance_to(fs.min(cap), dt)
+    }
+
     /// Advances one tick of `dt` seconds given the external-torque estimate `tau_ext` (N·m,
     /// per joint) of this tick; the estimate is ignored at tick 0.
     pub fn update(&mut self, tau_ext: &[f64], dt: f64) -> TimeStamp {

@@ -42,7 +42,7 @@ pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,
 };
-pub use reflected::reflected_mass;
+pub use reflected::{factor_mass_matrix, reflected_mass, reflected_mass_factored};
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
 pub use urdf::{builtin_urdf, MAX_URDF_BYTES};

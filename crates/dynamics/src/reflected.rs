@@ -30,31 +30,57 @@ pub fn reflected_mass(
     point: &Vector3<f64>,
     direction: &Vector3<f64>,
 ) -> f64 {
+    if !factor_mass_matrix(model, data, q) {
+        return f64::NAN;
+    }
+    let f = &model.frames()[frame];
+    let Some(body) = f.body else {
+        let norm = direction.norm();
+        return if norm.is_finite() && norm > 0.0 {
+            f64::INFINITY
+        } else {
+            f64::NAN
+        };
+    };
+    let x = data.body_pose[body].transform_point(&f.placement.transform_point(point));
+    reflected_mass_factored(model, data, body, &x, direction)
+}
+
+/// M(q) by CRBA and its Cholesky factor, kept in `data` for
+/// [`reflected_mass_factored`] (several points and directions at one q for the price of
+/// one factorisation). Leaves the body placements at q. `false` if M is not positive
+/// definite (a model with a massless chain end, or a non-finite q).
+pub fn factor_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> bool {
+    mass_matrix(model, data, q);
+    data.chol.copy_from(&data.mass_matrix);
+    cholesky_in_place(&mut data.chol)
+}
+
+/// The reflected mass (kg) at the world point `x` (m) of body `body` along `direction`
+/// (world; normalised here), with M factored by [`factor_mass_matrix`] at the q the body
+/// placements are at. `INFINITY` and `NaN` as for [`reflected_mass`].
+pub fn reflected_mass_factored(
+    model: &Model,
+    data: &mut Data,
+    body: usize,
+    x: &Vector3<f64>,
+    direction: &Vector3<f64>,
+) -> f64 {
     let norm = direction.norm();
     if !(norm.is_finite() && norm > 0.0) {
         return f64::NAN;
     }
     let u = direction / norm;
-    mass_matrix(model, data, q);
-    let f = &model.frames()[frame];
     let n = model.dof();
     data.rhs.fill(0.0);
-    let Some(body) = f.body else {
-        return f64::INFINITY;
-    };
-    let x = data.body_pose[body].transform_point(&f.placement.transform_point(point));
     let mut j = body;
     while j != NO_PARENT {
-        data.rhs[j] = data.joint_motion[j].point_velocity(&x).dot(&u);
+        data.rhs[j] = data.joint_motion[j].point_velocity(x).dot(&u);
         j = model.parents[j];
     }
-    // w = Jᵀ u is kept in `rhs`; y = M⁻¹ w goes to `sol`.
-    data.chol.copy_from(&data.mass_matrix);
-    if !cholesky_in_place(&mut data.chol) {
-        return f64::NAN;
-    }
+    // w = Jᵀ u is kept in `rhs`; y = M⁻¹ w goes to `sol`: L z = w, then Lᵀ y = z (L in
+    // the lower triangle of `chol`).
     data.sol.copy_from(&data.rhs);
-    // L z = w, then Lᵀ y = z (L in the lower triangle of `chol`).
     for i in 0..n {
         let mut s = data.sol[i];
         for k in 0..i {
@@ -72,6 +98,8 @@ pub fn reflected_mass(
     let inverse = data.rhs.dot(&data.sol);
     if inverse > 0.0 {
         1.0 / inverse
+    } else if inverse.is_nan() {
+        f64::NAN
     } else {
         f64::INFINITY
     }

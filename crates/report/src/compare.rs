@@ -1,5 +1,5 @@
 //! A comparison of reactions on one scenario: the reactions there are (off, scaling,
-//! linear, stop, reflex, float), their runs built from the base scenario, and the
+//! linear, stop, reflex, float, pfl, pfl+scaling), their runs built from the base scenario, and the
 //! comparison's files written atomically. What `safetrack compare` and the Python
 //! bindings' `compare` both drive; each brings its own way of streaming a run (the CLI
 //! draws a progress bar).
@@ -20,18 +20,26 @@ pub struct Reaction {
     pub sets: &'static [&'static str],
 }
 
-pub const REACTIONS: [Reaction; 6] = [
+pub const REACTIONS: [Reaction; 8] = [
     Reaction {
         name: "off",
         label: "scaling off",
         folder: "scaling_off",
-        sets: &["reaction.strategy=scaling", "scaling.enabled=false"],
+        sets: &[
+            "reaction.strategy=scaling",
+            "scaling.enabled=false",
+            "pfl.enabled=false",
+        ],
     },
     Reaction {
         name: "scaling",
         label: "scaling on",
         folder: "scaling_on",
-        sets: &["reaction.strategy=scaling", "scaling.enabled=true"],
+        sets: &[
+            "reaction.strategy=scaling",
+            "scaling.enabled=true",
+            "pfl.enabled=false",
+        ],
     },
     Reaction {
         name: "linear",
@@ -41,25 +49,48 @@ pub const REACTIONS: [Reaction; 6] = [
             "reaction.strategy=scaling",
             "scaling.enabled=true",
             "scaling.law=linear",
+            "pfl.enabled=false",
         ],
     },
     Reaction {
         name: "stop",
         label: "stop",
         folder: "stop",
-        sets: &["reaction.strategy=stop"],
+        sets: &["reaction.strategy=stop", "pfl.enabled=false"],
     },
     Reaction {
         name: "reflex",
         label: "reflex",
         folder: "reflex",
-        sets: &["reaction.strategy=reflex"],
+        sets: &["reaction.strategy=reflex", "pfl.enabled=false"],
     },
     Reaction {
         name: "float",
         label: "float",
         folder: "float",
-        sets: &["reaction.strategy=float"],
+        sets: &["reaction.strategy=float", "pfl.enabled=false"],
+    },
+    // Power and force limiting before the touch ([pfl]), alone and with the scaling
+    // reaction after it.
+    Reaction {
+        name: "pfl",
+        label: "pfl",
+        folder: "pfl",
+        sets: &[
+            "reaction.strategy=scaling",
+            "scaling.enabled=false",
+            "pfl.enabled=true",
+        ],
+    },
+    Reaction {
+        name: "pfl+scaling",
+        label: "pfl + scaling",
+        folder: "pfl_scaling",
+        sets: &[
+            "reaction.strategy=scaling",
+            "scaling.enabled=true",
+            "pfl.enabled=true",
+        ],
     },
 ];
 

@@ -90,6 +90,7 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
     for name in names {
         let find = move |s: &Summary| s.obstacles.iter().find(|o| o.name == name).cloned();
         let f2 = find.clone();
+        let f3 = find.clone();
         let label = |v: &sim::iso::Verdict| format!("{} ({})", v.name, v.region);
         let first = runs
             .first()
@@ -125,6 +126,21 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
                 })
             }),
         ));
+        // Power and force limiting: the speed at the touch against the permissible one.
+        if first.region != "object" {
+            rows.push((
+                format!("{}: impact / permissible speed (m/s)", label(&first)),
+                Box::new(move |s: &Summary| {
+                    f3(s).map_or("-".into(), |v| {
+                        match (v.first_contact_speed, v.permissible_speed) {
+                            (Some(a), Some(p)) => format!("{a:.3} / {p:.3}"),
+                            (Some(a), None) => format!("{a:.3} / -"),
+                            _ => "not touched".into(),
+                        }
+                    })
+                }),
+            ));
+        }
     }
     if runs.iter().any(|(_, s)| s.isolation_agreement.is_some()) {
         rows.push((

@@ -53,6 +53,7 @@ pub mod log;
 pub mod mesh_file;
 pub mod noise;
 pub mod obstacle;
+pub mod pfl;
 pub mod plant;
 pub mod record;
 pub mod scenario;

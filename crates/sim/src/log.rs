@@ -12,6 +12,9 @@ pub struct Log {
     movable_names: Vec<String>,
     /// The unit of the link columns: which link each index names.
     link_unit: String,
+    /// The body-region obstacles `[pfl]` limits the speed towards (empty when it is off).
+    pfl_names: Vec<String>,
+    pfl_on: bool,
     data: Vec<f64>,
 }
 
@@ -22,6 +25,17 @@ pub struct Log {
 /// N), then `force_sum_OBSTACLE`, the sum of its patches (N), then `link_OBSTACLE`, the
 /// link of its largest patch (an index as above).
 pub const CONTACT_LINK_COLUMNS: [&str; 2] = ["contact_link", "contact_link_estimate"];
+
+/// Per body-region obstacle with `[pfl]` on, each followed by `_OBSTACLE` (see
+/// [`Log::with_pfl`]), and their units.
+pub const PFL_COLUMNS: [&str; 5] = [
+    "pfl_gap",
+    "pfl_speed",
+    "pfl_allowed",
+    "pfl_permissible",
+    "pfl_mass",
+];
+const PFL_UNITS: [&str; 5] = ["m", "m/s", "m/s", "m/s", "kg"];
 
 /// Columns after the `force_OBSTACLE` ones: the live settings in force over the tick
 /// (`estimator` 0 for `"seed"`, 1 for `"momentum"`; `plane_offset` the plane point's
@@ -140,8 +154,30 @@ impl Log {
             obstacle_names: obstacle_names.iter().map(|o| o.to_string()).collect(),
             movable_names: movable.iter().map(|o| o.to_string()).collect(),
             link_unit: "index: -1 none".to_string(),
+            pfl_names: Vec::new(),
+            pfl_on: false,
             data: Vec::with_capacity(rows * width),
         }
+    }
+
+    /// With `[pfl]` on: `pfl_cap` (the cap on fs, 1), then for each body-region obstacle
+    /// `pfl_gap_O` (m), `pfl_speed_O` (the nearest point's approach speed, m/s),
+    /// `pfl_allowed_O` (the braking curve's speed at that gap, m/s), `pfl_permissible_O`
+    /// (the permissible speed at contact, m/s) and `pfl_mass_O` (the reflected mass, kg);
+    /// `NaN` while no link is within `pfl.reach`.
+    pub fn with_pfl(mut self, names: &[&str]) -> Self {
+        // The room made for the rows, kept for the wider rows.
+        let rows = self.data.capacity() / self.columns.len();
+        self.columns.push("pfl_cap".into());
+        for o in names {
+            for c in PFL_COLUMNS {
+                self.columns.push(format!("{c}_{o}"));
+            }
+        }
+        self.pfl_names = names.iter().map(|o| o.to_string()).collect();
+        self.pfl_on = true;
+        self.data = Vec::with_capacity(rows * self.columns.len());
+        self
     }
 
     /// Names the links the link columns' indices stand for: their unit in `log.units.json`
@@ -178,7 +214,9 @@ impl Log {
             .chain(std::iter::repeat_n("N", 2 * n))
             .chain(std::iter::repeat_n(link, n))
             .chain(LIVE_UNITS)
-            .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()));
+            .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()))
+            .chain(self.pfl_on.then_some("1"))
+            .chain(self.pfl_names.iter().flat_map(|_| PFL_UNITS));
         self.columns
             .iter()
             .map(String::as_str)
@@ -301,6 +339,19 @@ impl Log {
         for i in 0..self.movable_names.len() {
             let o = r.obstacle_offsets.get(i).copied().unwrap_or_default();
             self.data.extend_from_slice(&v3(&o));
+        }
+        if self.pfl_on {
+            self.data.push(r.pfl_cap);
+            for i in 0..self.pfl_names.len() {
+                let p = r.pfl.get(i).copied().unwrap_or(crate::pfl::PflSample::NONE);
+                self.data.extend_from_slice(&[
+                    p.gap,
+                    p.approach_speed,
+                    p.allowed_speed,
+                    p.permissible_speed,
+                    p.reflected_mass,
+                ]);
+            }
         }
     }
 }

@@ -82,6 +82,10 @@ pub struct TickRecord {
     pub live: LiveRow,
     /// Each `[[obstacles]]` entry's position at t_i minus its position at t = 0 (m, world).
     pub obstacle_offsets: Vec<Vector3<f64>>,
+    /// `[pfl]`: the cap on fs of this tick (1 when off or nothing near), and each
+    /// body-region obstacle's figures (empty when off).
+    pub pfl_cap: f64,
+    pub pfl: Vec<crate::pfl::PflSample>,
 }
 
 /// The live settings of one tick, as the log writes them.
@@ -145,6 +149,8 @@ impl TickRecord {
                 plane_offset: 0.0,
             },
             obstacle_offsets: vec![Vector3::zeros(); movable],
+            pfl_cap: 1.0,
+            pfl: Vec::new(),
         }
     }
 }
@@ -152,12 +158,14 @@ impl TickRecord {
 impl TickRecord {
     /// Back to zeros with the same room (allocates: for resets, not for ticks).
     pub(crate) fn clear(&mut self) {
+        let pfl = self.pfl.len();
         *self = Self::with_room(
             self.q.len(),
             self.obstacles.len(),
             self.contacts.capacity(),
             self.obstacle_offsets.len(),
         );
+        self.pfl = vec![crate::pfl::PflSample::NONE; pfl];
     }
 
     /// Adds the whole-arm contacts of the plant's last [`Plant::sense`] to the hand

@@ -82,8 +82,15 @@ fn whole_arm_contact_ticks_without_allocating() {
     // Every shipped whole-arm scenario: capsule, boxes on a table, a moving sphere, each
     // against every link's collision shapes, and self-collision on top.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    for name in ["forearm.toml", "box_on_table.toml", "hand_into_wrist.toml"] {
-        let mut sc = Scenario::load(Some(&root.join(name)), &[]).unwrap();
+    // The chest with power and force limiting on: the speed cap's distance queries and
+    // reflected masses every tick.
+    for (name, sets) in [
+        ("forearm.toml", &[][..]),
+        ("box_on_table.toml", &[][..]),
+        ("hand_into_wrist.toml", &[][..]),
+        ("chest.toml", &["pfl.enabled=true".to_string()][..]),
+    ] {
+        let mut sc = Scenario::load(Some(&root.join(name)), sets).unwrap();
         sc.collision.self_collision = true;
         sc.simulation.duration = 3.0;
         let mut sim = Simulation::new(&sc).unwrap();

@@ -19,7 +19,7 @@ use std::path::Path;
 use serde_json::Value;
 use sim::{Scenario, Simulation};
 
-const SCENARIOS: [&str; 8] = [
+const SCENARIOS: [&str; 9] = [
     "seed",
     "wall_away",
     "moving_wall",
@@ -29,6 +29,8 @@ const SCENARIOS: [&str; 8] = [
     "forearm",
     "box_on_table",
     "hand_into_wrist",
+    // Power and force limiting (issue 21), pinned from its first run.
+    "chest",
 ];
 
 #[test]

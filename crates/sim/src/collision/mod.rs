@@ -157,8 +157,18 @@ impl CollisionWorld {
                 geom,
                 motion: Motion::from_spec(o),
                 law: ContactLaw {
-                    stiffness: o.stiffness.unwrap_or(c.stiffness),
-                    damping: o.damping.unwrap_or(c.damping),
+                    // A body region is, by default, its body model's spring (ISO/TS
+                    // 15066 Annex A): a forearm is not a wall.
+                    stiffness: o.stiffness.unwrap_or_else(|| {
+                        o.region.body_model().map_or(c.stiffness, |b| b.stiffness)
+                    }),
+                    // The body model is an undamped spring: a body region's contact is
+                    // undamped unless the obstacle says otherwise.
+                    damping: o.damping.unwrap_or(if o.region.body_model().is_some() {
+                        0.0
+                    } else {
+                        c.damping
+                    }),
                     ramp: o.ramp.unwrap_or(c.ramp),
                     friction: o.friction.unwrap_or(c.friction),
                     slip_velocity: o.slip_velocity.unwrap_or(c.slip_velocity),
@@ -308,6 +318,41 @@ impl CollisionWorld {
                 o.aabb = o.geom.full.compute_aabb(&o.geom.parry_pose(&o.pose));
             }
         }
+    }
+
+    /// Takes the obstacles where `from` (a world of the same scenario) has them now:
+    /// keyframes and live offsets as the plant's world placed them.
+    pub fn copy_obstacle_poses(&mut self, from: &CollisionWorld) {
+        for (o, f) in self.obstacles.iter_mut().zip(&from.obstacles) {
+            o.pose = f.pose;
+            o.placed = f.placed;
+            o.velocity = f.velocity;
+            o.aabb = f.aabb;
+        }
+    }
+
+    /// The nearest pair between body `body`'s shapes and obstacle `obstacle` within a gap
+    /// of `reach` (m), at the link placements of the last [`CollisionWorld::place_links`]:
+    /// the point on the link (m, world), the unit normal pushing the link away from the
+    /// obstacle, and the gap (m, negative in penetration). `None` if farther.
+    pub fn nearest_pair(
+        &self,
+        body: usize,
+        obstacle: usize,
+        reach: f64,
+    ) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+        let o = &self.obstacles[obstacle];
+        let mut best: Option<(Vector3<f64>, Vector3<f64>, f64)> = None;
+        let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
+        for l in self.links.iter().filter(|l| l.body == Some(body)) {
+            let n = pair_points(&l.geom, &l.pose(), &o.geom, &o.pose, reach, &mut pts);
+            for p in &pts[..n] {
+                if best.is_none_or(|(_, _, gap)| -p.depth < gap) {
+                    best = Some((p.point, p.normal, -p.depth));
+                }
+            }
+        }
+        best
     }
 
     /// Poses the link shapes at the body placements in `data` (after

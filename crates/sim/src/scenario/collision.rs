@@ -122,10 +122,13 @@ pub struct ObstacleBodySpec {
     /// The body region of ISO/TS 15066 the obstacle stands for, or `"object"`.
     #[serde(default)]
     pub region: Region,
-    /// Spring constant k (N/m); `[contact]`'s when left out.
+    /// Spring constant k (N/m). Left out: for a body region its body model's effective
+    /// spring constant (ISO/TS 15066 Annex A, e.g. lower arm 40 000, chest 25 000), for an
+    /// object `[contact]`'s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
-    /// Damping c_d (N·s/m); `[contact]`'s when left out.
+    /// Damping c_d (N·s/m). Left out: 0 for a body region (its body model is an undamped
+    /// spring), `[contact]`'s for an object.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<f64>,
     /// Penetration over which the damping ramps in (m); `[contact]`'s when left out.

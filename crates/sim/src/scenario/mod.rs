@@ -17,7 +17,9 @@ use crate::integrator::Integrator;
 
 mod collision;
 mod overrides;
+pub mod pfl;
 pub mod ranges;
+pub use pfl::PflSpec;
 mod validate;
 
 pub use crate::iso::Region;
@@ -77,6 +79,7 @@ pub struct Scenario {
     pub sensors: Sensors,
     pub collision: CollisionSpec,
     pub live: LiveSpec,
+    pub pfl: PflSpec,
     /// `[[obstacles]]`: shaped obstacles every selected link collides with (kept last: a
     /// TOML array of tables follows the plain tables).
     pub obstacles: Vec<ObstacleBodySpec>,
@@ -486,6 +489,7 @@ impl Default for Scenario {
             sensors: Sensors::default(),
             collision: CollisionSpec::default(),
             live: LiveSpec::default(),
+            pfl: PflSpec::default(),
             obstacles: Vec::new(),
             events: Vec::new(),
             origin: Origin {

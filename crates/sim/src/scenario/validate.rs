@@ -176,6 +176,22 @@ impl Scenario {
             "live.max_offset_speed",
             ranges::speed(self.live.max_offset_speed),
         )?;
+        let pfl = &self.pfl;
+        non_negative("pfl.margin", pfl.margin, "m")?;
+        range("pfl.margin", ranges::coordinate(pfl.margin))?;
+        positive("pfl.deceleration", pfl.deceleration, "m/s²")?;
+        non_negative("pfl.latency", pfl.latency, "s")?;
+        positive("pfl.reach", pfl.reach, "m")?;
+        range("pfl.reach", ranges::length(pfl.reach))?;
+        let no_links = matches!(&self.collision.links, super::collision::LinkSelection::Keyword(k) if k == "none");
+        if pfl.enabled && (self.obstacles.is_empty() || no_links) {
+            return e(
+                "pfl.enabled",
+                "needs the robot's collision shapes: set collision.links (\"all\" or link \
+                 names) and give the body regions as [[obstacles]]"
+                    .into(),
+            );
+        }
         self.validate_collision()?;
         self.timed_events().map(|_| ())
     }

@@ -130,6 +130,9 @@ pub struct Simulation {
     /// on each body (the points are taken in its coordinates).
     reflect: dynamics::Data,
     body_frame: Vec<dynamics::FrameId>,
+    /// `[pfl]`'s speed limiter, and the path tangent q'(s) it reads (a workspace).
+    pfl: Option<crate::pfl::Pfl>,
+    path: Desired,
 }
 
 /// Loads the robot a scenario names: the URDF, the removed bodies, gravity, the folders
@@ -207,6 +210,9 @@ impl Simulation {
             false => None,
         };
         estimator.set_isolation(sc.collision.isolation_threshold, world.clone());
+        let pfl = world
+            .as_ref()
+            .and_then(|w| crate::pfl::Pfl::new(&sc.pfl, &model, w));
         let contact = SpherePlaneContact::new(sphere, ContactLaw::from(&sc.contact));
         let m = &sc.simulation;
         let mut plant = Plant::new(
@@ -229,7 +235,15 @@ impl Simulation {
         let judged_names: Vec<&str> = judged.iter().map(|(n, _)| n.as_str()).collect();
         let movable: Vec<&str> = sc.obstacles.iter().map(|o| o.name.as_str()).collect();
         let bodies: Vec<String> = (0..n).map(|b| body_name(plant.model(), Some(b))).collect();
-        let log = Log::for_run(&names, &judged_names, &movable, rows).with_link_names(&bodies);
+        let mut log = Log::for_run(&names, &judged_names, &movable, rows).with_link_names(&bodies);
+        let pfl_names: Vec<String> = pfl
+            .iter()
+            .flat_map(|p| p.target_names().map(String::from))
+            .collect();
+        if pfl.is_some() {
+            let refs: Vec<&str> = pfl_names.iter().map(String::as_str).collect();
+            log = log.with_pfl(&refs);
+        }
 
         let body_frame = (0..n)
             .map(|b| {
@@ -240,6 +254,8 @@ impl Simulation {
         let mut sim = Simulation {
             reflect: dynamics::Data::new(plant.model()),
             body_frame,
+            pfl,
+            path: Desired::zeros(n),
             scenario: sc.clone(),
             dt: c.period,
             total_ticks,
@@ -263,7 +279,11 @@ impl Simulation {
                 hold: Desired::zeros(n),
                 holding: false,
             },
-            record: TickRecord::with_room(n, judged.len(), contact_room, movable.len()),
+            record: {
+                let mut r = TickRecord::with_room(n, judged.len(), contact_room, movable.len());
+                r.pfl = vec![crate::pfl::PflSample::NONE; pfl_names.len()];
+                r
+            },
             log,
             stats: Stats::new(n, (total_ticks - 1) as f64 * c.period).with_obstacles(
                 &judged,
@@ -425,14 +445,21 @@ impl Simulation {
     /// desired motion, its free-space torque τ̂ and the command u (into `signals`). What
     /// `control_tick_ns` times.
     pub(crate) fn control(&mut self, dt: f64, t: f64) -> TimeStamp {
+        let cap = self.pfl_cap();
         let meas = self.sensing.last();
         let tau_ext = self.estimator.estimate(&meas, &self.delay, dt);
         let command = self.reaction.update(tau_ext, t);
         let ts = match command {
-            Command::Track { .. } if self.reaction.strategy() == Strategy::Scaling => {
-                self.scaling.update(tau_ext, dt)
-            }
-            Command::Track { fs_target } => self.scaling.update_towards(fs_target, dt),
+            Command::Track { .. } if self.reaction.strategy() == Strategy::Scaling => match cap {
+                Some(cap) => self.scaling.update_capped(tau_ext, cap, dt),
+                None => self.scaling.update(tau_ext, dt),
+            },
+            Command::Track { fs_target } => match cap {
+                Some(cap) => self
+                    .scaling
+                    .update_towards_capped(fs_target.min(cap), cap, dt),
+                None => self.scaling.update_towards(fs_target, dt),
+            },
             Command::Float { .. } | Command::Hold => self.scaling.update_towards(0.0, dt),
         };
         let sig = &mut self.signals;
@@ -461,6 +488,20 @@ impl Simulation {
             }
         }
         ts
+    }
+
+    /// `[pfl]`'s cap on fs for this tick (at the measured state, the path's tangent at the
+    /// last s, the obstacles where the plant's world has them); `None` when it is off.
+    fn pfl_cap(&mut self) -> Option<f64> {
+        let pfl = self.pfl.as_mut()?;
+        let scene = self.plant.world()?;
+        let s = self.scaling.s();
+        (self.trajectory).desired(s, 1.0, 0.0, ReferenceMode::Scaled, &mut self.path);
+        let meas = self.sensing.last();
+        let cap = pfl.cap(meas.q, meas.qdot, &self.path.qd, scene);
+        self.record.pfl_cap = cap;
+        self.record.pfl.copy_from_slice(pfl.samples());
+        Some(cap)
     }
 
     pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
@@ -516,6 +557,9 @@ impl Simulation {
         self.sensing.reset();
         self.delay.reset();
         self.reaction.reset();
+        if let Some(p) = self.pfl.as_mut() {
+            p.reset();
+        }
         self.signals.holding = false;
         self.log.clear();
         self.stats.reset();

@@ -1,0 +1,230 @@
+//! Power and force limiting before the touch (ISO/TS 15066; Haddadin et al., "On making
+//! robots understand safety", IJRR 2012, the Safe Motion Unit): a cap on the time-stamp
+//! rate fs so that every robot point approaching a body-region obstacle arrives no faster
+//! than the permissible speed there.
+//!
+//! Each tick, at the measured q, for each body-region obstacle and each link within
+//! `pfl.reach`: the nearest pair (gap d, the point x on the link, the unit normal n
+//! pushing the link away), the closing direction u = −n, the robot's reflected mass
+//! m_R(q, x, u), the permissible speed v_max = F_T / √(μ K) of the region's body model
+//! (ISO/TS 15066 Annex A: μ = (1/m_R + 1/m_H)⁻¹, F_T the transient limit), and the speed
+//! allowed at that gap, [`braking_speed`]: what the arm can still slow from to v_max at
+//! contact, running on for the latency T and then braking at a. The nominal path moves x towards the
+//! obstacle at c₁ = u · J(q) q'(s) per unit fs (the desired speed scales with fs), so
+//! fs ≤ v_allow / c₁. The cap is the least over every such pair, in [0, 1]; it goes into
+//! the scaling law as its target's upper bound, so the second-order law smooths it.
+//!
+//! The controller is taken to know where the body regions are (a workspace model or a
+//! person tracker): the obstacles are where the plant's world has them, and `pfl.margin`
+//! stands for the tracker's error. The obstacle's own motion is not anticipated. One mass
+//! matrix factorisation per tick serves every pair; nothing is allocated per tick.
+
+use dynamics::{Data, Model};
+
+use crate::collision::CollisionWorld;
+use crate::iso::BodyModel;
+use crate::scenario::PflSpec;
+
+/// One body-region obstacle's figures of a tick, at the pair that limits fs most (or the
+/// nearest one when none limits): all `NaN` when no link is within reach.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PflSample {
+    /// Gap (m) between the obstacle and the robot's nearest point.
+    pub gap: f64,
+    /// Speed (m/s) at which that point closes on the obstacle, at the measured q̇.
+    pub approach_speed: f64,
+    /// The robot's reflected mass there along the closing direction (kg).
+    pub reflected_mass: f64,
+    /// The permissible speed at contact by the region's body model (m/s).
+    pub permissible_speed: f64,
+    /// The approach speed allowed at this gap by the braking curve (m/s).
+    pub allowed_speed: f64,
+}
+
+impl PflSample {
+    pub const NONE: PflSample = PflSample {
+        gap: f64::NAN,
+        approach_speed: f64::NAN,
+        reflected_mass: f64::NAN,
+        permissible_speed: f64::NAN,
+        allowed_speed: f64::NAN,
+    };
+}
+
+struct Target {
+    /// Index in the world's obstacles.
+    obstacle: usize,
+    body: BodyModel,
+    /// Transient force limit (N).
+    limit: f64,
+}
+
+/// The speed limiter of one run; see the module's documentation.
+pub struct Pfl {
+    spec: PflSpec,
+    model: Model,
+    data: Data,
+    world: CollisionWorld,
+    targets: Vec<Target>,
+    samples: Vec<PflSample>,
+    cap: f64,
+}
+
+impl Pfl {
+    /// The limiter on the controller's `model` and a copy of the run's collision `world`;
+    /// its targets are the world's obstacles whose region has a body model. `None` when
+    /// `spec` is off.
+    pub fn new(spec: &PflSpec, model: &Model, world: &CollisionWorld) -> Option<Pfl> {
+        if !spec.enabled {
+            return None;
+        }
+        let targets: Vec<Target> = world
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| {
+                Some(Target {
+                    obstacle: i,
+                    body: o.region.body_model()?,
+                    limit: o.region.transient_limit()?,
+                })
+            })
+            .collect();
+        Some(Pfl {
+            spec: spec.clone(),
+            model: model.clone(),
+            data: Data::new(model),
+            world: world.clone(),
+            samples: vec![PflSample::NONE; targets.len()],
+            targets,
+            cap: 1.0,
+        })
+    }
+
+    /// The names of the obstacles judged, in the order of [`Pfl::samples`].
+    pub fn target_names(&self) -> impl Iterator<Item = &str> {
+        self.targets
+            .iter()
+            .map(|t| self.world.obstacles[t.obstacle].name.as_str())
+    }
+
+    /// The last tick's figures, one per target.
+    pub fn samples(&self) -> &[PflSample] {
+        &self.samples
+    }
+
+    /// The last cap on fs.
+    pub fn last_cap(&self) -> f64 {
+        self.cap
+    }
+
+    /// Back to the start of a run.
+    pub fn reset(&mut self) {
+        self.samples.fill(PflSample::NONE);
+        self.cap = 1.0;
+    }
+
+    /// The cap on fs for this tick at the measured `q`, `qdot` (rad/s), with the path's
+    /// tangent `path` = q'(s) (rad per second of time stamp) at the current s and the
+    /// obstacles where `scene` (the plant's world) has them.
+    pub fn cap(&mut self, q: &[f64], qdot: &[f64], path: &[f64], scene: &CollisionWorld) -> f64 {
+        self.world.copy_obstacle_poses(scene);
+        let mut factored = false;
+        let mut cap = f64::INFINITY;
+        dynamics::forward_kinematics(&self.model, &mut self.data, q);
+        self.world.place_links(&self.data);
+        for (k, target) in self.targets.iter().enumerate() {
+            let mut best = PflSample::NONE;
+            let mut best_cap = f64::INFINITY;
+            for b in 0..self.model.dof() {
+                let Some((x, n, gap)) =
+                    self.world.nearest_pair(b, target.obstacle, self.spec.reach)
+                else {
+                    continue;
+                };
+                let u = -n;
+                let (mut closing_path, mut closing_now) = (0.0, 0.0);
+                let mut j = Some(b);
+                while let Some(i) = j {
+                    let along = self.data.joint_motion[i].point_velocity(&x).dot(&u);
+                    closing_path += along * path[i];
+                    closing_now += along * qdot[i];
+                    j = self.model.parent(i);
+                }
+                if !factored {
+                    factored = dynamics::factor_mass_matrix(&self.model, &mut self.data, q);
+                    if !factored {
+                        return 1.0;
+                    }
+                }
+                let m_r = dynamics::reflected_mass_factored(&self.model, &mut self.data, b, &x, &u);
+                let v_max = if m_r.is_finite() {
+                    target.body.permissible_speed(m_r, target.limit)
+                } else {
+                    // No joint moves the point towards the obstacle: it cannot be hit here.
+                    f64::INFINITY
+                };
+                let allowed = braking_speed(
+                    v_max,
+                    (gap - self.spec.margin).max(0.0),
+                    self.spec.deceleration,
+                    self.spec.latency,
+                );
+                let pair_cap = if closing_path > 1e-12 {
+                    allowed / closing_path
+                } else {
+                    f64::INFINITY
+                };
+                // The pair that limits most; while none limits, the nearest.
+                let better = pair_cap < best_cap
+                    || (pair_cap.is_infinite()
+                        && best_cap.is_infinite()
+                        && (best.gap.is_nan() || gap < best.gap));
+                if better {
+                    best_cap = pair_cap;
+                    best = PflSample {
+                        gap,
+                        approach_speed: closing_now,
+                        reflected_mass: m_r,
+                        permissible_speed: v_max,
+                        allowed_speed: allowed,
+                    };
+                }
+            }
+            self.samples[k] = best;
+            cap = cap.min(best_cap);
+        }
+        self.cap = cap.clamp(0.0, 1.0);
+        self.cap
+    }
+}
+
+/// The approach speed (m/s) allowed at a gap `d` (m): the v from which the arm, running on
+/// for `latency` T (s) and then braking at `deceleration` a (m/s²), arrives at `v_max`:
+/// v T + (v² − v_max²) / (2a) = d, so v = −aT + √((aT)² + v_max² + 2ad). It grows with
+/// the gap; at d = 0 it is below v_max (the arm still runs on for T there), and with no
+/// latency it is the braking parabola √(v_max² + 2ad).
+pub fn braking_speed(v_max: f64, d: f64, deceleration: f64, latency: f64) -> f64 {
+    let at = deceleration * latency;
+    -at + (at * at + v_max * v_max + 2.0 * deceleration * d).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The curve by hand: v_max 1 m/s, a = 2 m/s², T = 0.1 s: at
+    /// d = 0.35 m, v = −0.2 + √(0.04 + 1 + 1.4) = 1.362 m/s, and running 0.1 s at it
+    /// (0.136 m) then braking to 1 m/s ((1.855 − 1) / 4 = 0.214 m) covers the 0.35 m.
+    #[test]
+    fn the_braking_curve_arrives_at_the_permissible_speed() {
+        assert!(braking_speed(1.0, 0.0, 2.0, 0.1) < 1.0);
+        assert!((braking_speed(1.0, 0.0, 2.0, 0.0) - 1.0).abs() < 1e-12);
+        let v = braking_speed(1.0, 0.35, 2.0, 0.1);
+        assert!((v - (-0.2 + 2.44f64.sqrt())).abs() < 1e-12);
+        assert!((v * 0.1 + (v * v - 1.0) / 4.0 - 0.35).abs() < 1e-12);
+        // No latency: the plain braking parabola √(v_max² + 2ad).
+        assert!((braking_speed(1.0, 0.35, 2.0, 0.0) - 2.4f64.sqrt()).abs() < 1e-12);
+        assert!(braking_speed(0.0, 0.0, 2.0, 0.1).abs() < 1e-12);
+    }
+}
