@@ -194,6 +194,7 @@ fn bench_prints_every_timing() {
         "plant_step_ns",
         "plant_step_all_links_ns",
         "control_tick_ns",
+        "control_tick_pfl_ns",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key} in {out}");
     }

@@ -125,6 +125,50 @@ pub fn control_tick_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     }))
 }
 
+/// Three body regions near the seed's path for [`control_tick_pfl_ns`].
+const PFL_REGIONS: &str = r#"
+[obstacle]
+enabled = false
+[pfl]
+enabled = true
+[[obstacles]]
+name = "chest"
+shape = "sphere"
+radius = 0.15
+position = [0.90, 0.16, 0.35]
+region = "chest"
+[[obstacles]]
+name = "forearm"
+shape = "capsule"
+radius = 0.04
+length = 0.3
+position = [0.45, 0.15, 0.55]
+rpy = [1.5707963267948966, 0.0, 0.0]
+region = "lower_arm"
+[[obstacles]]
+name = "hand"
+shape = "sphere"
+radius = 0.05
+position = [0.6, -0.3, 0.5]
+region = "hands_fingers"
+"#;
+
+/// The control part of one tick with `[pfl]` on and three body-region obstacles near
+/// the arm (every link within reach of each: the distance queries, one mass-matrix
+/// factorisation and a reflected mass per pair), in ns, before the touch (t = 1 s).
+pub fn control_tick_pfl_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
+    let sc = Scenario::from_toml_str(PFL_REGIONS, "bench:pfl")?;
+    let mut sim = Simulation::new(&sc)?;
+    sim.set_logging(false);
+    while sim.time() < 1.0 {
+        sim.tick();
+    }
+    let (dt, t) = (sim.period(), sim.time());
+    Ok(best_of(passes, calls, || {
+        sim.control(dt, t);
+    }))
+}
+
 /// The control part of one tick with each reaction, in ns: the laws `linear` and
 /// `second_order`, and the strategies `stop`, `reflex`, `float` once they have engaged.
 pub fn control_tick_by_reaction_ns(

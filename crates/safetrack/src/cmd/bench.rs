@@ -132,6 +132,11 @@ pub fn run(args: Args) -> Result<i32> {
         "control_tick_ns",
         round(sim::bench::control_tick_ns(passes, 2000)?),
     );
+    // Power and force limiting on, three body regions near the arm; target: under 4 µs.
+    put(
+        "control_tick_pfl_ns",
+        round(sim::bench::control_tick_pfl_ns(passes, 2000)?),
+    );
     for (reaction, ns) in sim::bench::control_tick_by_reaction_ns(passes, 2000)? {
         put(&format!("control_tick_{reaction}_ns"), round(ns));
     }

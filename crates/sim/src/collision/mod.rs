@@ -334,18 +334,34 @@ impl CollisionWorld {
     /// The nearest pair between body `body`'s shapes and obstacle `obstacle` within a gap
     /// of `reach` (m), at the link placements of the last [`CollisionWorld::place_links`]:
     /// the point on the link (m, world), the unit normal pushing the link away from the
-    /// obstacle, and the gap (m, negative in penetration). `None` if farther.
+    /// obstacle, and the gap (m, negative in penetration). `None` if farther. A shape
+    /// whose bounding sphere is farther than `reach` from the obstacle's box is not
+    /// queried; the others start GJK from their last separating axis (this world's warm
+    /// starts: call it on a world of its own, as the speed limiter does).
     pub fn nearest_pair(
-        &self,
+        &mut self,
         body: usize,
         obstacle: usize,
         reach: f64,
     ) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
         let o = &self.obstacles[obstacle];
+        let no = self.obstacles.len();
         let mut best: Option<(Vector3<f64>, Vector3<f64>, f64)> = None;
         let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-        for l in self.links.iter().filter(|l| l.body == Some(body)) {
-            let n = pair_points(&l.geom, &l.pose(), &o.geom, &o.pose, reach, &mut pts);
+        for (li, l) in self.links.iter().enumerate() {
+            if l.body != Some(body) || !within(l, o, reach) {
+                continue;
+            }
+            let warm = &mut self.warm[li * no + obstacle];
+            let n = shape::pair_points_warm(
+                &l.geom,
+                &l.pose(),
+                &o.geom,
+                &o.pose,
+                reach,
+                &mut pts,
+                warm,
+            );
             for p in &pts[..n] {
                 if best.is_none_or(|(_, _, gap)| -p.depth < gap) {
                     best = Some((p.point, p.normal, -p.depth));
@@ -536,15 +552,22 @@ pub fn patch_normal_force(law: &ContactLaw, pts: &[PairPoint]) -> f64 {
 /// link: it follows a turning shape with no support-map queries. A box for the obstacle:
 /// it is computed once per stage, and a flat table's box is tight where its sphere is not.
 fn near_obstacle(l: &LinkShape, o: &ObstacleBody) -> bool {
+    within(l, o, 0.0)
+}
+
+/// [`near_obstacle`] with a gap of `reach` (m) allowed: the link's bounding sphere grown
+/// by it meets the obstacle's box (or reaches below the plane).
+fn within(l: &LinkShape, o: &ObstacleBody, reach: f64) -> bool {
     let c = shape::to_p(&l.world.translation);
+    let r = l.geom.bound + reach;
     if o.geom.plane {
         let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
-        return n.dot(c - o.pose.translation) <= l.geom.bound;
+        return n.dot(c - o.pose.translation) <= r;
     }
     // Distance from the sphere's centre to the box, squared.
     let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
     let d = (lo - c).max(c - hi).max(parry3d_f64::math::Vector::ZERO);
-    d.length_squared() <= l.geom.bound * l.geom.bound
+    d.length_squared() <= r * r
 }
 
 fn spheres_meet(a: &dynamics::Pose, ra: f64, b: &dynamics::Pose, rb: f64) -> bool {
