@@ -68,6 +68,8 @@ pub struct Pfl {
     targets: Vec<Target>,
     samples: Vec<PflSample>,
     cap: f64,
+    /// Per body, the lower bound of its cap this tick (a workspace).
+    lower: Vec<f64>,
 }
 
 impl Pfl {
@@ -98,6 +100,7 @@ impl Pfl {
             samples: vec![PflSample::NONE; targets.len()],
             targets,
             cap: 1.0,
+            lower: vec![f64::INFINITY; model.dof()],
         })
     }
 
@@ -124,6 +127,26 @@ impl Pfl {
         self.cap = 1.0;
     }
 
+    /// For body `b` against obstacle `o`: a lower bound of the gap (m) and an upper bound
+    /// of the speed (m/s per unit fs) at which the path moves any point of its shapes'
+    /// bounding spheres, |v(c)| + |ω| r.
+    fn bounds(&self, b: usize, o: usize, path: &[f64]) -> (f64, f64) {
+        let (model, data) = (&self.model, &self.data);
+        let mut v_ub: f64 = 0.0;
+        let lb = self.world.gap_bound(b, o, |c, r| {
+            let (mut v, mut w) = (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
+            let mut j = Some(b);
+            while let Some(i) = j {
+                let s = &data.joint_motion[i];
+                v += s.point_velocity(c) * path[i];
+                w += s.ang * path[i];
+                j = model.parent(i);
+            }
+            v_ub = v_ub.max(v.norm() + w.norm() * r);
+        });
+        (lb, v_ub)
+    }
+
     /// The cap on fs for this tick at the measured `q`, `qdot` (rad/s), with the path's
     /// tangent `path` = q'(s) (rad per second of time stamp) at the current s and the
     /// obstacles where `scene` (the plant's world) has them.
@@ -133,12 +156,49 @@ impl Pfl {
         let mut cap = f64::INFINITY;
         dynamics::forward_kinematics(&self.model, &mut self.data, q);
         self.world.place_links(&self.data);
-        for (k, target) in self.targets.iter().enumerate() {
+        for k in 0..self.targets.len() {
+            let (obstacle, limit, body) = {
+                let t = &self.targets[k];
+                (t.obstacle, t.limit, t.body)
+            };
             let mut best = PflSample::NONE;
             let mut best_cap = f64::INFINITY;
+            // The permissible speed is at least F_T / √(m_H K) (μ < m_H): with the gap's
+            // lower bound and the path's speed bound at each body's bounding spheres, a
+            // body that cannot bring the cap below 1 (or below this obstacle's least so
+            // far) skips the
+            // exact distance query, all but the nearest one (whose figures are logged).
+            let v_floor = limit / (body.mass * body.stiffness).sqrt();
+            let mut nearest_lb = f64::INFINITY;
+            let mut nearest_body = None;
             for b in 0..self.model.dof() {
-                let Some((x, n, gap)) =
-                    self.world.nearest_pair(b, target.obstacle, self.spec.reach)
+                let (lb, v_ub) = self.bounds(b, obstacle, path);
+                self.lower[b] = if lb > self.spec.reach {
+                    f64::INFINITY
+                } else {
+                    let floor = braking_speed(
+                        v_floor,
+                        (lb - self.spec.margin).max(0.0),
+                        self.spec.deceleration,
+                        self.spec.latency,
+                    );
+                    if v_ub > 0.0 {
+                        floor / v_ub
+                    } else {
+                        f64::INFINITY
+                    }
+                };
+                if lb <= self.spec.reach && lb < nearest_lb {
+                    nearest_lb = lb;
+                    nearest_body = Some(b);
+                }
+            }
+            for b in 0..self.model.dof() {
+                let bound = self.lower[b];
+                if Some(b) != nearest_body && bound >= best_cap.min(1.0) {
+                    continue;
+                }
+                let Some((x, n, gap)) = self.world.nearest_pair(b, obstacle, self.spec.reach)
                 else {
                     continue;
                 };
@@ -159,7 +219,7 @@ impl Pfl {
                 }
                 let m_r = dynamics::reflected_mass_factored(&self.model, &mut self.data, b, &x, &u);
                 let v_max = if m_r.is_finite() {
-                    target.body.permissible_speed(m_r, target.limit)
+                    body.permissible_speed(m_r, limit)
                 } else {
                     // No joint moves the point towards the obstacle: it cannot be hit here.
                     f64::INFINITY

@@ -331,6 +331,36 @@ impl CollisionWorld {
         }
     }
 
+    /// For body `body`'s shapes against obstacle `obstacle`, at the last link placements:
+    /// a lower bound of the gap (m) from each shape's bounding sphere, and calls `sphere`
+    /// with each bounding sphere's centre (m, world) and radius (m). Cheap: no
+    /// support-map query. `INFINITY` for a body with no shape.
+    pub fn gap_bound(
+        &self,
+        body: usize,
+        obstacle: usize,
+        mut sphere: impl FnMut(&Vector3<f64>, f64),
+    ) -> f64 {
+        let o = &self.obstacles[obstacle];
+        let mut lower = f64::INFINITY;
+        for l in self.links.iter().filter(|l| l.body == Some(body)) {
+            let c = shape::to_p(&l.world.translation);
+            let d = if o.geom.plane {
+                let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
+                n.dot(c - o.pose.translation)
+            } else {
+                let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
+                (lo - c)
+                    .max(c - hi)
+                    .max(parry3d_f64::math::Vector::ZERO)
+                    .length()
+            };
+            lower = lower.min(d - l.geom.bound);
+            sphere(&l.world.translation, l.geom.bound);
+        }
+        lower
+    }
+
     /// The nearest pair between body `body`'s shapes and obstacle `obstacle` within a gap
     /// of `reach` (m), at the link placements of the last [`CollisionWorld::place_links`]:
     /// the point on the link (m, world), the unit normal pushing the link away from the
