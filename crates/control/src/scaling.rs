@@ -168,9 +168,22 @@ impl TrajectoryScaling {
 
     /// fs one rate-limited step towards `target`.
     fn step_towards(&mut self, target: f64, dt: f64) -> TimeStamp {
-        let step = self.rate * dt;
-        let fs = self.fs + (target - self.fs).clamp(-step, step);
+        let fs = self.rate_limited(target, dt);
         self.advance_to(fs, dt)
+    }
+
+    /// The fs one step of at most `rate · Δt` from the current one towards `target`.
+    fn rate_limited(&self, target: f64, dt: f64) -> f64 {
+        let step = self.rate * dt;
+        self.fs + (target - self.fs).clamp(-step, step)
+    }
+
+    /// The fs the scenario's law gives towards `target` this tick (not yet taken).
+    fn law_step(&mut self, target: f64, dt: f64) -> f64 {
+        match self.law {
+            ScalingLaw::Linear => self.rate_limited(target, dt),
+            ScalingLaw::SecondOrder => self.reaction.update(target, self.fs, self.rate, dt),
+        }
     }
 
     /// The new rate `fs` for this tick: s integrated (never below 0), s̈ its change.
@@ -200,8 +213,7 @@ impl TrajectoryScaling {
         if let Some(ts) = self.begin_tick(dt) {
             return ts;
         }
-        let step = self.rate * dt;
-        let fs = self.fs + (fs_target.min(cap) - self.fs).clamp(-step, step);
+        let fs = self.rate_limited(fs_target.min(cap), dt);
         self.advance_to(fs.min(cap), dt)
     }
 
@@ -224,11 +236,7 @@ impl TrajectoryScaling {
         // law's lag (about 2ζ/ω) would arrive late where the path speeds up towards the
         // body. The cap is a continuous function of the state, so the ceiling does not
         // chatter.
-        let step = self.rate * dt;
-        let fs = match self.law {
-            ScalingLaw::Linear => self.fs + (target - self.fs).clamp(-step, step),
-            ScalingLaw::SecondOrder => self.reaction.update(target, self.fs, self.rate, dt),
-        };
+        let fs = self.law_step(target, dt);
         self.advance_to(fs.min(cap), dt)
     }
 
@@ -250,13 +258,8 @@ impl TrajectoryScaling {
         }
         let m = tau_ext.iter().map(|v| v * v).sum::<f64>().sqrt();
         let target = linear_target(m, self.tau_low, self.tau_stop);
-        match self.law {
-            ScalingLaw::Linear => self.step_towards(target, dt),
-            ScalingLaw::SecondOrder => {
-                let fs = self.reaction.update(target, self.fs, self.rate, dt);
-                self.advance_to(fs, dt)
-            }
-        }
+        let fs = self.law_step(target, dt);
+        self.advance_to(fs, dt)
     }
 }
 

@@ -145,12 +145,15 @@ impl Estimator {
     ) -> (Option<usize>, Option<usize>, Vector3<f64>) {
         let first = self.threshold_link();
         let hand = self.model.frames()[self.sphere.frame].body;
-        let hand_point = dynamics::frame_pose_at(&self.model, &mut self.data, q, self.sphere.frame)
-            .transform_point(&self.sphere.offset)
-            - plane.normal * self.sphere.radius;
-        // Each body's point nearest an obstacle within reach, at the measured q.
+        // Each body's point nearest an obstacle within reach, at the measured q; one
+        // placement of the bodies serves the shapes and the hand sphere's point. Without
+        // whole-arm contact nothing is placed here (the seed's F̂ places its own).
         self.near.fill(None);
+        let mut hand_point = Vector3::zeros();
         if let Some(world) = self.world.as_mut() {
+            hand_point = dynamics::frame_pose_at(&self.model, &mut self.data, q, self.sphere.frame)
+                .transform_point(&self.sphere.offset)
+                - plane.normal * self.sphere.radius;
             world.place_obstacles(t);
             world.place_links(&self.data);
             for (b, near) in self.near.iter_mut().enumerate() {

@@ -154,7 +154,8 @@ impl Pfl {
         self.world.copy_obstacle_poses(scene);
         let mut factored = false;
         let mut cap = f64::INFINITY;
-        dynamics::forward_kinematics(&self.model, &mut self.data, q);
+        // The bodies placed at q (the frames are not needed).
+        dynamics::frame_pose_at(&self.model, &mut self.data, q, 0);
         self.world.place_links(&self.data);
         for k in 0..self.targets.len() {
             let (obstacle, limit, body) = {

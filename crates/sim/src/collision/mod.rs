@@ -346,14 +346,9 @@ impl CollisionWorld {
         for l in self.links.iter().filter(|l| l.body == Some(body)) {
             let c = shape::to_p(&l.world.translation);
             let d = if o.geom.plane {
-                let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
-                n.dot(c - o.pose.translation)
+                plane_height(c, o)
             } else {
-                let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
-                (lo - c)
-                    .max(c - hi)
-                    .max(parry3d_f64::math::Vector::ZERO)
-                    .length()
+                box_distance_sq(c, o).sqrt()
             };
             lower = lower.min(d - l.geom.bound);
             sphere(&l.world.translation, l.geom.bound);
@@ -591,13 +586,22 @@ fn within(l: &LinkShape, o: &ObstacleBody, reach: f64) -> bool {
     let c = shape::to_p(&l.world.translation);
     let r = l.geom.bound + reach;
     if o.geom.plane {
-        let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
-        return n.dot(c - o.pose.translation) <= r;
+        return plane_height(c, o) <= r;
     }
-    // Distance from the sphere's centre to the box, squared.
+    box_distance_sq(c, o) <= r * r
+}
+
+/// Height (m) of the point `c` above the plane obstacle `o`, along its normal.
+fn plane_height(c: parry3d_f64::math::Vector, o: &ObstacleBody) -> f64 {
+    let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
+    n.dot(c - o.pose.translation)
+}
+
+/// Squared distance (m²) from the point `c` to the obstacle's world bounding box.
+fn box_distance_sq(c: parry3d_f64::math::Vector, o: &ObstacleBody) -> f64 {
     let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
     let d = (lo - c).max(c - hi).max(parry3d_f64::math::Vector::ZERO);
-    d.length_squared() <= r * r
+    d.length_squared()
 }
 
 fn spheres_meet(a: &dynamics::Pose, ra: f64, b: &dynamics::Pose, rb: f64) -> bool {
