@@ -35,6 +35,11 @@ impl Stepper {
         }
     }
 
+    /// The scheme.
+    pub fn kind(&self) -> Integrator {
+        self.kind
+    }
+
     /// Weight of each acceleration evaluation, in call order, in the step's average
     /// (RK4: 1/6, 1/3, 1/3, 1/6; Euler: 1). A quantity evaluated at every stage and
     /// combined with these weights is what acted on average over the step.

@@ -183,6 +183,14 @@ pub struct Verdict {
     pub reflected_mass: Option<f64>,
     pub permissible_speed: Option<f64>,
     pub speed_ratio: Option<f64>,
+    /// Over the run, before and during contact: the largest approach speed of the robot's
+    /// point nearest the body part (within `pfl.reach`) over the permissible speed at
+    /// contact there, when (s), on which link, at what gap (m). Over 1 while apart, the
+    /// arm was heading in faster than it may arrive; `None` if never within reach.
+    pub max_speed_ratio: Option<f64>,
+    pub max_speed_ratio_time: Option<f64>,
+    pub max_speed_ratio_link: Option<String>,
+    pub max_speed_ratio_gap: Option<f64>,
     /// `"pass"`, `"fail"`, `"no_limit"` for an object, or `"invalid"` for a run that
     /// diverged (its forces say nothing about the robot).
     pub verdict: &'static str,
@@ -194,6 +202,8 @@ pub struct Verdict {
 pub struct ObstacleForces {
     pub name: String,
     pub region: Region,
+    /// Its body model (the region's unless the obstacle overrides K or m_H).
+    body_model: Option<BodyModel>,
     peak: f64,
     peak_time: Option<f64>,
     /// The body whose patch carried the peak.
@@ -206,6 +216,9 @@ pub struct ObstacleForces {
     sum: f64,
     best_mean: f64,
     touched: bool,
+    /// The largest approach speed over permissible speed seen before or at contact:
+    /// (ratio, time s, body, gap m).
+    max_ratio: Option<(f64, f64, Option<usize>, f64)>,
 }
 
 /// One obstacle's contact at one control tick, from the contacts at the tick's state. A
@@ -238,6 +251,7 @@ impl ObstacleForces {
         Self {
             name: name.to_string(),
             region,
+            body_model: region.body_model(),
             peak: 0.0,
             peak_time: None,
             peak_body: None,
@@ -249,12 +263,34 @@ impl ObstacleForces {
             sum: 0.0,
             best_mean: 0.0,
             touched: false,
+            max_ratio: None,
         }
+    }
+
+    /// With `body` as its body model (an obstacle's K and m_H overriding the region's).
+    pub fn with_body_model(mut self, body: Option<BodyModel>) -> Self {
+        self.body_model = body;
+        self
     }
 
     pub fn reset(&mut self) {
         let n = self.ring.len();
-        *self = Self::new(&std::mem::take(&mut self.name), self.region, n);
+        let body = self.body_model;
+        *self = Self::new(&std::mem::take(&mut self.name), self.region, n).with_body_model(body);
+    }
+
+    /// Takes in the tick's approach at `t` (s): the approach speed of the robot's point
+    /// nearest (or limiting most) over the permissible speed at contact there. Over 1,
+    /// that point would meet the body part faster than the two-body model allows, were it
+    /// to go on; the run's largest is kept with when, which link, and at what gap.
+    pub fn observe_approach(&mut self, t: f64, s: &crate::pfl::PflSample) {
+        let ratio = s.approach_speed / s.permissible_speed;
+        if !(ratio.is_finite() && s.permissible_speed > 0.0) {
+            return;
+        }
+        if self.max_ratio.is_none_or(|(r, ..)| ratio > r) {
+            self.max_ratio = Some((ratio, t, s.body, s.gap));
+        }
     }
 
     /// Takes in the tick at `t` (s).
@@ -303,7 +339,7 @@ impl ObstacleForces {
             _ if tm.is_some_and(|m| m < 0.0) || qm.is_some_and(|m| m < 0.0) => "fail",
             _ => "pass",
         };
-        let body = self.region.body_model();
+        let body = self.body_model;
         let permissible = match (body, self.first_reflected_mass, tl) {
             (Some(b), Some(m_r), Some(f)) => Some(b.permissible_speed(m_r, f)),
             _ => None,
@@ -312,7 +348,12 @@ impl ObstacleForces {
             (Some(v), Some(p)) if p > 0.0 => Some(v / p),
             _ => None,
         };
+        let ratio = self.max_ratio;
         Verdict {
+            max_speed_ratio: ratio.map(|r| r.0),
+            max_speed_ratio_time: ratio.map(|r| r.1),
+            max_speed_ratio_link: ratio.map(|r| link_name(r.2)),
+            max_speed_ratio_gap: ratio.map(|r| r.3),
             reflected_mass: body.and(self.first_reflected_mass),
             permissible_speed: permissible,
             speed_ratio,

@@ -12,8 +12,9 @@ pub struct Log {
     movable_names: Vec<String>,
     /// The unit of the link columns: which link each index names.
     link_unit: String,
-    /// The body-region obstacles `[pfl]` limits the speed towards (empty when it is off).
+    /// The body-region obstacles whose approach the log follows (`pfl_*_O`).
     pfl_names: Vec<String>,
+    /// `[pfl]` limits the speed: the `pfl_cap` column.
     pfl_on: bool,
     data: Vec<f64>,
 }
@@ -160,22 +161,24 @@ impl Log {
         }
     }
 
-    /// With `[pfl]` on: `pfl_cap` (the cap on fs, 1), then for each body-region obstacle
-    /// `pfl_gap_O` (m), `pfl_speed_O` (the nearest point's approach speed, m/s),
-    /// `pfl_allowed_O` (the braking curve's speed at that gap, m/s), `pfl_permissible_O`
-    /// (the permissible speed at contact, m/s) and `pfl_mass_O` (the reflected mass, kg);
-    /// `NaN` while no link is within `pfl.reach`.
-    pub fn with_pfl(mut self, names: &[&str]) -> Self {
+    /// For each body-region obstacle `pfl_gap_O` (m), `pfl_speed_O` (the nearest point's
+    /// approach speed, m/s), `pfl_allowed_O` (the braking curve's speed at that gap, m/s),
+    /// `pfl_permissible_O` (the permissible speed at contact, m/s) and `pfl_mass_O` (the
+    /// reflected mass, kg), `NaN` while no link is within `pfl.reach`; before them, when
+    /// `[pfl]` limits the speed (`limiting`), `pfl_cap` (the cap on fs, 1).
+    pub fn with_pfl(mut self, names: &[&str], limiting: bool) -> Self {
         // The room made for the rows, kept for the wider rows.
         let rows = self.data.capacity() / self.columns.len();
-        self.columns.push("pfl_cap".into());
+        if limiting {
+            self.columns.push("pfl_cap".into());
+        }
         for o in names {
             for c in PFL_COLUMNS {
                 self.columns.push(format!("{c}_{o}"));
             }
         }
         self.pfl_names = names.iter().map(|o| o.to_string()).collect();
-        self.pfl_on = true;
+        self.pfl_on = limiting;
         self.data = Vec::with_capacity(rows * self.columns.len());
         self
     }
@@ -342,6 +345,8 @@ impl Log {
         }
         if self.pfl_on {
             self.data.push(r.pfl_cap);
+        }
+        {
             for i in 0..self.pfl_names.len() {
                 let p = r.pfl.get(i).copied().unwrap_or(crate::pfl::PflSample::NONE);
                 self.data.extend_from_slice(&[

@@ -39,6 +39,8 @@ pub struct PflSample {
     pub permissible_speed: f64,
     /// The approach speed allowed at this gap by the braking curve (m/s).
     pub allowed_speed: f64,
+    /// The body of the robot's point (the index of the joint moving it).
+    pub body: Option<usize>,
 }
 
 impl PflSample {
@@ -48,6 +50,7 @@ impl PflSample {
         reflected_mass: f64::NAN,
         permissible_speed: f64::NAN,
         allowed_speed: f64::NAN,
+        body: None,
     };
 }
 
@@ -74,12 +77,10 @@ pub struct Pfl {
 
 impl Pfl {
     /// The limiter on the controller's `model` and a copy of the run's collision `world`;
-    /// its targets are the world's obstacles whose region has a body model. `None` when
-    /// `spec` is off.
+    /// its targets are the world's obstacles with a body model. It follows their approach
+    /// whether or not `spec` limits the speed; `None` when there is nothing to follow and
+    /// nothing to limit.
     pub fn new(spec: &PflSpec, model: &Model, world: &CollisionWorld) -> Option<Pfl> {
-        if !spec.enabled {
-            return None;
-        }
         let targets: Vec<Target> = world
             .obstacles
             .iter()
@@ -87,11 +88,14 @@ impl Pfl {
             .filter_map(|(i, o)| {
                 Some(Target {
                     obstacle: i,
-                    body: o.region.body_model()?,
+                    body: o.body_model?,
                     limit: o.region.transient_limit()?,
                 })
             })
             .collect();
+        if targets.is_empty() && !spec.enabled {
+            return None;
+        }
         Some(Pfl {
             spec: spec.clone(),
             model: model.clone(),
@@ -102,6 +106,11 @@ impl Pfl {
             cap: 1.0,
             lower: vec![f64::INFINITY; model.dof()],
         })
+    }
+
+    /// Whether `[pfl]` limits the speed (else the limiter only follows the approach).
+    pub fn limiting(&self) -> bool {
+        self.spec.enabled
     }
 
     /// The names of the obstacles judged, in the order of [`Pfl::samples`].
@@ -249,6 +258,7 @@ impl Pfl {
                         reflected_mass: m_r,
                         permissible_speed: v_max,
                         allowed_speed: allowed,
+                        body: Some(b),
                     };
                 }
             }

@@ -48,8 +48,12 @@ impl JointFriction {
 pub struct Plant {
     model: Model,
     data: Data,
+    /// The integrated state: the joint positions (rad) and velocities (rad/s), then for
+    /// each `"free"` obstacle its offset (m) and velocity (m/s), three entries each.
     q: Vec<f64>,
     v: Vec<f64>,
+    /// Joints of the robot: the first `dof` entries of `q` and `v`.
+    dof: usize,
     /// Simulated time (s).
     t: f64,
     q_init: Vec<f64>,
@@ -89,6 +93,7 @@ impl Plant {
             data: Data::new(&model),
             q: q0.to_vec(),
             v: vec![0.0; n],
+            dof: n,
             t: 0.0,
             q_init: q0.to_vec(),
             contact,
@@ -109,6 +114,14 @@ impl Plant {
     /// Adds whole-arm contact against `world`'s obstacles; `plane_on` keeps (or removes)
     /// the hand sphere's plane.
     pub fn set_world(&mut self, world: Option<CollisionWorld>, plane_on: bool) {
+        let free = world.as_ref().map_or(0, |w| {
+            w.obstacles.iter().filter(|o| o.free.is_some()).count()
+        });
+        let n = self.dof + 3 * free;
+        self.q.resize(n, 0.0);
+        self.v.resize(n, 0.0);
+        self.q_init.resize(n, 0.0);
+        self.stepper = Stepper::new(self.stepper.kind(), n);
         self.world = world;
         self.plane_on = plane_on;
     }
@@ -145,11 +158,11 @@ impl Plant {
     }
     /// Joint positions (rad).
     pub fn q(&self) -> &[f64] {
-        &self.q
+        &self.q[..self.dof]
     }
     /// Joint velocities (rad/s).
     pub fn v(&self) -> &[f64] {
-        &self.v
+        &self.v[..self.dof]
     }
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
@@ -162,8 +175,8 @@ impl Plant {
 
     /// Sets the state directly (tests, benchmarks).
     pub fn set_state(&mut self, q: &[f64], v: &[f64], t: f64) {
-        self.q.copy_from_slice(q);
-        self.v.copy_from_slice(v);
+        self.q[..self.dof].copy_from_slice(q);
+        self.v[..self.dof].copy_from_slice(v);
         self.t = t;
     }
 
@@ -176,13 +189,17 @@ impl Plant {
             data,
             q,
             v,
+            dof,
             contact,
             plane_on,
             world,
             ..
         } = self;
+        let (q, x) = q.split_at(*dof);
+        let (v, xd) = v.split_at(*dof);
         let cs = contact_stage(contact, *plane_on, model, data, q, v, plane, None);
         if let Some(w) = world {
+            w.set_free_states(x, xd);
             w.evaluate(model, data, v, t, None);
         }
         cs
@@ -237,6 +254,7 @@ impl Plant {
             data,
             q,
             v,
+            dof,
             contact,
             friction,
             has_friction,
@@ -251,7 +269,13 @@ impl Plant {
         } = self;
         let weights = stepper.stage_weights();
         let mut stage = 0;
-        stepper.step(t, h, q, v, |ts, qs, vs, acc| {
+        let n = *dof;
+        stepper.step(t, h, q, v, |ts, qs_all, vs_all, acc_all| {
+            // The robot's joints first; then the free obstacles' offsets (m), rates (m/s)
+            // and accelerations (m/s²).
+            let (qs, xs) = qs_all.split_at(n);
+            let (vs, xds) = vs_all.split_at(n);
+            let (acc, xdds) = acc_all.split_at_mut(n);
             tau.copy_from_slice(u);
             if *has_friction {
                 for j in 0..tau.len() {
@@ -274,10 +298,12 @@ impl Plant {
             let w = weights[stage % weights.len()];
             *force_mean += cs.force * w;
             if let Some(world) = world.as_mut() {
+                world.set_free_states(xs, xds);
                 world.evaluate(model, data, vs, ts, Some(tau_stage));
                 for f in world.obstacle_forces() {
                     *force_mean += f * w;
                 }
+                world.free_accelerations(xdds);
             }
             stage += 1;
             for j in 0..tau.len() {
@@ -290,10 +316,11 @@ impl Plant {
         });
     }
 
-    /// Kinetic plus potential energy (J) at the current state.
+    /// Kinetic plus potential energy (J) at the current state: the robot's.
     pub fn energy(&mut self) -> f64 {
-        dynamics::kinetic_energy(&self.model, &mut self.data, &self.q, &self.v)
-            + dynamics::potential_energy(&self.model, &mut self.data, &self.q)
+        let (q, v) = (&self.q[..self.dof], &self.v[..self.dof]);
+        dynamics::kinetic_energy(&self.model, &mut self.data, q, v)
+            + dynamics::potential_energy(&self.model, &mut self.data, q)
     }
 }
 

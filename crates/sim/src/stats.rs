@@ -11,14 +11,27 @@ use crate::scenario::{Scenario, LEGACY_WALL_NAME};
 
 /// The obstacles a run is judged on, in the order of the record's `obstacles`: the
 /// `[obstacle]` plane (`wall`) when it is on, then the `[[obstacles]]`.
-pub fn judged_obstacles(sc: &Scenario) -> Vec<(String, Region)> {
-    let wall = sc
-        .obstacle
-        .enabled
-        .then(|| (LEGACY_WALL_NAME.to_string(), sc.obstacle.region));
+pub fn judged_obstacles(sc: &Scenario) -> Vec<Judged> {
+    let wall = sc.obstacle.enabled.then(|| Judged {
+        name: LEGACY_WALL_NAME.to_string(),
+        region: sc.obstacle.region,
+        body_model: sc.obstacle.region.body_model(),
+    });
     wall.into_iter()
-        .chain(sc.obstacles.iter().map(|o| (o.name.clone(), o.region)))
+        .chain(sc.obstacles.iter().map(|o| Judged {
+            name: o.name.clone(),
+            region: o.region,
+            body_model: o.body_model(),
+        }))
         .collect()
+}
+
+/// An obstacle the verdict judges: its name, region and body model (overrides applied).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Judged {
+    pub name: String,
+    pub region: Region,
+    pub body_model: Option<crate::iso::BodyModel>,
 }
 
 /// Length of the closing window the sustained-force figures are taken over (s): ISO/TS
@@ -154,6 +167,8 @@ pub struct Stats {
     observed: bool,
     /// One per judged obstacle, in the record's order.
     obstacles: Vec<ObstacleForces>,
+    /// Per judged obstacle, its index in the record's approach figures (`pfl`).
+    approach: Vec<Option<usize>>,
     isolation_ticks: usize,
     isolation_agree: usize,
     isolation_agree_threshold: usize,
@@ -184,6 +199,7 @@ impl Stats {
             last_t: 0.0,
             observed: false,
             obstacles: Vec::new(),
+            approach: Vec::new(),
             isolation_ticks: 0,
             isolation_agree: 0,
             isolation_agree_threshold: 0,
@@ -196,11 +212,19 @@ impl Stats {
     }
 
     /// Judges these obstacles, over sliding windows of `window_ticks` periods (0.5 s).
-    pub fn with_obstacles(mut self, judged: &[(String, Region)], window_ticks: usize) -> Self {
+    pub fn with_obstacles(mut self, judged: &[Judged], window_ticks: usize) -> Self {
         self.obstacles = judged
             .iter()
-            .map(|(n, r)| ObstacleForces::new(n, *r, window_ticks))
+            .map(|j| {
+                ObstacleForces::new(&j.name, j.region, window_ticks).with_body_model(j.body_model)
+            })
             .collect();
+        self
+    }
+
+    /// Judged obstacle `k`'s approach is the record's `pfl[approach[k]]`.
+    pub fn with_approach(mut self, approach: Vec<Option<usize>>) -> Self {
+        self.approach = approach;
         self
     }
 
@@ -208,8 +232,10 @@ impl Stats {
         let (dof, t_end) = (self.u_prev.len(), self.window_start + CLOSING_WINDOW_S);
         let mut obstacles = std::mem::take(&mut self.obstacles);
         obstacles.iter_mut().for_each(ObstacleForces::reset);
+        let approach = std::mem::take(&mut self.approach);
         *self = Self::new(dof, t_end);
         self.obstacles = obstacles;
+        self.approach = approach;
     }
 
     /// The run now ends at `t_end` (s), at least one closing window after the old end (the
@@ -256,8 +282,17 @@ impl Stats {
     /// (only those ticks count towards the isolation shares).
     pub fn observe(&mut self, r: &TickRecord, isolating: bool) {
         self.peak_force = self.peak_force.max(r.normal_force);
-        for (o, sample) in self.obstacles.iter_mut().zip(&r.obstacles) {
+        for (k, (o, sample)) in self.obstacles.iter_mut().zip(&r.obstacles).enumerate() {
             o.observe(r.t, sample);
+            if let Some(a) = self
+                .approach
+                .get(k)
+                .copied()
+                .flatten()
+                .and_then(|i| r.pfl.get(i))
+            {
+                o.observe_approach(r.t, a);
+            }
         }
         if isolating && r.contact_link.is_some() {
             self.isolation_ticks += 1;

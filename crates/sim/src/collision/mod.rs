@@ -26,8 +26,9 @@ use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::Pose as PPose;
 
 use crate::contact::ContactLaw;
+use crate::iso::BodyModel;
 use crate::iso::Region;
-use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind};
+use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind, FREE_SUPPORT_HZ};
 pub use motion::Motion;
 pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};
 
@@ -62,12 +63,52 @@ pub struct ObstacleBody {
     pub geom: Geom,
     pub motion: Motion,
     pub law: ContactLaw,
+    /// The body model of ISO/TS 15066 Annex A it stands for, overrides applied; `None`
+    /// for an object.
+    pub body_model: Option<BodyModel>,
+    /// A `"free"` obstacle's moving mass and its state; `None` when clamped.
+    pub free: Option<FreeBody>,
     pose: PPose,
     /// The (rotation, position) `pose` and `aabb` were made from.
     placed: Option<(nalgebra::Matrix3<f64>, Vector3<f64>)>,
     velocity: Vector3<f64>,
     /// World bounding box now (m); unused for a plane.
     aabb: Aabb,
+}
+
+/// A `"free"` obstacle: a mass that translates under the contact force, held to its pose
+/// (its keyframes') by a critically damped spring of [`FREE_SUPPORT_HZ`]. Its state is
+/// integrated by the plant with the robot's; the world holds the stage's copy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeBody {
+    /// m_H (kg).
+    pub mass: f64,
+    /// The support's spring k_s (N/m) and damper c_s (N·s/m).
+    pub support_stiffness: f64,
+    pub support_damping: f64,
+    /// Displacement from the keyframes' pose (m, world) and its rate (m/s).
+    pub offset: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+}
+
+impl FreeBody {
+    fn new(mass: f64) -> Self {
+        let w = 2.0 * std::f64::consts::PI * FREE_SUPPORT_HZ;
+        Self {
+            mass,
+            support_stiffness: mass * w * w,
+            support_damping: 2.0 * mass * w,
+            offset: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+        }
+    }
+
+    /// The body's acceleration (m/s², world) under `force` (N, on the body) and its
+    /// support, at its current offset and velocity.
+    pub fn acceleration(&self, force: &Vector3<f64>) -> Vector3<f64> {
+        (force - self.offset * self.support_stiffness - self.velocity * self.support_damping)
+            / self.mass
+    }
 }
 
 impl ObstacleBody {
@@ -156,12 +197,14 @@ impl CollisionWorld {
                 region: o.region,
                 geom,
                 motion: Motion::from_spec(o),
+                body_model: o.body_model(),
+                free: o.free_mass().map(FreeBody::new),
                 law: ContactLaw {
                     // A body region is, by default, its body model's spring (ISO/TS
                     // 15066 Annex A): a forearm is not a wall.
-                    stiffness: o.stiffness.unwrap_or_else(|| {
-                        o.region.body_model().map_or(c.stiffness, |b| b.stiffness)
-                    }),
+                    stiffness: o
+                        .body_model()
+                        .map_or(o.stiffness.unwrap_or(c.stiffness), |b| b.stiffness),
                     // The body model is an undamped spring: a body region's contact is
                     // undamped unless the obstacle says otherwise.
                     damping: o.damping.unwrap_or(if o.region.body_model().is_some() {
@@ -303,11 +346,45 @@ impl CollisionWorld {
         self.links.is_empty() || (self.obstacles.is_empty() && self.self_pairs.is_empty())
     }
 
-    /// Poses the obstacles at time `t` (s).
+    /// Whether some obstacle is `"free"` (its state then rides with the plant's).
+    pub fn has_free(&self) -> bool {
+        self.obstacles.iter().any(|o| o.free.is_some())
+    }
+
+    /// The free obstacles' states from the plant's state vectors: `x` and `xd` hold, for
+    /// each free obstacle in order, its offset (m) and velocity (m/s), three entries each.
+    pub fn set_free_states(&mut self, x: &[f64], xd: &[f64]) {
+        let mut k = 0;
+        for f in self.obstacles.iter_mut().filter_map(|o| o.free.as_mut()) {
+            f.offset = Vector3::new(x[k], x[k + 1], x[k + 2]);
+            f.velocity = Vector3::new(xd[k], xd[k + 1], xd[k + 2]);
+            k += 3;
+        }
+    }
+
+    /// Each free obstacle's acceleration (m/s²) under the opposite of the last
+    /// evaluation's contact force on the links, into `a` (three entries each, in order).
+    pub fn free_accelerations(&self, a: &mut [f64]) {
+        let mut k = 0;
+        for (o, f) in self.obstacles.iter().zip(&self.obstacle_force) {
+            if let Some(b) = &o.free {
+                let acc = b.acceleration(&(-f));
+                a[k..k + 3].copy_from_slice(acc.as_slice());
+                k += 3;
+            }
+        }
+    }
+
+    /// Poses the obstacles at time `t` (s): the motion's pose, and a free obstacle's
+    /// offset on it.
     pub fn place_obstacles(&mut self, t: f64) {
         for o in &mut self.obstacles {
-            let (r, p) = o.motion.pose_at(t);
+            let (r, mut p) = o.motion.pose_at(t);
             o.velocity = o.motion.velocity_at(t);
+            if let Some(f) = &o.free {
+                p += f.offset;
+                o.velocity += f.velocity;
+            }
             // A still obstacle (most are) keeps its parry pose and box from the last stage.
             if o.placed.is_some_and(|(r0, p0)| r0 == r && p0 == p) {
                 continue;

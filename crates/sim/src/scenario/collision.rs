@@ -140,13 +140,69 @@ pub struct ObstacleBodySpec {
     /// Slip velocity regularising friction (m/s); `[contact]`'s when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slip_velocity: Option<f64>,
+    /// Effective mass m_H (kg) of the body part. Left out: its region's (ISO/TS 15066
+    /// Annex A, e.g. lower arm 2, chest 40); required for a `"free"` object.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// How the obstacle is held: `"clamped"` (the default) or `"free"`.
+    #[serde(default, skip_serializing_if = "Support::is_clamped")]
+    pub support: Support,
+}
+
+/// How an obstacle is held when the robot presses it: ISO/TS 15066's two kinds of contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Support {
+    /// Backed by something fixed: the obstacle does not yield (quasi-static contact, a
+    /// body part clamped against a table or a wall). The conservative case.
+    #[default]
+    Clamped,
+    /// Free to be pushed away (transient contact): a body of mass m_H that translates
+    /// under the contact force, held near its pose by a soft support
+    /// ([`FREE_SUPPORT_HZ`]). It does not rotate, and its weight is carried by the support.
+    Free,
+}
+
+/// The natural frequency (Hz) of a free obstacle's support, a critically damped spring
+/// to its pose (the keyframes'): k_s = m_H (2π f)², c_s = 2 m_H (2π f). At 1 Hz the
+/// support is slow against an impact (the contact's half-period π √(μ/K) is 4 to 30 ms
+/// for the regions of Annex A), so the peak is the two-body model's, and a body part that
+/// was pushed comes back to where it stood within about a second.
+pub const FREE_SUPPORT_HZ: f64 = 1.0;
+
+impl Support {
+    fn is_clamped(&self) -> bool {
+        *self == Support::Clamped
+    }
+}
+
+impl ObstacleBodySpec {
+    /// The obstacle's body model (ISO/TS 15066 Annex A): its region's effective spring
+    /// constant and mass, each overridden by `stiffness` and `mass` when given. `None` for
+    /// an object. The one home of K and m_H for the contact, the verdict and `[pfl]`.
+    pub fn body_model(&self) -> Option<crate::iso::BodyModel> {
+        let b = self.region.body_model()?;
+        Some(crate::iso::BodyModel {
+            stiffness: self.stiffness.unwrap_or(b.stiffness),
+            mass: self.mass.unwrap_or(b.mass),
+        })
+    }
+
+    /// The mass (kg) that moves when the obstacle is `"free"`; `None` when clamped (or
+    /// for a free object without a mass, which validation refuses).
+    pub fn free_mass(&self) -> Option<f64> {
+        match self.support {
+            Support::Clamped => None,
+            Support::Free => self.mass.or_else(|| self.body_model().map(|b| b.mass)),
+        }
+    }
 }
 
 /// The fields of an `[[obstacles]]` entry, in the struct's order: what
 /// `--set obstacles.NAME.FIELD` and a sweep axis of that name may set (an optional field
 /// left out of the file is not serialised, so the list is kept here; a test checks it
 /// against the struct).
-pub const OBSTACLE_FIELDS: [&str; 17] = [
+pub const OBSTACLE_FIELDS: [&str; 19] = [
     "name",
     "shape",
     "radius",
@@ -164,6 +220,8 @@ pub const OBSTACLE_FIELDS: [&str; 17] = [
     "ramp",
     "friction",
     "slip_velocity",
+    "mass",
+    "support",
 ];
 
 fn is_zero(v: &f64) -> bool {
@@ -353,6 +411,25 @@ impl Scenario {
                     return e(f("friction"), format!("is {mu}, must be zero or positive"));
                 }
             }
+            if let Some(m) = o.mass {
+                range("mass", ranges::mass(m))?;
+            }
+            if o.support == Support::Free {
+                if o.shape == ShapeKind::Plane {
+                    return e(
+                        f("support"),
+                        "a plane cannot be \"free\" (it has no mass); use a box".into(),
+                    );
+                }
+                if o.free_mass().is_none() {
+                    return e(
+                        f("mass"),
+                        "is missing; a \"free\" object needs its mass (kg), a body region \
+                         has its own"
+                            .into(),
+                    );
+                }
+            }
         }
         Ok(())
     }
@@ -463,6 +540,18 @@ mod tests {
                 "bad.toml:5: obstacles[0].slip_velocity: is 1000000000.0 m/s, must be positive and at most 1e3 m/s",
             ),
             (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nsupport = \"free\"\n",
+                "bad.toml: obstacles[0].mass: is missing; a \"free\" object needs its mass (kg)",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"plane\"\nregion = \"chest\"\nsupport = \"free\"\n",
+                "obstacles[0].support: a plane cannot be \"free\"",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nmass = -1\n",
+                "bad.toml:5: obstacles[0].mass: is -1.0 kg, must be from 1e-3 to 1e4 kg",
+            ),
+            (
                 "[[obstacles]]\nname = \"a\"\nshape = \"plane\"\nnormal = [1e-200, 0, 0]\n",
                 "bad.toml:4: obstacles[0].normal: must be a finite non-zero vector",
             ),
@@ -489,7 +578,7 @@ mod tests {
         let text = "[[obstacles]]\nname = \"a\"\nshape = \"mesh\"\nradius = 0.1\nlength = 0.2\n\
                     size = [1, 1, 1]\nmesh = \"m.stl\"\nscale = [1, 1, 1]\nnormal = [0, 0, 1]\n\
                     keyframes = [{ t = 1, position = [0, 0, 0] }]\nstiffness = 1\ndamping = 1\n\
-                    ramp = 1\nfriction = 1\nslip_velocity = 1\n";
+                    ramp = 1\nfriction = 1\nslip_velocity = 1\nmass = 2\nsupport = \"free\"\n";
         let sc = Scenario::from_toml_str(text, "all.toml").unwrap();
         let t = toml::Table::try_from(&sc.obstacles[0]).unwrap();
         let mut serialised: Vec<&str> = t.keys().map(String::as_str).collect();

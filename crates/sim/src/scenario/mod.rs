@@ -24,7 +24,8 @@ mod validate;
 
 pub use crate::iso::Region;
 pub use collision::{
-    CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe, ShapeKind, OBSTACLE_FIELDS,
+    CollisionSpec, LinkSelection, ObstacleBodySpec, PoseKeyframe, ShapeKind, Support,
+    FREE_SUPPORT_HZ, OBSTACLE_FIELDS,
 };
 
 /// The name the `[obstacle]` plane goes by in verdicts, tables and the GUI.

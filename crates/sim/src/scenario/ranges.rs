@@ -51,6 +51,21 @@ pub fn position(v: &[f64]) -> Result<(), String> {
     each(v, coordinate)
 }
 
+/// Range of a body part's or an object's mass (kg): a fingertip's gram to a heavy cart.
+pub const MIN_MASS_KG: f64 = 1e-3;
+pub const MAX_MASS_KG: f64 = 1e4;
+
+/// `v` is a mass (kg) within [`MIN_MASS_KG`, `MAX_MASS_KG`]; else the problem.
+pub fn mass(v: f64) -> Result<(), String> {
+    if v.is_finite() && (MIN_MASS_KG..=MAX_MASS_KG).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "is {v:?} kg, must be from {MIN_MASS_KG:e} to {MAX_MASS_KG:e} kg"
+        ))
+    }
+}
+
 /// `v` is a speed (m/s) above 0 and at most [`MAX_SPEED_M_S`].
 pub fn speed(v: f64) -> Result<(), String> {
     if v.is_finite() && v > 0.0 && v <= MAX_SPEED_M_S {

@@ -182,7 +182,8 @@ impl Simulation {
                 .iter_mut()
                 .zip(&world.obstacles)
             {
-                *slot = o.motion.displacement_at(t);
+                // A free obstacle's push (the plant's state at this tick) rides on it.
+                *slot = o.motion.displacement_at(t) + o.free.map_or(Vector3::zeros(), |f| f.offset);
             }
         }
     }

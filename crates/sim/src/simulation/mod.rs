@@ -232,7 +232,7 @@ impl Simulation {
         // Preallocated for the whole run up to a bound; a longer run is streamed by its
         // driver in chunks of this size (see `run_for`).
         let rows = total_ticks.div_ceil(log_every).min(LOG_ROWS_PREALLOCATED);
-        let judged_names: Vec<&str> = judged.iter().map(|(n, _)| n.as_str()).collect();
+        let judged_names: Vec<&str> = judged.iter().map(|j| j.name.as_str()).collect();
         let movable: Vec<&str> = sc.obstacles.iter().map(|o| o.name.as_str()).collect();
         let bodies: Vec<String> = (0..n).map(|b| body_name(plant.model(), Some(b))).collect();
         let mut log = Log::for_run(&names, &judged_names, &movable, rows).with_link_names(&bodies);
@@ -240,9 +240,9 @@ impl Simulation {
             .iter()
             .flat_map(|p| p.target_names().map(String::from))
             .collect();
-        if pfl.is_some() {
+        if let Some(p) = &pfl {
             let refs: Vec<&str> = pfl_names.iter().map(String::as_str).collect();
-            log = log.with_pfl(&refs);
+            log = log.with_pfl(&refs, p.limiting());
         }
 
         let body_frame = (0..n)
@@ -285,10 +285,17 @@ impl Simulation {
                 r
             },
             log,
-            stats: Stats::new(n, (total_ticks - 1) as f64 * c.period).with_obstacles(
-                &judged,
-                (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
-            ),
+            stats: Stats::new(n, (total_ticks - 1) as f64 * c.period)
+                .with_obstacles(
+                    &judged,
+                    (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
+                )
+                .with_approach(
+                    judged
+                        .iter()
+                        .map(|j| pfl_names.iter().position(|p| *p == j.name))
+                        .collect(),
+                ),
             warnings: Vec::new(),
             refused_events: Vec::with_capacity(2 * events.len()),
             events,
@@ -491,7 +498,9 @@ impl Simulation {
     }
 
     /// `[pfl]`'s cap on fs for this tick (at the measured state, the path's tangent at the
-    /// last s, the obstacles where the plant's world has them); `None` when it is off.
+    /// last s, the obstacles where the plant's world has them); `None` when it does not
+    /// limit the speed. The approach to each body region is followed (into the record)
+    /// either way.
     fn pfl_cap(&mut self) -> Option<f64> {
         let pfl = self.pfl.as_mut()?;
         let scene = self.plant.world()?;
@@ -499,9 +508,10 @@ impl Simulation {
         (self.trajectory).desired(s, 1.0, 0.0, ReferenceMode::Scaled, &mut self.path);
         let meas = self.sensing.last();
         let cap = pfl.cap(meas.q, meas.qdot, &self.path.qd, scene);
-        self.record.pfl_cap = cap;
         self.record.pfl.copy_from_slice(pfl.samples());
-        Some(cap)
+        let cap = pfl.limiting().then_some(cap);
+        self.record.pfl_cap = cap.unwrap_or(1.0);
+        cap
     }
 
     pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
