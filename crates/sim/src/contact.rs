@@ -7,11 +7,13 @@ use nalgebra::Vector3;
 
 use crate::scenario;
 
-/// A plane through `point` with unit `normal` pointing towards the robot (world frame, m).
+/// A plane through `point` with unit `normal` pointing towards the robot (world frame, m),
+/// moving at `velocity` (m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
     pub point: Vector3<f64>,
     pub normal: Vector3<f64>,
+    pub velocity: Vector3<f64>,
 }
 
 /// The contact sphere: fixed to a frame of the robot (the hand), the one place its
@@ -162,7 +164,9 @@ impl SpherePlaneContact {
             vc += data.joint_motion[b].point_velocity(&point) * v[b];
             j = model.parent(b);
         }
-        let (normal_force, force) = self.law.force(penetration, &n, &vc);
+        // The law acts on the relative velocity, as every obstacle's in the collision
+        // world: a wall moving into a still hand is damped as the hand moving into it.
+        let (normal_force, force) = self.law.force(penetration, &n, &(vc - plane.velocity));
         if let Some(tau_ext) = tau_ext {
             let mut j = Some(body);
             while let Some(b) = j {
@@ -243,6 +247,7 @@ mod tests {
         let plane = Plane {
             point: hand_pos - n * 0.029,
             normal: n,
+            velocity: Vector3::zeros(),
         };
         let mut tau = [0.0; 7];
         let s = c.evaluate(&model, &mut data, &q, &v, &plane, Some(&mut tau));

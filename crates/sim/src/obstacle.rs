@@ -3,22 +3,19 @@
 
 use nalgebra::Vector3;
 
+use crate::collision::Motion;
 use crate::contact::Plane;
 use crate::scenario::ObstacleSpec;
 
+/// The `[obstacle]` plane: a normal and the motion of its point, the same [`Motion`] (its
+/// keyframes, its live offset and its rate limit) as every `[[obstacles]]` entry's, the
+/// live offset along the normal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Obstacle {
-    /// The scenario's plane point (m, world): the position at t = 0.
-    base_point: Vector3<f64>,
     /// Unit normal towards the robot.
     normal: Vector3<f64>,
-    /// (t s, point m), times non-decreasing.
-    keyframes: Vec<(f64, Vector3<f64>)>,
-    /// Live offset along the normal from `base_point` (m) the plane is at now, overriding
-    /// the keyframes.
-    now: Option<f64>,
-    /// The offset asked for, which [`Obstacle::step_towards`] approaches.
-    target: Option<f64>,
+    /// The plane point's motion: the scenario's point at t = 0, then the keyframes.
+    motion: Motion,
 }
 
 impl Obstacle {
@@ -29,11 +26,8 @@ impl Obstacle {
         keyframes: Vec<(f64, Vector3<f64>)>,
     ) -> Self {
         Self {
-            base_point: point,
             normal: normal.normalize(),
-            keyframes,
-            now: None,
-            target: None,
+            motion: Motion::translating(point, &keyframes),
         }
     }
 
@@ -53,44 +47,37 @@ impl Obstacle {
         self.normal
     }
 
-    /// Moves the plane to `base_point + offset·normal` (m; positive = towards the robot)
-    /// at once, from now on, ignoring the keyframes.
+    /// Moves the plane to `point + offset·normal` (m; positive = towards the robot) at
+    /// once, from now on, ignoring the keyframes.
     pub fn set_offset(&mut self, offset: f64) {
-        self.now = Some(offset);
-        self.target = Some(offset);
+        self.motion.set_offset(self.normal * offset);
     }
 
     /// Back to the scripted motion at once.
     pub fn clear_offset(&mut self) {
-        self.now = None;
-        self.target = None;
+        self.motion.clear_offset();
     }
 
-    /// Asks for an offset (`None`: the keyframes) that [`Obstacle::step_towards`] reaches.
+    /// Asks for an offset along the normal (m; `None`: the keyframes) that
+    /// [`Obstacle::step_towards`] reaches.
     pub fn request_offset(&mut self, target: Option<f64>) {
-        self.target = target;
+        self.motion.request_offset(target.map(|o| self.normal * o));
     }
 
-    /// One control period towards the requested offset at time `t` (s): at most
-    /// `max_step` (m) along the normal; from the keyframes' point when it held none (a
-    /// return to the keyframes is at once).
+    /// One control period towards the requested offset at time `t` (s): a straight step
+    /// of at most `max_step` (m), as for any obstacle ([`Motion::step_towards`]).
     pub fn step_towards(&mut self, t: f64, max_step: f64) {
-        let Some(goal) = self.target else {
-            self.now = None;
-            return;
-        };
-        let from = self.now.unwrap_or_else(|| self.displacement_at(t));
-        self.now = Some(from + (goal - from).clamp(-max_step, max_step));
+        self.motion.step_towards(t, max_step);
     }
 
-    /// The offset asked for (what the controls hold).
+    /// The offset asked for along the normal (what the controls hold).
     pub fn offset(&self) -> Option<f64> {
-        self.target
+        self.motion.offset().map(|o| o.dot(&self.normal))
     }
 
     /// Where the plane point is at `t` (s) along the normal from the scenario's point (m).
     pub fn displacement_at(&self, t: f64) -> f64 {
-        (self.point_at(t) - self.base_point).dot(&self.normal)
+        self.motion.displacement_at(t).dot(&self.normal)
     }
 
     /// The plane at time `t` (s). The scenario point is the position at t = 0 and the first
@@ -98,28 +85,10 @@ impl Obstacle {
     /// keyframes the point moves linearly; after the last one it holds.
     pub fn plane_at(&self, t: f64) -> Plane {
         Plane {
-            point: self.point_at(t),
+            point: self.motion.pose_at(t).1,
             normal: self.normal,
+            velocity: self.motion.velocity_at(t),
         }
-    }
-
-    fn point_at(&self, t: f64) -> Vector3<f64> {
-        if let Some(off) = self.now {
-            return self.base_point + self.normal * off;
-        }
-        let mut prev = (0.0, self.base_point);
-        for &(tk, pk) in &self.keyframes {
-            if t < tk {
-                let span = tk - prev.0;
-                if span <= 0.0 || t <= prev.0 {
-                    return prev.1;
-                }
-                let w = (t - prev.0) / span;
-                return prev.1 + (pk - prev.1) * w;
-            }
-            prev = (tk, pk);
-        }
-        prev.1
     }
 }
 

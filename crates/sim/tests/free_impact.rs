@@ -97,6 +97,7 @@ fn impact(support: &str) -> Impact {
     let unused = Plane {
         point: Vector3::new(10.0, 0.0, 0.0),
         normal: Vector3::new(-1.0, 0.0, 0.0),
+        velocity: Vector3::zeros(),
     };
     let still = sim::Obstacle::from_spec(&sc.obstacle);
     let mut peak: f64 = 0.0;

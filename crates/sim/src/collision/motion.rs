@@ -45,6 +45,24 @@ impl Motion {
         motion
     }
 
+    /// A motion that only translates: from `position` (m, world) at t = 0 through the
+    /// keyframes (t s, position m), the orientation the identity (the `[obstacle]`
+    /// plane's, whose normal is its own).
+    pub fn translating(position: Vector3<f64>, keyframes: &[(f64, Vector3<f64>)]) -> Self {
+        let zero = Vector3::zeros();
+        let mut keys = vec![(0.0, position, zero)];
+        keys.extend(keyframes.iter().map(|&(t, p)| (t, p, zero)));
+        let mut motion = Self {
+            keys,
+            now: None,
+            target: None,
+            normal_rotation: Some(Matrix3::identity()),
+            key_rotations: Vec::new(),
+        };
+        motion.key_rotations = motion.keys.iter().map(|k| motion.rotation(&k.2)).collect();
+        motion
+    }
+
     /// Displaces the obstacle by `offset` (m, world) from its pose at t = 0, at once.
     pub fn set_offset(&mut self, offset: Vector3<f64>) {
         self.now = Some(offset);
