@@ -74,11 +74,13 @@ pub struct ContactState {
 }
 
 impl ContactState {
+    /// No plane to touch (the `[obstacle]` plane is off): no gap and no nearest point
+    /// (`NaN`, empty in `log.csv`); the caller fills in the sphere's centre.
     pub const NONE: ContactState = ContactState {
         in_contact: false,
-        penetration: f64::NEG_INFINITY,
+        penetration: f64::NAN,
         centre: Vector3::new(0.0, 0.0, 0.0),
-        point: Vector3::new(0.0, 0.0, 0.0),
+        point: Vector3::new(f64::NAN, f64::NAN, f64::NAN),
         point_velocity: Vector3::new(0.0, 0.0, 0.0),
         normal_force: 0.0,
         force: Vector3::new(0.0, 0.0, 0.0),

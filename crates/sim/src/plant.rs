@@ -341,7 +341,10 @@ fn contact_stage(
     if plane_on {
         contact.evaluate(model, data, q, v, plane, tau)
     } else {
-        dynamics::frame_pose_at(model, data, q, contact.sphere.frame);
-        ContactState::NONE
+        let pose = dynamics::frame_pose_at(model, data, q, contact.sphere.frame);
+        ContactState {
+            centre: pose.transform_point(&contact.sphere.offset),
+            ..ContactState::NONE
+        }
     }
 }

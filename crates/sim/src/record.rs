@@ -202,7 +202,8 @@ impl TickRecord {
             for c in world.contacts() {
                 self.force += c.force;
                 self.in_contact = true;
-                if c.depth > self.penetration {
+                // The deepest contact (the hand's gap to a plane that is off is NaN).
+                if self.penetration.is_nan() || c.depth > self.penetration {
                     self.penetration = c.depth;
                     self.contact_point = c.point;
                 }

@@ -276,3 +276,34 @@ fn a_reset_runs_the_forearm_again_from_row_0() {
     sim.run_to_end(|_, _| {}).unwrap();
     same_columns(&first, sim.log());
 }
+
+/// Without the `[obstacle]` plane there is no wall to measure the hand's gap to: apart,
+/// the penetration and the contact point are NaN (empty in log.csv), not −inf and the
+/// origin; touching, they are the deepest contact's. The sphere's centre is the hand's.
+#[test]
+fn without_the_plane_the_gap_is_empty_until_a_link_touches() {
+    let sc = Scenario::load(Some(&scenario("forearm.toml")), &[]).unwrap();
+    assert!(!sc.obstacle.enabled);
+    let mut sim = Simulation::new(&sc).unwrap();
+    let (mut apart, mut touching) = (0, 0);
+    while !sim.finished() {
+        let r = sim.tick();
+        assert!(
+            r.sphere_centre.norm() > 0.1,
+            "the hand sphere's centre is placed"
+        );
+        if r.contacts.is_empty() {
+            assert!(r.penetration.is_nan() && r.contact_point.iter().all(|x| x.is_nan()));
+            apart += 1;
+        } else {
+            let deepest = r.contacts.iter().map(|c| c.depth).fold(f64::MIN, f64::max);
+            assert_eq!(r.penetration, deepest);
+            assert!(r.contact_point.iter().all(|x| x.is_finite()));
+            touching += 1;
+        }
+    }
+    assert!(
+        apart > 100 && touching > 100,
+        "{apart} apart, {touching} touching"
+    );
+}
