@@ -45,17 +45,17 @@ fn pressing_with(sets: &[&str]) -> Result<Simulation, SimError> {
 pub fn plant_step_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
     let mut sim = pressing()?;
     let u = sim.record().u.clone();
-    let (plant, obstacle) = sim.plant_and_obstacle();
+    let (plant, scene) = sim.plant_and_scene();
     let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
     assert!(
-        plant.sense(&obstacle.plane_at(t), t).in_contact,
+        plant.sense(scene, t).in_contact,
         "the benchmark state is in contact"
     );
     let h = 1e-4;
     Ok(best_of(passes, calls, || {
         // Same contact state every call, so every call costs the same.
         plant.set_state(&q, &v, t);
-        plant.step(black_box(&u), h, obstacle);
+        plant.step(black_box(&u), h, scene);
     }))
 }
 
@@ -97,9 +97,9 @@ pub fn plant_step_all_links_ns(passes: usize, calls: usize) -> Result<f64, SimEr
         sim.tick();
     }
     let u = sim.record().u.clone();
-    let (plant, obstacle) = sim.plant_and_obstacle();
+    let (plant, scene) = sim.plant_and_scene();
     let (q, v, t) = (plant.q().to_vec(), plant.v().to_vec(), plant.time());
-    plant.sense(&obstacle.plane_at(t), t);
+    plant.sense(scene, t);
     assert!(
         !plant
             .world()
@@ -111,7 +111,7 @@ pub fn plant_step_all_links_ns(passes: usize, calls: usize) -> Result<f64, SimEr
     let h = 1e-4;
     Ok(best_of(passes, calls, || {
         plant.set_state(&q, &v, t);
-        plant.step(black_box(&u), h, obstacle);
+        plant.step(black_box(&u), h, scene);
     }))
 }
 

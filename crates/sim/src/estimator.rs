@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::collision::CollisionWorld;
 use crate::contact::{Plane, Sphere};
+use crate::scene::Scene;
 use crate::sensing::Measured;
 
 /// Which estimate feeds the reaction (`scaling.estimator`).
@@ -139,10 +140,11 @@ impl Estimator {
     pub fn identify(
         &mut self,
         q: &[f64],
-        plane: &Plane,
+        scene: &Scene,
         plane_on: bool,
         t: f64,
     ) -> (Option<usize>, Option<usize>, Vector3<f64>) {
+        let plane = &scene.plane_at(t);
         let first = self.threshold_link();
         let hand = self.model.frames()[self.sphere.frame].body;
         // Each body's point nearest an obstacle within reach, at the measured q; one
@@ -154,7 +156,7 @@ impl Estimator {
             hand_point = dynamics::frame_pose_at(&self.model, &mut self.data, q, self.sphere.frame)
                 .transform_point(&self.sphere.offset)
                 - plane.normal * self.sphere.radius;
-            world.place_obstacles(t);
+            world.place_obstacles(scene, t);
             world.place_links(&self.data);
             for (b, near) in self.near.iter_mut().enumerate() {
                 *near = world.nearest_point(b, IDENTIFICATION_REACH);

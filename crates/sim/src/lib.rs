@@ -57,6 +57,7 @@ pub mod pfl;
 pub mod plant;
 pub mod record;
 pub mod scenario;
+pub mod scene;
 pub mod sensing;
 pub mod simulation;
 pub mod stability;
@@ -73,6 +74,7 @@ pub use obstacle::Obstacle;
 pub use plant::{JointFriction, Plant};
 pub use record::TickRecord;
 pub use scenario::{Scenario, ScenarioError};
+pub use scene::Scene;
 pub use simulation::{body_name, load_model, Diverged, RunState, SimError, Simulation};
 pub use stats::Summary;
 

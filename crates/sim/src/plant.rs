@@ -8,8 +8,8 @@ use nalgebra::Vector3;
 use crate::collision::CollisionWorld;
 use crate::contact::{ContactState, Plane, SpherePlaneContact};
 use crate::integrator::{Integrator, Stepper};
-use crate::obstacle::Obstacle;
 use crate::scenario;
+use crate::scene::Scene;
 
 /// Joint friction: viscous `b v` plus regularised Coulomb `fc tanh(v / v_c)` (N·m).
 #[derive(Clone, Debug, PartialEq)]
@@ -180,10 +180,11 @@ impl Plant {
         self.t = t;
     }
 
-    /// The contact at the current state (time `t`, s) against `plane`: what a force
-    /// sensor on the hand would read (for the record; the controller never sees it). The
-    /// whole-arm contacts at this state are then in [`Plant::world`].
-    pub fn sense(&mut self, plane: &Plane, t: f64) -> ContactState {
+    /// The contact at the current state (time `t`, s) against the plane where `scene` has
+    /// it: what a force sensor on the hand would read (for the record; the controller
+    /// never sees it). The whole-arm contacts at this state are then in [`Plant::world`].
+    pub fn sense(&mut self, scene: &Scene, t: f64) -> ContactState {
+        let plane = &scene.plane_at(t);
         let Self {
             model,
             data,
@@ -200,7 +201,7 @@ impl Plant {
         let cs = contact_stage(contact, *plane_on, model, data, q, v, plane, None);
         if let Some(w) = world {
             w.set_free_states(x, xd);
-            w.evaluate(model, data, v, t, None);
+            w.evaluate(model, data, v, scene, t, None);
         }
         cs
     }
@@ -220,15 +221,15 @@ impl Plant {
         self.force_mean
     }
 
-    /// Holds `u` (N·m) for `dt` seconds in `substeps` integrator steps; the plane moves as
-    /// `obstacle` says, evaluated at every stage time.
-    pub fn advance(&mut self, u: &[f64], dt: f64, obstacle: &Obstacle) {
+    /// Holds `u` (N·m) for `dt` seconds in `substeps` integrator steps; the obstacles move
+    /// as `scene` says, evaluated at every stage time.
+    pub fn advance(&mut self, u: &[f64], dt: f64, scene: &Scene) {
         let h = dt / f64::from(self.substeps);
         let t0 = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
         for k in 0..self.substeps {
-            self.step_from(t0 + f64::from(k) * h, u, h, obstacle);
+            self.step_from(t0 + f64::from(k) * h, u, h, scene);
         }
         let scale = 1.0 / f64::from(self.substeps);
         for t in &mut self.tau_contact_mean {
@@ -240,15 +241,15 @@ impl Plant {
 
     /// One integrator step of `h` seconds with torque `u` (what `plant_step_ns` times);
     /// [`Plant::mean_external_torque`] then holds that step's average.
-    pub fn step(&mut self, u: &[f64], h: f64, obstacle: &Obstacle) {
+    pub fn step(&mut self, u: &[f64], h: f64, scene: &Scene) {
         let t = self.t;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
-        self.step_from(t, u, h, obstacle);
+        self.step_from(t, u, h, scene);
         self.t = t + h;
     }
 
-    fn step_from(&mut self, t: f64, u: &[f64], h: f64, obstacle: &Obstacle) {
+    fn step_from(&mut self, t: f64, u: &[f64], h: f64, scene: &Scene) {
         let Self {
             model,
             data,
@@ -284,7 +285,7 @@ impl Plant {
                 }
             }
             tau_stage.fill(0.0);
-            let plane = obstacle.plane_at(ts);
+            let plane = scene.plane_at(ts);
             let cs = contact_stage(
                 contact,
                 *plane_on,
@@ -299,7 +300,7 @@ impl Plant {
             *force_mean += cs.force * w;
             if let Some(world) = world.as_mut() {
                 world.set_free_states(xs, xds);
-                world.evaluate(model, data, vs, ts, Some(tau_stage));
+                world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
                 for f in world.obstacle_forces() {
                     *force_mean += f * w;
                 }

@@ -183,7 +183,7 @@ fn plant_conserves_energy_without_contact_or_torque() {
     let hand = model.frame_id("right_hand").unwrap();
     let sphere = sim::Sphere::new(hand, &sc.contact);
     let contact = sim::SpherePlaneContact::new(sphere, sim::ContactLaw::from(&sc.contact));
-    let obstacle = sim::Obstacle::from_spec(&sc.obstacle);
+    let scene = sim::Scene::new(&sc);
     let mut plant = sim::Plant::new(
         model,
         &sc.trajectory.q0,
@@ -202,7 +202,7 @@ fn plant_conserves_energy_without_contact_or_torque() {
     let (mut drift, mut ke_max): (f64, f64) = (0.0, 0.0);
     let u = [0.0; 7];
     for _ in 0..1000 {
-        plant.advance(&u, 1e-3, &obstacle);
+        plant.advance(&u, 1e-3, &scene);
         let e = plant.energy();
         drift = drift.max((e - e0).abs());
         let pe = {

@@ -12,7 +12,7 @@
 
 use nalgebra::Vector3;
 use sim::collision::{CollisionWorld, Other};
-use sim::contact::{ContactLaw, Plane, Sphere, SpherePlaneContact};
+use sim::contact::{ContactLaw, Sphere, SpherePlaneContact};
 use sim::{Integrator, JointFriction, Plant, Scenario};
 
 const URDF: &str = r#"<robot name="ram">
@@ -94,18 +94,13 @@ fn impact(support: &str) -> Impact {
     // Motors off: u = 0 throughout. 10 µs steps resolve the impact (half-period
     // π √(μ/K) ≈ 8 ms) with some 800 steps.
     let h = 1e-5;
-    let unused = Plane {
-        point: Vector3::new(10.0, 0.0, 0.0),
-        normal: Vector3::new(-1.0, 0.0, 0.0),
-        velocity: Vector3::zeros(),
-    };
-    let still = sim::Obstacle::from_spec(&sc.obstacle);
+    let scene = sim::Scene::new(&sc);
     let mut peak: f64 = 0.0;
     // The speeds as the contact ends (the first step apart after the peak).
     let mut after = None;
     for k in 0..10_000 {
-        plant.step(&[0.0], h, &still);
-        plant.sense(&unused, (k + 1) as f64 * h);
+        plant.step(&[0.0], h, &scene);
+        plant.sense(&scene, (k + 1) as f64 * h);
         let w = plant.world().unwrap();
         let f: f64 = w
             .contacts()

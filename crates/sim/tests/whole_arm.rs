@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use sim::collision::CollisionWorld;
-use sim::{Scenario, Simulation, Summary};
+use sim::{Scenario, Scene, Simulation, Summary};
 
 fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -73,12 +73,13 @@ fn a_hand_moving_into_the_still_wrist_is_felt_only_once_it_arrives() {
     assert!(verdict(&s, "hand").peak_contact_force > 1.0);
 }
 
-/// A world of one obstacle on `model`, at the model's state `q`.
-fn world_with(model: &dynamics::Model, obstacle: &str, q: &[f64]) -> CollisionWorld {
+/// A world of one obstacle on `model`, at the model's state `q`, and the scene that
+/// places its obstacle.
+fn world_with(model: &dynamics::Model, obstacle: &str, q: &[f64]) -> (CollisionWorld, Scene) {
     let text = format!("[obstacle]\nenabled = false\n{obstacle}");
     let sc = Scenario::from_toml_str(&text, "test.toml").unwrap();
     sc.validate().unwrap();
-    CollisionWorld::new(model, &sc, q).unwrap()
+    (CollisionWorld::new(model, &sc, q).unwrap(), Scene::new(&sc))
 }
 
 fn seed_arm() -> dynamics::Model {
@@ -93,7 +94,7 @@ fn a_link_contact_acts_through_the_jacobian_at_its_point() {
     let q = [0.0, -1.18, 0.0, 2.18, 0.0, -1.0008, 3.3161];
     let v = [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.1];
     // A sphere pressed 5 mm into the forearm cylinder from above.
-    let mut w = world_with(
+    let (mut w, scene) = world_with(
         &model,
         "[[obstacles]]\nname = \"s\"\nshape = \"sphere\"\nradius = 0.05\nposition = [0.377, 0.024, 0.55]\n",
         &q,
@@ -101,7 +102,7 @@ fn a_link_contact_acts_through_the_jacobian_at_its_point() {
     let mut data = dynamics::Data::new(&model);
     dynamics::frame_pose_at(&model, &mut data, &q, 0);
     let mut tau = [0.0; 7];
-    w.evaluate(&model, &data, &v, 0.0, Some(&mut tau));
+    w.evaluate(&model, &data, &v, &scene, 0.0, Some(&mut tau));
     let contacts = w.contacts().to_vec();
     assert!(!contacts.is_empty());
     let mut expect = nalgebra::DVector::<f64>::zeros(7);
@@ -146,10 +147,10 @@ fn a_box_face_on_a_plane_is_as_stiff_as_a_sphere_at_the_same_depth() {
         ("<box size=\"0.3 0.2 0.1\"/>", 0.049),
     ] {
         let model = dynamics::Model::from_urdf_str(&urdf(geometry, z), "t.urdf", None).unwrap();
-        let mut w = world_with(&model, floor, &[0.0]);
+        let (mut w, scene) = world_with(&model, floor, &[0.0]);
         let mut data = dynamics::Data::new(&model);
         dynamics::frame_pose_at(&model, &mut data, &[0.0], 0);
-        w.evaluate(&model, &data, &[0.0], 0.0, None);
+        w.evaluate(&model, &data, &[0.0], &scene, 0.0, None);
         forces.push((w.contacts().len(), w.obstacle_forces()[0]));
     }
     // 1e5 N/m × 1 mm, at rest (no damping, no friction).
@@ -174,7 +175,7 @@ fn energy_is_conserved_with_the_contact_world_present_and_untouched() {
     let hand = model.frame_id("right_hand").unwrap();
     let sphere = sim::Sphere::new(hand, &sc.contact);
     let contact = sim::SpherePlaneContact::new(sphere, sim::ContactLaw::from(&sc.contact));
-    let obstacle = sim::Obstacle::from_spec(&sc.obstacle);
+    let scene = sim::Scene::new(&sc);
     let world = CollisionWorld::new(&model, &sc, &sc.trajectory.q0).unwrap();
     let mut plant = sim::Plant::new(
         model,
@@ -193,7 +194,7 @@ fn energy_is_conserved_with_the_contact_world_present_and_untouched() {
     let e0 = plant.energy();
     let mut drift: f64 = 0.0;
     for _ in 0..500 {
-        plant.advance(&[0.0; 7], 1e-3, &obstacle);
+        plant.advance(&[0.0; 7], 1e-3, &scene);
         drift = drift.max((plant.energy() - e0).abs());
         assert!(plant.world().unwrap().contacts().is_empty());
     }

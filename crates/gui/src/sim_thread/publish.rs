@@ -97,9 +97,10 @@ impl Worker {
         let obstacle_names = obstacles.map_or_else(Vec::new, |w| {
             w.obstacles.iter().map(|o| o.name.clone()).collect()
         });
-        let obstacle_offsets = obstacles.map_or_else(Vec::new, |w| {
-            w.obstacles.iter().map(|o| o.motion.offset()).collect()
-        });
+        let obstacle_offsets = self
+            .sim
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.live_settings().obstacle_offsets);
         let record = self
             .sim
             .as_ref()

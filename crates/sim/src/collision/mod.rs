@@ -29,6 +29,7 @@ use crate::contact::ContactLaw;
 use crate::iso::BodyModel;
 use crate::iso::Region;
 use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind, FREE_SUPPORT_HZ};
+use crate::scene::Scene;
 pub use motion::Motion;
 pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};
 
@@ -61,7 +62,6 @@ pub struct ObstacleBody {
     pub name: String,
     pub region: Region,
     pub geom: Geom,
-    pub motion: Motion,
     pub law: ContactLaw,
     /// The body model of ISO/TS 15066 Annex A it stands for, overrides applied; `None`
     /// for an object.
@@ -196,7 +196,6 @@ impl CollisionWorld {
                 name: o.name.clone(),
                 region: o.region,
                 geom,
-                motion: Motion::from_spec(o),
                 body_model: o.body_model(),
                 free: o.free_mass().map(FreeBody::new),
                 law: ContactLaw {
@@ -375,12 +374,12 @@ impl CollisionWorld {
         }
     }
 
-    /// Poses the obstacles at time `t` (s): the motion's pose, and a free obstacle's
-    /// offset on it.
-    pub fn place_obstacles(&mut self, t: f64) {
-        for o in &mut self.obstacles {
-            let (r, mut p) = o.motion.pose_at(t);
-            o.velocity = o.motion.velocity_at(t);
+    /// Poses the obstacles where `scene` has them at time `t` (s), a free obstacle's
+    /// push added.
+    pub fn place_obstacles(&mut self, scene: &Scene, t: f64) {
+        for (i, o) in self.obstacles.iter_mut().enumerate() {
+            let (r, mut p, velocity) = scene.pose_at(i, t);
+            o.velocity = velocity;
             if let Some(f) = &o.free {
                 p += f.offset;
                 o.velocity += f.velocity;
@@ -486,17 +485,19 @@ impl CollisionWorld {
     }
 
     /// Contacts at the state whose bodies `data` holds placed (with `data.joint_motion`
-    /// the world joint twists), joint velocities `v` (rad/s), obstacles at time `t` (s).
-    /// Adds each point's `Jᵀ F` (N·m) into `tau` when given. Allocation-free.
+    /// the world joint twists), joint velocities `v` (rad/s), obstacles where `scene` has
+    /// them at time `t` (s). Adds each point's `Jᵀ F` (N·m) into `tau` when given.
+    /// Allocation-free.
     pub fn evaluate(
         &mut self,
         model: &Model,
         data: &Data,
         v: &[f64],
+        scene: &Scene,
         t: f64,
         mut tau: Option<&mut [f64]>,
     ) {
-        self.place_obstacles(t);
+        self.place_obstacles(scene, t);
         self.place_links(data);
         self.contacts.clear();
         self.obstacle_force.fill(Vector3::zeros());

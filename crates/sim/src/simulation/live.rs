@@ -19,12 +19,7 @@ impl Simulation {
     pub(super) fn start(&mut self) {
         self.next_event = 0;
         self.apply_due_events(0.0);
-        self.obstacle.step_towards(0.0, f64::INFINITY);
-        for world in self.worlds() {
-            for o in &mut world.obstacles {
-                o.motion.step_towards(0.0, f64::INFINITY);
-            }
-        }
+        self.scene.step_towards(0.0, f64::INFINITY);
         self.refresh_start();
     }
 
@@ -42,7 +37,7 @@ impl Simulation {
     fn penetration_warnings(&self) -> Vec<String> {
         let name = self.scenario.source_name();
         let mut out = Vec::new();
-        let plane = self.obstacle.plane_at(0.0);
+        let plane = self.scene.plane.plane_at(0.0);
         let sphere = &self.plant.contact().sphere;
         if self.plant.plane_on() {
             let depth =
@@ -76,13 +71,6 @@ impl Simulation {
             }
         }
         out
-    }
-
-    /// The plant's and the estimator's copies of the collision world (they move alike).
-    fn worlds(&mut self) -> impl Iterator<Item = &mut CollisionWorld> {
-        [self.plant.world_mut(), self.estimator.world_mut()]
-            .into_iter()
-            .flatten()
     }
 
     /// Applies the `[[events]]` due at tick time `t` (s): those at or before it, within
@@ -153,13 +141,7 @@ impl Simulation {
 
     /// Every obstacle one period towards the offset asked for, at `live.max_offset_speed`.
     pub(super) fn step_offsets(&mut self, t: f64) {
-        let step = self.max_offset_step;
-        self.obstacle.step_towards(t, step);
-        for world in self.worlds() {
-            for o in &mut world.obstacles {
-                o.motion.step_towards(t, step);
-            }
-        }
+        self.scene.step_towards(t, self.max_offset_step);
     }
 
     /// The live settings in force and the obstacles' displacements, into the record.
@@ -173,17 +155,16 @@ impl Simulation {
             tau_low,
             tau_stop,
             estimator: self.estimator.kind(),
-            plane_offset: self.obstacle.displacement_at(t),
+            plane_offset: self.scene.plane.displacement_at(t),
         };
         if let Some(world) = self.plant.world() {
-            for (slot, o) in self
-                .record
-                .obstacle_offsets
-                .iter_mut()
+            for (i, (slot, o)) in (self.record.obstacle_offsets.iter_mut())
                 .zip(&world.obstacles)
+                .enumerate()
             {
                 // A free obstacle's push (the plant's state at this tick) rides on it.
-                *slot = o.motion.displacement_at(t) + o.free.map_or(Vector3::zeros(), |f| f.offset);
+                *slot = self.scene.motion(i).displacement_at(t)
+                    + o.free.map_or(Vector3::zeros(), |f| f.offset);
             }
         }
     }
@@ -208,10 +189,8 @@ impl Simulation {
             tau_low,
             tau_stop,
             estimator: self.estimator.kind(),
-            plane_offset: self.obstacle.offset(),
-            obstacle_offsets: self.plant.world().map_or_else(Vec::new, |w| {
-                w.obstacles.iter().map(|o| o.motion.offset()).collect()
-            }),
+            plane_offset: self.scene.plane.offset(),
+            obstacle_offsets: self.scene.offsets().collect(),
         }
     }
 
@@ -251,18 +230,18 @@ impl Simulation {
         if crate::scenario::ranges::coordinate(metres).is_err() {
             return;
         }
-        self.obstacle.request_offset(Some(metres));
+        self.scene.plane.request_offset(Some(metres));
         if self.tick == 0 {
-            self.obstacle.set_offset(metres);
+            self.scene.plane.set_offset(metres);
             self.refresh_start();
         }
     }
 
     /// Back to the scenario's plane motion (keyframes), at once.
     pub fn clear_plane_offset(&mut self) {
-        self.obstacle.request_offset(None);
+        self.scene.plane.request_offset(None);
         if self.tick == 0 {
-            self.obstacle.clear_offset();
+            self.scene.plane.clear_offset();
             self.refresh_start();
         }
     }
@@ -284,17 +263,7 @@ impl Simulation {
             return;
         }
         let at_start = self.tick == 0;
-        for world in self.worlds() {
-            if let Some(o) = world.obstacles.get_mut(index) {
-                o.motion.request_offset(offset);
-                if at_start {
-                    match offset {
-                        Some(off) => o.motion.set_offset(off),
-                        None => o.motion.clear_offset(),
-                    }
-                }
-            }
-        }
+        self.scene.set_offset(index, offset, at_start);
         if at_start {
             self.refresh_start();
         }

@@ -22,10 +22,10 @@ use crate::contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact
 use crate::estimator::{Delay, Estimator};
 use crate::events::TimedEvent;
 use crate::log::Log;
-use crate::obstacle::Obstacle;
 use crate::plant::{JointFriction, Plant};
 use crate::record::TickRecord;
 use crate::scenario::{Scenario, ScenarioError};
+use crate::scene::Scene;
 use crate::sensing::Sensing;
 use crate::stability;
 
@@ -99,7 +99,9 @@ pub struct Simulation {
     tick: usize,
     state: RunState,
 
-    obstacle: Obstacle,
+    /// Every obstacle's motion (the plane's and the `[[obstacles]]`'), read by the plant's
+    /// world and the estimator.
+    scene: Scene,
     plant: Plant,
     sensing: Sensing,
     estimator: Estimator,
@@ -263,7 +265,7 @@ impl Simulation {
             logging: true,
             tick: 0,
             state: RunState::Running,
-            obstacle: Obstacle::from_spec(&sc.obstacle),
+            scene: Scene::new(sc),
             sensing: Sensing::new(&sc.sensors, n),
             estimator,
             delay: Delay::new(n),
@@ -311,8 +313,8 @@ impl Simulation {
     /// draws); every other field is zero.
     fn set_initial_record(&mut self) {
         self.record.clear();
-        let plane = self.obstacle.plane_at(0.0);
-        let contact = self.plant.sense(&plane, 0.0);
+        let plane = self.scene.plane_at(0.0);
+        let contact = self.plant.sense(&self.scene, 0.0);
         self.record.sphere_centre = contact.centre;
         self.record.contact_point = contact.point;
         self.record.plane_point = plane.point;
@@ -330,14 +332,14 @@ impl Simulation {
         let (dt, t) = (self.dt, self.tick as f64 * self.dt);
         self.apply_due_events(t);
         self.step_offsets(t);
-        let plane = self.obstacle.plane_at(t);
-        let contact = self.plant.sense(&plane, t); // the truth, for the record only
+        let plane = self.scene.plane_at(t);
+        let contact = self.plant.sense(&self.scene, t); // the truth, for the record only
         self.sensing.measure(self.plant.q(), self.plant.v());
         let ts = self.control(dt, t); // estimate (reads z⁻¹) → reaction → desired → τ̂, u
         let plane_on = self.scenario.obstacle.enabled;
-        let isolated = (self.estimator).identify(self.sensing.last().q, &plane, plane_on, t); // links, F̂
+        let isolated = (self.estimator).identify(self.sensing.last().q, &self.scene, plane_on, t); // links, F̂
         self.snapshot(t, &ts, &plane, &contact, isolated);
-        self.plant.advance(&self.signals.u, dt, &self.obstacle);
+        self.plant.advance(&self.signals.u, dt, &self.scene);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
         self.close_tick();
         &self.record
@@ -514,8 +516,8 @@ impl Simulation {
         cap
     }
 
-    pub(crate) fn plant_and_obstacle(&mut self) -> (&mut Plant, &Obstacle) {
-        (&mut self.plant, &self.obstacle)
+    pub(crate) fn plant_and_scene(&mut self) -> (&mut Plant, &Scene) {
+        (&mut self.plant, &self.scene)
     }
 
     /// Runs up to `ticks` more ticks (fewer if the run ends or diverges first), timing
@@ -675,7 +677,7 @@ impl Simulation {
 
     /// The plane now (at the plant's time), with the live offset if set.
     pub fn plane(&self) -> Plane {
-        self.obstacle.plane_at(self.plant.time())
+        self.scene.plane_at(self.plant.time())
     }
 
     /// The ISO/TS 15066 verdict of every judged obstacle so far, and of the run (cheap:
