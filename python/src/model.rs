@@ -134,7 +134,9 @@ impl Engine {
                 push_row_major(self.jac.as_slice(), 6, n, out)
             }
             Algo::ReflectedMass(frame, point, direction) => {
-                out.push(dynamics::reflected_mass(m, d, s.q, frame, &point, &direction));
+                out.push(dynamics::reflected_mass(
+                    m, d, s.q, frame, &point, &direction,
+                ));
             }
         }
     }

@@ -271,6 +271,34 @@ impl PySimulation {
             obstacles.set_item(o, e)?;
         }
         d.set_item("obstacles", obstacles)?;
+        // Each [[obstacles]] entry's displacement from its pose at t = 0 (m, world).
+        let offsets = PyDict::new(py);
+        for (o, off) in self
+            .sim
+            .scenario()
+            .obstacles
+            .iter()
+            .zip(&r.obstacle_offsets)
+        {
+            offsets.set_item(&o.name, [off.x, off.y, off.z])?;
+        }
+        d.set_item("obstacle_offsets", offsets)?;
+        // The approach to each body region ([pfl] on or off): the robot's nearest point's
+        // gap (m), approach speed, the speed allowed there and the permissible speed at
+        // contact (m/s), the reflected mass (kg) and the link; NaN / None out of reach.
+        let approach = PyDict::new(py);
+        for (o, p) in self.sim.approach_names().iter().zip(&r.pfl) {
+            let e = PyDict::new(py);
+            e.set_item("gap", p.gap)?;
+            e.set_item("approach_speed", p.approach_speed)?;
+            e.set_item("allowed_speed", p.allowed_speed)?;
+            e.set_item("permissible_speed", p.permissible_speed)?;
+            e.set_item("reflected_mass", p.reflected_mass)?;
+            e.set_item("link", name(p.body))?;
+            approach.set_item(o, e)?;
+        }
+        d.set_item("approach", approach)?;
+        d.set_item("pfl_cap", r.pfl_cap)?;
         for (k, v) in [
             ("q", &r.q),
             ("qdot", &r.qdot),
@@ -382,7 +410,51 @@ impl PySimulation {
         d.set_item("tau_stop", s.tau_stop)?;
         d.set_item("estimator", estimator_name(s.estimator))?;
         d.set_item("plane_offset", s.plane_offset)?;
+        // Each [[obstacles]] entry's live offset asked for (m, world), None: its keyframes.
+        let offsets = PyDict::new(py);
+        for (o, off) in self
+            .sim
+            .scenario()
+            .obstacles
+            .iter()
+            .zip(&s.obstacle_offsets)
+        {
+            offsets.set_item(&o.name, off.map(|v| [v.x, v.y, v.z]))?;
+        }
+        d.set_item("obstacle_offsets", offsets)?;
         Ok(d)
+    }
+
+    /// Changes one live setting from the next tick on, by the key and value an
+    /// `[[events]]` entry takes: "scaling.enabled", "scaling.tau_low", "scaling.tau_stop",
+    /// "scaling.estimator", "controller.natural_frequency", "controller.damping_ratio",
+    /// "obstacle.offset" (m, or "scripted"), "obstacles.NAME.offset" ([x, y, z] m, or
+    /// "scripted"). The same checks as events; a refused value keeps the old one and
+    /// raises ParameterError.
+    fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = toml_value(value, key)?;
+        self.sim
+            .set_live(key, &v)
+            .map_err(|m| error(py, "ParameterError", m))
+    }
+
+    /// Moves [[obstacles]] entry `name` to its pose at t = 0 displaced by `offset`
+    /// ([x, y, z] m, world), overriding its keyframes; `None` hands it back to them.
+    #[pyo3(signature = (name, offset))]
+    fn set_obstacle_offset(
+        &mut self,
+        py: Python<'_>,
+        name: &str,
+        offset: Option<[f64; 3]>,
+    ) -> PyResult<()> {
+        let key = format!("obstacles.{name}.offset");
+        let v = match offset {
+            Some(o) => toml::Value::Array(o.iter().map(|x| toml::Value::Float(*x)).collect()),
+            None => toml::Value::String(sim::events::SCRIPTED.to_string()),
+        };
+        self.sim
+            .set_live(&key, &v)
+            .map_err(|m| error(py, "ParameterError", m))
     }
 
     /// Whether trajectory scaling is on.

@@ -130,6 +130,33 @@ def test_live_setters_take_effect():
     assert live["estimator"] == "momentum" and live["plane_offset"] == 0.01
     sim.clear_plane_offset()
     assert sim.live_settings()["plane_offset"] is None
+    # Any live setting by its [[events]] key, with the events' checks.
+    sim.set("scaling.tau_low", 0.5)
+    sim.set("obstacle.offset", 0.02)
+    live = sim.live_settings()
+    assert live["tau_low"] == 0.5 and live["plane_offset"] == 0.02
+    with pytest.raises(st.ParameterError, match="scaling.tau_stop"):
+        sim.set("scaling.tau_stop", 0.1)  # below tau_low: refused, old value kept
+    assert sim.live_settings()["tau_stop"] == 4.0
+    with pytest.raises(st.ParameterError, match="unknown key"):
+        sim.set("scaling.tau_middle", 1.0)
+
+
+def test_obstacle_offsets_and_the_approach_are_in_python():
+    sc = st.Scenario.load(REPO / "scenarios" / "forearm.toml")
+    sim = st.Simulation(sc)
+    assert sim.live_settings()["obstacle_offsets"] == {"forearm": None}
+    sim.set_obstacle_offset("forearm", [0.0, 0.0, 0.05])
+    assert sim.live_settings()["obstacle_offsets"]["forearm"] == [0.0, 0.0, 0.05]
+    r = sim.tick()
+    # Before the first tick the offset is taken at once: the forearm is 5 cm higher.
+    assert np.allclose(r["obstacle_offsets"]["forearm"], [0.0, 0.0, 0.05], atol=1e-12)
+    a = r["approach"]["forearm"]
+    assert a["gap"] > 0 and a["permissible_speed"] > 0 and a["link"] is not None
+    with pytest.raises(st.ParameterError, match="no obstacle \"chest\""):
+        sim.set_obstacle_offset("chest", [0.0, 0.0, 0.0])
+    sim.set_obstacle_offset("forearm", None)
+    assert sim.live_settings()["obstacle_offsets"]["forearm"] is None
 
 
 def test_reset_replays_the_same_run():

@@ -117,6 +117,32 @@ impl Simulation {
         &self.refused_events
     }
 
+    /// Sets one live setting from the next tick on by the key and value an `[[events]]`
+    /// entry would give (`"scaling.tau_low"`, `"obstacle.offset"`,
+    /// `"obstacles.NAME.offset"` as `[x, y, z]` or `"scripted"`; the list is
+    /// [`crate::events::EVENT_KEYS`]): the events' one table of keys, types and ranges, so
+    /// a caller (Python) can set whatever an event can. A refused value leaves the loop as
+    /// it was; the error is one line, naming the key.
+    pub fn set_live(&mut self, key: &str, value: &toml::Value) -> Result<(), String> {
+        let names: Vec<&str> = (self.scenario.obstacles.iter())
+            .map(|o| o.name.as_str())
+            .collect();
+        let change = crate::events::parse_change(key, value, &names)?;
+        let (wn, zeta) = self.controller.gains();
+        let (lo, hi) = self.scaling.thresholds();
+        let checked = match change {
+            Change::NaturalFrequency(v) => self.set_gains(v, zeta),
+            Change::DampingRatio(v) => self.set_gains(wn, v),
+            Change::TauLow(v) => self.set_scaling_thresholds(v, hi),
+            Change::TauStop(v) => self.set_scaling_thresholds(lo, v),
+            c => {
+                self.apply_change(c);
+                Ok(())
+            }
+        };
+        checked.map_err(|e| format!("\"{key}\": {e}"))
+    }
+
     fn apply_change(&mut self, c: Change) {
         match c {
             Change::ScalingEnabled(on) => self.set_scaling_enabled(on),

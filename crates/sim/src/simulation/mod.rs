@@ -516,6 +516,14 @@ impl Simulation {
         cap
     }
 
+    /// The body-region obstacles whose approach the record's `pfl` figures follow, in
+    /// their order.
+    pub fn approach_names(&self) -> Vec<&str> {
+        self.pfl
+            .as_ref()
+            .map_or_else(Vec::new, |p| p.target_names().collect())
+    }
+
     pub(crate) fn plant_and_scene(&mut self) -> (&mut Plant, &Scene) {
         (&mut self.plant, &self.scene)
     }
