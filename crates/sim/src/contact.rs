@@ -155,26 +155,16 @@ impl SpherePlaneContact {
                 ..ContactState::NONE
             };
         }
-        // The linear Jacobian at pc has column j = S_j.lin + S_j.ang × pc for the joints on
-        // the path to the root (S_j the world-frame joint twist `frame_pose_at` just left in
-        // `data.joint_motion`), zero elsewhere. Walking that path once gives both the
-        // point velocity and Jᵀ F without forming J or repeating the kinematics.
-        let body = model.frame_body(frame).expect("checked above");
-        let mut vc = Vector3::zeros();
-        let mut j = Some(body);
-        while let Some(b) = j {
-            vc += data.joint_motion[b].point_velocity(&point) * v[b];
-            j = model.parent(b);
-        }
-        // The law acts on the relative velocity, as every obstacle's in the collision
-        // world: a wall moving into a still hand is damped as the hand moving into it.
+        // The hand's body point at pc: its velocity and Jᵀ F by the world's walk along the
+        // joint twists `frame_pose_at` just left in `data.joint_motion` (one implementation
+        // of a force at a point, the collision world's), and the law on the velocity
+        // relative to the plane, as every obstacle's (a wall moving into a still hand is
+        // damped as the hand moving into it).
+        let body = model.frame_body(frame);
+        let vc = crate::collision::point_velocity(model, data, v, body, &point);
         let (normal_force, force) = self.law.force(penetration, &n, &(vc - plane.velocity));
         if let Some(tau_ext) = tau_ext {
-            let mut j = Some(body);
-            while let Some(b) = j {
-                tau_ext[b] += data.joint_motion[b].point_velocity(&point).dot(&force);
-                j = model.parent(b);
-            }
+            crate::collision::add_jt_force(model, data, body, &point, &force, tau_ext);
         }
         ContactState {
             in_contact: true,

@@ -687,8 +687,10 @@ fn spheres_meet(a: &dynamics::Pose, ra: f64, b: &dynamics::Pose, rb: f64) -> boo
 }
 
 /// Velocity (m/s) of body `body`'s point at `p` (world): Σ over the joints on the path to
-/// the root of S_j × v_j; zero for the fixed base.
-fn point_velocity(
+/// the root of S_j × v_j; zero for the fixed base. The linear Jacobian at p has column
+/// j = S_j.lin + S_j.ang × p for those joints (S_j the world-frame joint twist in
+/// `data.joint_motion`), zero elsewhere: walking the path gives J v without forming J.
+pub(crate) fn point_velocity(
     model: &Model,
     data: &Data,
     v: &[f64],
@@ -705,7 +707,7 @@ fn point_velocity(
 }
 
 /// `tau += J(p)ᵀ f` for a force `f` (N) on body `body` at `p` (m, world).
-fn add_jt_force(
+pub(crate) fn add_jt_force(
     model: &Model,
     data: &Data,
     body: Option<usize>,
