@@ -15,6 +15,8 @@ Units are SI, joint vectors follow ``Model.joint_names``, spatial vectors are
 
 from . import errors
 from .errors import (
+    BusyError,
+    InternalError,
     MissingModelFile,
     MissingScenarioFile,
     MissingSweepFile,

@@ -8,7 +8,9 @@
     ├── ParameterError (ValueError) a live setting refused (the old value is kept)
     ├── SweepError (ValueError)     a sweep file (file, line, field) or a case id
     │   └── MissingSweepFile (FileNotFoundError)
-    └── OutputError (OSError)       an output file or folder cannot be written
+    ├── OutputError (OSError)       an output file or folder cannot be written
+    ├── InternalError (RuntimeError) a bug in safetrack (a Rust panic), to report
+    └── BusyError (RuntimeError)    a Simulation used from two threads at once
 
 Wrong array shapes are plain ValueErrors, wrong dtypes TypeErrors.
 """
@@ -52,6 +54,16 @@ class OutputError(SafetrackError, OSError):
     """An output could not be written (or would overwrite the input scenario)."""
 
 
+class InternalError(SafetrackError, RuntimeError):
+    """A bug in safetrack (a Rust panic, caught): the message says what failed; please
+    report it with the call that raised it."""
+
+
+class BusyError(SafetrackError, RuntimeError):
+    """A Simulation was called from a second thread while the first ran it: one
+    Simulation per thread (make one per thread)."""
+
+
 __all__ = [
     "SafetrackError",
     "ModelError",
@@ -62,4 +74,6 @@ __all__ = [
     "SweepError",
     "MissingSweepFile",
     "OutputError",
+    "InternalError",
+    "BusyError",
 ]

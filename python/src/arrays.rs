@@ -71,11 +71,6 @@ impl Floats<'_> {
             None => &self.owned,
         }
     }
-
-    pub fn to_vec(&self) -> Vec<f64> {
-        self.as_slice().to_vec()
-    }
-
     /// Rows of the last dimension, for a 2-D input.
     pub fn rows(&self) -> usize {
         self.shape.first().copied().unwrap_or(0)

@@ -8,7 +8,8 @@
 //! - `arrays.rs`: numpy arrays in (shape and dtype checks), out.
 //!
 //! No Rust panic is meant to reach Python: every input is checked before it reaches a
-//! function that asserts on it.
+//! function that asserts on it, and the calls that compute (the dynamics, a run, a sweep
+//! case) catch one and raise `InternalError` instead of `PanicException`.
 
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -46,6 +47,26 @@ pub(crate) fn model_error(py: Python<'_>, e: &dynamics::ModelError) -> PyErr {
         "ModelError"
     };
     error(py, class, e.to_string())
+}
+
+/// A caught Rust panic as `InternalError`: a bug, never Python's `PanicException`.
+pub(crate) fn panic_error(py: Python<'_>, payload: &(dyn std::any::Any + Send)) -> PyErr {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".into());
+    error(
+        py,
+        "InternalError",
+        format!("internal error (a bug in safetrack, please report it): {what}"),
+    )
+}
+
+/// Runs `f`, a panic turned into `InternalError`, never Python's `PanicException`.
+pub(crate) fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+        .map_err(|p| panic_error(py, p.as_ref()))
 }
 
 #[pymodule]

@@ -79,23 +79,46 @@ struct State<'a> {
     fext: Option<&'a [Wrench]>,
 }
 
-/// The model and its preallocated workspace.
+/// The model and a pool of workspaces: a call takes one (or makes one) and gives it back,
+/// so calls from several threads run at once, each on a workspace of its own, while the
+/// model is only read.
 struct Engine {
     model: Model,
+    pool: std::sync::Mutex<Vec<Workspace>>,
+}
+
+/// What one call writes into: the dynamics' scratch and a Jacobian.
+struct Workspace {
     data: Data,
     jac: Matrix6xX<f64>,
 }
 
 impl Engine {
     fn new(model: Model) -> Self {
-        let data = Data::new(&model);
-        let jac = Matrix6xX::zeros(model.dof());
-        Self { model, data, jac }
+        Self {
+            model,
+            pool: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    /// A workspace for one call: one the pool holds, or a new one.
+    fn take(&self) -> Workspace {
+        let held = self.pool.lock().map(|mut p| p.pop()).unwrap_or(None);
+        held.unwrap_or_else(|| Workspace {
+            data: Data::new(&self.model),
+            jac: Matrix6xX::zeros(self.model.dof()),
+        })
+    }
+
+    fn give_back(&self, ws: Workspace) {
+        if let Ok(mut p) = self.pool.lock() {
+            p.push(ws);
+        }
     }
 
     /// Appends the result of `algo` at `s`, row-major, to `out`.
-    fn eval(&mut self, algo: Algo, s: &State, out: &mut Vec<f64>) {
-        let (m, d) = (&self.model, &mut self.data);
+    fn eval(&self, ws: &mut Workspace, algo: Algo, s: &State, out: &mut Vec<f64>) {
+        let (m, d) = (&self.model, &mut ws.data);
         let n = m.dof();
         match algo {
             Algo::InverseDynamics => out.extend_from_slice(
@@ -130,8 +153,8 @@ impl Engine {
                 out.extend_from_slice(&[0.0, 0.0, 0.0, 1.0]);
             }
             Algo::FrameJacobian(frame, point) => {
-                dynamics::frame_jacobian(m, d, s.q, frame, &point, &mut self.jac);
-                push_row_major(self.jac.as_slice(), 6, n, out)
+                dynamics::frame_jacobian(m, d, s.q, frame, &point, &mut ws.jac);
+                push_row_major(ws.jac.as_slice(), 6, n, out)
             }
             Algo::ReflectedMass(frame, point, direction) => {
                 out.push(dynamics::reflected_mass(
@@ -140,6 +163,33 @@ impl Engine {
             }
         }
     }
+}
+
+/// An empty vector with room for `len` floats, or a MemoryError naming `what`.
+fn alloc_floats(py: Python<'_>, len: usize, what: &str) -> PyResult<Vec<f64>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| memory_error(py, len, what))?;
+    Ok(v)
+}
+
+fn copy_floats(py: Python<'_>, from: &[f64], what: &str) -> PyResult<Vec<f64>> {
+    let mut v = alloc_floats(py, from.len(), what)?;
+    v.extend_from_slice(from);
+    Ok(v)
+}
+
+fn zeros(py: Python<'_>, len: usize, what: &str) -> PyResult<Vec<f64>> {
+    let mut v = alloc_floats(py, len, what)?;
+    v.resize(len, 0.0);
+    Ok(v)
+}
+
+fn memory_error(_py: Python<'_>, len: usize, what: &str) -> PyErr {
+    pyo3::exceptions::PyMemoryError::new_err(format!(
+        "{what}: {len} floats ({:.2} GB) do not fit in memory; split the batch",
+        len as f64 * 8.0 / 1e9
+    ))
 }
 
 /// Which inputs an algorithm reads besides q.
@@ -256,7 +306,7 @@ impl PyModel {
 
     /// One state.
     fn one<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         algo: Algo,
         q: &Bound<'py, PyAny>,
@@ -299,7 +349,10 @@ impl PyModel {
         };
         let shape = algo.shape(n);
         let mut out = Vec::with_capacity(shape.iter().product());
-        self.engine.eval(algo, &state, &mut out);
+        let mut ws = self.engine.take();
+        let done = crate::guarded(py, || self.engine.eval(&mut ws, algo, &state, &mut out));
+        self.engine.give_back(ws);
+        done?;
         Self::finite_result(py, algo, &out)?;
         if shape.is_empty() {
             return Ok(pyo3::types::PyFloat::new(py, out[0]).into_any());
@@ -312,7 +365,7 @@ impl PyModel {
 
     /// N states, the loop in Rust with the GIL released.
     fn batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         algo: Algo,
         q: &Bound<'py, PyAny>,
@@ -325,25 +378,30 @@ impl PyModel {
         let qf = floats(q, "Q", &[Dim::Any("N"), Dim::Is(n)])?;
         let rows = qf.rows();
         let dims = [Dim::Is(rows), Dim::Is(n)];
-        // Copies: the GIL is released while they are read.
-        let qs = qf.to_vec();
+        // The result's room first, then copies of the inputs (the GIL is released while
+        // they are read); each allocation is checked: a batch too large for memory is a
+        // MemoryError, not an abort.
+        let one = algo.shape(n);
+        let per = one.iter().product::<usize>();
+        let mut out = alloc_floats(py, rows.saturating_mul(per), "the result")?;
+        let qs = copy_floats(py, qf.as_slice(), "Q")?;
         self.check_finite(py, "Q", &qs, Some(rows))?;
         let vs = match (reads_v, v) {
             (true, Some(v)) => {
-                let vs = floats(v, "V", &dims)?.to_vec();
+                let vs = copy_floats(py, floats(v, "V", &dims)?.as_slice(), "V")?;
                 self.check_finite(py, "V", &vs, Some(rows))?;
                 vs
             }
-            _ => vec![0.0; rows * n],
+            _ => zeros(py, rows * n, "V")?,
         };
         let xs = match (x_name, x) {
             (Some(name), Some(x)) => {
                 let upper = if name == "a" { "A" } else { "TAU" };
-                let xs = floats(x, upper, &dims)?.to_vec();
+                let xs = copy_floats(py, floats(x, upper, &dims)?.as_slice(), upper)?;
                 self.check_finite(py, upper, &xs, Some(rows))?;
                 xs
             }
-            _ => vec![0.0; rows * n],
+            _ => zeros(py, rows * n, "the inputs")?,
         };
         let wrenches = match (reads_fext, fext) {
             (true, Some(f)) if !f.is_none() => {
@@ -352,22 +410,23 @@ impl PyModel {
             }
             _ => None,
         };
-        let one = algo.shape(n);
-        let per = one.iter().product::<usize>();
-        let engine = &mut self.engine;
-        let out = py.detach(|| {
-            let mut out = Vec::with_capacity(rows * per);
-            for k in 0..rows {
-                let s = State {
-                    q: &qs[k * n..(k + 1) * n],
-                    v: &vs[k * n..(k + 1) * n],
-                    x: &xs[k * n..(k + 1) * n],
-                    fext: wrenches.as_ref().map(|w| &w[k * n..(k + 1) * n]),
-                };
-                engine.eval(algo, &s, &mut out);
-            }
-            out
+        let engine = &self.engine;
+        let mut ws = engine.take();
+        let done = py.detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                for k in 0..rows {
+                    let s = State {
+                        q: &qs[k * n..(k + 1) * n],
+                        v: &vs[k * n..(k + 1) * n],
+                        x: &xs[k * n..(k + 1) * n],
+                        fext: wrenches.as_ref().map(|w| &w[k * n..(k + 1) * n]),
+                    };
+                    engine.eval(&mut ws, algo, &s, &mut out);
+                }
+            }))
         });
+        engine.give_back(ws);
+        done.map_err(|p| crate::panic_error(py, p.as_ref()))?;
         Self::finite_result(py, algo, &out)?;
         let mut shape = vec![rows];
         shape.extend(one);
@@ -514,7 +573,7 @@ impl PyModel {
     /// the world origin; body i is the child of joint i.
     #[pyo3(signature = (q, v, a, fext=None))]
     fn inverse_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -526,7 +585,7 @@ impl PyModel {
 
     /// Joint-space mass matrix M(q) (CRBA), shape (dof, dof).
     fn mass_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -535,7 +594,7 @@ impl PyModel {
 
     /// Gravity torque g(q) (N·m).
     fn gravity_torque<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -544,7 +603,7 @@ impl PyModel {
 
     /// Velocity product C(q, v) v (N·m).
     fn velocity_product<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -554,7 +613,7 @@ impl PyModel {
 
     /// Coriolis matrix C(q, v) with Ṁ − 2C skew-symmetric, shape (dof, dof).
     fn coriolis_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -565,7 +624,7 @@ impl PyModel {
     /// Forward dynamics (ABA): the joint accelerations for torques `tau` (rad/s², m/s²).
     #[pyo3(signature = (q, v, tau, fext=None))]
     fn forward_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -577,7 +636,7 @@ impl PyModel {
 
     /// World pose of `frame` as a 4×4 homogeneous matrix (x_world = R x_frame + p).
     fn frame_transform<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
@@ -590,7 +649,7 @@ impl PyModel {
     /// (frame coordinates, m; default the frame origin) fixed on `frame`.
     #[pyo3(signature = (q, frame, point=None))]
     fn frame_jacobian<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
@@ -607,7 +666,7 @@ impl PyModel {
     /// Jacobian. `inf` where no joint moves the point along `direction`.
     #[pyo3(signature = (q, frame, direction, point=None))]
     fn reflected_mass<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
@@ -621,7 +680,7 @@ impl PyModel {
     /// `reflected_mass` for N states: Q (N, dof), one frame, point and direction: (N,).
     #[pyo3(signature = (q, frame, direction, point=None))]
     fn reflected_mass_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
@@ -635,7 +694,7 @@ impl PyModel {
     /// `inverse_dynamics` for N states: Q, V, A of shape (N, dof), FEXT (N, dof, 6).
     #[pyo3(signature = (q, v, a, fext=None))]
     fn inverse_dynamics_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -647,7 +706,7 @@ impl PyModel {
 
     /// `mass_matrix` for N states: (N, dof, dof).
     fn mass_matrix_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -656,7 +715,7 @@ impl PyModel {
 
     /// `gravity_torque` for N states: (N, dof).
     fn gravity_torque_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -665,7 +724,7 @@ impl PyModel {
 
     /// `velocity_product` for N states: (N, dof).
     fn velocity_product_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -675,7 +734,7 @@ impl PyModel {
 
     /// `coriolis_matrix` for N states: (N, dof, dof).
     fn coriolis_matrix_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -686,7 +745,7 @@ impl PyModel {
     /// `forward_dynamics` for N states: (N, dof).
     #[pyo3(signature = (q, v, tau, fext=None))]
     fn forward_dynamics_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
@@ -698,7 +757,7 @@ impl PyModel {
 
     /// `frame_transform` for N states: (N, 4, 4).
     fn frame_transform_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
@@ -710,7 +769,7 @@ impl PyModel {
     /// `frame_jacobian` for N states: (N, 6, dof).
     #[pyo3(signature = (q, frame, point=None))]
     fn frame_jacobian_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,

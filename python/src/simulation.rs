@@ -166,7 +166,26 @@ impl PyScenario {
 /// One simulated run: the loop `safetrack run` drives, tick by tick or to its end.
 #[pyclass(name = "Simulation", module = "safetrack")]
 pub struct PySimulation {
-    sim: Simulation,
+    /// Locked by each call: a second thread calling while a run holds it gets BusyError
+    /// at once (not pyo3's bare "Already borrowed").
+    sim: std::sync::Mutex<Simulation>,
+}
+
+impl PySimulation {
+    fn lock(&self, py: Python<'_>) -> PyResult<std::sync::MutexGuard<'_, Simulation>> {
+        use std::sync::TryLockError;
+        match self.sim.try_lock() {
+            Ok(g) => Ok(g),
+            // A caught panic left it poisoned: the run's state is whatever it reached.
+            Err(TryLockError::Poisoned(p)) => Ok(p.into_inner()),
+            Err(TryLockError::WouldBlock) => Err(error(
+                py,
+                "BusyError",
+                "this Simulation is in use by another thread (a run() holds it): one \
+                 Simulation per thread; make one per thread with Simulation(scenario)",
+            )),
+        }
+    }
 }
 
 fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyAny>> {
@@ -184,41 +203,59 @@ impl PySimulation {
         let sim = py
             .detach(|| Simulation::new(&sc))
             .map_err(|e| sim_error(py, &e, &sc))?;
-        Ok(Self { sim })
+        Ok(Self {
+            sim: std::sync::Mutex::new(sim),
+        })
     }
 
     /// One control tick; returns its record (t, s, fs, contact, q, u, τ̂ext...).
-    fn tick<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        self.sim.tick();
+    fn tick<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        {
+            let mut sim = self.lock(py)?;
+            let sim = &mut *sim;
+            crate::guarded(py, || {
+                sim.tick();
+            })?;
+        }
         self.record(py)
     }
 
     /// Runs the remaining ticks (or at most `ticks` of them) with the GIL released,
     /// keeping every logged row; returns the summary. A diverged run stops there: the
-    /// summary says `"status": "diverged"` and `diverged` why.
+    /// summary says `"status": "diverged"` and `diverged` why. Ctrl-C stops it within
+    /// about a tenth of a second of simulated work (`KeyboardInterrupt`), the simulation
+    /// left after its last whole tick: `run()` again goes on from there.
     #[pyo3(signature = (ticks=None))]
-    fn run<'py>(&mut self, py: Python<'py>, ticks: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
-        let sim = &mut self.sim;
-        py.detach(|| match ticks {
-            Some(t) => sim.run_for(t),
-            None => {
-                // A diverged run is reported by the summary and `diverged`.
-                let _ = sim.run_to_end(|_, _| {});
-            }
-        });
-        summary_dict(py, &self.sim.summary())
+    fn run<'py>(&self, py: Python<'py>, ticks: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+        let mut sim = self.lock(py)?;
+        let sim = &mut *sim;
+        let end = match ticks {
+            Some(t) => sim.ticks_done().saturating_add(t),
+            None => usize::MAX,
+        };
+        // Chunks of ticks between looks at Python's signals: a few milliseconds of work.
+        const CHUNK: usize = 2000;
+        while !sim.finished() && sim.ticks_done() < end {
+            let n = CHUNK.min(end - sim.ticks_done());
+            py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| sim.run_for(n))))
+                .map_err(|p| crate::panic_error(py, p.as_ref()))?;
+            py.check_signals()?;
+        }
+        summary_dict(py, &sim.summary())
     }
 
     /// The run's summary so far, the dict `summary.json` holds.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        summary_dict(py, &self.sim.summary())
+        let sim = self.lock(py)?;
+        summary_dict(py, &sim.summary())
     }
 
     /// The logged rows, one numpy array per column of `log.csv` (a `pyarrow.Table` with
     /// `as_arrow=True`).
     #[pyo3(signature = (as_arrow=false))]
     fn log<'py>(&self, py: Python<'py>, as_arrow: bool) -> PyResult<Bound<'py, PyAny>> {
-        let log = self.sim.log();
+        let sim = self.lock(py)?;
+        let log = sim.log();
         let d = PyDict::new(py);
         for (i, name) in log.columns().iter().enumerate() {
             let col: Vec<f64> = log.column(i).collect();
@@ -235,8 +272,9 @@ impl PySimulation {
 
     /// The units of the log's columns, `{column: unit}` (`log.units.json`).
     fn log_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let sim = self.lock(py)?;
         let d = PyDict::new(py);
-        for (c, u) in self.sim.log().column_units() {
+        for (c, u) in sim.log().column_units() {
             d.set_item(c, u)?;
         }
         Ok(d)
@@ -244,7 +282,8 @@ impl PySimulation {
 
     /// The record of the last tick.
     fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let r = self.sim.record();
+        let sim = self.lock(py)?;
+        let r = sim.record();
         let d = PyDict::new(py);
         d.set_item("tick", r.tick)?;
         d.set_item("t", r.t)?;
@@ -255,14 +294,14 @@ impl PySimulation {
         d.set_item("normal_force", r.normal_force)?;
         d.set_item("normal_force_estimate", r.normal_force_estimate)?;
         // Links by name (None when nothing touches), as the summary names them.
-        let model = self.sim.model();
+        let model = sim.model();
         let name = |b: Option<usize>| b.map(|b| sim::body_name(model, Some(b)));
         d.set_item("contact_link", name(r.contact_link))?;
         d.set_item("contact_link_estimate", name(r.contact_link_estimate))?;
         // Each judged obstacle's contact at this tick: its contact force (the largest
         // patch's normal force, N), the sum of its patches (N) and the link of the largest.
         let obstacles = PyDict::new(py);
-        for (o, sample) in self.sim.log().obstacle_names().iter().zip(&r.obstacles) {
+        for (o, sample) in sim.log().obstacle_names().iter().zip(&r.obstacles) {
             let e = PyDict::new(py);
             e.set_item("force", sample.force)?;
             e.set_item("force_sum", sample.force_sum)?;
@@ -273,13 +312,7 @@ impl PySimulation {
         d.set_item("obstacles", obstacles)?;
         // Each [[obstacles]] entry's displacement from its pose at t = 0 (m, world).
         let offsets = PyDict::new(py);
-        for (o, off) in self
-            .sim
-            .scenario()
-            .obstacles
-            .iter()
-            .zip(&r.obstacle_offsets)
-        {
+        for (o, off) in sim.scenario().obstacles.iter().zip(&r.obstacle_offsets) {
             offsets.set_item(&o.name, [off.x, off.y, off.z])?;
         }
         d.set_item("obstacle_offsets", offsets)?;
@@ -287,7 +320,7 @@ impl PySimulation {
         // gap (m), approach speed, the speed allowed there and the permissible speed at
         // contact (m/s), the reflected mass (kg) and the link; NaN / None out of reach.
         let approach = PyDict::new(py);
-        for (o, p) in self.sim.approach_names().iter().zip(&r.pfl) {
+        for (o, p) in sim.approach_names().iter().zip(&r.pfl) {
             let e = PyDict::new(py);
             e.set_item("gap", p.gap)?;
             e.set_item("approach_speed", p.approach_speed)?;
@@ -327,81 +360,96 @@ impl PySimulation {
     }
 
     /// Back to t = 0 (the log cleared); live settings are kept.
-    fn reset(&mut self) {
-        self.sim.reset();
+    fn reset(&self, py: Python<'_>) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
+        sim.reset();
+        Ok(())
     }
 
     /// What looked wrong in the scenario but runs, one line each.
     #[getter]
-    fn warnings(&self) -> Vec<String> {
-        self.sim.warnings().to_vec()
+    fn warnings(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        let sim = self.lock(py)?;
+        Ok(sim.warnings().to_vec())
     }
 
     /// The scenario this simulation was built from.
     #[getter]
-    fn scenario(&self) -> PyScenario {
-        PyScenario {
-            inner: self.sim.scenario().clone(),
-        }
+    fn scenario(&self, py: Python<'_>) -> PyResult<PyScenario> {
+        let sim = self.lock(py)?;
+        Ok(PyScenario {
+            inner: sim.scenario().clone(),
+        })
     }
 
     /// Simulated time (s).
     #[getter]
-    fn time(&self) -> f64 {
-        self.sim.time()
+    fn time(&self, py: Python<'_>) -> PyResult<f64> {
+        let sim = self.lock(py)?;
+        Ok(sim.time())
     }
 
     /// Control period Δt (s).
     #[getter]
-    fn period(&self) -> f64 {
-        self.sim.period()
+    fn period(&self, py: Python<'_>) -> PyResult<f64> {
+        let sim = self.lock(py)?;
+        Ok(sim.period())
     }
 
     /// Control ticks run so far.
     #[getter]
-    fn ticks_done(&self) -> usize {
-        self.sim.ticks_done()
+    fn ticks_done(&self, py: Python<'_>) -> PyResult<usize> {
+        let sim = self.lock(py)?;
+        Ok(sim.ticks_done())
     }
 
     /// Control ticks of the whole run (duration / period).
     #[getter]
-    fn total_ticks(&self) -> usize {
-        self.sim.total_ticks()
+    fn total_ticks(&self, py: Python<'_>) -> PyResult<usize> {
+        let sim = self.lock(py)?;
+        Ok(sim.total_ticks())
     }
 
     /// No tick will run any more: the duration is reached or the run diverged.
     #[getter]
-    fn finished(&self) -> bool {
-        self.sim.finished()
+    fn finished(&self, py: Python<'_>) -> PyResult<bool> {
+        let sim = self.lock(py)?;
+        Ok(sim.finished())
     }
 
     /// Why the run stopped early (one line), or None.
     #[getter]
-    fn diverged(&self) -> Option<String> {
-        self.sim.diverged().map(|d| d.to_string())
+    fn diverged(&self, py: Python<'_>) -> PyResult<Option<String>> {
+        let sim = self.lock(py)?;
+        Ok(sim.diverged().map(|d| d.to_string()))
     }
 
     /// The plant's joint positions now (rad).
     #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        vector(py, self.sim.q())
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let sim = self.lock(py)?;
+        Ok(vector(py, sim.q()))
     }
 
     /// The plant's joint velocities now (rad/s).
     #[getter]
-    fn qdot<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        vector(py, self.sim.qdot())
+    fn qdot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let sim = self.lock(py)?;
+        Ok(vector(py, sim.qdot()))
     }
 
     /// Record into the log (default on).
-    fn set_logging(&mut self, on: bool) {
-        self.sim.set_logging(on);
+    fn set_logging(&self, py: Python<'_>, on: bool) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
+        sim.set_logging(on);
+        Ok(())
     }
 
     /// The live settings now: scaling_enabled, natural_frequency, damping_ratio,
     /// tau_low, tau_stop, estimator, plane_offset.
     fn live_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.sim.live_settings();
+        let sim = self.lock(py)?;
+        let s = sim.live_settings();
         let d = PyDict::new(py);
         d.set_item("scaling_enabled", s.scaling_enabled)?;
         d.set_item("natural_frequency", s.natural_frequency)?;
@@ -412,13 +460,7 @@ impl PySimulation {
         d.set_item("plane_offset", s.plane_offset)?;
         // Each [[obstacles]] entry's live offset asked for (m, world), None: its keyframes.
         let offsets = PyDict::new(py);
-        for (o, off) in self
-            .sim
-            .scenario()
-            .obstacles
-            .iter()
-            .zip(&s.obstacle_offsets)
-        {
+        for (o, off) in sim.scenario().obstacles.iter().zip(&s.obstacle_offsets) {
             offsets.set_item(&o.name, off.map(|v| [v.x, v.y, v.z]))?;
         }
         d.set_item("obstacle_offsets", offsets)?;
@@ -431,10 +473,10 @@ impl PySimulation {
     /// "obstacle.offset" (m, or "scripted"), "obstacles.NAME.offset" ([x, y, z] m, or
     /// "scripted"). The same checks as events; a refused value keeps the old one and
     /// raises ParameterError.
-    fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set(&self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
         let v = toml_value(value, key)?;
-        self.sim
-            .set_live(key, &v)
+        sim.set_live(key, &v)
             .map_err(|m| error(py, "ParameterError", m))
     }
 
@@ -442,60 +484,59 @@ impl PySimulation {
     /// ([x, y, z] m, world), overriding its keyframes; `None` hands it back to them.
     #[pyo3(signature = (name, offset))]
     fn set_obstacle_offset(
-        &mut self,
+        &self,
         py: Python<'_>,
         name: &str,
         offset: Option<[f64; 3]>,
     ) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
         let key = format!("obstacles.{name}.offset");
         let v = match offset {
             Some(o) => toml::Value::Array(o.iter().map(|x| toml::Value::Float(*x)).collect()),
             None => toml::Value::String(sim::events::SCRIPTED.to_string()),
         };
-        self.sim
-            .set_live(&key, &v)
+        sim.set_live(&key, &v)
             .map_err(|m| error(py, "ParameterError", m))
     }
 
     /// Whether trajectory scaling is on.
     #[getter]
-    fn scaling_enabled(&self) -> bool {
-        self.sim.scaling_enabled()
+    fn scaling_enabled(&self, py: Python<'_>) -> PyResult<bool> {
+        let sim = self.lock(py)?;
+        Ok(sim.scaling_enabled())
     }
 
     /// Trajectory scaling on or off from the next tick on.
-    fn set_scaling_enabled(&mut self, on: bool) {
-        self.sim.set_scaling_enabled(on);
+    fn set_scaling_enabled(&self, py: Python<'_>, on: bool) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
+        sim.set_scaling_enabled(on);
+        Ok(())
     }
 
     /// Controller gains ωn (rad/s), ζ from the next tick on; refused (old gains kept)
     /// unless both are positive and finite.
     fn set_gains(
-        &mut self,
+        &self,
         py: Python<'_>,
         natural_frequency: f64,
         damping_ratio: f64,
     ) -> PyResult<()> {
-        self.sim
-            .set_gains(natural_frequency, damping_ratio)
-            .map_err(|e| sim_error(py, &e, self.sim.scenario()))
+        let mut sim = self.lock(py)?;
+        sim.set_gains(natural_frequency, damping_ratio)
+            .map_err(|e| sim_error(py, &e, sim.scenario()))
     }
 
     /// Scaling thresholds (N·m) from the next tick on; refused unless
     /// 0 <= tau_low < tau_stop.
-    fn set_scaling_thresholds(
-        &mut self,
-        py: Python<'_>,
-        tau_low: f64,
-        tau_stop: f64,
-    ) -> PyResult<()> {
-        self.sim
-            .set_scaling_thresholds(tau_low, tau_stop)
-            .map_err(|e| sim_error(py, &e, self.sim.scenario()))
+    fn set_scaling_thresholds(&self, py: Python<'_>, tau_low: f64, tau_stop: f64) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
+        sim.set_scaling_thresholds(tau_low, tau_stop)
+            .map_err(|e| sim_error(py, &e, sim.scenario()))
     }
 
     /// The estimator feeding the scaling from the next tick on: "seed" or "momentum".
-    fn set_estimator(&mut self, py: Python<'_>, estimator: &str) -> PyResult<()> {
+    fn set_estimator(&self, py: Python<'_>, estimator: &str) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
         let kind: EstimatorKind = serde_json::from_value(serde_json::Value::String(
             estimator.to_string(),
         ))
@@ -509,14 +550,15 @@ impl PySimulation {
                 ),
             )
         })?;
-        self.sim.set_estimator(kind);
+        sim.set_estimator(kind);
         Ok(())
     }
 
     /// Moves the plane to the scenario's point plus `metres` along its normal (positive
     /// towards the robot), overriding the keyframes: before the first tick at once, then at
     /// most `live.max_offset_speed` per second from the next tick on.
-    fn set_plane_offset(&mut self, py: Python<'_>, metres: f64) -> PyResult<()> {
+    fn set_plane_offset(&self, py: Python<'_>, metres: f64) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
         if !metres.is_finite() {
             return Err(error(
                 py,
@@ -524,22 +566,25 @@ impl PySimulation {
                 format!("plane_offset: {metres} is not a finite number"),
             ));
         }
-        self.sim.set_plane_offset(metres);
+        sim.set_plane_offset(metres);
         Ok(())
     }
 
     /// Back to the scenario's plane motion (keyframes).
-    fn clear_plane_offset(&mut self) {
-        self.sim.clear_plane_offset();
+    fn clear_plane_offset(&self, py: Python<'_>) -> PyResult<()> {
+        let mut sim = self.lock(py)?;
+        sim.clear_plane_offset();
+        Ok(())
     }
 
-    fn __repr__(&self) -> String {
-        format!(
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let sim = self.lock(py)?;
+        Ok(format!(
             "Simulation({:?}, t={:.4} s of {} ticks)",
-            self.sim.scenario().source_name(),
-            self.sim.time(),
-            self.sim.total_ticks()
-        )
+            sim.scenario().source_name(),
+            sim.time(),
+            sim.total_ticks()
+        ))
     }
 }
 

@@ -258,3 +258,74 @@ def test_an_unreadable_mesh_warns_and_the_model_loads(tmp_path):
     assert any("broken.dae" in t and "COLLADA" in t for t in texts), texts
     assert any(str(tmp_path / "pkgs" / "nopkg" / "arm.stl") in t for t in texts), texts
 
+
+
+def test_a_batch_too_large_for_memory_is_a_memory_error(sawyer):
+    # 2e8 states of zeros as a zero-stride view (no memory); their mass matrices would be
+    # 78 GB: refused before anything is allocated, the interpreter still alive.
+    huge = np.broadcast_to(np.zeros(sawyer.dof), (200_000_000, sawyer.dof))
+    with pytest.raises(MemoryError, match="split the batch"):
+        sawyer.mass_matrix_batch(huge)
+    assert sawyer.mass_matrix(np.zeros(sawyer.dof)).shape == (7, 7)
+
+
+def test_one_model_serves_many_threads_at_once(sawyer):
+    import threading
+
+    q = np.random.default_rng(3).normal(size=(5000, sawyer.dof))
+    expected = sawyer.mass_matrix_batch(q)
+    results, errors = [None] * 4, []
+
+    def work(k):
+        try:
+            results[k] = sawyer.mass_matrix_batch(q)
+        except Exception as e:  # noqa: BLE001 - the test reports any
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert all(np.array_equal(r, expected) for r in results)
+
+
+def test_a_simulation_used_by_two_threads_says_so():
+    import threading
+    import time
+
+    sim = st.Simulation(st.Scenario.seed().with_set("simulation.duration=20.0"))
+    busy = []
+    runner = threading.Thread(target=sim.run)
+    runner.start()
+    while runner.is_alive():
+        try:
+            sim.time
+        except st.BusyError as e:
+            busy.append(str(e))
+        time.sleep(0.005)
+    runner.join()
+    assert busy and "one Simulation per thread" in busy[0]
+    assert sim.finished and abs(sim.time - 20.0) < 1e-6
+
+
+def test_ctrl_c_stops_a_run_soon_and_leaves_it_usable():
+    import os
+    import signal
+    import threading
+    import time
+
+    sim = st.Simulation(st.Scenario.seed().with_set("simulation.duration=60.0"))
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    late = time.monotonic() - start - 0.3
+    assert late < 2.0, f"stopped {late:.2f} s after the signal"
+    done = sim.ticks_done
+    assert 0 < done < sim.total_ticks
+    # Usable: it goes on from the last whole tick to the end.
+    sim.run(ticks=1000)
+    assert sim.ticks_done == done + 1000
