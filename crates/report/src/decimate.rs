@@ -192,33 +192,60 @@ impl Trace {
         self.k
     }
 
+    /// The log's columns, in order.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// The times (s) of the first and the last row taken in; `None` before any.
+    pub fn time_span(&self) -> Option<(f64, f64)> {
+        (self.rows > 0).then_some((self.t_first, self.t_last))
+    }
+
     /// Column `name` against time: the first row, each bucket's min and max in time
-    /// order, the last row (every row itself while the run fits in the bound). Empty if
-    /// there is no such column.
+    /// order, the last row (every row itself while the run fits in the bound); non-finite
+    /// samples left out. Empty if there is no such column. [`Trace::segments`] joined.
     pub fn points(&self, name: &str) -> Vec<(f64, f64)> {
+        self.segments(name).concat()
+    }
+
+    /// [`Trace::points`] as the pieces of its line: a bucket without a finite sample
+    /// (rows with no value, `NaN`, such as a `pfl_*` column's while no link is within
+    /// reach, or a diverged run's last) ends a piece, so no line bridges them. A bucket
+    /// holding both keeps the envelope of its finite samples: a gap shorter than a bucket
+    /// (k rows, under a pixel of the plot) does not show.
+    pub fn segments(&self, name: &str) -> Vec<Vec<(f64, f64)>> {
         let Some(c) = self.columns.iter().position(|n| n == name) else {
             return Vec::new();
         };
         let width = self.open.len();
-        let mut out = Vec::with_capacity(2 * (self.buckets.len() / width + 1) + 2);
+        let mut out = Vec::new();
+        let mut cur = Vec::with_capacity(2 * (self.buckets.len() / width + 1) + 2);
         if self.rows > 0 && self.first[c].is_finite() {
-            out.push((self.t_first, self.first[c]));
+            cur.push((self.t_first, self.first[c]));
         }
         let mut extremes = Vec::with_capacity(2);
         let open = (self.open_rows > 0).then_some(&self.open[c]);
         for e in self.buckets.chunks_exact(width).map(|b| &b[c]).chain(open) {
             extremes.clear();
             e.push_points(&mut extremes);
+            if extremes.is_empty() && !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
             for &p in &extremes {
                 // The first or last row may be a bucket's extreme too: once is enough.
-                if out.last() != Some(&p) {
-                    out.push(p);
+                if cur.last() != Some(&p) {
+                    cur.push(p);
                 }
             }
         }
+        // The last row is in the last bucket: finite, it continues that bucket's piece.
         let last = (self.t_last, self.last.get(c).copied().unwrap_or(f64::NAN));
-        if last.1.is_finite() && out.last() != Some(&last) {
-            out.push(last);
+        if last.1.is_finite() && cur.last() != Some(&last) {
+            cur.push(last);
+        }
+        if !cur.is_empty() {
+            out.push(cur);
         }
         out
     }
@@ -331,5 +358,69 @@ mod tests {
             .iter()
             .all(|p| p.0.is_finite() && p.1.is_finite()));
         assert!(trace.points("no_such_column").is_empty());
+    }
+
+    /// A log of `n` rows whose normal_force is `NaN` on `gap` and i as f64 elsewhere, as a
+    /// `pfl_*` column is while no link is within reach.
+    fn log_with_gap(n: usize, gap: std::ops::Range<usize>) -> Log {
+        let mut r = record();
+        let names: Vec<String> = (0..r.u.len()).map(|j| format!("j{j}")).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let mut log = Log::new(&names, n);
+        for i in 0..n {
+            r.t = i as f64 * 1e-3;
+            r.normal_force = if gap.contains(&i) { f64::NAN } else { i as f64 };
+            log.record(&r);
+        }
+        log
+    }
+
+    #[test]
+    fn rows_without_a_value_leave_a_gap_sample_for_sample() {
+        let log = log_with_gap(100, 20..30);
+        let segments = Trace::from_log(&log).segments("normal_force");
+        assert_eq!(segments.len(), 2, "{segments:?}");
+        assert_eq!(segments[0].len(), 20);
+        assert_eq!(segments[0].last().unwrap().1, 19.0);
+        assert_eq!(segments[1][0], (30.0 * 1e-3, 30.0));
+        assert_eq!(segments[1].last().unwrap().1, 99.0);
+        // Leading and trailing gaps: no piece before the first value or after the last.
+        let log = log_with_gap(50, 0..10);
+        let segments = Trace::from_log(&log).segments("normal_force");
+        assert_eq!(segments.len(), 1);
+        assert_eq!(segments[0][0].1, 10.0);
+        let log = log_with_gap(50, 40..50);
+        let segments = Trace::from_log(&log).segments("normal_force");
+        assert_eq!(segments.len(), 1);
+        assert_eq!(segments[0].last().unwrap().1, 39.0);
+        // A column with no value at all has no piece.
+        let log = log_with_gap(50, 0..50);
+        assert!(Trace::from_log(&log).segments("normal_force").is_empty());
+    }
+
+    #[test]
+    fn a_decimated_gap_stays_open_and_a_bucket_half_in_it_keeps_its_finite_envelope() {
+        // 16 buckets at most: k = 64 for 1000 rows. Rows 300 to 699 have no value: the
+        // buckets wholly inside are empty, the two it starts and ends in are half in it.
+        let n = 1000;
+        let log = log_with_gap(n, 300..700);
+        let mut trace = Trace::with_bound(&log, 16);
+        trace.extend(&log);
+        let k = trace.rows_per_bucket();
+        assert!(k > 1 && 300 % k != 0 && 700 % k != 0, "k = {k}");
+        let segments = trace.segments("normal_force");
+        assert_eq!(segments.len(), 2, "{segments:?}");
+        let ts = |i: usize| i as f64 * 1e-3;
+        // Nothing drawn inside the gap; each side reaches to its last (first) value,
+        // which is its bucket's max (min): the NaN rows did not reset that envelope.
+        for s in &segments {
+            assert!(s.iter().all(|p| p.0 < ts(300) || p.0 >= ts(700)), "{s:?}");
+        }
+        assert_eq!(*segments[0].last().unwrap(), (ts(299), 299.0));
+        assert_eq!(segments[1][0], (ts(700), 700.0));
+        assert_eq!(*segments[1].last().unwrap(), (ts(n - 1), (n - 1) as f64));
+        let flat: Vec<f64> = trace.points("normal_force").iter().map(|p| p.1).collect();
+        assert_eq!(flat.iter().cloned().fold(f64::MIN, f64::max), 999.0);
+        assert!(flat.iter().all(|v| v.is_finite()));
     }
 }

@@ -1,5 +1,6 @@
 //! A run's outputs: `log.csv`, `summary.json`, the effective `scenario.toml`, and plots in
-//! PNG and SVG (joint torques, contact force, time stamp and fs, desired vs actual joints);
+//! PNG and SVG (joint torques, contact force, time stamp and fs, desired vs actual joints,
+//! and with the `[pfl]` columns in the log the approach speed towards each body region);
 //! for a comparison of two runs, overlay plots and a Markdown table.
 //!
 //! - The CLI streams: [`stream_run`] drives a [`Simulation`] to its end writing `log.csv`
@@ -117,14 +118,21 @@ impl ReportError {
     }
 }
 
-/// The plots of one run, and the overlays of a comparison.
-const RUN_PLOTS: [Plot; 4] = [
+/// The plots of one run, and the overlays of a comparison; a [`Plot::optional`] one is
+/// written only when the logs have its columns.
+const RUN_PLOTS: [Plot; 5] = [
     Plot::JointTorques,
     Plot::ContactForce,
     Plot::TimeStamp,
     Plot::Joints,
+    Plot::ApproachSpeed,
 ];
-const OVERLAY_PLOTS: [Plot; 3] = [Plot::ContactForce, Plot::TimeStamp, Plot::JointTorques];
+const OVERLAY_PLOTS: [Plot; 4] = [
+    Plot::ContactForce,
+    Plot::TimeStamp,
+    Plot::JointTorques,
+    Plot::ApproachSpeed,
+];
 
 /// What an output folder holds: one run, or a comparison of runs in these subfolders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,12 +142,27 @@ pub enum Layout<'a> {
 }
 
 impl Layout<'_> {
-    /// Every file written, relative to the output folder.
+    /// Every file always written, relative to the output folder.
     pub fn files(self) -> Vec<PathBuf> {
+        self.listed(false)
+    }
+
+    /// Every file that may be written: [`Layout::files`] and the plots written only when
+    /// the log has their columns (`approach_speed`).
+    pub fn possible_files(self) -> Vec<PathBuf> {
+        self.listed(true)
+    }
+
+    fn listed(self, optional: bool) -> Vec<PathBuf> {
+        let plots = |list: &'static [Plot]| {
+            list.iter()
+                .filter(move |p| optional || !p.optional())
+                .map(|p| p.file_name())
+        };
         let run: Vec<String> = ["log.csv", "log.units.json", "summary.json", "scenario.toml"]
             .into_iter()
             .map(String::from)
-            .chain(RUN_PLOTS.iter().flat_map(|p| plot_files(p.file_name())))
+            .chain(plots(&RUN_PLOTS).flat_map(plot_files))
             .collect();
         match self {
             Layout::Run => run.into_iter().map(PathBuf::from).collect(),
@@ -147,9 +170,8 @@ impl Layout<'_> {
                 .iter()
                 .flat_map(|d| run.iter().map(move |f| Path::new(d).join(f)))
                 .chain(
-                    OVERLAY_PLOTS
-                        .iter()
-                        .flat_map(|p| plot_files(&format!("compare_{}", p.file_name())))
+                    plots(&OVERLAY_PLOTS)
+                        .flat_map(|p| plot_files(&format!("compare_{p}")))
                         .chain(["comparison.md".to_string()])
                         .map(PathBuf::from),
                 )
@@ -165,7 +187,7 @@ fn plot_files(name: &str) -> [String; 2] {
 /// Refuses an output folder where the run would write over its own input file (say
 /// `--scenario D/scenario.toml --out D`): checked before running, so nothing is written.
 pub fn check_input_kept(input: &Path, out: &Path, layout: Layout) -> Result<(), ReportError> {
-    for file in layout.files() {
+    for file in layout.possible_files() {
         let output = out.join(file);
         if same_file(input, &output) {
             return Err(ReportError::WouldOverwriteInput {
@@ -265,7 +287,11 @@ fn write_run_rest(
     fs::write(&path, text).map_err(|e| ReportError::io(&path, e))?;
     let runs = [Run { label: "", trace }];
     for plot in RUN_PLOTS {
-        save_plot(dir, plot.file_name(), &plot.panels(&runs))?;
+        let panels = plot.panels(&runs);
+        // An optional plot whose columns the log lacks: no file.
+        if !panels.is_empty() {
+            save_plot(dir, plot.file_name(), &panels)?;
+        }
     }
     Ok(())
 }
@@ -296,21 +322,23 @@ pub fn write_comparison_files(
             trace: r.trace,
         })
         .collect();
+    let mut written = Vec::new();
     for plot in OVERLAY_PLOTS {
-        save_plot(
-            dir,
-            &format!("compare_{}", plot.file_name()),
-            &plot.panels(&plotted),
-        )?;
+        let panels = plot.panels(&plotted);
+        if !panels.is_empty() {
+            let name = format!("compare_{}", plot.file_name());
+            save_plot(dir, &name, &panels)?;
+            written.push(format!("`{name}`"));
+        }
     }
     let listed: Vec<String> = folders.iter().map(|f| format!("`{f}/`")).collect();
     let md = format!(
-        "# {title}\n\nScenario: `{scenario_name}`. Overlay plots: \
-         `compare_contact_force`, `compare_time_stamp`, `compare_joint_torques` (PNG and \
-         SVG); each run's log, summary and plots are in {}. Detection delay is first contact \
+        "# {title}\n\nScenario: `{scenario_name}`. Overlay plots: {} (PNG and SVG); each \
+         run's log, summary and plots are in {}. Detection delay is first contact \
          to the first tick that slowed the motion; \"still from\" the time after which every \
          joint stayed below 1e-3 rad/s; the task is completed when the arm ends within \
          0.01 rad of its goal.\n\n{table}",
+        written.join(", "),
         listed.join(", ")
     );
     let path = dir.join("comparison.md");

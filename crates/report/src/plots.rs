@@ -1,5 +1,6 @@
 //! Plots in PNG and SVG: joint torques, contact force, time stamp and fs, desired vs
-//! actual joints; overlays of several runs.
+//! actual joints, the approach speed towards each body region against its limits (when the
+//! log has the `[pfl]` columns); overlays of several runs.
 
 use std::fs;
 use std::path::Path;
@@ -8,6 +9,11 @@ use std::sync::OnceLock;
 use crate::{ReportError, Trace};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+mod approach;
+mod lines;
+
+use lines::{overlay_dash, overlay_width, stroke, Dash, Rect, Target, DASHES};
 
 /// One run's decimated log with the label it gets in a legend (empty for a single run).
 pub(crate) struct Run<'a> {
@@ -22,13 +28,17 @@ struct Series {
     /// Drawn in dashes (an overlay's alternate runs, a reference line on top of another):
     /// pixels on, pixels off, and how far into that period the line starts.
     dashed: Option<Dash>,
-    points: Vec<(f64, f64)>,
+    /// The pieces of the line: it breaks where the log has no value (`NaN`).
+    points: Vec<Vec<(f64, f64)>>,
 }
 
 pub(crate) struct Panel {
     title: String,
     y_label: String,
     series: Vec<Series>,
+    /// Times (s) the x axis spans at least: the whole run, where the series may have
+    /// values over only part of it.
+    t_span: Option<(f64, f64)>,
 }
 
 #[derive(Clone, Copy)]
@@ -37,6 +47,8 @@ pub(crate) enum Plot {
     ContactForce,
     TimeStamp,
     Joints,
+    /// Drawn only from logs with `pfl_speed_OBSTACLE` columns: no panel otherwise.
+    ApproachSpeed,
 }
 
 /// The colour of series `k`, from the palette the GUI's scopes share.
@@ -45,9 +57,9 @@ fn palette(k: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-/// Points of column `name` against time: the min–max envelope, drawn as one line.
-fn xy(trace: &Trace, name: &str) -> Vec<(f64, f64)> {
-    trace.points(name)
+/// Column `name` against time: the min–max envelope, one line but where it has no value.
+fn xy(trace: &Trace, name: &str) -> Vec<Vec<(f64, f64)>> {
+    trace.segments(name)
 }
 
 impl Plot {
@@ -57,9 +69,17 @@ impl Plot {
             Plot::ContactForce => "contact_force",
             Plot::TimeStamp => "time_stamp",
             Plot::Joints => "joints",
+            Plot::ApproachSpeed => "approach_speed",
         }
     }
 
+    /// Written only when [`Plot::panels`] has any: a plot of columns not every log has.
+    pub fn optional(self) -> bool {
+        matches!(self, Plot::ApproachSpeed)
+    }
+
+    /// The plot's panels for `runs` (one run, or the runs overlaid); none if the logs lack
+    /// its columns.
     pub fn panels(self, runs: &[Run]) -> Vec<Panel> {
         let joints = runs[0].trace.joint_names();
         let single = runs.len() == 1;
@@ -89,6 +109,7 @@ impl Plot {
             Plot::ContactForce => vec![Panel {
                 title: "Contact force".into(),
                 y_label: "normal force (N)".into(),
+                t_span: None,
                 series: runs
                     .iter()
                     .enumerate()
@@ -105,6 +126,7 @@ impl Plot {
                 Panel {
                     title: "Time stamp".into(),
                     y_label: "s (s)".into(),
+                    t_span: None,
                     series: runs
                         .iter()
                         .enumerate()
@@ -127,6 +149,7 @@ impl Plot {
                 Panel {
                     title: "Time-stamp rate".into(),
                     y_label: "fs".into(),
+                    t_span: None,
                     series: runs
                         .iter()
                         .enumerate()
@@ -143,6 +166,7 @@ impl Plot {
             Plot::JointTorques if single => vec![Panel {
                 title: "Joint torques".into(),
                 y_label: "u (N·m)".into(),
+                t_span: None,
                 series: joints
                     .iter()
                     .enumerate()
@@ -160,6 +184,7 @@ impl Plot {
                 .map(|name| Panel {
                     title: format!("Torque {name}"),
                     y_label: "u (N·m)".into(),
+                    t_span: None,
                     series: runs
                         .iter()
                         .enumerate()
@@ -173,12 +198,14 @@ impl Plot {
                         .collect(),
                 })
                 .collect(),
+            Plot::ApproachSpeed => approach::panels(runs),
             Plot::Joints => joints
                 .iter()
                 .enumerate()
                 .map(|(j, name)| Panel {
                     title: format!("{name}: desired vs actual"),
                     y_label: "rad".into(),
+                    t_span: None,
                     series: vec![
                         Series {
                             label: "q_des (desired)".into(),
@@ -259,59 +286,10 @@ fn encode_png(path: &Path, rgb: &[u8], w: u32, h: u32) -> Result<(), ReportError
     writer.finish().map_err(|e| ReportError::png(path, e))
 }
 
-/// What a plot is drawn for: a bitmap (thick lines drawn as offset one-pixel lines, which
-/// have no miter joins to spike out of a steep peak) or SVG (the viewer strokes them).
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Target {
-    Bitmap,
-    Vector,
-}
-
-/// An overlay run's line width: the first run widest, drawn first.
-fn overlay_width(run: usize) -> u32 {
-    match run {
-        0 => 3,
-        1 | 2 => 2,
-        _ => 1,
-    }
-}
-
 const TITLE_SIZE: u32 = 20;
 const LABEL_SIZE: u32 = 13;
 /// Pixels of the legend's line sample, and the gap before its text.
 const SAMPLE: i32 = 24;
-/// A dash pattern in pixels: drawn, left blank, and the phase the line starts at.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Dash {
-    on: f64,
-    off: f64,
-    phase: f64,
-}
-
-/// The dashes of overlay runs 1, 3, 5, ...: each unlike the others, so two dashed runs
-/// that coincide still show both (dots in a long dash's gaps).
-const DASHES: [Dash; 3] = [
-    Dash {
-        on: 7.0,
-        off: 4.0,
-        phase: 0.0,
-    },
-    Dash {
-        on: 2.0,
-        off: 3.0,
-        phase: 0.0,
-    },
-    Dash {
-        on: 10.0,
-        off: 6.0,
-        phase: 5.0,
-    },
-];
-
-/// An overlay run's dashes: every other run, from the second, is dashed.
-fn overlay_dash(run: usize) -> Option<Dash> {
-    (run % 2 == 1).then(|| DASHES[(run / 2) % DASHES.len()])
-}
 /// Ticks per axis, about.
 const TICKS: usize = 8;
 
@@ -481,7 +459,7 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let pts = panel.series.iter().flat_map(|s| s.points.iter());
+    let pts = panel.series.iter().flat_map(|s| s.points.iter().flatten());
     let (mut x0, mut x1, mut lo, mut hi) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -495,6 +473,9 @@ where
             lo = lo.min(y);
             hi = hi.max(y);
         }
+    }
+    if let Some((a, b)) = panel.t_span.filter(|(a, b)| a.is_finite() && b.is_finite()) {
+        (x0, x1) = (x0.min(a), x1.max(b));
     }
     if !x0.is_finite() {
         (x0, x1) = (0.0, 1.0);
@@ -558,13 +539,14 @@ where
     let mut order: Vec<&Series> = panel.series.iter().collect();
     order.sort_by_key(|s| (std::cmp::Reverse(s.width), s.dashed.is_some()));
     for s in order {
-        let px: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(to_px)
-            .collect();
-        stroke(area, &px, s, clip, target)?;
+        for piece in &s.points {
+            let px: Vec<(f64, f64)> = piece
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(to_px)
+                .collect();
+            stroke(area, &px, s, clip, target)?;
+        }
     }
 
     if legend > 0 {
@@ -583,158 +565,6 @@ where
             stroke(area, &sample, s, whole, target)?;
             area.draw_text(&s.label, &font, ((left as i32) + SAMPLE + 6, y as i32 - 1))?;
             y += LABEL_SIZE as f64 + 7.0;
-        }
-    }
-    Ok(())
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Rect {
-    x0: f64,
-    x1: f64,
-    y0: f64,
-    y1: f64,
-}
-
-impl Rect {
-    fn contains(self, p: (f64, f64)) -> bool {
-        p.0 >= self.x0 && p.0 <= self.x1 && p.1 >= self.y0 && p.1 <= self.y1
-    }
-}
-
-/// The part of segment `a`–`b` inside `r` (Liang–Barsky), if any.
-fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<((f64, f64), (f64, f64))> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, a.0 - r.x0),
-        (dx, r.x1 - a.0),
-        (-dy, a.1 - r.y0),
-        (dy, r.y1 - a.1),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t0 <= t1).then_some({
-        (
-            (a.0 + t0 * dx, a.1 + t0 * dy),
-            (a.0 + t1 * dx, a.1 + t1 * dy),
-        )
-    })
-}
-
-/// A polyline split into its dashes, by length along it.
-fn dashes(line: &[(f64, f64)], dash: Dash) -> Vec<Vec<(f64, f64)>> {
-    let period = dash.on + dash.off;
-    let mut out = Vec::new();
-    let mut cur: Vec<(f64, f64)> = Vec::new();
-    let mut s = dash.phase.rem_euclid(period); // position within the period
-    for w in line.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-        let mut done = 0.0;
-        while done < len {
-            let on = s < dash.on;
-            let left = if on { dash.on - s } else { period - s };
-            let step = left.min(len - done);
-            let p = |d: f64| (a.0 + (b.0 - a.0) * d / len, a.1 + (b.1 - a.1) * d / len);
-            if on {
-                if cur.is_empty() {
-                    cur.push(p(done));
-                }
-                cur.push(p(done + step));
-            }
-            done += step;
-            s += step;
-            if s >= dash.on && on && !cur.is_empty() {
-                out.push(std::mem::take(&mut cur));
-            }
-            if s >= period {
-                s -= period;
-            }
-        }
-    }
-    if cur.len() > 1 {
-        out.push(cur);
-    }
-    out
-}
-
-/// The parts of `line` inside `r`, each a polyline in whole pixels without repeats.
-fn clipped(line: &[(f64, f64)], r: Rect) -> Vec<Vec<(i32, i32)>> {
-    let round = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
-    let mut out: Vec<Vec<(i32, i32)>> = Vec::new();
-    let mut open = false;
-    if line.len() == 1 && clip_segment(line[0], line[0], r).is_some() {
-        return vec![vec![round(line[0]), round(line[0])]];
-    }
-    for w in line.windows(2) {
-        let Some((a, b)) = clip_segment(w[0], w[1], r) else {
-            open = false;
-            continue;
-        };
-        let (a, b) = (round(a), round(b));
-        match out.last_mut() {
-            Some(cur) if open && cur.last() == Some(&a) => {
-                if cur.last() != Some(&b) {
-                    cur.push(b);
-                }
-            }
-            _ => out.push(vec![a, b]),
-        }
-        // The segment left the rectangle: the next one starts a new piece.
-        open = r.contains(w[1]);
-    }
-    out
-}
-
-/// Draws one series' line (pixel coordinates relative to `area`) clipped to `r`: one
-/// line through every point, dashed if the series is, `s.width` pixels wide.
-fn stroke<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    line: &[(f64, f64)],
-    s: &Series,
-    r: Rect,
-    target: Target,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    DB::ErrorType: 'static,
-{
-    let lines = match s.dashed {
-        Some(dash) => dashes(line, dash),
-        None => vec![line.to_vec()],
-    };
-    let w = s.width.max(1) as i32;
-    // A bitmap's thick line: one-pixel lines side by side (a w×w square of offsets).
-    let offsets: Vec<(f64, f64)> = match target {
-        Target::Bitmap => {
-            let lo = -(w - 1) / 2;
-            (lo..lo + w)
-                .flat_map(|dx| (lo..lo + w).map(move |dy| (dx as f64, dy as f64)))
-                .collect()
-        }
-        Target::Vector => vec![(0.0, 0.0)],
-    };
-    let style = ShapeStyle::from(&s.color).stroke_width(match target {
-        Target::Bitmap => 1,
-        Target::Vector => s.width,
-    });
-    for l in &lines {
-        for &(dx, dy) in &offsets {
-            let moved: Vec<(f64, f64)> = l.iter().map(|p| (p.0 + dx, p.1 + dy)).collect();
-            for piece in clipped(&moved, r) {
-                area.draw(&PathElement::new(piece, style))?;
-            }
         }
     }
     Ok(())
@@ -789,38 +619,5 @@ mod tests {
         // A varying signal gets 5 % either side.
         assert_eq!(y_range(0.0, 100.0), (-5.0, 105.0));
         assert_eq!(y_range(f64::INFINITY, f64::NEG_INFINITY), (0.0, 1.0));
-    }
-
-    #[test]
-    fn lines_are_clipped_to_the_data_area() {
-        let r = Rect {
-            x0: 0.0,
-            x1: 10.0,
-            y0: 0.0,
-            y1: 10.0,
-        };
-        let line = [(1.0, 1.0), (5.0, 20.0), (9.0, 1.0)];
-        let pieces = clipped(&line, r);
-        assert_eq!(pieces.len(), 2, "{pieces:?}");
-        for p in pieces.iter().flatten() {
-            assert!((0..=10).contains(&p.0) && (0..=10).contains(&p.1), "{p:?}");
-        }
-        assert!(clip_segment((-1.0, -1.0), (-5.0, 3.0), r).is_none());
-    }
-
-    #[test]
-    fn dashes_alternate_along_the_line() {
-        let dash = DASHES[0];
-        let d = dashes(&[(0.0, 0.0), (100.0, 0.0)], dash);
-        let period = dash.on + dash.off;
-        assert_eq!(d.len(), (100.0 / period).ceil() as usize);
-        for piece in &d {
-            let len = piece.last().unwrap().0 - piece[0].0;
-            assert!(len <= dash.on + 1e-9, "{len}");
-        }
-        // Overlay runs get different patterns.
-        let patterns: Vec<Option<Dash>> = (0..6).map(overlay_dash).collect();
-        assert_eq!(patterns.iter().filter(|p| p.is_some()).count(), 3);
-        assert!(patterns[1] != patterns[3] && patterns[3] != patterns[5]);
     }
 }

@@ -1,5 +1,5 @@
 //! Every plot kind, of one run and of an overlay, renders a PNG of the expected size with
-//! data drawn in it.
+//! data drawn in it; the approach-speed plot only from logs with the `[pfl]` columns.
 
 use std::collections::HashSet;
 use std::fs;
@@ -9,7 +9,18 @@ use report::{write_comparison_files, write_run, ComparedRun, Trace};
 use sim::{Scenario, Simulation};
 
 fn short_run(set: &[&str]) -> Simulation {
-    let mut sc = Scenario::seed();
+    run_of(Scenario::seed(), set)
+}
+
+/// A short run of `scenarios/chest.toml`: the hand meets the chest at 0.79 s with `[pfl]`
+/// on.
+fn chest_run(set: &[&str]) -> Simulation {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/chest.toml");
+    let sc = Scenario::from_file(path).unwrap();
+    run_of(sc, &[&["simulation.duration=1.2"], set].concat())
+}
+
+fn run_of(mut sc: Scenario, set: &[&str]) -> Simulation {
     sc.apply_set("simulation.duration=2.0").unwrap();
     sc.apply_set("simulation.substeps=1").unwrap();
     for s in set {
@@ -77,6 +88,9 @@ fn every_plot_of_a_run_and_of_an_overlay_is_drawn() {
     check(&tmp.path().join("time_stamp.png"), (1000, 660), 40);
     check(&tmp.path().join("joint_torques.png"), (1000, 420), 60);
     check(&tmp.path().join("joints.png"), (1400, 1320), 60);
+    // The seed's log has no `[pfl]` columns.
+    assert!(!tmp.path().join("approach_speed.png").exists());
+    assert!(!tmp.path().join("approach_speed.svg").exists());
 
     let b = short_run(&["scaling.enabled=false"]);
     let (ta, tb) = (Trace::from_log(a.log()), Trace::from_log(b.log()));
@@ -113,4 +127,55 @@ fn every_plot_of_a_run_and_of_an_overlay_is_drawn() {
         let svg = fs::read_to_string(tmp.path().join(f)).unwrap();
         assert!(svg.contains("<polyline"), "{f}");
     }
+    assert!(!tmp.path().join("compare_approach_speed.png").exists());
+    let md = fs::read_to_string(tmp.path().join("comparison.md")).unwrap();
+    assert!(!md.contains("approach"), "{md}");
+}
+
+#[test]
+fn the_approach_speed_is_drawn_from_a_log_with_the_pfl_columns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let on = chest_run(&["pfl.enabled=true"]);
+    write_run(&a, &on).unwrap();
+    // One panel, the chest's; its lines in the palette's blue, red and orange.
+    check(&a.join("approach_speed.png"), (1000, 420), 40);
+    let (_, _, rgb) = decode(&a.join("approach_speed.png"));
+    for k in [3, 0, 1] {
+        let [r, g, b] = report::palette::series_rgb(k);
+        let n = rgb.chunks_exact(3).filter(|p| p == &[r, g, b]).count();
+        assert!(n > 200, "series colour {k}: {n} pixels");
+    }
+    let svg = fs::read_to_string(a.join("approach_speed.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("<polyline") && svg.contains("chest"), "{svg}");
+
+    // Overlaid with the same scenario without [pfl]: only the run with the columns.
+    let off = chest_run(&["pfl.enabled=false"]);
+    write_run(&b, &off).unwrap();
+    assert!(!b.join("approach_speed.png").exists());
+    let (ta, tb) = (Trace::from_log(off.log()), Trace::from_log(on.log()));
+    let (sa, sb) = (off.summary(), on.summary());
+    let runs = [
+        ComparedRun {
+            label: "off",
+            summary: &sa,
+            trace: &ta,
+        },
+        ComparedRun {
+            label: "pfl",
+            summary: &sb,
+            trace: &tb,
+        },
+    ];
+    write_comparison_files(tmp.path(), "chest", "off and pfl", &runs, &["b", "a"]).unwrap();
+    check(
+        &tmp.path().join("compare_approach_speed.png"),
+        (1000, 420),
+        40,
+    );
+    let svg = fs::read_to_string(tmp.path().join("compare_approach_speed.svg")).unwrap();
+    assert!(svg.contains("approach, pfl") && !svg.contains("approach, off"));
+    let md = fs::read_to_string(tmp.path().join("comparison.md")).unwrap();
+    assert!(md.contains("`compare_approach_speed`"), "{md}");
 }
