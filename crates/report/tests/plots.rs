@@ -150,8 +150,9 @@ fn the_approach_speed_is_drawn_from_a_log_with_the_pfl_columns() {
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     assert!(svg.contains("<polyline") && svg.contains("chest"), "{svg}");
 
-    // Overlaid with the same scenario without [pfl]: only the run with the columns.
-    let off = chest_run(&["pfl.enabled=false"]);
+    // Overlaid with the same scenario where the chest is an object (no body model, so no
+    // approach columns): only the run with the columns.
+    let off = chest_run(&["pfl.enabled=false", "obstacles.chest.region=\"object\""]);
     write_run(&b, &off).unwrap();
     assert!(!b.join("approach_speed.png").exists());
     let (ta, tb) = (Trace::from_log(off.log()), Trace::from_log(on.log()));

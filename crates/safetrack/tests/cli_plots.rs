@@ -1,6 +1,7 @@
 //! The approach-speed plot through the binary: `run` writes it when the log has the
-//! `[pfl]` columns (the chest with `pfl.enabled=true`), `compare` overlays the runs that
-//! have them, and a run without them writes none.
+//! approach columns (any run with a body-region obstacle, `[pfl]` on or off), `compare`
+//! overlays the runs that have them, and a run without them (the chest as an object)
+//! writes none.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -52,14 +53,27 @@ fn run_and_compare_draw_the_approach_speed_only_with_the_pfl_columns() {
     let header = std::fs::read_to_string(on.join("log.csv")).unwrap();
     assert!(header.lines().next().unwrap().contains("pfl_speed_chest"));
 
+    // [pfl] off: the approach is followed (and drawn) all the same.
     on_the_chest(
         tmp.path(),
         &["run", "--set", "pfl.enabled=false", "--out", "off"],
     );
-    let off = tmp.path().join("off");
-    assert!(off.join("contact_force.png").is_file());
-    assert!(!off.join("approach_speed.png").exists());
-    assert!(!off.join("approach_speed.svg").exists());
+    assert!(tmp.path().join("off/approach_speed.png").is_file());
+    // The chest as an object: no body model, no approach, no plot.
+    on_the_chest(
+        tmp.path(),
+        &[
+            "run",
+            "--set",
+            "obstacles.chest.region=\"object\"",
+            "--out",
+            "object",
+        ],
+    );
+    let object = tmp.path().join("object");
+    assert!(object.join("contact_force.png").is_file());
+    assert!(!object.join("approach_speed.png").exists());
+    assert!(!object.join("approach_speed.svg").exists());
 
     on_the_chest(
         tmp.path(),
@@ -72,7 +86,7 @@ fn run_and_compare_draw_the_approach_speed_only_with_the_pfl_columns() {
     );
     assert!(is_svg(&cmp.join("compare_approach_speed.svg")));
     assert!(cmp.join("pfl/approach_speed.png").is_file());
-    assert!(!cmp.join("scaling_off/approach_speed.png").exists());
+    assert!(cmp.join("scaling_off/approach_speed.png").is_file());
     let md = std::fs::read_to_string(cmp.join("comparison.md")).unwrap();
     assert!(md.contains("`compare_approach_speed`"), "{md}");
 }

@@ -121,7 +121,7 @@ mod tests {
         let mut r = sim.record().clone();
         let names: Vec<String> = (0..r.u.len()).map(|j| format!("j{j}")).collect();
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        let mut log = Log::new(&names, 200).with_pfl(&["chest", "lower_arm_2"]);
+        let mut log = Log::new(&names, 200).with_pfl(&["chest", "lower_arm_2"], true);
         for i in 0..200 {
             r.t = i as f64 * 1e-3;
             let within = (50..120).contains(&i) || (160..200).contains(&i);
@@ -132,6 +132,7 @@ mod tests {
                     reflected_mass: 4.0,
                     permissible_speed: 1.1,
                     allowed_speed: 1.1 + (0.5 - i as f64 * 1e-3),
+                    body: Some(5),
                 }
             } else {
                 PflSample::NONE
