@@ -27,7 +27,7 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
     if runs.iter().any(|(_, s)| s.diverged_at.is_some()) {
         rows.push(("status".into(), Box::new(status)));
     }
-    let cells: [(&str, Cell); 13] = [
+    let cells: [(&str, Cell); 14] = [
         ("peak contact force (N)", |s| {
             format!("{:.1}", s.peak_contact_force)
         }),
@@ -45,6 +45,10 @@ pub fn comparison_table(runs: &[(&str, &Summary)]) -> String {
         ("first contact time (s)", |s| {
             s.first_contact_time
                 .map_or("none".into(), |t| format!("{t:.3}"))
+        }),
+        ("path end time (s)", |s| {
+            s.path_end_time
+                .map_or("not reached".into(), |t| format!("{t:.3}"))
         }),
         ("final time stamp (s)", |s| {
             format!("{:.3}", s.final_time_stamp)

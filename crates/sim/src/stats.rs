@@ -70,6 +70,11 @@ pub struct Summary {
     pub still_from: Option<f64>,
     /// Time of the first tick in contact (s), `None` if never.
     pub first_contact_time: Option<f64>,
+    /// Time of the first tick whose time stamp s reached the path's end
+    /// (`trajectory.t_start + trajectory.duration`) (s): when the motion was done, later
+    /// than its nominal end by what slowing it cost (the cycle time `[pfl]` or a reaction
+    /// takes); `None` if the path never ended.
+    pub path_end_time: Option<f64>,
     pub final_time_stamp: f64,
     pub final_fs: f64,
     /// max |u_j| per joint (N·m).
@@ -104,7 +109,7 @@ pub struct Summary {
 }
 
 /// The unit of each key of `summary.json`.
-pub const SUMMARY_UNITS: [(&str, &str); 26] = [
+pub const SUMMARY_UNITS: [(&str, &str); 27] = [
     ("status", "-"),
     ("diverged_at", "s"),
     ("peak_contact_force", "N"),
@@ -117,6 +122,7 @@ pub const SUMMARY_UNITS: [(&str, &str); 26] = [
     ("first_reaction_time", "s"),
     ("still_from", "s"),
     ("first_contact_time", "s"),
+    ("path_end_time", "s"),
     ("final_time_stamp", "s"),
     ("final_fs", "1"),
     ("peak_abs_torque", "N·m"),
@@ -169,6 +175,9 @@ pub struct Stats {
     obstacles: Vec<ObstacleForces>,
     /// Per judged obstacle, its index in the record's approach figures (`pfl`).
     approach: Vec<Option<usize>>,
+    /// The time stamp at which the path ends (s) and the first tick that reached it.
+    path_end: f64,
+    path_done: Option<f64>,
     isolation_ticks: usize,
     isolation_agree: usize,
     isolation_agree_threshold: usize,
@@ -200,6 +209,8 @@ impl Stats {
             observed: false,
             obstacles: Vec::new(),
             approach: Vec::new(),
+            path_end: f64::INFINITY,
+            path_done: None,
             isolation_ticks: 0,
             isolation_agree: 0,
             isolation_agree_threshold: 0,
@@ -222,6 +233,17 @@ impl Stats {
         self
     }
 
+    /// The path ends at time stamp `s_end` (s).
+    pub fn with_path_end(mut self, s_end: f64) -> Self {
+        self.path_end = s_end;
+        self
+    }
+
+    /// The first tick time (s) whose time stamp reached the path's end.
+    pub fn path_end_time(&self) -> Option<f64> {
+        self.path_done
+    }
+
     /// Judged obstacle `k`'s approach is the record's `pfl[approach[k]]`.
     pub fn with_approach(mut self, approach: Vec<Option<usize>>) -> Self {
         self.approach = approach;
@@ -233,9 +255,11 @@ impl Stats {
         let mut obstacles = std::mem::take(&mut self.obstacles);
         obstacles.iter_mut().for_each(ObstacleForces::reset);
         let approach = std::mem::take(&mut self.approach);
+        let path_end = self.path_end;
         *self = Self::new(dof, t_end);
         self.obstacles = obstacles;
         self.approach = approach;
+        self.path_end = path_end;
     }
 
     /// The run now ends at `t_end` (s), at least one closing window after the old end (the
@@ -302,6 +326,9 @@ impl Stats {
         }
         if r.in_contact && self.first_contact.is_none() {
             self.first_contact = Some(r.t);
+        }
+        if self.path_done.is_none() && r.s >= self.path_end {
+            self.path_done = Some(r.t);
         }
         for (p, u) in self.peak_abs_u.iter_mut().zip(&r.u) {
             *p = p.max(u.abs());

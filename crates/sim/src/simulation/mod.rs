@@ -292,6 +292,7 @@ impl Simulation {
                     &judged,
                     (crate::stats::CLOSING_WINDOW_S / c.period).round() as usize,
                 )
+                .with_path_end(t.t_start + t.duration)
                 .with_approach(
                     judged
                         .iter()
@@ -728,6 +729,7 @@ impl Simulation {
             first_reaction_time: self.stats.first_reaction_time(),
             still_from: self.stats.still_from(self.dt),
             first_contact_time: self.stats.first_contact,
+            path_end_time: self.stats.path_end_time(),
             final_time_stamp: self.record.s,
             final_fs: self.record.fs,
             peak_abs_torque: self.stats.peak_abs_u.clone(),
