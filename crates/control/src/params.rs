@@ -24,6 +24,9 @@ pub enum ParamError {
     /// `tau_stop <= tau_low` (N·m): the linear law would divide by zero or invert.
     #[error("tau_stop {}", self.problem())]
     ThresholdOrder { tau_low: f64, tau_stop: f64 },
+    /// `release >= threshold` (N·m): detection would never switch off.
+    #[error("release {}", self.problem())]
+    ReleaseOrder { threshold: f64, release: f64 },
     /// `K Δt >= 1`: the discrete observer overshoots and oscillates.
     #[error("observer_gain {}", self.problem())]
     UnstableObserver { product: f64 },
@@ -47,6 +50,7 @@ impl ParamError {
             | Self::Negative { param, .. }
             | Self::Length { param, .. } => param,
             Self::ThresholdOrder { .. } => "tau_stop",
+            Self::ReleaseOrder { .. } => "release",
             Self::UnstableObserver { .. } => "observer_gain",
         }
     }
@@ -63,6 +67,9 @@ impl ParamError {
             }
             Self::ThresholdOrder { tau_low, tau_stop } => {
                 format!("must be greater than tau_low ({tau_low}), got {tau_stop}")
+            }
+            Self::ReleaseOrder { threshold, release } => {
+                format!("must be below the threshold ({threshold} N·m), got {release}")
             }
             Self::UnstableObserver { product } => {
                 format!("× period must be below 1 for a stable observer, got {product}")

@@ -56,10 +56,9 @@ impl StrategyParams {
         params::non_negative("release", self.release, "N·m")?;
         params::positive("threshold", self.threshold, "N·m")?;
         if self.release >= self.threshold {
-            return Err(ParamError::Negative {
-                param: "release",
-                unit: "N·m, below the threshold",
-                value: self.release - self.threshold,
+            return Err(ParamError::ReleaseOrder {
+                threshold: self.threshold,
+                release: self.release,
             });
         }
         params::positive("reflex_time", self.reflex_time, "s")?;
@@ -237,6 +236,14 @@ mod tests {
             Reaction::new(Strategy::Stop, p).unwrap_err().param()
         };
         assert_eq!(bad(|p| p.release = 7.0), "release");
+        // The message gives the value the user wrote, not its distance to the threshold.
+        let mut p = params();
+        p.release = 50.0;
+        let e = Reaction::new(Strategy::Stop, p).unwrap_err();
+        assert_eq!(
+            e.problem(),
+            format!("must be below the threshold ({} N·m), got 50", p.threshold)
+        );
         assert_eq!(bad(|p| p.threshold = f64::NAN), "threshold");
         assert_eq!(bad(|p| p.reflex_time = 0.0), "reflex_time");
         assert_eq!(bad(|p| p.float_damping = -1.0), "float_damping");
