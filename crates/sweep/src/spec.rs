@@ -330,11 +330,13 @@ fn generated(
                 format!("last ({b}) is below first ({a})"),
             ));
         }
-        if (b - a) as u64 >= MAX_CASES {
+        // In i128: `b - a` of two i64 overflows i64 (`[i64::MIN, i64::MAX]`).
+        let count = i128::from(b) - i128::from(a) + 1;
+        if count > i128::from(MAX_CASES) {
             return Err(err(
                 Some(line),
                 &format!("{shown}.range"),
-                format!("{} values, more than a sweep may hold", b - a + 1),
+                format!("{count} values, more than a sweep may hold ({MAX_CASES})"),
             ));
         }
         return Ok((a..=b).map(toml::Value::Integer).collect());

@@ -159,6 +159,7 @@ fn bad_sweep_files_give_one_located_line_each() {
         ("[axes]\n\"scaling.tau_stop\" = { from = 1.0, to = 2.0, steps = 1 }\n", &["sweeps/x.toml:2", "steps", "at least 2"]),
         ("[axes]\n\"scaling.tau_stop\" = 4.0\n", &["sweeps/x.toml:2", "must be a list"]),
         ("[axes]\n\"sensors.seed\" = { range = [1, 100000000] }\n", &["sweeps/x.toml:2", "more than"]),
+        ("[axes]\n\"sensors.seed\" = { range = [-9223372036854775808, 9223372036854775807] }\n", &["sweeps/x.toml:2", "18446744073709551616 values", "more than"]),
         ("[random]\nseed = 1\n\"plant.payload_mass\" = { uniform = [0.0, 1.0] }\n", &["sweeps/x.toml:1", "random.n", "missing"]),
         ("[random]\nn = 0\n\"plant.payload_mass\" = { uniform = [0.0, 1.0] }\n", &["sweeps/x.toml:2", "random.n"]),
         ("[random]\nn = 2\n\"plant.payload_mass\" = { uniform = [1.0, 0.0] }\n", &["sweeps/x.toml:3", "uniform"]),
