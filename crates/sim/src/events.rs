@@ -450,6 +450,19 @@ mod tests {
             assert!(e.starts_with(&format!("--event {arg}")), "{e}");
             assert!(e.contains(needle), "{arg}: {e}");
         }
+        // A line break would end the value there and drop the rest (issue 22).
+        let e = sc
+            .add_event_arg("1:scaling.tau_low=2\nscaling.tau_stop=3")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("--event 1:scaling.tau_low=2\\nscaling"),
+            "{e}"
+        );
+        assert!(
+            e.contains("VALUE holds a line break") && !e.contains('\n'),
+            "{e:?}"
+        );
         assert_eq!(sc.events.len(), 3);
     }
 

@@ -192,6 +192,13 @@ impl Scenario {
 /// A `--set` or `--event` VALUE: TOML, or a bare word taken as a string
 /// (`scaling.law=linear`), since shells strip quotes.
 pub(crate) fn parse_set_value(value: &str) -> Result<toml::Value, String> {
+    // `v = 5\nscaling.tau_low = 1` parses as two keys, of which only `v` is kept: what
+    // follows a line break would vanish without a word.
+    if value.contains(['\n', '\r']) {
+        return Err("VALUE holds a line break; give one value on one line \
+                    (what follows the break would be lost)"
+            .into());
+    }
     match toml::from_str::<toml::Table>(&format!("v = {value}")) {
         Ok(mut t) => Ok(t.remove("v").expect("key v was just parsed")),
         Err(e) => {
@@ -373,6 +380,27 @@ mod tests {
             assert!(!e.contains('\n') && !e.contains('\u{1b}'), "{e:?}");
             assert!(e.len() < 400, "{} bytes", e.len());
         }
+    }
+
+    /// Found by the hostile-input campaign (issue 22): the TOML parse of `v = VALUE` kept
+    /// `v` and dropped every key after a line break.
+    #[test]
+    fn a_line_break_in_a_value_is_refused_not_cut() {
+        let mut sc = Scenario::seed();
+        let before = sc.clone();
+        for arg in [
+            "scaling.tau_stop=9\nscaling.tau_low=1",
+            "scaling.tau_stop=9\r\nscaling.tau_low=1",
+        ] {
+            let e = sc.apply_set(arg).unwrap_err().to_string();
+            assert!(e.starts_with("--set scaling.tau_stop=9\\"), "{e}");
+            assert!(
+                e.contains("scaling.tau_stop: VALUE holds a line break"),
+                "{e}"
+            );
+            assert!(!e.contains('\n'), "{e:?}");
+        }
+        assert_eq!(sc, before);
     }
 
     /// Found by the scenario fuzz target in CI: a frame name holding a newline (a TOML
