@@ -340,6 +340,26 @@ impl Scenario {
                     "is for planes only; orient other shapes with rpy".into(),
                 );
             }
+            // A size field of another shape would be read by nothing: refuse it rather than
+            // run a shape the user did not describe. `radius` and `length` are 0 when unset.
+            let given = [
+                ("radius", o.radius != 0.0),
+                ("length", o.length != 0.0),
+                ("size", o.size.is_some()),
+                ("mesh", !o.mesh.is_empty()),
+                ("scale", o.scale.is_some()),
+            ];
+            let own = o.shape.size_fields();
+            if let Some((k, _)) = given.iter().find(|(k, set)| *set && !own.contains(k)) {
+                let a = o.shape.word();
+                return e(
+                    f(k),
+                    format!(
+                        "does not apply to a {a}; a {a}'s shape fields: {}",
+                        own.join(", ")
+                    ),
+                );
+            }
             for (k, v) in [("position", &o.position), ("rpy", &o.rpy)] {
                 if let Some(j) = v.iter().position(|x| !x.is_finite()) {
                     return e(f(k), format!("entry {j} is {}, must be finite", v[j]));
@@ -460,6 +480,18 @@ impl Scenario {
 }
 
 impl ShapeKind {
+    /// The fields that give the shape its size (a plane its normal); the rest (position,
+    /// rpy, keyframes, region and the contact law) apply to every shape.
+    pub fn size_fields(self) -> &'static [&'static str] {
+        match self {
+            ShapeKind::Plane => &["normal"],
+            ShapeKind::Box => &["size"],
+            ShapeKind::Sphere => &["radius"],
+            ShapeKind::Capsule | ShapeKind::Cylinder => &["radius", "length"],
+            ShapeKind::Mesh => &["mesh", "scale"],
+        }
+    }
+
     /// The schema's word for the shape.
     pub fn word(self) -> &'static str {
         match self {
@@ -510,6 +542,31 @@ mod tests {
             (
                 "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nkeyframes = [{ t = 2.0, position = [0, 0, 0] }, { t = 1.0, rpy = [0, 0, 0] }]\n",
                 "obstacles[0].keyframes[1].t: is 1 s",
+            ),
+            // Issue 22: a field of another shape was ignored.
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"box\"\nsize = [0.1, 0.1, 0.1]\nradius = 0.2\n",
+                "bad.toml:5: obstacles[0].radius: does not apply to a box; a box's shape fields: size",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nmesh = \"a.stl\"\n",
+                "bad.toml:5: obstacles[0].mesh: does not apply to a sphere; a sphere's shape fields: radius",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nradius = 0.1\nsize = [1, 1, 1]\n",
+                "bad.toml:5: obstacles[0].size: does not apply to a sphere",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"sphere\"\nlength = 0.3\nradius = 0.1\n",
+                "bad.toml:4: obstacles[0].length: does not apply to a sphere",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"capsule\"\nradius = 0.1\nlength = 0.3\nscale = [1, 1, 1]\n",
+                "bad.toml:6: obstacles[0].scale: does not apply to a capsule; a capsule's shape fields: radius, length",
+            ),
+            (
+                "[[obstacles]]\nname = \"a\"\nshape = \"plane\"\nradius = 0.1\n",
+                "bad.toml:4: obstacles[0].radius: does not apply to a plane; a plane's shape fields: normal",
             ),
             (
                 "[[obstacles]]\nname = \"a\"\nshape = \"cone\"\n",
