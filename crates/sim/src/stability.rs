@@ -130,19 +130,56 @@ pub fn check_before_run(model: &Model, sc: &Scenario) -> Result<(), ScenarioErro
                 ("contact.stiffness", sc.contact.stiffness, "N/m")
             };
             let substeps = (sc.controller.period / max_step).ceil();
+            let needs = format!(
+                "{value:e} {unit} at the contact's effective mass of {:.3} kg needs \
+                 integrator steps below {max_step:.2e} s, but the step is {h:.2e} s \
+                 (controller.period / simulation.substeps): the contact would blow up",
+                mode.effective_mass
+            );
+            // The most substeps the work limit (and the u32 field) allows: past it, no
+            // substeps can hold this contact, and asking for them would be a number to
+            // copy that is then refused as too much work.
+            let most = (m.max_steps / ticks.max(1.0))
+                .floor()
+                .min(f64::from(u32::MAX));
+            if substeps <= most {
+                return Err(sc.error_at(
+                    field,
+                    format!("{needs}; set simulation.substeps to at least {substeps:.0}"),
+                ));
+            }
+            let held = held_at(
+                &mode,
+                sc,
+                sc.controller.period / most.max(1.0),
+                m.integrator,
+            );
             return Err(sc.error_at(
                 field,
                 format!(
-                    "{value:e} {unit} at the contact's effective mass of {:.3} kg needs \
-                     integrator steps below {max_step:.2e} s, but the step is {h:.2e} s \
-                     (controller.period / simulation.substeps): the contact would blow up; \
-                     set simulation.substeps to at least {substeps:.0}",
-                    mode.effective_mass
+                    "{needs}, and no simulation.substeps within simulation.max_steps = \
+                     {:.3e} can hold it (it would take {substeps:.3e}, the most is {most:.0}); \
+                     at {most:.0} substeps the contact holds a {field} of up to {held:.3e} {unit}",
+                    m.max_steps
                 ),
             ));
         }
     }
     Ok(())
+}
+
+/// The largest stiffness (or damping, when the damping sets the rate) the integrator
+/// holds at step `h` (s), the other coefficient as given: the rate `R = radius / h` (1/s)
+/// is `√(k/m)` for the spring, so `k = m R²`; for the damping, R a root of
+/// `m R² − c R + k = 0`, so `c = m R + k / R`.
+fn held_at(mode: &ContactMode, sc: &Scenario, h: f64, integrator: Integrator) -> f64 {
+    let rate = stability_radius(integrator) / h;
+    let m = mode.effective_mass;
+    if mode.damping_bound {
+        m * rate + sc.contact.stiffness / rate
+    } else {
+        m * rate * rate
+    }
 }
 
 /// Values that run but look wrong, one line each: start or goal outside the joint limits,

@@ -51,6 +51,55 @@ fn a_contact_the_integrator_cannot_hold_is_refused_with_the_substeps_that_would_
     assert!(e.contains("contact.stiffness"), "{e}");
 }
 
+/// Issue 22: `contact.stiffness = 1e300` asked for a 141-digit `simulation.substeps`,
+/// which the work limit then refuses. Past that limit no substeps can hold the contact:
+/// say so, and which stiffness the most substeps hold (and that one is accepted).
+#[test]
+fn a_contact_no_substeps_can_hold_says_so_and_what_can() {
+    let e = refused(&["contact.stiffness=1e300"]);
+    assert!(
+        e.starts_with("--set contact.stiffness=1e300: contact.stiffness: "),
+        "{e}"
+    );
+    assert!(
+        e.contains("no simulation.substeps within simulation.max_steps"),
+        "{e}"
+    );
+    assert!(
+        !e.contains("at least") && e.len() < 500 && !e.contains('\n'),
+        "{e}"
+    );
+    let most: String = e
+        .split("the most is ")
+        .nth(1)
+        .unwrap()
+        .split(')')
+        .next()
+        .unwrap()
+        .into();
+    let held: f64 = e
+        .split("of up to ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    // The advice holds: that stiffness (a little under, for the rounding of the message)
+    // at that many substeps is accepted.
+    Simulation::new(&scenario(&[
+        &format!("contact.stiffness={}", held * 0.99),
+        &format!("simulation.substeps={most}"),
+    ]))
+    .unwrap();
+    let e = refused(&["contact.damping=1e300"]);
+    assert!(
+        e.contains("contact.damping") && e.contains("of up to"),
+        "{e}"
+    );
+}
+
 #[test]
 fn a_run_that_would_compute_for_hours_is_refused_with_its_estimate_and_the_flag() {
     let e = refused(&["simulation.substeps=10000"]);
