@@ -308,3 +308,63 @@ fn without_the_plane_the_gap_is_empty_until_a_link_touches() {
         "{apart} apart, {touching} touching"
     );
 }
+
+/// Issue 22: `self_collision = true` on a robot whose every pair of links is adjacent or
+/// overlaps at q0 left out every pair without a word. It is a warning of the run now,
+/// naming the overlapping pairs.
+#[test]
+fn self_collision_with_every_pair_excluded_is_a_warning_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    // Four links on one spot, each a 0.3 m ball: every pair overlaps at q0.
+    let ball = r#"<collision><geometry><sphere radius="0.3"/></geometry></collision>"#;
+    let link = |name: &str| {
+        format!(
+            r#"<link name="{name}"><inertial><mass value="1.0"/>
+  <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>{ball}</link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+  <origin xyz="0.05 0 0"/><axis xyz="0 0 1"/><limit effort="50" lower="-3" upper="3" velocity="5"/></joint>"#
+        )
+    };
+    let urdf = format!(
+        "<robot name=\"blob\"><link name=\"base\">{ball}</link>{}{}{}{}{}{}</robot>",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("j1", "base", "a"),
+        joint("j2", "a", "b"),
+        joint("j3", "b", "c"),
+    );
+    std::fs::write(dir.path().join("blob.urdf"), urdf).unwrap();
+    let text = "[robot]\nurdf = \"blob.urdf\"\n[trajectory]\nq0 = [0.0, 0.0, 0.0]\n\
+                q1 = [0.1, 0.0, 0.0]\nt_start = 0.0\nduration = 0.2\n[scaling]\nenabled = false\n\
+                [contact]\nframe = \"c\"\n[obstacle]\nenabled = false\n[simulation]\n\
+                duration = 0.05\n[collision]\nself_collision = true\n";
+    let path = dir.path().join("blob.toml");
+    std::fs::write(&path, text).unwrap();
+    let sc = Scenario::load(Some(&path), &[]).unwrap();
+    let sim = Simulation::new(&sc).unwrap();
+    let note: Vec<&String> = sim
+        .warnings()
+        .iter()
+        .filter(|w| w.contains("self_collision"))
+        .collect();
+    assert_eq!(note.len(), 1, "{:?}", sim.warnings());
+    let w = note[0];
+    assert!(
+        w.contains("blob.toml: collision.self_collision: no pair of links is checked"),
+        "{w}"
+    );
+    assert!(
+        w.contains("3 pairs overlap at q0 (base–b, base–c, a–c) and 3 are adjacent"),
+        "{w}"
+    );
+    // Off, nothing is said.
+    let mut off = sc.clone();
+    off.collision.self_collision = false;
+    let sim = Simulation::new(&off).unwrap();
+    assert!(sim.warnings().iter().all(|w| !w.contains("self_collision")));
+}

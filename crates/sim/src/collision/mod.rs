@@ -16,6 +16,7 @@
 //! force and its centre of pressure move continuously (a point leaving carries no share).
 
 pub mod motion;
+mod self_pairs;
 pub mod shape;
 #[cfg(test)]
 mod tests;
@@ -159,6 +160,9 @@ pub struct CollisionWorld {
     pub obstacles: Vec<ObstacleBody>,
     /// Link-shape pairs that collide with each other (self-collision).
     self_pairs: Vec<(usize, usize)>,
+    /// With self-collision on and no pair left to check: why, one line for the run's
+    /// warnings (else the option would do nothing without a word).
+    self_note: Option<String>,
     self_law: ContactLaw,
     contacts: Vec<ContactPoint>,
     /// Each link-obstacle pair's last separating axis (GJK's warm start), link-major.
@@ -228,6 +232,7 @@ impl CollisionWorld {
             links,
             obstacles,
             self_pairs: Vec::new(),
+            self_note: None,
             self_law: law,
         };
         if sc.collision.self_collision {
@@ -243,6 +248,9 @@ impl CollisionWorld {
                         world.self_pairs.push((a, b));
                     }
                 }
+            }
+            if world.self_pairs.is_empty() {
+                world.self_note = Some(self_pairs::no_self_pairs_note(&excluded));
             }
         }
         let pairs = world.links.len() * world.obstacles.len() + world.self_pairs.len();
@@ -265,6 +273,7 @@ impl CollisionWorld {
             links,
             obstacles: Vec::new(),
             self_pairs: Vec::new(),
+            self_note: None,
             self_law: ContactLaw {
                 stiffness: 0.0,
                 damping: 0.0,
@@ -276,46 +285,10 @@ impl CollisionWorld {
         (world, unread)
     }
 
-    /// Pairs of links left out of self-collision: those on one body or on a parent and
-    /// child body (adjacent), and those whose shapes overlap at `q` (rad) (as MuJoCo and
-    /// MoveIt do: contacts the model has by construction are not collisions).
-    pub fn excluded_pairs(&mut self, model: &Model, q: &[f64]) -> Vec<ExcludedPair> {
-        let mut data = Data::new(model);
-        dynamics::frame_pose_at(model, &mut data, q, 0);
-        self.place_links(&data);
-        let mut out: Vec<ExcludedPair> = Vec::new();
-        let adjacent = |a: Option<usize>, b: Option<usize>| {
-            a == b
-                || a.is_some_and(|a| model.parent(a) == b)
-                || b.is_some_and(|b| model.parent(b) == a)
-        };
-        for a in 0..self.links.len() {
-            for b in a + 1..self.links.len() {
-                let (sa, sb) = (&self.links[a], &self.links[b]);
-                if sa.link == sb.link {
-                    continue;
-                }
-                let reason = if adjacent(sa.body, sb.body) {
-                    "adjacent"
-                } else {
-                    let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-                    let n = pair_points(&sa.geom, &sa.pose(), &sb.geom, &sb.pose(), 0.0, &mut pts);
-                    if pts[..n].iter().any(|p| p.depth > 0.0) {
-                        "overlapping at q0"
-                    } else {
-                        continue;
-                    }
-                };
-                let (x, y) = (sa.link.clone(), sb.link.clone());
-                if !out
-                    .iter()
-                    .any(|e| (e.a == x && e.b == y) || (e.a == y && e.b == x))
-                {
-                    out.push(ExcludedPair { a: x, b: y, reason });
-                }
-            }
-        }
-        out
+    /// Why self-collision checks no pair, when it is on and none is left (see
+    /// [`CollisionWorld::excluded_pairs`]).
+    pub fn self_collision_note(&self) -> Option<&str> {
+        self.self_note.as_deref()
     }
 
     /// Forgets the pairs' remembered separating axes, so that a run started over repeats

@@ -33,7 +33,8 @@ impl Simulation {
     }
 
     /// One line per obstacle the arm starts inside (at q0, t = 0): the first tick pushes
-    /// it out with the spring force of that depth.
+    /// it out with the spring force of that depth; and one if self-collision is on but
+    /// every pair of links is excluded.
     fn penetration_warnings(&self) -> Vec<String> {
         let name = self.scenario.source_name();
         let mut out = Vec::new();
@@ -52,6 +53,9 @@ impl Simulation {
             }
         }
         if let Some(world) = self.plant.world() {
+            if let Some(note) = world.self_collision_note() {
+                out.push(format!("{name}: {note}"));
+            }
             for (i, o) in world.obstacles.iter().enumerate() {
                 let deepest = world
                     .contacts()
