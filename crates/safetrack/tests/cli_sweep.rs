@@ -413,7 +413,7 @@ fn bad_input_is_one_located_line_and_exit_2() {
         ),
         (
             &["sweep", "--spec", spec_s, "--out", "o6", "--metric", "nope"],
-            &["--metric nope", "not a numeric column"],
+            &["--metric nope", "not a numeric column", "nothing was run"],
         ),
         (&["sweep", "merge", "o7"], &["o7/shards", "cannot read"]),
     ];
@@ -432,11 +432,16 @@ fn bad_input_is_one_located_line_and_exit_2() {
             assert!(stderr.contains(e), "{args:?}: {stderr:?} lacks {e:?}");
         }
     }
-    // Nothing was written for the refused sweeps but the metric one (its rows are kept).
-    for d in ["o1", "o2", "o3", "o4", "o5"] {
+    // Nothing was written for the refused sweeps (the metric too is checked before the
+    // first case runs).
+    for d in ["o1", "o2", "o3", "o4", "o5", "o6"] {
         assert!(!tmp.path().join(d).exists(), "{d} was created");
     }
     // Another sweep into a folder of results is refused and the folder kept.
+    ok(&safetrack(
+        tmp.path(),
+        &["--quiet", "sweep", "--spec", spec_s, "--out", "o6"],
+    ));
     let other = write_sweep(tmp.path(), "\"scaling.tau_stop\" = [5.0]\n");
     let out = safetrack(
         tmp.path(),

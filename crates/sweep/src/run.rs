@@ -109,6 +109,8 @@ fn run_in_pool(
             invalid[0]
         )));
     }
+    let first_valid = ids.iter().zip(&prepared).find(|(_, p)| p.is_ok());
+    check_metric(spec, first_valid.map(|(id, _)| *id))?;
     std::fs::create_dir_all(out).map_err(|e| {
         SweepError::Other(format!(
             "{}: cannot create the output folder: {e}",
@@ -296,6 +298,20 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row
         sim.run_for(1);
         min_fs = min_fs.min(sim.record().fs);
     }
+    let row = summary_row(case, &sim, min_fs);
+    if let Some(dir) = logs {
+        let dir = dir.join(case.id.to_string());
+        std::fs::create_dir_all(&dir).map_err(|e| {
+            SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
+        })?;
+        report::write_run(&dir, &sim).map_err(|e| SweepError::Other(format!("{e}")))?;
+    }
+    Ok(row)
+}
+
+/// The row of `sim` as it stands: the case's swept values, its summary flattened, and
+/// `min_fs` (the lowest fs over the ticks run) with `false_slowdown`.
+fn summary_row(case: &Case, sim: &Simulation, min_fs: f64) -> Row {
     let summary = sim.summary();
     let message = sim.diverged().map(|d| d.to_string()).unwrap_or_default();
     let mut row = case_row(case, summary.status, &message);
@@ -315,14 +331,49 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row
         "false_slowdown".into(),
         Cell::Bool(untouched && min_fs < SLOWDOWN_FS),
     );
-    if let Some(dir) = logs {
-        let dir = dir.join(case.id.to_string());
-        std::fs::create_dir_all(&dir).map_err(|e| {
-            SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
-        })?;
-        report::write_run(&dir, &sim).map_err(|e| SweepError::Other(format!("{e}")))?;
+    row
+}
+
+/// Refuses a page metric that is not a numeric column, before any case runs (the page,
+/// written last, found it only once every case had run). The columns are those of the
+/// first valid case's row at tick 0: its simulation built, not run. A cell still empty
+/// then (a first contact time) is taken as numeric; the page checks again at the end.
+fn check_metric(spec: &Spec, first_valid: Option<u64>) -> Result<(), SweepError> {
+    let metric = crate::page::PageSpec::of(spec).metric;
+    let Some(case) = first_valid.map(|id| spec.case(id)) else {
+        return Ok(());
+    };
+    let Ok(sc) = case.scenario(&spec.base) else {
+        return Ok(());
+    };
+    // A case that fails to build is an `invalid` row when it runs; nothing to check on.
+    let Ok(sim) = Simulation::new(&sc) else {
+        return Ok(());
+    };
+    let row = summary_row(&case, &sim, 1.0);
+    let numeric = |c: &Cell| !matches!(c, Cell::Str(_));
+    if row.get(&metric).is_some_and(numeric) {
+        return Ok(());
     }
-    Ok(row)
+    let names: Vec<&str> = row
+        .iter()
+        .filter(|(_, c)| numeric(c))
+        .map(|(k, _)| k.as_str())
+        .take(40)
+        .collect();
+    let problem = format!(
+        "not a numeric column of the results, nothing was run; numeric columns: {}",
+        names.join(", ")
+    );
+    Err(match &spec.report.file_metric {
+        Some((m, line)) if *m == metric => SweepError::Spec {
+            file: spec.file(),
+            line: Some(*line),
+            field: "report.metric".into(),
+            message: format!("\"{metric}\" is {problem}"),
+        },
+        _ => SweepError::Other(format!("--metric {metric}: {problem}")),
+    })
 }
 
 #[cfg(test)]
@@ -473,6 +524,47 @@ pub(crate) mod tests {
         assert!(peak(&near) > 1.0, "{}", peak(&near));
         assert_eq!(peak(&far), 0.0);
         assert_eq!(cell(&far, "contact_onsets"), "0");
+    }
+
+    /// Issue 22: a metric that is no column was refused by the page, after every case
+    /// had run. Now before the first, located in the file when the file gave it.
+    #[test]
+    fn a_bad_metric_is_refused_before_any_case_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "[axes]\n\"simulation.duration\" = [0.02]\n[report]\nmetric = \"peak_force\"\n";
+        let mut spec = Spec::from_str_at(text, &dir.path().join("s.toml")).unwrap();
+        let out = dir.path().join("out");
+        let ran = AtomicU64::new(0);
+        let go = |spec: &Spec| {
+            run(
+                spec,
+                &out,
+                &Options::default(),
+                |_, _| {
+                    ran.fetch_add(1, Ordering::Relaxed);
+                },
+                |_, _| {},
+            )
+            .unwrap_err()
+            .to_string()
+        };
+        let e = go(&spec);
+        assert!(
+            e.contains("s.toml:4: report.metric: \"peak_force\" is not a numeric column"),
+            "{e}"
+        );
+        assert!(e.contains("peak_contact_force") && !e.contains('\n'), "{e}");
+        spec.report.metric = Some("status".into());
+        let e = go(&spec);
+        assert!(
+            e.starts_with("--metric status: not a numeric column"),
+            "{e}"
+        );
+        assert_eq!(ran.load(Ordering::Relaxed), 0);
+        assert!(!out.exists());
+        // A column of a summary key that is empty at tick 0 is accepted.
+        spec.report.metric = Some("first_contact_time".into());
+        assert!(check_metric(&spec, Some(0)).is_ok());
     }
 
     /// A diverged case is a `diverged` row whose verdicts are `invalid`: a filter on

@@ -83,6 +83,9 @@ pub enum Dist {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ReportSpec {
     pub metric: Option<String>,
+    /// The `metric` the file gives and its line (`metric` differs once `--metric` has
+    /// replaced it), to locate a refused one.
+    pub file_metric: Option<(String, usize)>,
     pub tune: Vec<String>,
 }
 
@@ -485,7 +488,10 @@ fn parse_report(text: &str, t: &DeTable<'_>, err: &ErrFn<'_>) -> Result<ReportSp
         let name = key.get_ref().to_string();
         let line = line_of(text, key.span().start);
         match (name.as_str(), to_value(text, value)) {
-            ("metric", toml::Value::String(s)) => r.metric = Some(s),
+            ("metric", toml::Value::String(s)) => {
+                r.file_metric = Some((s.clone(), line));
+                r.metric = Some(s);
+            }
             ("tune", toml::Value::Array(a)) if a.iter().all(|v| v.is_str()) => {
                 r.tune = a
                     .iter()
