@@ -14,12 +14,21 @@ use std::path::{Path, PathBuf};
 
 use crate::ReportError;
 
+/// The file inside each staging folder that says it is safetrack's, held locked (`flock`)
+/// by the process writing it for as long as it lives. A folder whose lock can be taken was
+/// left by a process that died (the kernel drops the lock with it, whatever its PID
+/// namespace or host, on file systems that share locks); a folder without this file is
+/// not provably ours and is never removed.
+const LOCK_FILE: &str = ".safetrack-staging.lock";
+
 /// A staging folder for the output folder `out`; removed when dropped (on error too), so
 /// only a killed process leaves one behind, and the next [`Staging::new`] removes it.
 #[derive(Debug)]
 pub struct Staging {
     dir: PathBuf,
     out: PathBuf,
+    /// The locked [`LOCK_FILE`]: held until the staging folder is gone.
+    _lock: fs::File,
 }
 
 impl Staging {
@@ -53,9 +62,17 @@ impl Staging {
             .unwrap_or(0);
         let dir = home.join(format!(".{name}.partial-{}-{stamp}", std::process::id()));
         fs::create_dir(&dir).map_err(|e| ReportError::io(&dir, e))?;
+        let lock = match lock_folder(&dir) {
+            Ok(lock) => lock,
+            Err(e) => {
+                let _ = fs::remove_dir_all(&dir);
+                return Err(ReportError::io(&dir.join(LOCK_FILE), e));
+            }
+        };
         Ok(Staging {
             dir,
             out: out.to_path_buf(),
+            _lock: lock,
         })
     }
 
@@ -76,6 +93,10 @@ impl Staging {
     /// folder, replacing only files of the same name. Refused before anything moves if a
     /// staged file meets a folder of its name or the other way round.
     pub fn commit(self) -> Result<(), ReportError> {
+        // The lock file is not an output. Unlinked, the folder is no longer one the cleanup
+        // of another run would look at (the lock stays on the open file meanwhile).
+        let marker = self.dir.join(LOCK_FILE);
+        fs::remove_file(&marker).map_err(|e| ReportError::io(&marker, e))?;
         if !self.out.exists() {
             match fs::rename(&self.dir, &self.out) {
                 Ok(()) => return Ok(()),
@@ -112,41 +133,66 @@ pub fn write_atomically(
     staging.commit()
 }
 
-/// The process id of a staging folder of output `name`: `.NAME.partial-PID-STAMP`.
-fn staging_pid(file_name: &str, name: &str) -> Option<u32> {
-    let rest = file_name.strip_prefix(&format!(".{name}.partial-"))?;
-    let (pid, stamp) = rest.split_once('-')?;
+/// Creates the locked [`LOCK_FILE`] in the new folder `dir`. It is locked under a
+/// temporary name and then renamed into place, so that no other process ever sees the
+/// marker unlocked while this one lives.
+fn lock_folder(dir: &Path) -> io::Result<fs::File> {
+    let tmp = dir.join(format!("{LOCK_FILE}.new"));
+    let file = fs::File::create(&tmp)?;
+    file.lock()?;
+    io::Write::write_all(
+        &mut &file,
+        b"safetrack staging folder: removed by the next run to this output once no process \
+          holds this file's lock\n",
+    )?;
+    fs::rename(&tmp, dir.join(LOCK_FILE))?;
+    Ok(file)
+}
+
+/// Whether `file_name` is a staging folder's name for output `name`:
+/// `.NAME.partial-PID-STAMP` (a first filter: the lock decides).
+fn is_staging_name(file_name: &str, name: &str) -> bool {
+    let Some(rest) = file_name.strip_prefix(&format!(".{name}.partial-")) else {
+        return false;
+    };
     let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    if !(digits(pid) && digits(stamp)) {
+    rest.split_once('-')
+        .is_some_and(|(pid, stamp)| digits(pid) && digits(stamp))
+}
+
+/// The lock of the staging folder `dir`, taken, if the folder is provably dead: it holds
+/// our [`LOCK_FILE`] and its lock can be taken. A folder without it (a user's own folder of
+/// a matching name), one whose lock is held (a live run, in this PID namespace or another,
+/// on this host or another) and one whose lock cannot be tried (a file system without
+/// locks) are left. The caller removes the folder while it holds the returned lock.
+fn dead_lock(dir: &Path) -> Option<fs::File> {
+    let marker = dir.join(LOCK_FILE);
+    // A symlink in its place is not ours to follow.
+    if !fs::symlink_metadata(&marker).is_ok_and(|m| m.is_file()) {
         return None;
     }
-    pid.parse().ok()
+    let file = fs::File::open(&marker).ok()?;
+    file.try_lock().ok()?;
+    Some(file)
 }
 
-/// Whether process `pid` may be running. Without /proc nothing can be told, so every
-/// process counts as running and no staging folder is removed.
-fn running(pid: u32) -> bool {
-    if pid == std::process::id() || !Path::new("/proc/self").exists() {
-        return true;
-    }
-    Path::new("/proc").join(pid.to_string()).exists()
-}
-
-/// Removes, from `dir`, the staging folders of output `name` left by processes no longer
-/// running (killed before they could clean up). Best effort: one that cannot be removed
-/// stays, hidden, and does not stop the run.
+/// Removes, from `dir`, the staging folders of output `name` left by processes that died
+/// (killed before they could clean up). Best effort: one that cannot be removed stays,
+/// hidden, and does not stop the run.
 fn remove_stale(dir: &Path, name: &str) {
     let Ok(entries) = fs::read_dir(dir) else {
         return;
     };
     for entry in entries.flatten() {
-        let file_name = entry.file_name();
-        let Some(pid) = staging_pid(&file_name.to_string_lossy(), name) else {
+        if !is_staging_name(&entry.file_name().to_string_lossy(), name) {
             continue;
-        };
+        }
         // A symlink of that name is not ours to follow.
         let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
-        if is_dir && !running(pid) {
+        if !is_dir {
+            continue;
+        }
+        if let Some(_held) = dead_lock(&entry.path()) {
             let _ = fs::remove_dir_all(entry.path());
         }
     }
@@ -324,30 +370,63 @@ mod tests {
         assert_eq!(names(tmp.path()), vec!["res"]);
     }
 
+    /// A staging folder as a run leaves it: our lock file inside, and a file.
+    fn staging_folder(dir: &Path, name: &str) -> PathBuf {
+        let d = dir.join(name);
+        fs::create_dir(&d).unwrap();
+        fs::write(d.join(LOCK_FILE), "").unwrap();
+        fs::write(d.join("log.csv"), "x").unwrap();
+        d
+    }
+
+    /// Issue 22: the cleanup went by the name and a PID it could not see across PID
+    /// namespaces or hosts. Only a folder with our lock file whose lock is free is removed:
+    /// never a user's folder of a matching name, never a live run's (its lock held, here
+    /// by this test through a second open file, as a process elsewhere would hold it).
     #[test]
-    fn only_staging_folders_of_dead_processes_are_removed() {
+    fn only_staging_folders_whose_lock_is_free_are_removed() {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("res");
         fs::create_dir(&out).unwrap();
-        // Above any pid_max (2^22): never a running process.
-        let dead = ".res.partial-4999999-17";
-        let alive = format!(".res.partial-{}-17", std::process::id());
-        let others = [
-            ".res.partial-notes",
-            ".other.partial-4999999-17",
-            "res.partial-4999999-1",
-        ];
+        let mut held = Vec::new();
         for dir in [tmp.path(), out.as_path()] {
-            for name in [dead, alive.as_str()].into_iter().chain(others) {
+            staging_folder(dir, ".res.partial-4999999-17");
+            let live = staging_folder(dir, ".res.partial-1-17");
+            let lock = fs::File::open(live.join(LOCK_FILE)).unwrap();
+            lock.lock().unwrap();
+            held.push(lock);
+            // A user's folder of a staging name, with a dead PID, and other names.
+            for name in [
+                ".res.partial-4999999-1",
+                ".res.partial-notes",
+                ".other.partial-4999999-17",
+                "res.partial-4999999-1",
+            ] {
                 fs::create_dir(dir.join(name)).unwrap();
                 fs::write(dir.join(name).join("f"), "x").unwrap();
             }
+            // A symlink where the lock file would be is not followed.
+            let linked = dir.join(".res.partial-4999998-2");
+            fs::create_dir(&linked).unwrap();
+            #[cfg(unix)]
+            std::os::unix::fs::symlink(out.join("nowhere"), linked.join(LOCK_FILE)).unwrap();
         }
         // A dead one that is a file is not a staging folder either.
         fs::write(out.join(".res.partial-4999998-1"), "x").unwrap();
-        drop(Staging::new(&out).unwrap());
-        let mut want: Vec<String> = others.iter().map(|s| s.to_string()).collect();
-        want.push(alive.clone());
+        let staging = Staging::new(&out).unwrap();
+        // Its own is locked: another run's cleanup leaves it.
+        remove_stale(&out, "res");
+        assert!(staging.path().join(LOCK_FILE).is_file());
+        drop(staging);
+        let kept = [
+            ".other.partial-4999999-17",
+            ".res.partial-1-17",
+            ".res.partial-4999998-2",
+            ".res.partial-4999999-1",
+            ".res.partial-notes",
+            "res.partial-4999999-1",
+        ];
+        let mut want: Vec<String> = kept.iter().map(|s| s.to_string()).collect();
         want.push("res".into());
         want.sort();
         assert_eq!(names(tmp.path()), want);
@@ -355,8 +434,31 @@ mod tests {
         want.push(".res.partial-4999998-1".into());
         want.sort();
         assert_eq!(names(&out), want);
-        assert_eq!(staging_pid(".res.partial-12-34", "res"), Some(12));
-        assert_eq!(staging_pid(".res.partial-12-", "res"), None);
-        assert_eq!(staging_pid(".res.partial--34", "res"), None);
+        assert_eq!(
+            fs::read_to_string(out.join(".res.partial-4999999-1/f")).unwrap(),
+            "x"
+        );
+        // Once the live run ends (its lock released), its folder goes with the next run.
+        drop(held);
+        drop(Staging::new(&out).unwrap());
+        assert!(!out.join(".res.partial-1-17").exists());
+        assert!(is_staging_name(".res.partial-12-34", "res"));
+        assert!(!is_staging_name(".res.partial-12-", "res"));
+        assert!(!is_staging_name(".res.partial--34", "res"));
+    }
+
+    /// The lock file is the staging folder's, never an output: a commit by rename and one
+    /// by merge leave none in the output folder.
+    #[test]
+    fn the_lock_file_never_reaches_the_output() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("res");
+        for _ in 0..2 {
+            write_atomically(&out, |d| {
+                fs::write(d.join("a.txt"), "a").map_err(|e| ReportError::io(d, e))
+            })
+            .unwrap();
+            assert_eq!(names(&out), vec!["a.txt".to_string()]);
+        }
     }
 }

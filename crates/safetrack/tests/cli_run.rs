@@ -528,17 +528,31 @@ fn a_killed_run_leaves_staging_that_the_next_run_removes() {
     child.kill().unwrap(); // SIGKILL: no clean-up runs
     child.wait().unwrap();
     assert_eq!(stagings(&res, "res"), left);
-    // One beside the folder too, from a run that had to create it; and one of a process
-    // alive (this test), which must stay.
-    let beside = tmp.path().join(".res.partial-4999999-1");
+    // One beside the folder too, from a run that had to create it (its lock file free);
+    // one of a live run (its lock held, here by this test: the PID in the name says
+    // nothing, it may be another namespace's or host's); and a user's own folder of a
+    // matching name (issue 22: it was removed), which both must stay.
+    let lock = ".safetrack-staging.lock";
+    let beside = tmp.path().join(".res.partial-4999999-2");
     std::fs::create_dir(&beside).unwrap();
+    std::fs::write(beside.join(lock), "").unwrap();
     std::fs::write(beside.join("log.csv"), "x").unwrap();
-    let alive = format!(".res.partial-{}-1", std::process::id());
-    std::fs::create_dir(tmp.path().join(&alive)).unwrap();
+    let live = ".res.partial-4999999-3".to_string();
+    std::fs::create_dir(tmp.path().join(&live)).unwrap();
+    std::fs::write(tmp.path().join(&live).join(lock), "").unwrap();
+    let held = std::fs::File::open(tmp.path().join(&live).join(lock)).unwrap();
+    held.lock().unwrap();
+    let user = ".res.partial-4999999-1".to_string();
+    std::fs::create_dir(tmp.path().join(&user)).unwrap();
+    std::fs::write(tmp.path().join(&user).join("mine.txt"), "x").unwrap();
 
     short(tmp.path(), &["run", "--out", "res"]);
     assert_eq!(stagings(&res, "res"), Vec::<String>::new());
-    assert_eq!(stagings(tmp.path(), "res"), vec![alive]);
+    let mut left = stagings(tmp.path(), "res");
+    left.sort();
+    assert_eq!(left, vec![user.clone(), live]);
+    assert!(tmp.path().join(&user).join("mine.txt").is_file());
+    drop(held);
     assert_eq!(
         std::fs::read_to_string(res.join("notes.txt")).unwrap(),
         "mine"
