@@ -24,6 +24,7 @@ mod kinematics;
 mod mesh_path;
 mod model;
 mod reflected;
+mod regular_file;
 mod rnea;
 pub mod spatial;
 mod urdf;
@@ -43,6 +44,7 @@ pub use model::{
     NO_PARENT,
 };
 pub use reflected::{factor_mass_matrix, reflected_mass, reflected_mass_factored};
+pub use regular_file::{read_regular_file, read_regular_text, regular_file_kind, FileError};
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
 pub use urdf::{builtin_urdf, MAX_URDF_BYTES};

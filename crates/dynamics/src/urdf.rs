@@ -2,13 +2,13 @@
 //! everything the dynamics rely on and naming the element at fault when something is wrong.
 
 use std::collections::HashMap;
-use std::io::Read;
 use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::{clip, clip_quotes, name_list, ErrorKind, ModelError};
 use crate::model::{Inertial, JointInfo, JointKind, LinkInfo, Model, Shape};
+use crate::regular_file::FileError;
 use crate::spatial::Pose;
 use crate::urdf_scan;
 
@@ -57,27 +57,17 @@ impl Model {
         let path = path.as_ref();
         // Paths are shown whole (the OS caps them at 4 KB): a cut one would not say which.
         let source = path.display().to_string();
-        let meta =
-            std::fs::metadata(path).map_err(|e| ModelError::io(&source, "cannot read it", e))?;
-        check_regular_file(&meta, &source)?;
-        if meta.len() > MAX_URDF_BYTES {
-            return Err(too_large(&source, meta.len()));
-        }
-        let file =
-            std::fs::File::open(path).map_err(|e| ModelError::io(&source, "cannot read it", e))?;
-        // The path may have been replaced between the two calls: check what was opened. (A
-        // FIFO swapped in within that window would still block the open itself; std has no
-        // portable non-blocking open, and the window is two system calls wide.)
-        let meta = file
-            .metadata()
-            .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
-        check_regular_file(&meta, &source)?;
-        // `take` bounds the read even if the file grows meanwhile (or lies about its size,
-        // as files under /proc do).
-        let mut bytes = Vec::with_capacity(meta.len().min(MAX_URDF_BYTES + 1) as usize);
-        file.take(MAX_URDF_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| ModelError::io(&source, "cannot read it", e))?;
+        let bytes = crate::regular_file::read_regular_file(path, MAX_URDF_BYTES, "URDF file")
+            .map_err(|e| match e {
+                FileError::Io(e) => ModelError::io(&source, "cannot read it", e),
+                FileError::NotRegular(_) => ModelError::new(
+                    ErrorKind::NotAFile,
+                    &source,
+                    "file",
+                    format!("{e}; give the path of a .urdf file"),
+                ),
+                FileError::TooLarge { len, .. } => too_large(&source, len),
+            })?;
         let base_dir = path.parent().map(|p| {
             if p.as_os_str().is_empty() {
                 Path::new(".").to_path_buf()
@@ -464,44 +454,4 @@ fn too_large(source: &str, bytes: u64) -> ModelError {
             MAX_URDF_BYTES >> 20
         ),
     )
-}
-
-/// Refuses directories, devices, FIFOs and sockets by their type, before any read.
-fn check_regular_file(meta: &std::fs::Metadata, source: &str) -> Result<(), ModelError> {
-    let t = meta.file_type();
-    if t.is_file() {
-        return Ok(());
-    }
-    let what = if t.is_dir() {
-        "a directory"
-    } else {
-        special_file_kind(&t)
-    };
-    Err(ModelError::new(
-        ErrorKind::NotAFile,
-        source,
-        "file",
-        format!("is {what}, not a regular file; give the path of a .urdf file"),
-    ))
-}
-
-#[cfg(unix)]
-fn special_file_kind(t: &std::fs::FileType) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    if t.is_fifo() {
-        "a FIFO (named pipe)"
-    } else if t.is_char_device() {
-        "a character device"
-    } else if t.is_block_device() {
-        "a block device"
-    } else if t.is_socket() {
-        "a socket"
-    } else {
-        "a special file"
-    }
-}
-
-#[cfg(not(unix))]
-fn special_file_kind(_: &std::fs::FileType) -> &'static str {
-    "a special file"
 }

@@ -73,7 +73,7 @@ pub use log::Log;
 pub use obstacle::Obstacle;
 pub use plant::{JointFriction, Plant};
 pub use record::TickRecord;
-pub use scenario::{Scenario, ScenarioError};
+pub use scenario::{Scenario, ScenarioError, MAX_SCENARIO_BYTES};
 pub use scene::Scene;
 pub use simulation::{body_name, load_model, Diverged, RunState, SimError, Simulation};
 pub use stats::Summary;

@@ -15,7 +15,6 @@
 
 use std::cell::Cell;
 use std::collections::HashMap;
-use std::io::Read;
 use std::path::Path;
 
 /// The formats read, as messages name them.
@@ -80,7 +79,8 @@ impl MeshFormat {
 /// Reads a mesh file, scaled per axis (the URDF's `scale`). The error is one line saying
 /// what is wrong with the file (the caller names the file and who asked for it).
 pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<TriMesh, String> {
-    let bytes = read_bounded(path)?;
+    let bytes = dynamics::read_regular_file(path, MAX_MESH_BYTES, "mesh file")
+        .map_err(|e| e.to_string())?;
     parse_mesh(&bytes, path, scale)
 }
 
@@ -130,43 +130,39 @@ pub fn model_mesh_warnings(model: &dynamics::Model) -> Vec<String> {
         .collect()
 }
 
-/// Reads at most [`MAX_MESH_BYTES`] of a regular file.
-fn read_bounded(path: &Path) -> Result<Vec<u8>, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot be read: {e}"))?;
-    check_regular(&meta)?;
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot be read: {e}"))?;
-    // What was opened may not be what was looked at (the path replaced in between).
-    let meta = file
-        .metadata()
-        .map_err(|e| format!("cannot be read: {e}"))?;
-    check_regular(&meta)?;
-    let mut bytes = Vec::with_capacity(meta.len().min(MAX_MESH_BYTES + 1) as usize);
-    // `take` bounds the read even if the file grows meanwhile or lies about its size.
-    file.take(MAX_MESH_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot be read: {e}"))?;
-    if bytes.len() as u64 > MAX_MESH_BYTES {
-        return Err(too_large(bytes.len() as u64));
+/// A binary STL is an 80-byte header, a u32 triangle count and 50 bytes a triangle. A
+/// count that disagrees with the size means a cut or padded file: the parser would read
+/// one of the two numbers and drop (or invent) triangles without a word. Text that starts
+/// with `solid` and is all ASCII is an ASCII STL, whose size says nothing.
+fn check_binary_stl_count(bytes: &[u8]) -> Result<(), String> {
+    const HEADER: usize = 84;
+    const TRIANGLE: usize = 50;
+    let ascii = bytes.trim_ascii_start().starts_with(b"solid") && bytes.is_ascii();
+    if ascii || bytes.len() < HEADER {
+        return Ok(());
     }
-    Ok(bytes)
-}
-
-fn check_regular(meta: &std::fs::Metadata) -> Result<(), String> {
-    if !meta.is_file() {
-        return Err("is not a regular file (a folder, a FIFO or a device is not read)".into());
+    let declared = u32::from_le_bytes(bytes[80..HEADER].try_into().expect("4 bytes"));
+    let body = bytes.len() - HEADER;
+    // Some exporters end the file with a line break; the parser allows it, so do we.
+    let body = match body % TRIANGLE {
+        1 if bytes.ends_with(b"\n") => body - 1,
+        2 if bytes.ends_with(b"\r\n") => body - 2,
+        _ => body,
+    };
+    if body.is_multiple_of(TRIANGLE) && body / TRIANGLE == declared as usize {
+        return Ok(());
     }
-    if meta.len() > MAX_MESH_BYTES {
-        return Err(too_large(meta.len()));
-    }
-    Ok(())
-}
-
-fn too_large(len: u64) -> String {
-    format!(
-        "is {:.1} MiB, over the {} MiB a mesh file may be",
-        len as f64 / (1 << 20) as f64,
-        MAX_MESH_BYTES >> 20
-    )
+    Err(format!(
+        "is a binary STL declaring {declared} triangles, but its {} bytes hold {}{} \
+         (84 bytes of header and count, 50 a triangle): the file is cut or padded",
+        bytes.len(),
+        body / TRIANGLE,
+        if body.is_multiple_of(TRIANGLE) {
+            String::new()
+        } else {
+            format!(" and {} bytes", body % TRIANGLE)
+        }
+    ))
 }
 
 /// Parses mesh bytes whose format `path`'s extension (or the bytes) tells; see
@@ -178,6 +174,9 @@ pub fn parse_mesh(bytes: &[u8], path: &Path, scale: [f64; 3]) -> Result<TriMesh,
              (or an ASCII STL's \"solid\", a COLLADA file's \"<COLLADA\")"
         )
     })?;
+    if format == MeshFormat::Stl {
+        check_binary_stl_count(bytes)?;
+    }
     // Messages of the parser name the file by its name only: the caller shows the path.
     let short = Path::new(path.file_name().unwrap_or(path.as_os_str()));
     let loader = mesh_loader::Loader::default();

@@ -25,6 +25,10 @@ use toml::de::{DeTable, DeValue};
 
 use crate::SweepError;
 
+/// Largest sweep file read (bytes): 16 MiB, as a scenario file
+/// ([`sim::MAX_SCENARIO_BYTES`]).
+pub const MAX_SPEC_BYTES: u64 = sim::MAX_SCENARIO_BYTES;
+
 /// Most cases one sweep may hold: a typo (`range = [1, 1e9]`) is refused before anything
 /// is allocated.
 pub const MAX_CASES: u64 = 10_000_000;
@@ -93,12 +97,18 @@ impl Spec {
     /// Reads and parses a sweep file, and the base scenario it names.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Spec, SweepError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Spec {
-            file: path.display().to_string(),
-            line: None,
-            field: String::new(),
-            message: format!("cannot read the sweep file: {e}"),
-        })?;
+        let text =
+            dynamics::read_regular_text(path, MAX_SPEC_BYTES, "sweep file").map_err(|e| {
+                SweepError::Spec {
+                    file: path.display().to_string(),
+                    line: None,
+                    field: String::new(),
+                    message: match e {
+                        dynamics::FileError::Io(e) => format!("cannot read the sweep file: {e}"),
+                        e => format!("the sweep file {e}"),
+                    },
+                }
+            })?;
         Self::from_str_at(&text, path)
     }
 
@@ -161,12 +171,24 @@ impl Spec {
                 } else {
                     path.parent().unwrap_or(Path::new("")).join(p)
                 };
-                if !resolved.is_file() {
-                    return Err(err(
-                        Some(*line),
-                        "scenario",
-                        format!("{}: no such scenario file", resolved.display()),
-                    ));
+                // A FIFO or a folder is not "no such file": say what it is (the read
+                // itself refuses it too, by its type, unopened).
+                match dynamics::regular_file_kind(&resolved) {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        return Err(err(
+                            Some(*line),
+                            "scenario",
+                            format!("{}: no such scenario file", resolved.display()),
+                        ))
+                    }
+                    Err(e) => {
+                        return Err(err(
+                            Some(*line),
+                            "scenario",
+                            format!("{}: {e}", resolved.display()),
+                        ))
+                    }
                 }
                 Scenario::from_file(&resolved).map_err(|e| SweepError::Scenario(e.to_string()))?
             }

@@ -184,3 +184,43 @@ fn bad_sweep_files_give_one_located_line_each() {
         }
     }
 }
+
+/// Issue 22: a sweep whose `scenario` is a folder or a FIFO said "no such scenario file";
+/// a sweep file that is a FIFO blocked.
+#[test]
+fn a_scenario_or_sweep_file_that_is_no_regular_file_says_what_it_is() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("folder.toml")).unwrap();
+    let at = dir.path().join("x.toml");
+    let e = Spec::from_str_at("scenario = \"folder.toml\"\n", &at)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("x.toml:1: scenario: ")
+            && e.ends_with("folder.toml: is a directory, not a regular file"),
+        "{e}"
+    );
+    let e = Spec::from_file(dir.path().join("folder.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("folder.toml: the sweep file is a directory, not a regular file"),
+        "{e}"
+    );
+    #[cfg(unix)]
+    {
+        let fifo = dir.path().join("pipe.toml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = Spec::from_str_at("scenario = \"pipe.toml\"\n", &at)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.ends_with("pipe.toml: is a FIFO (named pipe), not a regular file"),
+                "{e}"
+            );
+            let e = Spec::from_file(&fifo).unwrap_err().to_string();
+            assert!(e.contains("the sweep file is a FIFO"), "{e}");
+        }
+    }
+}

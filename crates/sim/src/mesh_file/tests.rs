@@ -87,7 +87,10 @@ fn bad_files_are_one_line_errors() {
     // A binary STL cut short (not a whole number of 50-byte triangles).
     let cut = box_stl_binary(SIZE);
     let e = err(&cut[..cut.len() - 7], "b.stl");
-    assert!(e.starts_with("is not a readable STL file"), "{e}");
+    assert!(
+        e.starts_with("is a binary STL declaring 12 triangles"),
+        "{e}"
+    );
     let e = err(b"<COLLADA", "b.dae");
     assert!(e.starts_with("is not a readable COLLADA file"), "{e}");
     // A triangle index past the positions: mesh-loader indexes with it (and panics); the
@@ -102,6 +105,40 @@ fn bad_files_are_one_line_errors() {
     assert!(!e.contains('\n'));
     let e = parse_mesh(box_obj(SIZE).as_bytes(), Path::new("b.obj"), [1e308; 3]).unwrap_err();
     assert!(e.contains("over the 1000 m a mesh may reach"), "{e}");
+}
+
+/// Issue 22: a binary STL whose count disagrees with its size was read without a word.
+#[test]
+fn a_binary_stl_whose_count_disagrees_with_its_size_is_refused() {
+    let err = |bytes: &[u8], name: &str| parse_mesh(bytes, Path::new(name), [1.0; 3]).unwrap_err();
+    let good = box_stl_binary(SIZE);
+    assert!(parse_mesh(&good, Path::new("b.stl"), [1.0; 3]).is_ok());
+    let with_count = |n: u32| {
+        let mut b = good.clone();
+        b[80..84].copy_from_slice(&n.to_le_bytes());
+        b
+    };
+    let e = err(&with_count(5), "b.stl");
+    assert!(
+        e.starts_with("is a binary STL declaring 5 triangles, but its 684 bytes hold 12 "),
+        "{e}"
+    );
+    let e = err(&with_count(13), "b.stl");
+    assert!(
+        e.contains("declaring 13 triangles") && e.contains("hold 12"),
+        "{e}"
+    );
+    let mut cut = good.clone();
+    cut.truncate(good.len() - 20);
+    let e = err(&cut, "b.stl");
+    assert!(e.contains("hold 11 and 30 bytes"), "{e}");
+    assert!(!e.contains('\n'));
+    // A line break after the triangles, as some exporters write, is allowed.
+    let mut nl = good.clone();
+    nl.push(b'\n');
+    assert!(parse_mesh(&nl, Path::new("b.stl"), [1.0; 3]).is_ok());
+    // An ASCII STL is not measured.
+    assert!(parse_mesh(box_stl_ascii(SIZE).as_bytes(), Path::new("a.stl"), [1.0; 3]).is_ok());
 }
 
 #[test]

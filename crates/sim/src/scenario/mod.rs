@@ -64,6 +64,10 @@ impl fmt::Display for ScenarioError {
     }
 }
 
+/// Largest scenario file read (bytes): 16 MiB. The shipped ones are a few KB; a file of
+/// keyframes or events may be long, but not this long.
+pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+
 /// The complete description of one run. Field names are those of the TOML file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -526,16 +530,19 @@ impl Scenario {
     }
 
     /// Reads and parses a scenario file (not yet validated: call [`Scenario::validate`]).
-    /// A relative `robot.urdf` is resolved against the file's folder.
+    /// A relative `robot.urdf` is resolved against the file's folder. Only a regular file
+    /// of at most [`MAX_SCENARIO_BYTES`] is read (a FIFO or a device is refused unopened).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            source_name: name.clone(),
-            line: None,
-            field: String::new(),
-            message: format!("cannot read the scenario file: {e}"),
-        })?;
+        let text = dynamics::read_regular_text(path, MAX_SCENARIO_BYTES, "scenario file").map_err(
+            |e| ScenarioError {
+                source_name: name.clone(),
+                line: None,
+                field: String::new(),
+                message: format!("the scenario file {e}"),
+            },
+        )?;
         let mut sc = Self::from_toml_str(&text, &name)?;
         sc.origin.dir = path.parent().map(Path::to_path_buf);
         Ok(sc)
@@ -746,5 +753,38 @@ mod tests {
         assert!(e.field.starts_with("obstacle.keyframes[1]"), "{e}");
         let e = parse_err("[scaling]\nlaw = \"quadratic\"\n");
         assert_eq!(e.field, "scaling.law", "{e}");
+    }
+
+    /// Issue 22: a scenario path that is a FIFO blocked at the open (also Python's
+    /// `Scenario.load`); a folder or a device is refused the same way, unopened.
+    #[test]
+    fn only_a_regular_scenario_file_is_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = Scenario::from_file(dir.path()).unwrap_err().to_string();
+        assert!(
+            e.ends_with(": the scenario file is a directory, not a regular file"),
+            "{e}"
+        );
+        #[cfg(unix)]
+        {
+            let e = Scenario::load(Some(Path::new("/dev/zero")), &[]).unwrap_err();
+            assert!(e.to_string().contains("is a character device"), "{e}");
+            let fifo = dir.path().join("s.toml");
+            let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+            if made.is_ok_and(|s| s.success()) {
+                let e = Scenario::load(Some(&fifo), &[]).unwrap_err().to_string();
+                assert!(
+                    e.contains("s.toml: the scenario file is a FIFO (named pipe)"),
+                    "{e}"
+                );
+            }
+        }
+        let big = dir.path().join("big.toml");
+        std::fs::File::create(&big)
+            .unwrap()
+            .set_len(MAX_SCENARIO_BYTES + 1)
+            .unwrap();
+        let e = Scenario::from_file(&big).unwrap_err().to_string();
+        assert!(e.contains("over the 16 MiB a scenario file may be"), "{e}");
     }
 }
