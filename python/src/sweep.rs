@@ -15,11 +15,12 @@ use pyo3::types::{PyDict, PyList};
 use crate::error;
 
 /// A sweep error as the package's exception, with the CLI's line: `MissingSweepFile` (a
-/// `FileNotFoundError`) when the sweep file is not there, `ScenarioError` for the base
-/// scenario's own error, `SweepError` (a `ValueError`) otherwise.
+/// `FileNotFoundError`) when the sweep file is not there (a FIFO or a folder is there:
+/// `SweepError`, saying what it is), `ScenarioError` for the base scenario's own error,
+/// `SweepError` (a `ValueError`) otherwise.
 fn sweep_error(py: Python<'_>, e: &SweepError, path: &Path) -> PyErr {
     let class = match e {
-        SweepError::Spec { .. } if !path.is_file() => "MissingSweepFile",
+        SweepError::Spec { .. } if !path.exists() => "MissingSweepFile",
         SweepError::Scenario(_) => "ScenarioError",
         _ => "SweepError",
     };
