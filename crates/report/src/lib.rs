@@ -6,6 +6,8 @@
 //!   row by row, so memory stays the same whatever the duration; the plots are drawn from
 //!   a bounded min–max decimated [`Trace`] (every sample's envelope, no peak dropped).
 //! - The GUI exports the log it holds in memory with [`write_run`].
+//! - With [`Outputs::mcap`], the stream also writes `log.mcap` ([`McapLog`]): every tick
+//!   as ROS 2 messages (joint states, tf, contacts, obstacles, the loop's signals).
 //!
 //! - A comparison of reactions (`safetrack compare`, the Python `compare`):
 //!   [`compare::Comparison`].
@@ -19,14 +21,18 @@ use std::path::{Path, PathBuf};
 
 use sim::{Log, Scenario, Simulation, Summary};
 
+mod cdr;
 pub mod compare;
 mod decimate;
+pub mod mcap_log;
 pub mod palette;
 mod plots;
+mod ros2msg;
 mod staging;
 mod table;
 
 pub use decimate::{Trace, MAX_BUCKETS};
+pub use mcap_log::McapLog;
 use plots::{save_plot, Plot, Run};
 pub use staging::{write_atomically, Staging};
 pub use table::comparison_table;
@@ -46,6 +52,12 @@ pub enum ReportError {
         path: PathBuf,
         #[source]
         source: csv::Error,
+    },
+    #[error("cannot write {}", path.display())]
+    Mcap {
+        path: PathBuf,
+        #[source]
+        source: mcap::McapError,
     },
     #[error("cannot encode {}", path.display())]
     Png {
@@ -91,6 +103,12 @@ impl ReportError {
     }
     pub(crate) fn csv(path: &Path, source: csv::Error) -> Self {
         Self::Csv {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+    pub(crate) fn mcap(path: &Path, source: mcap::McapError) -> Self {
+        Self::Mcap {
             path: path.to_path_buf(),
             source,
         }
@@ -213,6 +231,13 @@ pub fn write_run_as(dir: &Path, sim: &Simulation, scenario: &Scenario) -> Result
     })
 }
 
+/// The optional files of a streamed run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Outputs {
+    /// `log.mcap` beside `log.csv` (see [`mcap_log`]).
+    pub mcap: bool,
+}
+
 /// Runs `sim` to its end, or until it diverges, writing its outputs into `dir` (a
 /// folder that exists, usually a [`Staging`] one): `log.csv` row by row as the run goes,
 /// the log drained after every chunk of ticks so it never grows; then the summary, the
@@ -221,11 +246,25 @@ pub fn write_run_as(dir: &Path, sim: &Simulation, scenario: &Scenario) -> Result
 pub fn stream_run(
     dir: &Path,
     sim: &mut Simulation,
+    progress: impl FnMut(usize, usize),
+) -> Result<Trace, ReportError> {
+    stream_run_with(dir, sim, Outputs::default(), progress)
+}
+
+/// [`stream_run`] with the optional `outputs` too.
+pub fn stream_run_with(
+    dir: &Path,
+    sim: &mut Simulation,
+    outputs: Outputs,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Trace, ReportError> {
     let path = dir.join("log.csv");
     let mut csv = CsvLog::create(&path, sim.log())?;
     let mut trace = Trace::like(sim.log());
+    let mut mcap = match outputs.mcap {
+        true => Some(McapLog::create(&dir.join("log.mcap"), sim)?),
+        false => None,
+    };
     // At most the ticks whose rows fit in the preallocated log, so it never reallocates.
     let step = sim
         .log_chunk_ticks()
@@ -238,12 +277,38 @@ pub fn stream_run(
         if sim.finished() {
             break;
         }
-        sim.run_for(step);
+        match mcap.as_mut() {
+            Some(m) => run_recording(sim, step, m)?,
+            None => sim.run_for(step),
+        }
         progress(sim.ticks_done(), sim.total_ticks());
     }
     csv.finish()?;
-    write_run_rest(dir, sim.scenario(), &sim.summary(), &trace)?;
+    let summary = sim.summary();
+    if let Some(m) = mcap {
+        m.finish(&summary)?;
+    }
+    write_run_rest(dir, sim.scenario(), &summary, &trace)?;
     Ok(trace)
+}
+
+/// Up to `ticks` ticks one at a time, each written to `mcap` after it ran; the summary's
+/// wall time counts the ticks alone, as [`Simulation::run_for`]'s does.
+fn run_recording(
+    sim: &mut Simulation,
+    ticks: usize,
+    mcap: &mut McapLog,
+) -> Result<(), ReportError> {
+    for _ in 0..ticks {
+        if sim.finished() {
+            break;
+        }
+        let start = std::time::Instant::now();
+        sim.tick();
+        sim.add_wall_time(start.elapsed().as_secs_f64());
+        mcap.record(sim)?;
+    }
+    Ok(())
 }
 
 /// Everything of one run but its log: summary, effective scenario, plots.

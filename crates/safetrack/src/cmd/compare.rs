@@ -49,9 +49,9 @@ pub fn run(args: Args) -> Result<i32> {
     for w in cmp.warnings() {
         eprintln!("warning: {w}");
     }
-    let quiet = args.input.quiet;
+    let (quiet, outputs) = (args.input.quiet, args.input.outputs());
     let table = cmp.write(&args.out, |dir, sim, label| {
-        stream_with_progress(dir, sim, label, quiet)
+        stream_with_progress(dir, sim, label, quiet, outputs)
     })?;
     outln!("Scenario: {}\n", base.source_name());
     out!("{table}");

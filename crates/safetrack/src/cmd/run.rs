@@ -1,5 +1,5 @@
 //! `safetrack run`: one scenario, headless; writes log.csv, summary.json, scenario.toml and
-//! plots into the output folder (`./safetrack-run` by default). The log is streamed to
+//! plots (and with `--mcap` log.mcap) into the output folder (`./safetrack-run` by default). The log is streamed to
 //! disk as the run goes, so memory does not grow with the duration. A diverging run is
 //! written too (its summary says so), then reported on stderr with exit code 1.
 
@@ -50,12 +50,22 @@ pub struct Input {
     /// `robot.package_dirs`, `ROS_PACKAGE_PATH`, and the folders above the URDF.
     #[arg(long = "package-dir", value_name = "DIR")]
     pub package_dir: Vec<PathBuf>,
+    /// Also write `log.mcap` beside `log.csv`: every control tick as ROS 2 messages
+    /// (joint states, tf, contacts, obstacles, the loop's signals) for Foxglove, `ros2 bag`
+    /// and Python's `mcap` readers (docs/guide/mcap.md).
+    #[arg(long)]
+    pub mcap: bool,
     /// No progress bar, even on a terminal (`--quiet`, a global flag: set by `main`).
     #[arg(skip)]
     pub quiet: bool,
 }
 
 impl Input {
+    /// The optional files each run writes.
+    pub fn outputs(&self) -> report::Outputs {
+        report::Outputs { mcap: self.mcap }
+    }
+
     /// The scenario with the overrides applied; refused if the output folder `out` would
     /// receive a file over the scenario file itself.
     pub fn load(&self, out: &Path, layout: Layout) -> Result<Scenario> {
@@ -88,9 +98,10 @@ pub fn stream_with_progress(
     sim: &mut Simulation,
     label: &str,
     quiet: bool,
+    outputs: report::Outputs,
 ) -> Result<Trace> {
     if quiet || !std::io::stderr().is_terminal() {
-        return Ok(report::stream_run(dir, sim, |_, _| {})?);
+        return Ok(report::stream_run_with(dir, sim, outputs, |_, _| {})?);
     }
     let bar = indicatif::ProgressBar::new(sim.total_ticks() as u64);
     bar.set_style(
@@ -99,7 +110,7 @@ pub fn stream_with_progress(
             .progress_chars("=> "),
     );
     bar.set_prefix(label.to_string());
-    let trace = report::stream_run(dir, sim, |done, _| bar.set_position(done as u64));
+    let trace = report::stream_run_with(dir, sim, outputs, |done, _| bar.set_position(done as u64));
     bar.finish_and_clear();
     Ok(trace?)
 }
@@ -152,7 +163,8 @@ pub fn run(args: Args) -> Result<i32> {
         "scaling off"
     };
     let staging = Staging::new(&args.out)?;
-    stream_with_progress(staging.path(), &mut sim, label, args.input.quiet)?;
+    let outputs = args.input.outputs();
+    stream_with_progress(staging.path(), &mut sim, label, args.input.quiet, outputs)?;
     staging.commit()?;
     print_summary(&sim.summary());
     outln!("wrote {}", args.out.display());
