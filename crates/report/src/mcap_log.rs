@@ -5,9 +5,12 @@
 //! Written tick by tick from the simulation's [`sim::TickRecord`] as the run goes, every
 //! control tick (whatever `simulation.log_every`), into zstd-compressed chunks of about
 //! 1 MiB; memory stays bounded (one chunk, one message buffer, one index entry per chunk).
-//! Each chunk is built in memory and written whole, so a run killed mid-way leaves a file
-//! whose complete chunks a reader still decodes (and the staging folder keeps it out of
-//! the output until the run has ended).
+//! Each chunk is built in memory and written whole. The file is `log.mcap.partial` until
+//! [`McapLog::finish`] has written its summary and renames it `log.mcap`: a reader that
+//! seeks (Python's `make_reader`, Foxglove) reads the footer first and rejects a file cut
+//! short whole, so a run killed mid-way leaves only the `.partial` one (in the staging
+//! folder, never in the output), which a streaming reader (`mcap.stream_reader`,
+//! `mcap recover`) still decodes up to the cut.
 //!
 //! Every time in the file (`log_time`, `publish_time`, each `header.stamp`) is the
 //! *simulation* time from t = 0, in ns; the metadata record `safetrack` says so and holds
@@ -80,7 +83,9 @@ struct ObstacleMarker {
 /// seek with). Without it (an error, a kill) the chunks written so far still read.
 pub struct McapLog {
     writer: Writer<BufWriter<File>>,
+    /// The file being written, and its name once finished.
     path: PathBuf,
+    done: PathBuf,
     cdr: Cdr,
     channels: Channels,
     /// Each channel's next sequence number, by channel id.
@@ -167,9 +172,11 @@ fn urdf_text(sc: &sim::Scenario) -> Result<String, ReportError> {
 }
 
 impl McapLog {
-    /// Creates `path` for `sim`'s run: the schemas, the channels, the `safetrack` metadata
+    /// Creates `done` (as `done.partial` until finished) for `sim`'s run: the schemas, the channels, the `safetrack` metadata
     /// and `/robot_description` at t = 0. Call [`McapLog::record`] after every tick.
-    pub fn create(path: &Path, sim: &Simulation) -> Result<McapLog, ReportError> {
+    pub fn create(done: &Path, sim: &Simulation) -> Result<McapLog, ReportError> {
+        let partial = done.with_extension("mcap.partial");
+        let path = partial.as_path();
         let err = |e| ReportError::mcap(path, e);
         let file = File::create(path).map_err(|e| ReportError::io(path, e))?;
         let version = env!("CARGO_PKG_VERSION");
@@ -254,6 +261,7 @@ impl McapLog {
         let mut log = McapLog {
             writer,
             path: path.to_path_buf(),
+            done: done.to_path_buf(),
             cdr: Cdr::new(),
             sequence: BTreeMap::new(),
             joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
@@ -448,8 +456,8 @@ impl McapLog {
         self.put(self.channels.obstacles, ns)
     }
 
-    /// Writes the summary section (and `summary` metadata: the run's summary.json), then
-    /// flushes the file.
+    /// Writes the summary section (and `summary` metadata: the run's summary.json), flushes
+    /// the file and gives it its name.
     pub fn finish(mut self, summary: &sim::Summary) -> Result<(), ReportError> {
         let err = |e| ReportError::mcap(&self.path, e);
         let json = serde_json::to_string(summary).expect("a summary serialises");
@@ -463,7 +471,9 @@ impl McapLog {
         self.writer
             .into_inner()
             .flush()
-            .map_err(|e| ReportError::io(&self.path, e))
+            .map_err(|e| ReportError::io(&self.path, e))?;
+        std::fs::rename(&self.path, &self.done)
+            .map_err(|e| ReportError::moving(&self.path, &self.done, false, e))
     }
 }
 

@@ -44,6 +44,10 @@ fn every_topic_has_a_message_per_tick() {
     let ticks = sim.ticks_done();
     assert_eq!(ticks, 2500);
     let bytes = fs::read(tmp.path().join("log.mcap")).unwrap();
+    assert!(
+        !tmp.path().join("log.mcap.partial").exists(),
+        "renamed when done"
+    );
     let (counts, kinds) = read(&bytes);
     for topic in [
         "/joint_states",
