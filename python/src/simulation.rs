@@ -188,6 +188,20 @@ impl PySimulation {
     }
 }
 
+/// `{name: value}` over the `[[obstacles]]` entries, in their order (m, world; `None` as
+/// Python's None).
+fn by_obstacle<'py>(
+    py: Python<'py>,
+    sim: &Simulation,
+    values: impl Iterator<Item = Option<[f64; 3]>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (o, v) in sim.scenario().obstacles.iter().zip(values) {
+        d.set_item(&o.name, v)?;
+    }
+    Ok(d)
+}
+
 fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyAny>> {
     // Through JSON, so the dict is exactly what summary.json holds.
     let text = serde_json::to_string(s).expect("a summary serialises");
@@ -311,11 +325,8 @@ impl PySimulation {
         }
         d.set_item("obstacles", obstacles)?;
         // Each [[obstacles]] entry's displacement from its pose at t = 0 (m, world).
-        let offsets = PyDict::new(py);
-        for (o, off) in sim.scenario().obstacles.iter().zip(&r.obstacle_offsets) {
-            offsets.set_item(&o.name, [off.x, off.y, off.z])?;
-        }
-        d.set_item("obstacle_offsets", offsets)?;
+        let at = r.obstacle_offsets.iter().map(|v| Some([v.x, v.y, v.z]));
+        d.set_item("obstacle_offsets", by_obstacle(py, &sim, at)?)?;
         // The approach to each body region ([pfl] on or off): the robot's nearest point's
         // gap (m), approach speed, the speed allowed there and the permissible speed at
         // contact (m/s), the reflected mass (kg) and the link; NaN / None out of reach.
@@ -459,11 +470,11 @@ impl PySimulation {
         d.set_item("estimator", estimator_name(s.estimator))?;
         d.set_item("plane_offset", s.plane_offset)?;
         // Each [[obstacles]] entry's live offset asked for (m, world), None: its keyframes.
-        let offsets = PyDict::new(py);
-        for (o, off) in sim.scenario().obstacles.iter().zip(&s.obstacle_offsets) {
-            offsets.set_item(&o.name, off.map(|v| [v.x, v.y, v.z]))?;
-        }
-        d.set_item("obstacle_offsets", offsets)?;
+        let asked = s
+            .obstacle_offsets
+            .iter()
+            .map(|o| o.map(|v| [v.x, v.y, v.z]));
+        d.set_item("obstacle_offsets", by_obstacle(py, &sim, asked)?)?;
         Ok(d)
     }
 

@@ -264,18 +264,25 @@ mod tests {
     /// A log of `n` rows: t = i ms, normal_force a flat 10 N with one spike of 500 N at
     /// row `spike` and a dip to -3 N right after it, u of the first joint a sine.
     fn log_with_spike(n: usize, spike: usize) -> Log {
-        let mut r = record();
-        let names: Vec<String> = (0..r.u.len()).map(|j| format!("j{j}")).collect();
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        let mut log = Log::new(&names, n);
-        for i in 0..n {
-            r.t = i as f64 * 1e-3;
+        log_of(n, |i, r| {
             r.normal_force = match i {
                 _ if i == spike => 500.0,
                 _ if i == spike + 1 => -3.0,
                 _ => 10.0,
             };
             r.u[0] = (i as f64 * 0.01).sin();
+        })
+    }
+
+    /// A log of `n` rows at t = i ms, row i's record filled in by `fill(i, record)`.
+    fn log_of(n: usize, mut fill: impl FnMut(usize, &mut sim::TickRecord)) -> Log {
+        let mut r = record();
+        let names: Vec<String> = (0..r.u.len()).map(|j| format!("j{j}")).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let mut log = Log::new(&names, n);
+        for i in 0..n {
+            r.t = i as f64 * 1e-3;
+            fill(i, &mut r);
             log.record(&r);
         }
         log
@@ -363,16 +370,9 @@ mod tests {
     /// A log of `n` rows whose normal_force is `NaN` on `gap` and i as f64 elsewhere, as a
     /// `pfl_*` column is while no link is within reach.
     fn log_with_gap(n: usize, gap: std::ops::Range<usize>) -> Log {
-        let mut r = record();
-        let names: Vec<String> = (0..r.u.len()).map(|j| format!("j{j}")).collect();
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        let mut log = Log::new(&names, n);
-        for i in 0..n {
-            r.t = i as f64 * 1e-3;
+        log_of(n, |i, r| {
             r.normal_force = if gap.contains(&i) { f64::NAN } else { i as f64 };
-            log.record(&r);
-        }
-        log
+        })
     }
 
     #[test]

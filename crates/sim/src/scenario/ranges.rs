@@ -19,15 +19,20 @@ pub const MAX_SPEED_M_S: f64 = 1e3;
 pub const MIN_SCALE: f64 = 1e-6;
 pub const MAX_SCALE: f64 = 1e3;
 
-/// `v` is a length within [`MIN_LENGTH_M`, `MAX_LENGTH_M`]; else the problem.
-pub fn length(v: f64) -> Result<(), String> {
-    if v.is_finite() && (MIN_LENGTH_M..=MAX_LENGTH_M).contains(&v) {
+/// `v` is finite and within [`lo`, `hi`] (in `unit`); else the problem.
+fn between(v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(())
     } else {
         Err(format!(
-            "is {v:?} m, must be from {MIN_LENGTH_M:e} to {MAX_LENGTH_M:e} m"
+            "is {v:?} {unit}, must be from {lo:e} to {hi:e} {unit}"
         ))
     }
+}
+
+/// `v` is a length within [`MIN_LENGTH_M`, `MAX_LENGTH_M`]; else the problem.
+pub fn length(v: f64) -> Result<(), String> {
+    between(v, MIN_LENGTH_M, MAX_LENGTH_M, "m")
 }
 
 /// Every entry of `v` a length in range; else the problem, naming the entry.
@@ -57,13 +62,7 @@ pub const MAX_MASS_KG: f64 = 1e4;
 
 /// `v` is a mass (kg) within [`MIN_MASS_KG`, `MAX_MASS_KG`]; else the problem.
 pub fn mass(v: f64) -> Result<(), String> {
-    if v.is_finite() && (MIN_MASS_KG..=MAX_MASS_KG).contains(&v) {
-        Ok(())
-    } else {
-        Err(format!(
-            "is {v:?} kg, must be from {MIN_MASS_KG:e} to {MAX_MASS_KG:e} kg"
-        ))
-    }
+    between(v, MIN_MASS_KG, MAX_MASS_KG, "kg")
 }
 
 /// `v` is a speed (m/s) above 0 and at most [`MAX_SPEED_M_S`].
