@@ -42,16 +42,24 @@ ensure_venv() {
   export PY
 }
 
+# cpu_seconds: the CPU time (user + system) this shell and its waited-for children used, s
+# (from /proc, which a command substitution's subshell can read for its parent via $$).
+cpu_seconds() {
+  awk -v hz="$(getconf CLK_TCK)" '{ sub(/.*\) /, ""); print ($12 + $13 + $14 + $15) / hz }' "/proc/$$/stat"
+}
+
 failed=()
 not_run=()
 # step NAME COMMAND...: runs it and remembers a failure instead of stopping there. Exit
 # status 77 (as in automake's test drivers) means the step could not run here: it is listed
 # as not run, never counted as passed.
 step() {
-  local name="$1" status=0
+  local name="$1" status=0 start=$SECONDS cpu0
   shift
   echo "== $name"
+  cpu0="$(cpu_seconds)"
   "$@" || status=$?
+  echo "   ($((SECONDS - start)) s, CPU $(awk -v a="$cpu0" -v b="$(cpu_seconds)" 'BEGIN { printf "%.0f", b - a }') s)"
   case "$status" in
     0) ;;
     77) not_run+=("$name") ;;
