@@ -23,15 +23,34 @@ timeout_s="${FUZZ_TIMEOUT:-10}"
 rss_mb="${FUZZ_RSS_MB:-2048}"
 seed="${FUZZ_SEED:-1}"
 
-if ! cargo fuzz --version >/dev/null 2>&1; then
-  echo "== installing cargo-fuzz"
-  cargo install --locked cargo-fuzz
+# The targets are built with cargo itself, with the coverage instrumentation cargo-fuzz
+# would ask rustc for (its `build` without a sanitizer: sancov's counters, PC table and
+# compare tracing, `--cfg fuzzing`, debug assertions), so CI need not build cargo-fuzz
+# (some 70 s of a cold run). Unlike cargo-fuzz this keeps release's codegen units: the
+# instrumented code runs slower than with one unit, which a 15 s run does not miss, and
+# builds in about half the time. A sanitizer needs nightly flags: then cargo-fuzz is used.
+triple="$(rustc -vV | sed -n 's/^host: //p')"
+fuzz_target_dir="${CARGO_TARGET_DIR:-fuzz/target}"
+if [ "$sanitizer" = none ]; then
+  echo "== build the fuzz targets (cargo, coverage instrumentation, release)"
+  RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
+-Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
+-Cllvm-args=-sanitizer-coverage-trace-compares -Cllvm-args=-simplifycfg-branch-fold-threshold=0 \
+-Cllvm-args=-sanitizer-coverage-stack-depth --cfg fuzzing -Cdebug-assertions" \
+    cargo build --quiet --manifest-path fuzz/Cargo.toml --target "$triple" --release --bins \
+    --config 'profile.release.debug="line-tables-only"'
+else
+  if ! cargo fuzz --version >/dev/null 2>&1; then
+    echo "== installing cargo-fuzz"
+    cargo install --locked cargo-fuzz
+  fi
+  # cargo-fuzz passes -Z flags (sanitizers); RUSTC_BOOTSTRAP lets a stable compiler take
+  # them, so no nightly toolchain is needed.
+  export RUSTC_BOOTSTRAP=1
 fi
-# cargo-fuzz passes -Z flags (sanitizer coverage); RUSTC_BOOTSTRAP lets a stable compiler
-# take them, so no nightly toolchain is needed.
-export RUSTC_BOOTSTRAP=1
 
-targets="${FUZZ_TARGETS:-$(cd fuzz && cargo fuzz list)}"
+# Every [[bin]] of fuzz/Cargo.toml is a target (what `cargo fuzz list` prints).
+targets="${FUZZ_TARGETS:-$(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -vx safetrack-fuzz)}"
 failed=()
 for target in $targets; do
   corpus="fuzz/corpus/$target"
@@ -46,9 +65,16 @@ for target in $targets; do
   log="$(mktemp)"
   echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
   status=0
-  (cd fuzz && cargo fuzz run -s "$sanitizer" "$target" "../$corpus" -- \
-    -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" -seed="$seed" \
-    -max_len=65536 -print_final_stats=1) >"$log" 2>&1 || status=$?
+  libfuzzer_args=(-max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb"
+    -seed="$seed" -max_len=65536 -print_final_stats=1)
+  if [ "$sanitizer" = none ]; then
+    mkdir -p "fuzz/artifacts/$target"
+    "$fuzz_target_dir/$triple/release/$target" -artifact_prefix="fuzz/artifacts/$target/" \
+      "$corpus" "${libfuzzer_args[@]}" >"$log" 2>&1 || status=$?
+  else
+    (cd fuzz && cargo fuzz run -s "$sanitizer" "$target" "../$corpus" -- \
+      "${libfuzzer_args[@]}") >"$log" 2>&1 || status=$?
+  fi
   # The counts: executions, time, peak memory.
   grep -E '^Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
   if [ "$status" -ne 0 ]; then

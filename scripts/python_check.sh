@@ -17,6 +17,12 @@ ensure_venv
 target="$(target_dir)"
 profile="${SAFETRACK_WHEEL_PROFILE:-dev}"
 
+# The wheel's build must reuse the dependencies the root workspace compiled (the features
+# of both builds alike: crates/workspace-hack); a drift only costs time, so it is said and
+# the check goes on.
+echo "== the wheel's build reuses the root workspace's dependencies"
+"$PY" tools/feature_union.py || echo "   (the wheel will compile those crates again: see above)"
+
 echo "== clippy (python/)"
 CARGO_TARGET_DIR="$target" cargo clippy --quiet --manifest-path python/Cargo.toml \
   --all-targets -- -D warnings
@@ -27,7 +33,11 @@ if [ "$profile" = release ]; then
   CARGO_TARGET_DIR="$target/python" "$PY" -m pip install --quiet --disable-pip-version-check \
     --force-reinstall --no-deps ./python
 else
-  CARGO_TARGET_DIR="$target" MATURIN_PEP517_ARGS="--profile $profile" \
+  # A wheel for these tests only, so with the root workspace's rustflags (target-cpu=native,
+  # .cargo/config.toml) instead of python/.cargo/config.toml's portable x86-64: RUSTFLAGS
+  # replaces both, and with the flags, the features (crates/workspace-hack) and the versions
+  # alike, the build reuses every dependency `cargo test` compiled.
+  RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR="$target" MATURIN_PEP517_ARGS="--profile $profile" \
     "$PY" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps ./python
 fi
 echo "   built and installed in $((SECONDS - start)) s"

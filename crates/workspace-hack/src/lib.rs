@@ -1,0 +1,1 @@
+//! No code: see Cargo.toml (the union of the features shared dependencies are built with).
