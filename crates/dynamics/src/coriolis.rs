@@ -11,8 +11,10 @@ use nalgebra::DMatrix;
 use crate::data::Data;
 use crate::kinematics::body_placements_and_inertias;
 use crate::model::{Model, NO_PARENT};
-use crate::rnea::rnea_passes;
+use crate::spatial::Motion;
 
+/// C(q, v) (both arguments in joint order, rad and rad/s). Leaves the body placements,
+/// the world inertias and the body twists at (q, v) in `data`.
 pub fn coriolis_matrix<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -20,10 +22,32 @@ pub fn coriolis_matrix<'d>(
     v: &[f64],
 ) -> &'d DMatrix<f64> {
     let n = model.dof();
+    assert_eq!(
+        v.len(),
+        n,
+        "v has {} entries, the model has {n} joints",
+        v.len()
+    );
     body_placements_and_inertias(model, data, q);
-    // Body twists (and, unused here, the velocity product).
-    rnea_passes(model, data, v, None, false, None);
-    data.coriolis_matrix.fill(0.0);
+    // The body twists as RNEA's forward pass makes them (that pass's accelerations and
+    // wrenches are not needed here), and each joint's Ṡⱼ = vⱼ × Sⱼ (the column moves with
+    // the body it belongs to): once per joint, not once per descendant body. `bias_acc`
+    // is ABA's scratch.
+    for i in 0..n {
+        let p = model.parents[i];
+        let vp = if p == NO_PARENT {
+            Motion::ZERO
+        } else {
+            data.velocity[p]
+        };
+        let s = data.joint_motion[i];
+        let vi = vp + s.scale(v[i]);
+        data.velocity[i] = vi;
+        data.bias_acc[i] = vi.cross(&s);
+    }
+    // Column-major: entry (k, j) is c[k + j n], column j a contiguous slice.
+    let c = data.coriolis_matrix.as_mut_slice();
+    c.fill(0.0);
     for b in 0..n {
         let inertia = data.world_inertia[b];
         let vb = data.velocity[b];
@@ -31,14 +55,14 @@ pub fn coriolis_matrix<'d>(
         let mut j = b;
         while j != NO_PARENT {
             let s = data.joint_motion[j];
-            // Ṡⱼ = vⱼ × Sⱼ: the column moves with the body it belongs to.
-            let s_dot = data.velocity[j].cross(&s);
+            let s_dot = data.bias_acc[j];
             let is = inertia.mul(&s);
             let col = inertia.mul(&s_dot)
                 + (vb.cross_force(&is) - inertia.mul(&vb.cross(&s)) + s.cross_force(&h)).scale(0.5);
+            let cj = &mut c[j * n..(j + 1) * n];
             let mut k = b;
             while k != NO_PARENT {
-                data.coriolis_matrix[(k, j)] += data.joint_motion[k].dot(&col);
+                cj[k] += data.joint_motion[k].dot(&col);
                 k = model.parents[k];
             }
             j = model.parents[j];

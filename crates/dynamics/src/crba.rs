@@ -19,14 +19,16 @@ pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMat
 pub(crate) fn composite_mass_matrix(model: &Model, data: &mut Data) {
     let n = model.dof();
     data.composite.copy_from_slice(&data.world_inertia);
+    // Column-major: entry (j, i) is m[j + i n].
+    let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {
         let ic = data.composite[i];
         let f = ic.mul(&data.joint_motion[i]);
         let mut j = i;
         while j != NO_PARENT {
             let mji = data.joint_motion[j].dot(&f);
-            data.mass_matrix[(j, i)] = mji;
-            data.mass_matrix[(i, j)] = mji;
+            m[j + i * n] = mji;
+            m[i + j * n] = mji;
             j = model.parents[j];
         }
         // Entries between joints on different branches are never written: they keep the

@@ -42,6 +42,9 @@ pub struct Data {
     pub(crate) chol: DMatrix<f64>,
     pub(crate) rhs: DVector<f64>,
     pub(crate) sol: DVector<f64>,
+    // Several reflected masses side by side: Jᵀu and M⁻¹ Jᵀu, lane-interleaved.
+    pub(crate) lanes_w: Vec<f64>,
+    pub(crate) lanes_y: Vec<f64>,
 }
 
 impl Data {
@@ -71,6 +74,8 @@ impl Data {
             chol: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),
             sol: DVector::zeros(n),
+            lanes_w: vec![0.0; n * crate::reflected::LANES],
+            lanes_y: vec![0.0; n * crate::reflected::LANES],
         }
     }
 }

@@ -43,7 +43,10 @@ pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,
 };
-pub use reflected::{factor_mass_matrix, reflected_mass, reflected_mass_factored};
+pub use reflected::{
+    factor_mass_matrix, factor_mass_matrix_from_placements, reflected_mass,
+    reflected_mass_factored, reflected_masses_factored,
+};
 pub use regular_file::{read_regular_file, read_regular_text, regular_file_kind, FileError};
 pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
 pub use spatial::{Inertia, Motion, Pose, Wrench};

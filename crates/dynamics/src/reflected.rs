@@ -12,8 +12,9 @@
 
 use nalgebra::Vector3;
 
-use crate::crba::mass_matrix;
+use crate::crba::composite_mass_matrix;
 use crate::data::Data;
+use crate::kinematics::{body_placements, world_inertias};
 use crate::model::{FrameId, Model, NO_PARENT};
 
 /// The reflected mass (kg) at `point` (in frame `frame`'s coordinates, m) along
@@ -51,7 +52,17 @@ pub fn reflected_mass(
 /// one factorisation). Leaves the body placements at q. `false` if M is not positive
 /// definite (a model with a massless chain end, or a non-finite q).
 pub fn factor_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> bool {
-    mass_matrix(model, data, q);
+    body_placements(model, data, q);
+    factor_mass_matrix_from_placements(model, data)
+}
+
+/// [`factor_mass_matrix`] at the body placements already in `data` (after
+/// [`crate::frame_pose_at`] or any algorithm that places the bodies at q): a caller that
+/// has just placed the bodies does not pay for the kinematics twice. The same result to
+/// the last bit.
+pub fn factor_mass_matrix_from_placements(model: &Model, data: &mut Data) -> bool {
+    world_inertias(model, data);
+    composite_mass_matrix(model, data);
     data.chol.copy_from(&data.mass_matrix);
     cholesky_in_place(&mut data.chol)
 }
@@ -66,66 +77,146 @@ pub fn reflected_mass_factored(
     x: &Vector3<f64>,
     direction: &Vector3<f64>,
 ) -> f64 {
-    let norm = direction.norm();
-    if !(norm.is_finite() && norm > 0.0) {
-        return f64::NAN;
+    let mut out = [0.0];
+    solve_side_by_side::<1>(model, data, &[(body, *x, *direction)], &mut out);
+    out[0]
+}
+
+/// How many reflected masses [`reflected_masses_factored`] solves side by side.
+pub(crate) const LANES: usize = 4;
+
+/// [`reflected_mass_factored`] for each (body, world point (m), direction) of `points`,
+/// into `out` (as many): the same figures to the last bit. The triangular solves are
+/// latency-bound (each row waits on a division), so up to four are run side by side,
+/// each with its own arithmetic in its own order, and their waits overlap.
+pub fn reflected_masses_factored(
+    model: &Model,
+    data: &mut Data,
+    points: &[(usize, Vector3<f64>, Vector3<f64>)],
+    out: &mut [f64],
+) {
+    assert_eq!(
+        points.len(),
+        out.len(),
+        "{} points, room for {} masses",
+        points.len(),
+        out.len()
+    );
+    for (points, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
+        solve_side_by_side::<LANES>(model, data, points, out);
     }
-    let u = direction / norm;
+}
+
+/// The reflected masses of up to `L` (body, world point, direction) into `out`, the
+/// solves in `L` lanes (one lane: the plain scalar solve).
+fn solve_side_by_side<const L: usize>(
+    model: &Model,
+    data: &mut Data,
+    points: &[(usize, Vector3<f64>, Vector3<f64>)],
+    out: &mut [f64],
+) {
     let n = model.dof();
-    data.rhs.fill(0.0);
-    let mut j = body;
-    while j != NO_PARENT {
-        data.rhs[j] = data.joint_motion[j].point_velocity(x).dot(&u);
-        j = model.parents[j];
-    }
-    // w = Jᵀ u is kept in `rhs`; y = M⁻¹ w goes to `sol`: L z = w, then Lᵀ y = z (L in
-    // the lower triangle of `chol`).
-    data.sol.copy_from(&data.rhs);
-    for i in 0..n {
-        let mut s = data.sol[i];
-        for k in 0..i {
-            s -= data.chol[(i, k)] * data.sol[k];
+    // Lane-interleaved: entry i of lane l is at i L + l. A lane with no point, or with
+    // a direction that is not one, stays zero.
+    let (l, w, y) = (
+        data.chol.as_slice(),
+        &mut data.lanes_w[..n * L],
+        &mut data.lanes_y[..n * L],
+    );
+    w.fill(0.0);
+    let mut valid = [false; L];
+    for (lane, &(body, x, direction)) in points.iter().enumerate() {
+        let norm = direction.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            continue;
         }
-        data.sol[i] = s / data.chol[(i, i)];
+        valid[lane] = true;
+        // w = Jᵀ u along the point's chain.
+        let u = direction / norm;
+        let mut j = body;
+        while j != NO_PARENT {
+            w[j * L + lane] = data.joint_motion[j].point_velocity(&x).dot(&u);
+            j = model.parents[j];
+        }
+    }
+    // y = M⁻¹ w: L z = w, then Lᵀ y = z. Column i of `chol` holds row i of L above
+    // the diagonal (Lᵀ) and column i of L below it, so both passes read contiguous
+    // slices.
+    for i in 0..n {
+        let col = &l[i * n..(i + 1) * n];
+        let mut s = [0.0; L];
+        s.copy_from_slice(&w[i * L..(i + 1) * L]);
+        for (k, lik) in col[..i].iter().enumerate() {
+            let yk = &y[k * L..(k + 1) * L];
+            for (s, yk) in s.iter_mut().zip(yk) {
+                *s -= lik * yk;
+            }
+        }
+        for (yi, s) in y[i * L..(i + 1) * L].iter_mut().zip(&s) {
+            *yi = s / col[i];
+        }
     }
     for i in (0..n).rev() {
-        let mut s = data.sol[i];
-        for k in i + 1..n {
-            s -= data.chol[(k, i)] * data.sol[k];
+        let col = &l[i * n..(i + 1) * n];
+        let mut s = [0.0; L];
+        s.copy_from_slice(&y[i * L..(i + 1) * L]);
+        for (k, lki) in (i + 1..n).zip(&col[i + 1..]) {
+            let yk = &y[k * L..(k + 1) * L];
+            for (s, yk) in s.iter_mut().zip(yk) {
+                *s -= lki * yk;
+            }
         }
-        data.sol[i] = s / data.chol[(i, i)];
+        for (yi, s) in y[i * L..(i + 1) * L].iter_mut().zip(&s) {
+            *yi = s / col[i];
+        }
     }
-    let inverse = data.rhs.dot(&data.sol);
-    if inverse > 0.0 {
-        1.0 / inverse
-    } else if inverse.is_nan() {
-        f64::NAN
-    } else {
-        f64::INFINITY
+    // wᵀ y, summed as nalgebra's dot sums it: through `rhs` and `sol`.
+    for (lane, o) in out.iter_mut().enumerate() {
+        if !valid[lane] {
+            *o = f64::NAN;
+            continue;
+        }
+        for i in 0..n {
+            data.rhs[i] = data.lanes_w[i * L + lane];
+            data.sol[i] = data.lanes_y[i * L + lane];
+        }
+        let inverse = data.rhs.dot(&data.sol);
+        *o = if inverse > 0.0 {
+            1.0 / inverse
+        } else if inverse.is_nan() {
+            f64::NAN
+        } else {
+            f64::INFINITY
+        };
     }
 }
 
 /// Cholesky factorisation `A = L Lᵀ` of a symmetric positive-definite matrix, L written
-/// into the lower triangle (the upper one is left as it was). `false` if A is not
-/// positive definite (a non-positive pivot).
+/// into the lower triangle and Lᵀ into the upper one (so that a row of L is a contiguous
+/// column). `false` if A is not positive definite (a non-positive pivot).
 fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> bool {
     let n = a.nrows();
+    let a = a.as_mut_slice();
+    // Column-major: entry (i, k) is a[i + k n]; row i of L left of column j is the
+    // upper part a[i n .. i n + j] of column i, written as each column of L is found.
     for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
+        let mut d = a[j + j * n];
+        for ljk in &a[j * n..j * n + j] {
+            d -= ljk * ljk;
         }
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
-        a[(j, j)] = d;
+        a[j + j * n] = d;
         for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
+            let mut s = a[i + j * n];
+            for (lik, ljk) in a[i * n..i * n + j].iter().zip(&a[j * n..j * n + j]) {
+                s -= lik * ljk;
             }
-            a[(i, j)] = s / d;
+            let lij = s / d;
+            a[i + j * n] = lij;
+            a[j + i * n] = lij;
         }
     }
     true
@@ -172,6 +263,37 @@ mod tests {
             );
             assert!(m_r > 0.0 && m_r < 100.0, "{m_r} kg at the hand");
         }
+    }
+
+    /// Side by side (five points: a full batch of four and one more) each mass is the one
+    /// a point gets alone, to the last bit, a direction that is none included.
+    #[test]
+    fn masses_side_by_side_are_the_masses_one_by_one() {
+        let model = sawyer();
+        let mut data = Data::new(&model);
+        let q: Vec<f64> = (0..7).map(|j| 0.4 * (j as f64 + 0.5).cos()).collect();
+        assert!(factor_mass_matrix(&model, &mut data, &q));
+        let points: Vec<(usize, Vector3<f64>, Vector3<f64>)> = (0..5)
+            .map(|i| {
+                let x = Vector3::new(0.3 + 0.1 * i as f64, -0.2, 0.5);
+                let u = if i == 2 {
+                    Vector3::zeros()
+                } else {
+                    Vector3::new(0.2 * i as f64 - 0.3, 1.0, 0.4)
+                };
+                (6 - i, x, u)
+            })
+            .collect();
+        let mut side_by_side = [0.0; 5];
+        reflected_masses_factored(&model, &mut data, &points, &mut side_by_side);
+        for (&(body, x, u), m) in points.iter().zip(side_by_side) {
+            let alone = reflected_mass_factored(&model, &mut data, body, &x, &u);
+            assert!(
+                alone.to_bits() == m.to_bits(),
+                "{alone} alone, {m} side by side"
+            );
+        }
+        assert!(side_by_side[2].is_nan());
     }
 
     /// A single prismatic joint along x carrying 3 kg: the mass along x is 3 kg, along a

@@ -20,6 +20,7 @@
 //! matrix factorisation per tick serves every pair; nothing is allocated per tick.
 
 use dynamics::{Data, Model};
+use nalgebra::Vector3;
 
 use crate::collision::CollisionWorld;
 use crate::iso::BodyModel;
@@ -71,9 +72,23 @@ pub struct Pfl {
     targets: Vec<Target>,
     samples: Vec<PflSample>,
     cap: f64,
-    /// Per body, the lower bound of its cap this tick (a workspace).
+    /// Per target and body (target-major), the lower bound of the body's cap this tick
+    /// (a workspace).
     lower: Vec<f64>,
+    /// Per body, its speed bound this tick ([`Pfl::speed_bound`]; a workspace).
+    speed: Vec<f64>,
+    /// Per target, its nearest body this tick and that body's pair (point (m, world), unit
+    /// normal pushing the link away, gap (m)), queried before the others (a workspace).
+    nearest: Vec<(Option<usize>, Option<Pair>)>,
+    /// The nearest pairs' (body, point, closing direction) and their reflected masses
+    /// (kg), solved side by side (workspaces).
+    batch: Vec<(usize, Vector3<f64>, Vector3<f64>)>,
+    masses: Vec<f64>,
 }
+
+/// A nearest pair: the point on the link (m, world), the unit normal pushing the link
+/// away from the obstacle, the gap (m).
+type Pair = (Vector3<f64>, Vector3<f64>, f64);
 
 impl Pfl {
     /// The limiter on the controller's `model` and a copy of the run's collision `world`;
@@ -102,9 +117,13 @@ impl Pfl {
             data: Data::new(model),
             world: world.clone(),
             samples: vec![PflSample::NONE; targets.len()],
-            targets,
             cap: 1.0,
-            lower: vec![f64::INFINITY; model.dof()],
+            lower: vec![f64::INFINITY; targets.len() * model.dof()],
+            speed: vec![0.0; model.dof()],
+            nearest: vec![(None, None); targets.len()],
+            batch: Vec::with_capacity(targets.len()),
+            masses: vec![f64::NAN; targets.len()],
+            targets,
         })
     }
 
@@ -136,24 +155,69 @@ impl Pfl {
         self.cap = 1.0;
     }
 
-    /// For body `b` against obstacle `o`: a lower bound of the gap (m) and an upper bound
-    /// of the speed (m/s per unit fs) at which the path moves any point of its shapes'
-    /// bounding spheres, |v(c)| + |ω| r.
-    fn bounds(&self, b: usize, o: usize, path: &[f64]) -> (f64, f64) {
+    /// For body `b`: an upper bound of the speed (m/s per unit fs) at which the path moves
+    /// any point of its shapes' bounding spheres, |v(c)| + |ω| r (0 with no shape). The
+    /// same against every obstacle.
+    fn speed_bound(&self, b: usize, path: &[f64]) -> f64 {
         let (model, data) = (&self.model, &self.data);
         let mut v_ub: f64 = 0.0;
-        let lb = self.world.gap_bound(b, o, |c, r| {
-            let (mut v, mut w) = (nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
+        // The body's angular speed |ω| (rad/s per unit fs), the same for all its shapes.
+        let mut w = Vector3::zeros();
+        let mut j = Some(b);
+        while let Some(i) = j {
+            w += data.joint_motion[i].ang * path[i];
+            j = model.parent(i);
+        }
+        let w = w.norm();
+        for (c, r) in self.world.bounding_spheres(b) {
+            let mut v = Vector3::zeros();
             let mut j = Some(b);
             while let Some(i) = j {
-                let s = &data.joint_motion[i];
-                v += s.point_velocity(c) * path[i];
-                w += s.ang * path[i];
+                v += data.joint_motion[i].point_velocity(c) * path[i];
                 j = model.parent(i);
             }
-            v_ub = v_ub.max(v.norm() + w.norm() * r);
-        });
-        (lb, v_ub)
+            v_ub = v_ub.max(v.norm() + w * r);
+        }
+        v_ub
+    }
+
+    /// For target `k`: each body's lower bound of its cap into `lower` (the permissible
+    /// speed is at least F_T / √(m_H K), as μ < m_H, and with the gap's lower bound and
+    /// the path's speed bound at the body's bounding spheres the cap is at least the
+    /// braking speed there over that speed), and the body nearest by the gap's bound
+    /// within reach.
+    fn bound_target(&mut self, k: usize) -> Option<usize> {
+        let t = &self.targets[k];
+        let v_floor = t.limit / (t.body.mass * t.body.stiffness).sqrt();
+        let dof = self.model.dof();
+        let lower = &mut self.lower[k * dof..(k + 1) * dof];
+        self.world.gap_bounds(t.obstacle, lower);
+        let mut nearest_lb = f64::INFINITY;
+        let mut nearest_body = None;
+        for b in 0..dof {
+            // The gap's lower bound, then in its place the cap's.
+            let (lb, v_ub) = (lower[b], self.speed[b]);
+            lower[b] = if lb > self.spec.reach {
+                f64::INFINITY
+            } else {
+                let floor = braking_speed(
+                    v_floor,
+                    (lb - self.spec.margin).max(0.0),
+                    self.spec.deceleration,
+                    self.spec.latency,
+                );
+                if v_ub > 0.0 {
+                    floor / v_ub
+                } else {
+                    f64::INFINITY
+                }
+            };
+            if lb <= self.spec.reach && lb < nearest_lb {
+                nearest_lb = lb;
+                nearest_body = Some(b);
+            }
+        }
+        nearest_body
     }
 
     /// The cap on fs for this tick at the measured `q`, `qdot` (rad/s), with the path's
@@ -161,55 +225,60 @@ impl Pfl {
     /// obstacles where `scene` (the plant's world) has them.
     pub fn cap(&mut self, q: &[f64], qdot: &[f64], path: &[f64], scene: &CollisionWorld) -> f64 {
         self.world.copy_obstacle_poses(scene);
+        let dof = self.model.dof();
+        let reach = self.spec.reach;
         let mut factored = false;
         let mut cap = f64::INFINITY;
         // The bodies placed at q (the frames are not needed).
         dynamics::frame_pose_at(&self.model, &mut self.data, q, 0);
         self.world.place_links(&self.data);
+        // Each body's speed bound is the same against every obstacle: once per tick.
+        for b in 0..dof {
+            self.speed[b] = self.speed_bound(b, path);
+        }
+        // A body that cannot bring the cap below 1 (or below its obstacle's least so far)
+        // skips the exact distance query, all but each obstacle's nearest one (whose
+        // figures are logged). Those nearest pairs are queried first, for every obstacle,
+        // and their reflected masses solved side by side; a query touches only its own
+        // pair's warm start, so the order of the queries changes nothing.
+        self.batch.clear();
+        for k in 0..self.targets.len() {
+            let nearest = self.bound_target(k);
+            let obstacle = self.targets[k].obstacle;
+            let pair = nearest.and_then(|b| self.world.nearest_pair(b, obstacle, reach));
+            if let (Some(b), Some((x, n, _))) = (nearest, pair) {
+                self.batch.push((b, x, -n));
+            }
+            self.nearest[k] = (nearest, pair);
+        }
+        if !self.batch.is_empty() {
+            // The bodies are still placed at q: only the inertias and CRBA.
+            factored = dynamics::factor_mass_matrix_from_placements(&self.model, &mut self.data);
+            if !factored {
+                return 1.0;
+            }
+            let masses = &mut self.masses[..self.batch.len()];
+            dynamics::reflected_masses_factored(&self.model, &mut self.data, &self.batch, masses);
+        }
+        let mut solved = self.masses.iter().copied();
         for k in 0..self.targets.len() {
             let (obstacle, limit, body) = {
                 let t = &self.targets[k];
                 (t.obstacle, t.limit, t.body)
             };
+            let (nearest_body, nearest_pair) = self.nearest[k];
             let mut best = PflSample::NONE;
             let mut best_cap = f64::INFINITY;
-            // The permissible speed is at least F_T / √(m_H K) (μ < m_H): with the gap's
-            // lower bound and the path's speed bound at each body's bounding spheres, a
-            // body that cannot bring the cap below 1 (or below this obstacle's least so
-            // far) skips the
-            // exact distance query, all but the nearest one (whose figures are logged).
-            let v_floor = limit / (body.mass * body.stiffness).sqrt();
-            let mut nearest_lb = f64::INFINITY;
-            let mut nearest_body = None;
-            for b in 0..self.model.dof() {
-                let (lb, v_ub) = self.bounds(b, obstacle, path);
-                self.lower[b] = if lb > self.spec.reach {
-                    f64::INFINITY
-                } else {
-                    let floor = braking_speed(
-                        v_floor,
-                        (lb - self.spec.margin).max(0.0),
-                        self.spec.deceleration,
-                        self.spec.latency,
-                    );
-                    if v_ub > 0.0 {
-                        floor / v_ub
-                    } else {
-                        f64::INFINITY
-                    }
-                };
-                if lb <= self.spec.reach && lb < nearest_lb {
-                    nearest_lb = lb;
-                    nearest_body = Some(b);
-                }
-            }
-            for b in 0..self.model.dof() {
-                let bound = self.lower[b];
-                if Some(b) != nearest_body && bound >= best_cap.min(1.0) {
+            for b in 0..dof {
+                let (pair, m_r) = if Some(b) == nearest_body {
+                    // Its mass was solved above when it has a pair.
+                    (nearest_pair, nearest_pair.and_then(|_| solved.next()))
+                } else if self.lower[k * dof + b] >= best_cap.min(1.0) {
                     continue;
-                }
-                let Some((x, n, gap)) = self.world.nearest_pair(b, obstacle, self.spec.reach)
-                else {
+                } else {
+                    (self.world.nearest_pair(b, obstacle, reach), None)
+                };
+                let Some((x, n, gap)) = pair else {
                     continue;
                 };
                 let u = -n;
@@ -221,13 +290,21 @@ impl Pfl {
                     closing_now += along * qdot[i];
                     j = self.model.parent(i);
                 }
-                if !factored {
-                    factored = dynamics::factor_mass_matrix(&self.model, &mut self.data, q);
-                    if !factored {
-                        return 1.0;
+                let m_r = match m_r {
+                    Some(m_r) => m_r,
+                    None => {
+                        if !factored {
+                            factored = dynamics::factor_mass_matrix_from_placements(
+                                &self.model,
+                                &mut self.data,
+                            );
+                            if !factored {
+                                return 1.0;
+                            }
+                        }
+                        dynamics::reflected_mass_factored(&self.model, &mut self.data, b, &x, &u)
                     }
-                }
-                let m_r = dynamics::reflected_mass_factored(&self.model, &mut self.data, b, &x, &u);
+                };
                 let v_max = if m_r.is_finite() {
                     body.permissible_speed(m_r, limit)
                 } else {

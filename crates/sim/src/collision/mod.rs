@@ -380,29 +380,34 @@ impl CollisionWorld {
         }
     }
 
-    /// For body `body`'s shapes against obstacle `obstacle`, at the last link placements:
-    /// a lower bound of the gap (m) from each shape's bounding sphere, and calls `sphere`
-    /// with each bounding sphere's centre (m, world) and radius (m). Cheap: no
-    /// support-map query. `INFINITY` for a body with no shape.
-    pub fn gap_bound(
-        &self,
-        body: usize,
-        obstacle: usize,
-        mut sphere: impl FnMut(&Vector3<f64>, f64),
-    ) -> f64 {
+    /// For each body's shapes against obstacle `obstacle`, at the last link placements: a
+    /// lower bound of the gap (m) from each shape's bounding sphere, into `lower` (one per
+    /// body; `INFINITY` for a body with no shape). Cheap: no support-map query, one pass
+    /// over the shapes.
+    pub fn gap_bounds(&self, obstacle: usize, lower: &mut [f64]) {
         let o = &self.obstacles[obstacle];
-        let mut lower = f64::INFINITY;
-        for l in self.links.iter().filter(|l| l.body == Some(body)) {
+        lower.fill(f64::INFINITY);
+        for l in &self.links {
+            let Some(b) = l.body else {
+                continue;
+            };
             let c = shape::to_p(&l.world.translation);
             let d = if o.geom.plane {
                 plane_height(c, o)
             } else {
                 box_distance_sq(c, o).sqrt()
             };
-            lower = lower.min(d - l.geom.bound);
-            sphere(&l.world.translation, l.geom.bound);
+            lower[b] = lower[b].min(d - l.geom.bound);
         }
-        lower
+    }
+
+    /// Body `body`'s shapes' bounding spheres at the last link placements: each centre
+    /// (m, world) and radius (m), those [`CollisionWorld::gap_bounds`] takes.
+    pub fn bounding_spheres(&self, body: usize) -> impl Iterator<Item = (&Vector3<f64>, f64)> {
+        self.links
+            .iter()
+            .filter(move |l| l.body == Some(body))
+            .map(|l| (&l.world.translation, l.geom.bound))
     }
 
     /// The nearest pair between body `body`'s shapes and obstacle `obstacle` within a gap

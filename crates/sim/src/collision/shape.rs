@@ -13,7 +13,10 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::{Mat3, Pose as PPose, Rotation, Vector as PVec};
 use parry3d_f64::query;
-use parry3d_f64::query::details::contact_support_map_support_map_with_params;
+use parry3d_f64::query::details::{
+    contact_ball_ball, contact_ball_convex_polyhedron, contact_convex_polyhedron_ball,
+    contact_support_map_support_map_with_params,
+};
 use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
 use parry3d_f64::shape::{
     Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, HalfSpace, PolygonalFeature, Segment,
@@ -249,6 +252,38 @@ pub(crate) fn pair_points_warm(
         return k;
     }
     let margins = a.margin + b.margin;
+    // A ball on either side (a sphere link, or a sphere obstacle: a body region): what
+    // parry's dispatcher runs for the pair, called directly, without its other shape tests
+    // and without posing the second shape's point and normal, which are not used.
+    let reach = prediction + margins;
+    let ball = match (a.core.as_ball(), b.core.as_ball()) {
+        (Some(b1), Some(b2)) => Some(contact_ball_ball(&pa.inv_mul(&pb), b1, b2, reach)),
+        (Some(b1), None) if b.core.is_convex() => Some(contact_ball_convex_polyhedron(
+            &pa.inv_mul(&pb),
+            b1,
+            &*b.core,
+            reach,
+        )),
+        (None, Some(b2)) if a.core.is_convex() => Some(contact_convex_polyhedron_ball(
+            &pa.inv_mul(&pb),
+            &*a.core,
+            b2,
+            reach,
+        )),
+        _ => None,
+    };
+    if let Some(c) = ball {
+        let Some(c) = c else {
+            return 0;
+        };
+        let (point1, normal1) = (pa * c.point1, pa.rotation * c.normal1);
+        out[0] = PairPoint {
+            point: from_p(point1 + normal1 * a.margin),
+            normal: from_p(-normal1),
+            depth: margins - c.dist,
+        };
+        return 1;
+    }
     // A capsule against a cylinder (a person's limb against a link) nearest along the
     // cylinder's side: closed form, exact.
     if let Some((p1, p2)) = segment_cylinder_side(a, &pa, b, &pb) {
@@ -275,7 +310,6 @@ pub(crate) fn pair_points_warm(
     ) {
         let pos12 = pa.inv_mul(&pb);
         let mut simplex = VoronoiSimplex::new();
-        let reach = prediction + margins;
         return match contact_support_map_support_map_with_params(
             &pos12,
             ga,
@@ -308,7 +342,7 @@ pub(crate) fn pair_points_warm(
             }
         };
     }
-    match query::contact(&pa, &*a.core, &pb, &*b.core, prediction + margins) {
+    match query::contact(&pa, &*a.core, &pb, &*b.core, reach) {
         Ok(Some(c)) => {
             out[0] = PairPoint {
                 point: from_p(c.point1 + c.normal1 * a.margin),
