@@ -94,15 +94,73 @@ impl ComputedTorque {
     /// Joint torques `u` (N·m) for measured `q` (rad), `qdot` (rad/s) and the desired
     /// motion; saturated when torque limits are on. Allocation-free.
     pub fn torque(&mut self, q: &[f64], qdot: &[f64], desired: &Desired, u: &mut [f64]) {
-        for j in 0..self.a_ref.len() {
+        dynamics::place_bodies(&self.model, &mut self.data, q);
+        let Self {
+            model,
+            data,
+            a_ref,
+            kp,
+            kd,
+            limits,
+            ..
+        } = self;
+        Self::command(model, data, (*kp, *kd), a_ref, limits, q, qdot, desired, u);
+    }
+
+    /// [`ComputedTorque::torque`] on a workspace `placed` that already holds the bodies
+    /// placed at the measured `q` on the controller's model ([`dynamics::place_bodies`]),
+    /// shared with the other users of that placement in the tick. The same torques to the
+    /// last bit. Overwrites the body twists, accelerations and wrenches of `placed`.
+    pub fn torque_placed(
+        &mut self,
+        placed: &mut Data,
+        q: &[f64],
+        qdot: &[f64],
+        desired: &Desired,
+        u: &mut [f64],
+    ) {
+        let Self {
+            model,
+            a_ref,
+            kp,
+            kd,
+            limits,
+            ..
+        } = self;
+        Self::command(
+            model,
+            placed,
+            (*kp, *kd),
+            a_ref,
+            limits,
+            q,
+            qdot,
+            desired,
+            u,
+        );
+    }
+
+    /// u = ID(q, q̇, a_ref) on `data` placed at q, saturated at `limits`.
+    #[allow(clippy::too_many_arguments)]
+    fn command(
+        model: &Model,
+        data: &mut Data,
+        (kp, kd): (f64, f64),
+        a_ref: &mut [f64],
+        limits: &Option<Vec<f64>>,
+        q: &[f64],
+        qdot: &[f64],
+        desired: &Desired,
+        u: &mut [f64],
+    ) {
+        for j in 0..a_ref.len() {
             let e = q[j] - desired.q[j];
             let ed = qdot[j] - desired.qd[j];
-            self.a_ref[j] = desired.qdd[j] - self.kd * ed - self.kp * e;
+            a_ref[j] = desired.qdd[j] - kd * ed - kp * e;
         }
-        let tau =
-            dynamics::inverse_dynamics(&self.model, &mut self.data, q, qdot, &self.a_ref, None);
+        let tau = dynamics::inverse_dynamics_placed(model, data, qdot, a_ref, None);
         u.copy_from_slice(tau.as_slice());
-        if let Some(limits) = &self.limits {
+        if let Some(limits) = limits {
             for (u, l) in u.iter_mut().zip(limits) {
                 *u = u.clamp(-l, *l);
             }

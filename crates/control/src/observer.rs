@@ -26,6 +26,12 @@ pub fn seed_estimate(u_prev: &[f64], tau_hat_prev: &[f64], out: &mut [f64]) {
 pub struct MomentumObserver {
     model: Model,
     data: Data,
+    residual: Residual,
+}
+
+/// The observer's state and workspaces (apart from the dynamics workspace it reads).
+#[derive(Clone, Debug)]
+struct Residual {
     /// Gain K (1/s).
     gain: f64,
     started: bool,
@@ -49,33 +55,67 @@ impl MomentumObserver {
         Ok(Self {
             data: Data::new(&model),
             model,
-            gain,
-            started: false,
-            p0: DVector::zeros(n),
-            integral: DVector::zeros(n),
-            beta_prev: DVector::zeros(n),
-            r: DVector::zeros(n),
-            scratch: DVector::zeros(n),
+            residual: Residual {
+                gain,
+                started: false,
+                p0: DVector::zeros(n),
+                integral: DVector::zeros(n),
+                beta_prev: DVector::zeros(n),
+                r: DVector::zeros(n),
+                scratch: DVector::zeros(n),
+            },
         })
     }
 
     /// Forget the history: the next update restarts from p(0) with r = 0.
     pub fn reset(&mut self) {
-        self.started = false;
-        self.r.fill(0.0);
+        self.residual.started = false;
+        self.residual.r.fill(0.0);
     }
 
     /// The current estimate r (N·m).
     pub fn estimate(&self) -> &[f64] {
-        self.r.as_slice()
+        self.residual.r.as_slice()
     }
 
     /// One tick: `q`, `qdot` measured now, `u_prev` the torque applied over the period of
     /// `dt` seconds that just ended (ignored at the first update). Returns r ≈ τext (N·m).
     pub fn update(&mut self, q: &[f64], qdot: &[f64], u_prev: &[f64], dt: f64) -> &[f64] {
+        dynamics::place_bodies(&self.model, &mut self.data, q);
+        dynamics::mass_matrix_placed(&self.model, &mut self.data);
+        (self.residual).update(&self.model, &mut self.data, qdot, u_prev, dt)
+    }
+
+    /// [`MomentumObserver::update`] on a workspace `placed` that already holds, on this
+    /// observer's model at the measured q, the bodies placed ([`dynamics::place_bodies`])
+    /// and M(q) ([`dynamics::mass_matrix_placed`]): a control tick shares one placement
+    /// and one mass matrix between the observer, the speed limiter and the controller.
+    /// The same residual to the last bit. Overwrites the body twists, wrenches and
+    /// torques of `placed` (not its placements, inertias or M).
+    pub fn update_placed(
+        &mut self,
+        placed: &mut Data,
+        qdot: &[f64],
+        u_prev: &[f64],
+        dt: f64,
+    ) -> &[f64] {
+        (self.residual).update(&self.model, placed, qdot, u_prev, dt)
+    }
+}
+
+impl Residual {
+    /// One tick of the observer on `data`, placed at q with M(q) in it.
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        qdot: &[f64],
+        u_prev: &[f64],
+        dt: f64,
+    ) -> &[f64] {
         let n = self.r.len();
         // β_i = Cᵀ q̇ - G at the current state.
-        let c = dynamics::coriolis_matrix(&self.model, &mut self.data, q, qdot);
+        let c = dynamics::coriolis_matrix_placed(model, data, qdot);
         for i in 0..n {
             let mut s = 0.0;
             for k in 0..n {
@@ -83,9 +123,9 @@ impl MomentumObserver {
             }
             self.scratch[i] = s;
         }
-        let g = dynamics::gravity_torque(&self.model, &mut self.data, q);
+        let g = dynamics::gravity_torque_placed(model, data);
         self.scratch -= g;
-        let m = dynamics::mass_matrix(&self.model, &mut self.data, q);
+        let m = &data.mass_matrix;
         if !self.started {
             self.started = true;
             for i in 0..n {

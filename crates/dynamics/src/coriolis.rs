@@ -21,6 +21,18 @@ pub fn coriolis_matrix<'d>(
     q: &[f64],
     v: &[f64],
 ) -> &'d DMatrix<f64> {
+    body_placements_and_inertias(model, data, q);
+    coriolis_matrix_placed(model, data, v)
+}
+
+/// [`coriolis_matrix`] at the bodies [`crate::place_bodies`] placed (poses, joint twists
+/// and world inertias in `data`), for joint velocities `v` (rad/s). Leaves the body twists
+/// at (q, v) in `data`.
+pub fn coriolis_matrix_placed<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    v: &[f64],
+) -> &'d DMatrix<f64> {
     let n = model.dof();
     assert_eq!(
         v.len(),
@@ -28,7 +40,6 @@ pub fn coriolis_matrix<'d>(
         "v has {} entries, the model has {n} joints",
         v.len()
     );
-    body_placements_and_inertias(model, data, q);
     // The body twists as RNEA's forward pass makes them (that pass's accelerations and
     // wrenches are not needed here), and each joint's Ṡⱼ = vⱼ × Sⱼ (the column moves with
     // the body it belongs to): once per joint, not once per descendant body. `bias_acc`

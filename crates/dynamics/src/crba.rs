@@ -12,6 +12,12 @@ use crate::model::{Model, NO_PARENT};
 /// The symmetric positive-definite mass matrix M(q) (both triangles filled).
 pub fn mass_matrix<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     body_placements_and_inertias(model, data, q);
+    mass_matrix_placed(model, data)
+}
+
+/// [`mass_matrix`] at the bodies [`crate::place_bodies`] placed (poses and world inertias
+/// in `data`).
+pub fn mass_matrix_placed<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
     composite_mass_matrix(model, data);
     &data.mass_matrix
 }

@@ -85,6 +85,16 @@ pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[
     world_inertias(model, data);
 }
 
+/// Places the bodies at `q`: their poses, world joint twists and world inertias, what
+/// every algorithm starts from. The `*_placed` algorithms ([`crate::mass_matrix_placed`],
+/// [`crate::coriolis_matrix_placed`], [`crate::gravity_torque_placed`],
+/// [`crate::inverse_dynamics_placed`]) then run on this one placement: a control tick that
+/// needs several of them at the measured q pays for the kinematics once. Each gives the
+/// same result to the last bit as its plain form, which places the bodies itself.
+pub fn place_bodies(model: &Model, data: &mut Data, q: &[f64]) {
+    body_placements_and_inertias(model, data, q);
+}
+
 /// World-frame body inertias from the body poses already in `data`.
 #[inline]
 pub(crate) fn world_inertias(model: &Model, data: &mut Data) {

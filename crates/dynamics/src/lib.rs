@@ -31,24 +31,29 @@ mod urdf;
 mod urdf_scan;
 
 pub use aba::{forward_dynamics, forward_dynamics_from_placements};
-pub use coriolis::coriolis_matrix;
-pub use crba::mass_matrix;
+pub use coriolis::{coriolis_matrix, coriolis_matrix_placed};
+pub use crba::{mass_matrix, mass_matrix_placed};
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
-pub use kinematics::{forward_kinematics, frame_pose_at, frame_transform, update_frames};
+pub use kinematics::{
+    forward_kinematics, frame_pose_at, frame_transform, place_bodies, update_frames,
+};
 pub use mesh_path::{resolve_mesh_path, PackageSearch};
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
     NO_PARENT,
 };
 pub use reflected::{
-    factor_mass_matrix, factor_mass_matrix_from_placements, reflected_mass,
-    reflected_mass_factored, reflected_masses_factored,
+    factor_mass_matrix, factor_mass_matrix_from_placements, factor_placed_mass_matrix,
+    reflected_mass, reflected_mass_factored, reflected_masses_factored,
 };
 pub use regular_file::{read_regular_file, read_regular_text, regular_file_kind, FileError};
-pub use rnea::{gravity_torque, inverse_dynamics, velocity_product};
+pub use rnea::{
+    gravity_torque, gravity_torque_placed, inverse_dynamics, inverse_dynamics_placed,
+    velocity_product,
+};
 pub use spatial::{Inertia, Motion, Pose, Wrench};
 pub use urdf::{builtin_urdf, MAX_URDF_BYTES};
 

@@ -63,6 +63,14 @@ pub fn factor_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> bool {
 pub fn factor_mass_matrix_from_placements(model: &Model, data: &mut Data) -> bool {
     world_inertias(model, data);
     composite_mass_matrix(model, data);
+    factor_placed_mass_matrix(data)
+}
+
+/// The Cholesky factor of the mass matrix already in `data` (by
+/// [`crate::mass_matrix_placed`] or [`crate::mass_matrix`] at the q the bodies are placed
+/// at), for [`reflected_mass_factored`]: a tick that needs M anyway does not build it
+/// twice. `false` if M is not positive definite.
+pub fn factor_placed_mass_matrix(data: &mut Data) -> bool {
     data.chol.copy_from(&data.mass_matrix);
     cholesky_in_place(&mut data.chol)
 }

@@ -24,6 +24,18 @@ pub fn inverse_dynamics<'d>(
     fext: Option<&[Wrench]>,
 ) -> &'d DVector<f64> {
     body_placements_and_inertias(model, data, q);
+    inverse_dynamics_placed(model, data, v, a, fext)
+}
+
+/// [`inverse_dynamics`] at the bodies [`crate::place_bodies`] placed (poses, joint twists
+/// and world inertias in `data`).
+pub fn inverse_dynamics_placed<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    v: &[f64],
+    a: &[f64],
+    fext: Option<&[Wrench]>,
+) -> &'d DVector<f64> {
     rnea_passes(model, data, v, Some(a), true, fext);
     &data.tau
 }
@@ -31,6 +43,12 @@ pub fn inverse_dynamics<'d>(
 /// G(q): the torque that holds the robot still against gravity.
 pub fn gravity_torque<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<f64> {
     body_placements(model, data, q);
+    gravity_torque_placed(model, data)
+}
+
+/// [`gravity_torque`] at the bodies placed in `data` (by [`crate::place_bodies`] or any
+/// algorithm that places them; the world inertias are not needed).
+pub fn gravity_torque_placed<'d>(model: &Model, data: &'d mut Data) -> &'d DVector<f64> {
     // With v = a = 0 each body only carries its weight, a force −m g through its centre of
     // mass: only the world first moment h = m c is needed, not the rotational inertia.
     let g = model.gravity();

@@ -267,12 +267,20 @@ impl Estimator {
     }
 
     /// τ̂ext of tick i (N·m) from the measured state and the delayed signals of tick i−1;
-    /// the period that ended lasted `dt` seconds. The seed's estimate is always computed
-    /// (see [`Estimator::seed_estimate`]).
-    pub fn estimate(&mut self, meas: &Measured, delay: &Delay, dt: f64) -> &[f64] {
+    /// the period that ended lasted `dt` seconds. `placed` is the tick's dynamics
+    /// workspace on the controller's model, the bodies placed at the measured q with M(q)
+    /// when [`Estimator::isolates`] (the momentum observer reads both). The seed's
+    /// estimate is always computed (see [`Estimator::seed_estimate`]).
+    pub fn estimate(
+        &mut self,
+        meas: &Measured,
+        delay: &Delay,
+        dt: f64,
+        placed: &mut Data,
+    ) -> &[f64] {
         control::seed_estimate(&delay.u, &delay.tau_hat, &mut self.seed);
         if self.isolates() {
-            self.observer.update(meas.q, meas.qdot, &delay.u, dt);
+            (self.observer).update_placed(placed, meas.qdot, &delay.u, dt);
         }
         let used = match self.kind {
             EstimatorKind::Seed => &self.seed,

@@ -17,7 +17,9 @@
 //! The controller is taken to know where the body regions are (a workspace model or a
 //! person tracker): the obstacles are where the plant's world has them, and `pfl.margin`
 //! stands for the tracker's error. The obstacle's own motion is not anticipated. One mass
-//! matrix factorisation per tick serves every pair; nothing is allocated per tick.
+//! matrix factorisation per tick serves every pair; the placement of the bodies and M(q)
+//! are the tick's, shared with the momentum observer and the controller; nothing is
+//! allocated per tick.
 
 use dynamics::{Data, Model};
 use nalgebra::Vector3;
@@ -67,7 +69,6 @@ struct Target {
 pub struct Pfl {
     spec: PflSpec,
     model: Model,
-    data: Data,
     world: CollisionWorld,
     targets: Vec<Target>,
     samples: Vec<PflSample>,
@@ -114,7 +115,6 @@ impl Pfl {
         Some(Pfl {
             spec: spec.clone(),
             model: model.clone(),
-            data: Data::new(model),
             world: world.clone(),
             samples: vec![PflSample::NONE; targets.len()],
             cap: 1.0,
@@ -158,8 +158,8 @@ impl Pfl {
     /// For body `b`: an upper bound of the speed (m/s per unit fs) at which the path moves
     /// any point of its shapes' bounding spheres, |v(c)| + |ω| r (0 with no shape). The
     /// same against every obstacle.
-    fn speed_bound(&self, b: usize, path: &[f64]) -> f64 {
-        let (model, data) = (&self.model, &self.data);
+    fn speed_bound(&self, data: &Data, b: usize, path: &[f64]) -> f64 {
+        let model = &self.model;
         let mut v_ub: f64 = 0.0;
         // The body's angular speed |ω| (rad/s per unit fs), the same for all its shapes.
         let mut w = Vector3::zeros();
@@ -220,21 +220,28 @@ impl Pfl {
         nearest_body
     }
 
-    /// The cap on fs for this tick at the measured `q`, `qdot` (rad/s), with the path's
-    /// tangent `path` = q'(s) (rad per second of time stamp) at the current s and the
-    /// obstacles where `scene` (the plant's world) has them.
-    pub fn cap(&mut self, q: &[f64], qdot: &[f64], path: &[f64], scene: &CollisionWorld) -> f64 {
+    /// The cap on fs for this tick at the measured state: `placed` holds, on the
+    /// limiter's model, the bodies placed at the measured q ([`dynamics::place_bodies`])
+    /// and M(q) ([`dynamics::mass_matrix_placed`]), the tick's one placement; `qdot` the
+    /// measured joint speeds (rad/s), `path` = q'(s) the path's tangent (rad per second of
+    /// time stamp) at the current s, `scene` (the plant's world) where the obstacles are.
+    /// Writes M's Cholesky factor into `placed` when a pair needs a reflected mass.
+    pub fn cap(
+        &mut self,
+        placed: &mut Data,
+        qdot: &[f64],
+        path: &[f64],
+        scene: &CollisionWorld,
+    ) -> f64 {
         self.world.copy_obstacle_poses(scene);
         let dof = self.model.dof();
         let reach = self.spec.reach;
         let mut factored = false;
         let mut cap = f64::INFINITY;
-        // The bodies placed at q (the frames are not needed).
-        dynamics::frame_pose_at(&self.model, &mut self.data, q, 0);
-        self.world.place_links(&self.data);
+        self.world.place_links(placed);
         // Each body's speed bound is the same against every obstacle: once per tick.
         for b in 0..dof {
-            self.speed[b] = self.speed_bound(b, path);
+            self.speed[b] = self.speed_bound(placed, b, path);
         }
         // A body that cannot bring the cap below 1 (or below its obstacle's least so far)
         // skips the exact distance query, all but each obstacle's nearest one (whose
@@ -252,13 +259,13 @@ impl Pfl {
             self.nearest[k] = (nearest, pair);
         }
         if !self.batch.is_empty() {
-            // The bodies are still placed at q: only the inertias and CRBA.
-            factored = dynamics::factor_mass_matrix_from_placements(&self.model, &mut self.data);
+            // M(q) is the tick's: only its factor.
+            factored = dynamics::factor_placed_mass_matrix(placed);
             if !factored {
                 return 1.0;
             }
             let masses = &mut self.masses[..self.batch.len()];
-            dynamics::reflected_masses_factored(&self.model, &mut self.data, &self.batch, masses);
+            dynamics::reflected_masses_factored(&self.model, placed, &self.batch, masses);
         }
         let mut solved = self.masses.iter().copied();
         for k in 0..self.targets.len() {
@@ -285,7 +292,7 @@ impl Pfl {
                 let (mut closing_path, mut closing_now) = (0.0, 0.0);
                 let mut j = Some(b);
                 while let Some(i) = j {
-                    let along = self.data.joint_motion[i].point_velocity(&x).dot(&u);
+                    let along = placed.joint_motion[i].point_velocity(&x).dot(&u);
                     closing_path += along * path[i];
                     closing_now += along * qdot[i];
                     j = self.model.parent(i);
@@ -294,15 +301,12 @@ impl Pfl {
                     Some(m_r) => m_r,
                     None => {
                         if !factored {
-                            factored = dynamics::factor_mass_matrix_from_placements(
-                                &self.model,
-                                &mut self.data,
-                            );
+                            factored = dynamics::factor_placed_mass_matrix(placed);
                             if !factored {
                                 return 1.0;
                             }
                         }
-                        dynamics::reflected_mass_factored(&self.model, &mut self.data, b, &x, &u)
+                        dynamics::reflected_mass_factored(&self.model, placed, b, &x, &u)
                     }
                 };
                 let v_max = if m_r.is_finite() {

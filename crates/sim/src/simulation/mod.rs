@@ -135,6 +135,9 @@ pub struct Simulation {
     /// `[pfl]`'s speed limiter, and the path tangent q'(s) it reads (a workspace).
     pfl: Option<crate::pfl::Pfl>,
     path: Desired,
+    /// The tick's dynamics workspace on the controller's model: the bodies placed at the
+    /// measured q (and M(q)), shared by the limiter, the observer and the controller.
+    placed: dynamics::Data,
 }
 
 /// Loads the robot a scenario names: the URDF, the removed bodies, gravity, the folders
@@ -258,6 +261,7 @@ impl Simulation {
             body_frame,
             pfl,
             path: Desired::zeros(n),
+            placed: dynamics::Data::new(controller.model()),
             scenario: sc.clone(),
             dt: c.period,
             total_ticks,
@@ -455,9 +459,17 @@ impl Simulation {
     /// desired motion, its free-space torque τ̂ and the command u (into `signals`). What
     /// `control_tick_ns` times.
     pub(crate) fn control(&mut self, dt: f64, t: f64) -> TimeStamp {
+        // One placement of the bodies at the measured q serves the speed limiter, the
+        // momentum observer and the controller (all on the controller's model), and one
+        // M(q) the limiter and the observer: each computed the same itself before.
+        let model = self.controller.model();
+        dynamics::place_bodies(model, &mut self.placed, self.sensing.last().q);
+        if self.estimator.isolates() || self.pfl.is_some() {
+            dynamics::mass_matrix_placed(model, &mut self.placed);
+        }
         let cap = self.pfl_cap();
         let meas = self.sensing.last();
-        let tau_ext = self.estimator.estimate(&meas, &self.delay, dt);
+        let tau_ext = (self.estimator).estimate(&meas, &self.delay, dt, &mut self.placed);
         let command = self.reaction.update(tau_ext, t);
         let ts = match command {
             Command::Track { .. } if self.reaction.strategy() == Strategy::Scaling => match cap {
@@ -493,8 +505,13 @@ impl Simulation {
             ),
             _ => {
                 self.controller.desired_torque(desired, &mut sig.tau_hat);
-                self.controller
-                    .torque(meas.q, meas.qdot, desired, &mut sig.u);
+                (self.controller).torque_placed(
+                    &mut self.placed,
+                    meas.q,
+                    meas.qdot,
+                    desired,
+                    &mut sig.u,
+                );
             }
         }
         ts
@@ -510,7 +527,7 @@ impl Simulation {
         let s = self.scaling.s();
         (self.trajectory).desired(s, 1.0, 0.0, ReferenceMode::Scaled, &mut self.path);
         let meas = self.sensing.last();
-        let cap = pfl.cap(meas.q, meas.qdot, &self.path.qd, scene);
+        let cap = pfl.cap(&mut self.placed, meas.qdot, &self.path.qd, scene);
         self.record.pfl.copy_from_slice(pfl.samples());
         let cap = pfl.limiting().then_some(cap);
         self.record.pfl_cap = cap.unwrap_or(1.0);
