@@ -115,14 +115,12 @@ impl Residual {
     ) -> &[f64] {
         let n = self.r.len();
         // β_i = Cᵀ q̇ - G at the current state.
-        let c = dynamics::coriolis_matrix_placed(model, data, qdot);
-        for i in 0..n {
-            let mut s = 0.0;
-            for k in 0..n {
-                s += c[(k, i)] * qdot[k];
-            }
-            self.scratch[i] = s;
-        }
+        // Cᵀ q̇ without forming C (O(n), the subtree momenta; equal to the matrix's Cᵀ q̇
+        // up to rounding).
+        self.scratch
+            .copy_from(dynamics::coriolis_transpose_product_placed(
+                model, data, qdot,
+            ));
         let g = dynamics::gravity_torque_placed(model, data);
         self.scratch -= g;
         let m = &data.mass_matrix;

@@ -28,6 +28,8 @@ pub struct Data {
     pub ddq: DVector<f64>,
     pub mass_matrix: DMatrix<f64>,
     pub coriolis_matrix: DMatrix<f64>,
+    /// Cᵀ(q, v) v (after `coriolis_transpose_product_placed`).
+    pub coriolis_transpose_product: DVector<f64>,
 
     // ABA scratch.
     pub(crate) art_inertia: Vec<Matrix6<f64>>,
@@ -64,6 +66,7 @@ impl Data {
             ddq: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
             coriolis_matrix: DMatrix::zeros(n, n),
+            coriolis_transpose_product: DVector::zeros(n),
             art_inertia: vec![Matrix6::zeros(); n],
             art_bias: vec![Vector6::zeros(); n],
             u_force: vec![Vector6::zeros(); n],

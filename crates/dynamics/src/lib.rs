@@ -31,7 +31,7 @@ mod urdf;
 mod urdf_scan;
 
 pub use aba::{forward_dynamics, forward_dynamics_from_placements};
-pub use coriolis::{coriolis_matrix, coriolis_matrix_placed};
+pub use coriolis::{coriolis_matrix, coriolis_matrix_placed, coriolis_transpose_product_placed};
 pub use crba::{mass_matrix, mass_matrix_placed};
 pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};

@@ -88,6 +88,11 @@ proptest! {
             let cm = coriolis_matrix(&model, &mut data, &q, &v).clone();
             let cv = &cm * nalgebra::DVector::from_column_slice(&v);
             prop_assert!(rel_err(cv.as_slice(), c.as_slice()) < 1e-11);
+            // Cᵀ v in O(n) is the matrix's transpose times v.
+            let ctv = cm.transpose() * nalgebra::DVector::from_column_slice(&v);
+            place_bodies(&model, &mut data, &q);
+            let fast = coriolis_transpose_product_placed(&model, &mut data, &v).clone();
+            prop_assert!(rel_err(fast.as_slice(), ctv.as_slice()) < 1e-11, "{fast} vs {ctv}");
             // Kinetic energy is ½ vᵀ M v.
             let ke = kinetic_energy(&model, &mut data, &q, &v);
             let vv = nalgebra::DVector::from_column_slice(&v);
@@ -121,6 +126,12 @@ proptest! {
                 expected[(i, j)] += 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * v[k];
             }}}
             prop_assert!((&expected - &c).amax() < 1e-6 * scale, "C {c} expected {expected}");
+            // Ṁ = C + Cᵀ, so the observer's Cᵀ v is Ṁ v − C v (Ṁ by the differences).
+            let vv = nalgebra::DVector::from_column_slice(&v);
+            let want = &mdot * &vv - &c * &vv;
+            place_bodies(&model, &mut data, &q);
+            let ctv = coriolis_transpose_product_placed(&model, &mut data, &v).clone();
+            prop_assert!((&ctv - &want).amax() < 1e-6 * scale * vv.amax().max(1.0), "{ctv} vs {want}");
         }
     }
 
@@ -291,5 +302,22 @@ fn placement_reusing_variants_match_the_full_algorithms() {
         let mut from_placements = Matrix6xX::zeros(7);
         frame_jacobian_from_placements(&model, &data, hand, &point, &mut from_placements);
         assert_eq!(direct, from_placements);
+        // One placement shared by M, C, G and RNEA (a control tick's): each as its plain
+        // form to the bit, whatever ran on the workspace before and in between.
+        let a = random_state(&mut r, 7, 5.0);
+        let m = mass_matrix(&model, &mut data, &q).clone();
+        let c = coriolis_matrix(&model, &mut data, &q, &v).clone();
+        let g = gravity_torque(&model, &mut data, &q).clone();
+        let id = inverse_dynamics(&model, &mut data, &q, &v, &a, None).clone();
+        mass_matrix(&model, &mut data, &other);
+        place_bodies(&model, &mut data, &q);
+        assert_eq!(&m, mass_matrix_placed(&model, &mut data));
+        assert_eq!(&c, coriolis_matrix_placed(&model, &mut data, &v));
+        assert_eq!(&g, gravity_torque_placed(&model, &mut data));
+        assert_eq!(
+            &id,
+            inverse_dynamics_placed(&model, &mut data, &v, &a, None)
+        );
+        assert_eq!(&m, &data.mass_matrix);
     }
 }
