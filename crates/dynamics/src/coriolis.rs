@@ -33,14 +33,8 @@ pub fn coriolis_matrix_placed<'d>(
     data: &'d mut Data,
     v: &[f64],
 ) -> &'d DMatrix<f64> {
-    let n = model.dof();
-    assert_eq!(
-        v.len(),
-        n,
-        "v has {} entries, the model has {n} joints",
-        v.len()
-    );
     twists_and_column_rates(model, data, v);
+    let n = model.dof();
     // Column-major: entry (k, j) is c[k + j n], column j a contiguous slice.
     let c = data.coriolis_matrix.as_mut_slice();
     c.fill(0.0);
@@ -73,7 +67,14 @@ pub fn coriolis_matrix_placed<'d>(
 /// per joint, not once per descendant body.
 #[inline]
 fn twists_and_column_rates(model: &Model, data: &mut Data, v: &[f64]) {
-    for i in 0..model.dof() {
+    let n = model.dof();
+    assert_eq!(
+        v.len(),
+        n,
+        "v has {} entries, the model has {n} joints",
+        v.len()
+    );
+    for i in 0..n {
         let p = model.parents[i];
         let vp = if p == NO_PARENT {
             Motion::ZERO
@@ -102,14 +103,8 @@ pub fn coriolis_transpose_product_placed<'d>(
     data: &'d mut Data,
     v: &[f64],
 ) -> &'d DVector<f64> {
-    let n = model.dof();
-    assert_eq!(
-        v.len(),
-        n,
-        "v has {} entries, the model has {n} joints",
-        v.len()
-    );
     twists_and_column_rates(model, data, v);
+    let n = model.dof();
     for i in 0..n {
         data.force[i] = data.world_inertia[i].mul(&data.velocity[i]);
     }
