@@ -28,6 +28,8 @@ pub struct Data {
     pub ddq: DVector<f64>,
     pub mass_matrix: DMatrix<f64>,
     pub coriolis_matrix: DMatrix<f64>,
+    /// Cᵀ(q, v) v (after `coriolis_transpose_product_placed`).
+    pub coriolis_transpose_product: DVector<f64>,
 
     // ABA scratch.
     pub(crate) art_inertia: Vec<Matrix6<f64>>,
@@ -42,6 +44,9 @@ pub struct Data {
     pub(crate) chol: DMatrix<f64>,
     pub(crate) rhs: DVector<f64>,
     pub(crate) sol: DVector<f64>,
+    // Several reflected masses side by side: Jᵀu and M⁻¹ Jᵀu, lane-interleaved.
+    pub(crate) lanes_w: Vec<f64>,
+    pub(crate) lanes_y: Vec<f64>,
 }
 
 impl Data {
@@ -61,6 +66,7 @@ impl Data {
             ddq: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
             coriolis_matrix: DMatrix::zeros(n, n),
+            coriolis_transpose_product: DVector::zeros(n),
             art_inertia: vec![Matrix6::zeros(); n],
             art_bias: vec![Vector6::zeros(); n],
             u_force: vec![Vector6::zeros(); n],
@@ -71,6 +77,8 @@ impl Data {
             chol: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),
             sol: DVector::zeros(n),
+            lanes_w: vec![0.0; n * crate::reflected::LANES],
+            lanes_y: vec![0.0; n * crate::reflected::LANES],
         }
     }
 }
