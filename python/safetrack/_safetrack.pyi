@@ -4,6 +4,7 @@ inputs may also be other integer/float arrays or lists (converted, a copy)."""
 from __future__ import annotations
 
 import os
+import pathlib
 from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -135,6 +136,11 @@ class Simulation:
     def log_units(self) -> Dict[str, str]: ...
     def record(self) -> Dict[str, Any]: ...
     def reset(self) -> None: ...
+    def start_mcap(self, path: Union[str, os.PathLike[str]]) -> None:
+        """Writes every tick from now on into ``path`` (``path.partial`` until
+        ``finish_mcap()``), as ``safetrack run --mcap`` writes ``log.mcap``."""
+    def finish_mcap(self) -> pathlib.Path:
+        """Ends the file ``start_mcap`` began (summary, index, its name); its path."""
     @property
     def warnings(self) -> List[str]: ...
     @property
@@ -183,12 +189,14 @@ def sweep(
     keep_logs: bool = False,
     metric: Optional[str] = None,
     rows: bool = False,
+    mcap: bool = False,
 ) -> Union[Dict[str, Any], List[Dict[str, Any]]]:
     """``safetrack sweep --spec PATH --out OUT``: every case on ``jobs`` threads (None:
     one per core), GIL released, resumable, into results.parquet, results.csv and
     sweep.md. Returns ``{"cases", "ok", "diverged", "invalid", "done_now", "skipped",
     "wall_s", "loop_s", "table", "invalid_messages"}``, or with ``rows=True`` the rows
-    of results.parquet (dicts, by ``case_id``)."""
+    of results.parquet (dicts, by ``case_id``). ``mcap=True`` (with ``keep_logs=True``)
+    also writes each kept case's ``log.mcap``."""
 
 def sweep_cases(path: Union[str, os.PathLike[str]]) -> List[Dict[str, Any]]:
     """The sweep file's cases in ``case_id`` order: ``{"case_id": int, "overrides":

@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyImportError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use report::compare::{chosen, Comparison, DEFAULT_STRATEGIES};
-use report::{Layout, ReportError};
+use report::{Layout, McapLog, ReportError};
 use sim::{EstimatorKind, Scenario, ScenarioError, SimError, Simulation, Summary};
 
 use crate::arrays::{array, vector};
@@ -169,9 +169,18 @@ pub struct PySimulation {
     /// Locked by each call: a second thread calling while a run holds it gets BusyError
     /// at once (not pyo3's bare "Already borrowed").
     sim: std::sync::Mutex<Simulation>,
+    /// The `log.mcap` being written (`start_mcap`), and the path it gets when finished.
+    /// Locked only with `sim` held, so never contended.
+    mcap: std::sync::Mutex<Option<(McapLog, PathBuf)>>,
 }
 
 impl PySimulation {
+    /// The `log.mcap` being written, if any (a panic mid-write left the lock poisoned:
+    /// the file holds what it reached).
+    fn mcap_log(&self) -> std::sync::MutexGuard<'_, Option<(McapLog, PathBuf)>> {
+        self.mcap.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
     fn lock(&self, py: Python<'_>) -> PyResult<std::sync::MutexGuard<'_, Simulation>> {
         use std::sync::TryLockError;
         match self.sim.try_lock() {
@@ -219,6 +228,7 @@ impl PySimulation {
             .map_err(|e| sim_error(py, &e, &sc))?;
         Ok(Self {
             sim: std::sync::Mutex::new(sim),
+            mcap: std::sync::Mutex::new(None),
         })
     }
 
@@ -230,6 +240,9 @@ impl PySimulation {
             crate::guarded(py, || {
                 sim.tick();
             })?;
+            if let Some((log, _)) = self.mcap_log().as_mut() {
+                log.record(sim).map_err(|e| report_error(py, &e))?;
+            }
         }
         self.record(py)
     }
@@ -249,10 +262,22 @@ impl PySimulation {
         };
         // Chunks of ticks between looks at Python's signals: a few milliseconds of work.
         const CHUNK: usize = 2000;
+        let mut guard = self.mcap_log();
+        let mcap = &mut *guard;
         while !sim.finished() && sim.ticks_done() < end {
             let n = CHUNK.min(end - sim.ticks_done());
-            py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| sim.run_for(n))))
+            let written = py
+                .detach(|| {
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match mcap.as_mut() {
+                        Some((log, _)) => report::run_recording(sim, n, log),
+                        None => {
+                            sim.run_for(n);
+                            Ok(())
+                        }
+                    }))
+                })
                 .map_err(|p| crate::panic_error(py, p.as_ref()))?;
+            written.map_err(|e| report_error(py, &e))?;
             py.check_signals()?;
         }
         summary_dict(py, &sim.summary())
@@ -370,9 +395,50 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// Back to t = 0 (the log cleared); live settings are kept.
+    /// Starts writing the run as `log.mcap` (ROS 2 messages, docs/guide/mcap.md) to
+    /// `path`: from the state now, every tick `tick()` and `run()` take is written as it
+    /// goes. The file is `path` + `.partial` until `finish_mcap()` gives it its name.
+    fn start_mcap(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let sim = self.lock(py)?;
+        let mut mcap = self.mcap_log();
+        if let Some((_, open)) = mcap.as_ref() {
+            return Err(PyValueError::new_err(format!(
+                "start_mcap: {} is being written already; finish_mcap() it first",
+                open.display()
+            )));
+        }
+        let log = py
+            .detach(|| McapLog::create(&path, &sim))
+            .map_err(|e| report_error(py, &e))?;
+        *mcap = Some((log, path));
+        Ok(())
+    }
+
+    /// Ends the file `start_mcap` began: the last verdicts, the summary and the index
+    /// written, `path.partial` renamed `path`. Returns the path.
+    fn finish_mcap(&self, py: Python<'_>) -> PyResult<PathBuf> {
+        let sim = self.lock(py)?;
+        let Some((log, path)) = self.mcap_log().take() else {
+            return Err(PyValueError::new_err(
+                "finish_mcap: no log.mcap is being written; start_mcap(path) starts one",
+            ));
+        };
+        let summary = sim.summary();
+        py.detach(|| log.finish(&summary))
+            .map_err(|e| report_error(py, &e))?;
+        Ok(path)
+    }
+
+    /// Back to t = 0 (the log cleared); live settings are kept. Refused while a
+    /// `log.mcap` is being written (its times would go back): `finish_mcap()` first.
     fn reset(&self, py: Python<'_>) -> PyResult<()> {
         let mut sim = self.lock(py)?;
+        if let Some((_, open)) = self.mcap_log().as_ref() {
+            return Err(PyValueError::new_err(format!(
+                "reset: {} is being written; finish_mcap() first, then reset()",
+                open.display()
+            )));
+        }
         sim.reset();
         Ok(())
     }

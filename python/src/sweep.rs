@@ -58,14 +58,17 @@ fn row_dict<'py>(py: Python<'py>, row: &Row, names: &[String]) -> PyResult<Bound
     Ok(d)
 }
 
-/// `safetrack sweep --spec PATH --out OUT [--jobs N] [--keep-logs] [--metric NAME]`: every
+/// `safetrack sweep --spec PATH --out OUT [--jobs N] [--keep-logs [--mcap]] [--metric NAME]`: every
 /// case on `jobs` worker threads (None: one per core) with the GIL released, journaled
 /// (run again, only the unfinished cases run), into `OUT/results.parquet`,
 /// `results.csv` and `sweep.md`. Returns the summary `{"cases", "ok", "diverged",
 /// "invalid", "done_now", "skipped", "wall_s", "loop_s", "table", "invalid_messages"}`,
 /// or with `rows=True` the rows of `results.parquet` (a list of dicts, by `case_id`).
+/// `mcap=True` (with `keep_logs=True`) also writes each kept case's `log.mcap`.
 #[pyfunction]
-#[pyo3(signature = (path, out, jobs=None, keep_logs=false, metric=None, rows=false))]
+#[pyo3(signature = (path, out, jobs=None, keep_logs=false, metric=None, rows=false, mcap=false))]
+// The arguments are Python keyword arguments, one per `safetrack sweep` flag.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -74,9 +77,15 @@ pub fn sweep<'py>(
     keep_logs: bool,
     metric: Option<String>,
     rows: bool,
+    mcap: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     if jobs == Some(0) {
         return Err(PyValueError::new_err("jobs=0: give at least one worker"));
+    }
+    if mcap && !keep_logs {
+        return Err(PyValueError::new_err(
+            "mcap=True writes each kept case's log.mcap: add keep_logs=True",
+        ));
     }
     let mut spec = load(py, &path)?;
     if let Some(m) = metric {
@@ -92,6 +101,7 @@ pub fn sweep<'py>(
     let opts = Options {
         jobs,
         keep_logs,
+        mcap,
         shard: None,
     };
     let outcome = py

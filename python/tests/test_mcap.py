@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -14,6 +15,7 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import run_cli
@@ -26,12 +28,7 @@ PER_TICK = [
     "/joint_states_desired",
     "/tf",
     "/obstacles",
-    "/safetrack/s",
-    "/safetrack/fs",
-    "/safetrack/normal_force",
-    "/safetrack/tau_ext_norm",
-    "/safetrack/tau_low",
-    "/safetrack/tau_stop",
+    "/safetrack/signals",
 ]
 
 
@@ -72,6 +69,8 @@ def test_every_topic_decodes_with_the_ros2_readers(run_dir):
     for topic in PER_TICK:
         assert counts[topic] == len(rows), (topic, counts)
     assert counts["/robot_description"] == 1
+    assert counts["/tf_static"] == 1
+    assert counts["/safetrack/verdicts"] == 1 + len(rows) // 10
     assert counts["/contacts"] > 100
     assert schemas["/joint_states"] == ("sensor_msgs/msg/JointState", "ros2msg", "cdr")
     assert schemas["/tf"][0] == "tf2_msgs/msg/TFMessage"
@@ -114,9 +113,13 @@ def test_joint_states_and_contacts_match_log_csv(run_dir):
             tf_children = {t.child_frame_id for t in msg.transforms}
             assert {t.header.frame_id for t in msg.transforms} == {"world"}
     assert len(states) == len(rows)
-    assert "right_hand" in tf_children
+    # One frame a moving body on /tf (the Sawyer's seven links), the rest on /tf_static.
+    assert tf_children == {f"right_l{i}" for i in range(7)}
     assert frames == {"right_hand"}  # the seed's one contact: the hand sphere on the wall
-    for row, js, jd in zip(rows, states, desired):
+    signals = [m for _, c, _, m in decoded(run_dir / "log.mcap") if c.topic == "/safetrack/signals"]
+    for row, js, jd, sig in zip(rows, states, desired, signals):
+        assert sig.s == row["s"] and sig.fs == row["fs"]
+        assert sig.normal_force == row["normal_force"]
         ns = round(row["t"] * 1e9)
         assert js.header.stamp.sec * 10**9 + js.header.stamp.nanosec == ns
         for k, j in enumerate(joints):
@@ -179,4 +182,137 @@ def test_a_killed_run_leaves_no_log_mcap_and_a_partial_file_that_streams(cli, tm
                     decoded_count += 1
         except (McapError, EOFError):
             pass  # the cut: every message before it was read
-    assert decoded_count > 10_000, decoded_count
+    # Over 1 MB of zstd chunks: some 1 500 ticks of about six messages each.
+    assert decoded_count > 5_000, decoded_count
+
+
+def quat_matrix(q) -> "np.ndarray":
+    x, y, z, w = q.x, q.y, q.z, q.w
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def test_tf_and_tf_static_place_every_link_as_pinocchio_does(run_dir, tmp_path):
+    """/tf (the moving links) composed with /tf_static (the frames fixed to them or to the
+    world) gives each link's world pose; Pinocchio, from /robot_description's URDF and the
+    q of /joint_states at the same tick, gives the same."""
+    from pinocchio_oracle import Oracle
+    import pinocchio as pin
+
+    description = static = None
+    states, tfs = {}, {}
+    for _, channel, message, msg in decoded(run_dir / "log.mcap"):
+        if channel.topic == "/robot_description":
+            description = msg.data
+        elif channel.topic == "/tf_static":
+            static = msg
+        elif channel.topic == "/joint_states":
+            states[message.log_time] = msg
+        elif channel.topic == "/tf":
+            tfs[message.log_time] = msg
+    # The head the seed removes is cut from the description: the model that ran.
+    assert 'name="head"' not in description and 'name="right_l6"' in description
+    urdf = tmp_path / "robot_description.urdf"
+    urdf.write_text(description)
+    oracle = Oracle(urdf, [])
+    edges = {}
+    for t in static.transforms:
+        edges[t.child_frame_id] = (t.header.frame_id, t.transform)
+    # A late tick (the arm moved, in contact) and an early one.
+    for ns in [sorted(states)[-1], sorted(states)[100]]:
+        js = states[ns]
+        tree = dict(edges)
+        for t in tfs[ns].transforms:
+            assert t.header.stamp.sec * 10**9 + t.header.stamp.nanosec == ns
+            tree[t.child_frame_id] = (t.header.frame_id, t.transform)
+
+        def world(frame):
+            if frame == "world":
+                return np.eye(3), np.zeros(3)
+            parent, tr = tree[frame]
+            r0, p0 = world(parent)
+            v = tr.translation
+            return r0 @ quat_matrix(tr.rotation), r0 @ np.array([v.x, v.y, v.z]) + p0
+
+        q = np.zeros(oracle.dof)
+        for name, value in zip(js.name, js.position):
+            q[oracle.model.getJointId(name) - 1] = value
+        pin.framesForwardKinematics(oracle.model, oracle.data, q)
+        assert set(tree) == set(oracle.link_names) - {"world"}
+        for link in oracle.link_names:
+            expected = oracle.data.oMf[oracle.frame_ids[link]]
+            r, p = world(link)
+            assert np.allclose(p, expected.translation, atol=1e-12), link
+            assert np.allclose(r, expected.rotation, atol=1e-12), link
+
+
+def test_the_verdict_topic_goes_from_pass_to_the_summarys_fail(cli, tmp_path):
+    """The wall taken as a face (no contact permissible): the verdict so far is pass
+    until the hand touches (about 1.45 s), then fail; the last one is summary.json's."""
+    out = tmp_path / "face"
+    res = run_cli(cli, "run", "--mcap", "--set", "simulation.duration=2.0",
+                  "--set", 'obstacle.region="face"', "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    verdicts = [(message.log_time, msg) for _, channel, message, msg in decoded(out / "log.mcap")
+                if channel.topic == "/safetrack/verdicts"]
+    words = [(t, m.overall) for t, m in verdicts]
+    assert words[0] == (0, "pass")
+    first_fail = next(t for t, w in words if w == "fail")
+    assert 1.3e9 < first_fail < summary["first_contact_time"] * 1e9 + 10_000_001
+    assert all(w == "pass" for t, w in words if t < first_fail)
+    assert all(w == "fail" for t, w in words if t >= first_fail)
+    t_end, last = verdicts[-1]
+    last_tick = max(message.log_time for _, channel, message, _ in decoded(out / "log.mcap")
+                    if channel.topic == "/joint_states")
+    assert t_end == last_tick
+    assert last.overall == summary["iso_verdict"] == "fail"
+    assert [o.name for o in last.obstacles] == [o["name"] for o in summary["obstacles"]]
+    for o, s in zip(last.obstacles, summary["obstacles"]):
+        assert (o.region, o.verdict) == (s["region"], s["verdict"])
+        assert o.peak_contact_force == s["peak_contact_force"]
+        assert o.transient_limit == s["transient_limit"] == 0.0
+
+
+def test_a_python_simulation_writes_its_run_as_mcap(tmp_path):
+    import safetrack as st
+
+    sim = st.Simulation(st.Scenario.load(overrides={"simulation.duration": 0.3}))
+    path = tmp_path / "sim.mcap"
+    with pytest.raises(ValueError, match="start_mcap"):
+        sim.finish_mcap()
+    sim.start_mcap(path)
+    with pytest.raises(ValueError, match="being written already"):
+        sim.start_mcap(tmp_path / "other.mcap")
+    sim.tick()
+    sim.run(100)
+    with pytest.raises(ValueError, match="finish_mcap"):
+        sim.reset()
+    sim.run()
+    assert not path.exists() and (tmp_path / "sim.mcap.partial").exists()
+    assert sim.finish_mcap() == path
+    assert path.exists() and not (tmp_path / "sim.mcap.partial").exists()
+    log = sim.log()
+    q = [m.position for _, c, _, m in decoded(path) if c.topic == "/joint_states"]
+    assert len(q) == len(log["t"]) == 300
+    names = [c[2:] for c in log if c.startswith("q_") and not c.startswith("q_des")]
+    for k, name in enumerate(names):
+        assert [row[k] for row in q] == list(log[f"q_{name}"])
+    # Finished, the simulation resets and could write another.
+    sim.reset()
+
+
+def test_sweep_keep_logs_mcap_from_python(tmp_path):
+    import safetrack as st
+
+    spec = tmp_path / "s.toml"
+    spec.write_text('[axes]\n"simulation.duration" = [0.05, 0.1]\n')
+    with pytest.raises(ValueError, match="keep_logs=True"):
+        st.sweep(spec, tmp_path / "no", mcap=True)
+    st.sweep(spec, tmp_path / "o", jobs=1, keep_logs=True, mcap=True)
+    for case, ticks in [(0, 50), (1, 100)]:
+        topics = Counter(c.topic for _, c, _, _ in decoded(tmp_path / "o" / "cases" / str(case) / "log.mcap"))
+        assert topics["/joint_states"] == ticks

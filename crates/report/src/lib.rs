@@ -28,6 +28,7 @@ mod decimate;
 pub mod mcap_log;
 pub mod palette;
 mod plots;
+mod robot_description;
 mod ros2msg;
 mod staging;
 mod table;
@@ -60,6 +61,9 @@ pub enum ReportError {
         #[source]
         source: mcap::McapError,
     },
+    /// An input an output is made from (the URDF text of `/robot_description`).
+    #[error("{}: {problem}", path.display())]
+    Read { path: PathBuf, problem: String },
     #[error("cannot encode {}", path.display())]
     Png {
         path: PathBuf,
@@ -256,7 +260,8 @@ pub fn write_run_as(dir: &Path, sim: &Simulation, scenario: &Scenario) -> Result
 /// The optional files of a streamed run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Outputs {
-    /// `log.mcap` beside `log.csv` (see [`mcap_log`]).
+    /// `log.mcap` beside `log.csv` (see [`mcap_log`]); the scenario's `[output] mcap`
+    /// asks for it too.
     pub mcap: bool,
 }
 
@@ -283,7 +288,7 @@ pub fn stream_run_with(
     let path = dir.join("log.csv");
     let mut csv = CsvLog::create(&path, sim.log())?;
     let mut trace = Trace::like(sim.log());
-    let mut mcap = match outputs.mcap {
+    let mut mcap = match outputs.mcap || sim.scenario().output.mcap {
         true => Some(McapLog::create(&dir.join("log.mcap"), sim)?),
         false => None,
     };
@@ -316,7 +321,7 @@ pub fn stream_run_with(
 
 /// Up to `ticks` ticks one at a time, each written to `mcap` after it ran; the summary's
 /// wall time counts the ticks alone, as [`Simulation::run_for`]'s does.
-fn run_recording(
+pub fn run_recording(
     sim: &mut Simulation,
     ticks: usize,
     mcap: &mut McapLog,

@@ -36,18 +36,26 @@ use crate::ReportError;
 /// The frame every pose and vector is given in: the URDF's world (the base is fixed in it).
 pub const WORLD: &str = "world";
 
-/// The loop's own signals, each a `std_msgs/msg/Float64` topic, with what they carry.
-pub const SIGNAL_TOPICS: [(&str, &str); 6] = [
-    ("/safetrack/s", "time stamp s (s)"),
-    ("/safetrack/fs", "time-stamp rate fs = ds/dt (1)"),
-    ("/safetrack/normal_force", "the run's contact force (N)"),
+/// The loop's own signals, one `safetrack_msgs/msg/Signals` a tick (one message rather
+/// than a `Float64` topic each: a message costs as much to write as its bytes, and six a
+/// tick were a third of what `log.mcap` cost). Its fields, with what they carry:
+pub const SIGNALS_TOPIC: &str = "/safetrack/signals";
+pub const SIGNAL_FIELDS: [(&str, &str); 6] = [
+    ("s", "time stamp s (s)"),
+    ("fs", "time-stamp rate fs = ds/dt (1)"),
+    ("normal_force", "the run's contact force (N)"),
     (
-        "/safetrack/tau_ext_norm",
+        "tau_ext_norm",
         "‖τ̂ext‖, the estimate the scaling used (N·m)",
     ),
-    ("/safetrack/tau_low", "scaling threshold tau_low (N·m)"),
-    ("/safetrack/tau_stop", "scaling threshold tau_stop (N·m)"),
+    ("tau_low", "scaling threshold tau_low (N·m)"),
+    ("tau_stop", "scaling threshold tau_stop (N·m)"),
 ];
+
+/// The verdict topic, and how often it is written (s of simulated time): a verdict changes
+/// rarely and a viewer needs no 1 kHz of it; the last tick's is written too.
+pub const VERDICT_TOPIC: &str = "/safetrack/verdicts";
+const VERDICT_PERIOD: f64 = 0.01;
 
 /// The thin box drawn for the `[obstacle]` plane: its edges and thickness (m). The plane
 /// is unbounded; this much of it around its point shows where the wall is.
@@ -63,10 +71,12 @@ struct Channels {
     joint_states: u16,
     joint_states_desired: u16,
     tf: u16,
+    tf_static: u16,
     robot_description: u16,
+    verdicts: u16,
     contacts: u16,
     obstacles: u16,
-    signals: [u16; SIGNAL_TOPICS.len()],
+    signals: u16,
 }
 
 /// How one obstacle is drawn: a marker of this type and scale (m), in the shape's frame
@@ -88,12 +98,20 @@ pub struct McapLog {
     done: PathBuf,
     cdr: Cdr,
     channels: Channels,
-    /// Each channel's next sequence number, by channel id.
-    sequence: BTreeMap<u16, u32>,
+    /// Each channel's next sequence number, indexed by channel id.
+    sequence: Vec<u32>,
     joint_names: Vec<String>,
-    /// The model's frames (its links) and their world poses, recomputed every tick.
-    frames: Vec<String>,
+    /// The frames `/tf` carries every tick, one per moving body (the first frame riding on
+    /// it, its link): indices into the model's frames. The others are fixed to one of
+    /// these or to the world, and are in `/tf_static` once.
+    moving: Vec<usize>,
     kinematics: dynamics::Data,
+    /// `/safetrack/verdicts` every this many ticks (10 ms of simulated time), and the
+    /// time (ns) of the last one written.
+    verdict_every: usize,
+    verdict_ns: Option<u64>,
+    /// The time of the last tick recorded (ns).
+    last_ns: u64,
     /// The collision world's links by index (a contact point names one) and the hand
     /// sphere's frame.
     links: Vec<String>,
@@ -157,18 +175,53 @@ fn z_onto(n: &Vector3<f64>) -> [f64; 4] {
     [q.i, q.j, q.k, q.w]
 }
 
+/// The frames `/tf` carries: for each moving body, the first of the model's frames riding
+/// on it (its link, whose frame is the joint's).
+fn moving_frames(model: &dynamics::Model) -> Vec<usize> {
+    let frames = model.frames();
+    let mut moving: Vec<usize> = Vec::new();
+    for (i, f) in frames.iter().enumerate() {
+        if f.body.is_some() && !moving.iter().any(|&m| frames[m].body == f.body) {
+            moving.push(i);
+        }
+    }
+    moving
+}
+
+/// One `geometry_msgs/TransformStamped`: `child` in `parent` (m, unit quaternion).
+fn transform(c: &mut Cdr, ns: u64, parent: &str, child: &str, pose: &dynamics::Pose) {
+    let t = pose.translation;
+    c.header(ns, parent)
+        .string(child)
+        .f64s(&[t.x, t.y, t.z])
+        .f64s(&quaternion(&pose.rotation));
+}
+
 /// Simulation time (s) as the file's nanoseconds.
 fn stamp(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
-/// The URDF text the run loaded: the embedded one for `builtin:NAME`, else the file's.
-fn urdf_text(sc: &sim::Scenario) -> Result<String, ReportError> {
-    let location = sc.urdf_location();
-    if let Some(name) = location.strip_prefix("builtin:") {
-        return Ok(dynamics::builtin_urdf(name).unwrap_or_default().to_string());
-    }
-    std::fs::read_to_string(&location).map_err(|e| ReportError::io(Path::new(&location), e))
+/// The URDF text the run loaded (the embedded one for `builtin:NAME`, else the file's),
+/// as `robot_description` edits it to the model that ran.
+fn urdf_text(sim: &Simulation) -> Result<String, ReportError> {
+    let location = sim.scenario().urdf_location();
+    let text = match location.strip_prefix("builtin:") {
+        Some(name) => dynamics::builtin_urdf(name).unwrap_or_default().to_string(),
+        None => {
+            let path = Path::new(&location);
+            dynamics::read_regular_text(path, dynamics::MAX_URDF_BYTES, "URDF file").map_err(
+                |e| ReportError::Read {
+                    path: path.to_path_buf(),
+                    problem: format!("{e} (the URDF, read again for /robot_description)"),
+                },
+            )?
+        }
+    };
+    Ok(crate::robot_description::robot_description(
+        &text,
+        sim.model(),
+    ))
 }
 
 impl McapLog {
@@ -184,6 +237,7 @@ impl McapLog {
             .profile("ros2")
             .library(format!("safetrack {version} (mcap crate)"))
             .compression(Some(Compression::Zstd))
+            .compression_level(1)
             // The run's own thread compresses: the simulation is single-threaded and its
             // machines are shared, so no worker threads of ours.
             .compression_threads(0)
@@ -225,18 +279,16 @@ impl McapLog {
                 .add_channel(schema_id, topic, "cdr", &BTreeMap::new())
                 .map_err(err)
         };
-        let mut signals = [0; SIGNAL_TOPICS.len()];
-        for (id, (topic, _)) in signals.iter_mut().zip(SIGNAL_TOPICS) {
-            *id = channel(topic, "std_msgs/msg/Float64")?;
-        }
         let channels = Channels {
             joint_states: channel("/joint_states", "sensor_msgs/msg/JointState")?,
             joint_states_desired: channel("/joint_states_desired", "sensor_msgs/msg/JointState")?,
             tf: channel("/tf", "tf2_msgs/msg/TFMessage")?,
+            tf_static: channel("/tf_static", "tf2_msgs/msg/TFMessage")?,
             robot_description: channel("/robot_description", "std_msgs/msg/String")?,
+            verdicts: channel(VERDICT_TOPIC, "safetrack_msgs/msg/Verdicts")?,
             contacts: channel("/contacts", "geometry_msgs/msg/WrenchStamped")?,
             obstacles: channel("/obstacles", "visualization_msgs/msg/MarkerArray")?,
-            signals,
+            signals: channel(SIGNALS_TOPIC, "safetrack_msgs/msg/Signals")?,
         };
 
         let model = sim.model();
@@ -263,16 +315,13 @@ impl McapLog {
             path: path.to_path_buf(),
             done: done.to_path_buf(),
             cdr: Cdr::new(),
-            sequence: BTreeMap::new(),
+            sequence: Vec::new(),
             joint_names: model.joint_names().iter().map(|s| s.to_string()).collect(),
-            // A URDF whose root link is itself named "world" is the world frame already.
-            frames: model
-                .frames()
-                .iter()
-                .map(|f| f.name.clone())
-                .filter(|n| n != WORLD)
-                .collect(),
+            moving: moving_frames(model),
             kinematics: dynamics::Data::new(model),
+            verdict_every: ((VERDICT_PERIOD / sim.period()).round() as usize).max(1),
+            verdict_ns: None,
+            last_ns: 0,
             links: world
                 .map(|w| w.links.iter().map(|l| l.link.clone()).collect())
                 .unwrap_or_default(),
@@ -284,21 +333,27 @@ impl McapLog {
             obstacles,
             channels,
         };
-        log.cdr.start().string(&urdf_text(sc)?);
+        log.cdr.start().string(&urdf_text(sim)?);
         log.put(log.channels.robot_description, 0)?;
+        log.write_tf_static(sim)?;
+        let (verdicts, overall) = sim.verdicts();
+        log.write_verdicts(stamp(sim.time()), &verdicts, overall)?;
         Ok(log)
     }
 
     /// Writes the message in the buffer on `channel` at `ns`.
     fn put(&mut self, channel: u16, ns: u64) -> Result<(), ReportError> {
-        let sequence = self.sequence.entry(channel).or_insert(0);
+        let i = usize::from(channel);
+        if self.sequence.len() <= i {
+            self.sequence.resize(i + 1, 0);
+        }
         let header = MessageHeader {
             channel_id: channel,
-            sequence: *sequence,
+            sequence: self.sequence[i],
             log_time: ns,
             publish_time: ns,
         };
-        *sequence = sequence.wrapping_add(1);
+        self.sequence[i] = self.sequence[i].wrapping_add(1);
         self.writer
             .write_to_known_channel(&header, self.cdr.bytes())
             .map_err(|e| ReportError::mcap(&self.path, e))
@@ -331,6 +386,11 @@ impl McapLog {
         self.write_tf(sim, ns)?;
         self.write_contacts(sim, ns)?;
         self.write_obstacles(sim, ns)?;
+        self.last_ns = ns;
+        if sim.ticks_done().is_multiple_of(self.verdict_every) {
+            let (verdicts, overall) = sim.verdicts();
+            self.write_verdicts(ns, &verdicts, overall)?;
+        }
 
         let norm = r.tau_ext.iter().map(|x| x * x).sum::<f64>().sqrt();
         let values = [
@@ -341,33 +401,83 @@ impl McapLog {
             r.live.tau_low,
             r.live.tau_stop,
         ];
-        for (channel, v) in self.channels.signals.into_iter().zip(values) {
-            self.cdr.start().f64(v);
-            self.put(channel, ns)?;
-        }
+        self.cdr.start().header(ns, "").f64s(&values);
+        self.put(self.channels.signals, ns)?;
         Ok(())
     }
 
-    /// `/tf`: every link frame's pose in `world` at the record's q (frames on the fixed
-    /// base too, so the tree is whole).
+    /// `/tf`: the world pose of each moving body's frame at the record's q (the frames
+    /// fixed to them or to the world are in `/tf_static`).
     fn write_tf(&mut self, sim: &Simulation, ns: u64) -> Result<(), ReportError> {
         let model = sim.model();
         dynamics::forward_kinematics(model, &mut self.kinematics, &sim.record().q);
-        self.cdr.start().seq_len(self.frames.len());
-        let poses = model
-            .frames()
-            .iter()
-            .zip(&self.kinematics.frame_pose)
-            .filter(|(f, _)| f.name != WORLD);
-        for (frame, pose) in poses {
-            let t = pose.translation;
-            self.cdr
-                .header(ns, WORLD)
-                .string(&frame.name)
-                .f64s(&[t.x, t.y, t.z])
-                .f64s(&quaternion(&pose.rotation));
+        self.cdr.start().seq_len(self.moving.len());
+        for &f in &self.moving {
+            transform(
+                &mut self.cdr,
+                ns,
+                WORLD,
+                &model.frames()[f].name,
+                &self.kinematics.frame_pose[f],
+            );
         }
         self.put(self.channels.tf, ns)
+    }
+
+    /// `/tf_static`, once at t = 0: every other frame from the moving frame of its body,
+    /// or from `world` for those on the fixed base, so that `/tf` and it make the whole
+    /// tree of the model's link frames (as `robot_state_publisher` splits them).
+    fn write_tf_static(&mut self, sim: &Simulation) -> Result<(), ReportError> {
+        let frames = sim.model().frames();
+        let parent_of = |body: Option<usize>| {
+            body.and_then(|b| {
+                self.moving
+                    .iter()
+                    .find(|&&m| frames[m].body == Some(b))
+                    .copied()
+            })
+        };
+        let fixed: Vec<(Option<usize>, usize)> = (0..frames.len())
+            .filter(|f| !self.moving.contains(f) && frames[*f].name != WORLD)
+            .map(|f| (parent_of(frames[f].body), f))
+            .collect();
+        self.cdr.start().seq_len(fixed.len());
+        for (parent, f) in fixed {
+            // A frame on a body is placed in the body's frame, as its moving frame is:
+            // from that one it is m⁻¹ · p.
+            let (name, pose) = match parent {
+                Some(m) => (
+                    frames[m].name.as_str(),
+                    frames[m].placement.inverse().compose(&frames[f].placement),
+                ),
+                None => (WORLD, frames[f].placement),
+            };
+            transform(&mut self.cdr, 0, name, &frames[f].name, &pose);
+        }
+        self.put(self.channels.tf_static, 0)
+    }
+
+    /// `/safetrack/verdicts`: the ISO/TS 15066 verdict so far of the run and of each
+    /// judged obstacle, with the figures it rests on.
+    fn write_verdicts(
+        &mut self,
+        ns: u64,
+        verdicts: &[sim::iso::Verdict],
+        overall: &str,
+    ) -> Result<(), ReportError> {
+        let c = self.cdr.start();
+        c.header(ns, "").string(overall).seq_len(verdicts.len());
+        for v in verdicts {
+            c.string(&v.name)
+                .string(v.region)
+                .string(v.verdict)
+                .f64(v.peak_contact_force)
+                .f64(v.max_mean_contact_force_0_5s)
+                .f64(v.transient_limit.unwrap_or(f64::NAN))
+                .f64(v.quasi_static_limit.unwrap_or(f64::NAN));
+        }
+        self.verdict_ns = Some(ns);
+        self.put(self.channels.verdicts, ns)
     }
 
     /// `/contacts`: one `WrenchStamped` per contact point, `frame_id` the link pressed
@@ -459,6 +569,9 @@ impl McapLog {
     /// Writes the summary section (and `summary` metadata: the run's summary.json), flushes
     /// the file and gives it its name.
     pub fn finish(mut self, summary: &sim::Summary) -> Result<(), ReportError> {
+        if self.verdict_ns != Some(self.last_ns) {
+            self.write_verdicts(self.last_ns, &summary.obstacles, summary.iso_verdict)?;
+        }
         let err = |e| ReportError::mcap(&self.path, e);
         let json = serde_json::to_string(summary).expect("a summary serialises");
         self.writer

@@ -3,13 +3,14 @@
 //! `MSG: pkg/Type` line, as rosbag2 writes them into its MCAP files, so a reader decodes
 //! our messages with no ROS installation (mcap-ros2-support, Foxglove).
 //!
+//! `safetrack_msgs/Signals` and `Verdicts` are our own; the others are ROS 2's.
 //! The definitions are those of ROS 2 Jazzy (the current long-term release; `Marker` gained
 //! its texture and mesh-file fields in Iron), comments and constants trimmed except where
 //! they name a value we write. Types are spelled with their package everywhere, so a
 //! reader need not resolve names relative to the package.
 
 /// Every definition a schema may need, by full name.
-const DEFINITIONS: [(&str, &str); 20] = [
+const DEFINITIONS: [(&str, &str); 23] = [
     ("builtin_interfaces/Time", "int32 sec\nuint32 nanosec\n"),
     ("builtin_interfaces/Duration", "int32 sec\nuint32 nanosec\n"),
     (
@@ -60,6 +61,24 @@ const DEFINITIONS: [(&str, &str); 20] = [
     (
         "tf2_msgs/TFMessage",
         "geometry_msgs/TransformStamped[] transforms\n",
+    ),
+    // Ours: the loop's signals (mcap_log::SIGNAL_FIELDS says each one's unit).
+    (
+        "safetrack_msgs/Signals",
+        "std_msgs/Header header\nfloat64 s\nfloat64 fs\nfloat64 normal_force\n\
+         float64 tau_ext_norm\nfloat64 tau_low\nfloat64 tau_stop\n",
+    ),
+    // Ours: the ISO/TS 15066 verdict so far (docs/guide/mcap.md). Forces in N; a limit
+    // the region has not is NaN.
+    (
+        "safetrack_msgs/Verdicts",
+        "std_msgs/Header header\nstring overall\nsafetrack_msgs/ObstacleVerdict[] obstacles\n",
+    ),
+    (
+        "safetrack_msgs/ObstacleVerdict",
+        "string name\nstring region\nstring verdict\nfloat64 peak_contact_force\n\
+         float64 max_mean_contact_force_0_5s\nfloat64 transient_limit\n\
+         float64 quasi_static_limit\n",
     ),
     ("visualization_msgs/UVCoordinate", "float32 u\nfloat32 v\n"),
     (

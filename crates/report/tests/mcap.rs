@@ -54,16 +54,14 @@ fn every_topic_has_a_message_per_tick() {
         "/joint_states_desired",
         "/tf",
         "/obstacles",
-        "/safetrack/s",
-        "/safetrack/fs",
-        "/safetrack/normal_force",
-        "/safetrack/tau_ext_norm",
-        "/safetrack/tau_low",
-        "/safetrack/tau_stop",
+        "/safetrack/signals",
     ] {
         assert_eq!(counts.get(topic), Some(&ticks), "{topic}: {counts:?}");
     }
     assert_eq!(counts["/robot_description"], 1);
+    assert_eq!(counts["/tf_static"], 1);
+    // The verdict at t = 0, then every 10 ms (10 ticks): the last tick's is one of them.
+    assert_eq!(counts["/safetrack/verdicts"], 1 + ticks / 10);
     // One wrench per tick in contact (the seed's one contact: the hand on the wall).
     let csv = fs::read_to_string(tmp.path().join("log.csv")).unwrap();
     let in_contact = csv
@@ -75,6 +73,12 @@ fn every_topic_has_a_message_per_tick() {
     assert_eq!(counts["/contacts"], in_contact);
     assert_eq!(kinds["/joint_states"].0, "sensor_msgs/msg/JointState");
     assert_eq!(kinds["/tf"].0, "tf2_msgs/msg/TFMessage");
+    assert_eq!(kinds["/tf_static"].0, "tf2_msgs/msg/TFMessage");
+    assert_eq!(kinds["/safetrack/signals"].0, "safetrack_msgs/msg/Signals");
+    assert_eq!(
+        kinds["/safetrack/verdicts"].0,
+        "safetrack_msgs/msg/Verdicts"
+    );
     assert_eq!(kinds["/contacts"].0, "geometry_msgs/msg/WrenchStamped");
     assert_eq!(kinds["/obstacles"].0, "visualization_msgs/msg/MarkerArray");
     assert!(kinds.values().all(|(_, enc)| enc == "cdr"));
@@ -85,14 +89,14 @@ fn every_topic_has_a_message_per_tick() {
     let stats = summary.stats.unwrap();
     assert_eq!(stats.message_count as usize, counts.values().sum::<usize>());
     assert!(stats.chunk_count > 1, "{} chunks", stats.chunk_count);
-    // zstd chunks: the file is much smaller than its messages.
+    // zstd chunks (level 1, the fast one): the file is well under half its messages.
     let raw: u64 = summary
         .chunk_indexes
         .iter()
         .map(|c| c.uncompressed_size)
         .sum();
     assert!(
-        (bytes.len() as u64) * 3 < raw,
+        (bytes.len() as u64) * 2 < raw,
         "{} bytes for {raw}",
         bytes.len()
     );

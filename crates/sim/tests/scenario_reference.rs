@@ -26,6 +26,15 @@ const REGENERATE: &str =
 /// a comment.
 const KNOWN_UNDOCUMENTED: &[&str] = &[];
 
+/// `Scenario::default()` serialised, with the section a written scenario leaves out at
+/// its default (`[output]`) put back.
+fn defaults() -> toml::Table {
+    let mut t = toml::Table::try_from(Scenario::default()).unwrap();
+    let output = toml::Value::try_from(sim::scenario::OutputSpec::default()).unwrap();
+    t.entry("output").or_insert(output);
+    t
+}
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
@@ -305,12 +314,12 @@ struct Rendered {
 
 fn render() -> Rendered {
     // The schema: the sections of mod.rs and the whole-arm contact ones of collision.rs.
-    let schema = ["mod.rs", "collision.rs", "pfl.rs"]
+    let schema = ["mod.rs", "collision.rs", "pfl.rs", "output.rs"]
         .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
         .join("\n");
     let structs = parse_structs(&schema);
     let enums = all_enums();
-    let defaults = toml::Table::try_from(Scenario::default()).unwrap();
+    let defaults = defaults();
     let top = structs
         .get("Scenario")
         .expect("mod.rs defines `pub struct Scenario`");
@@ -479,12 +488,12 @@ fn every_field_has_a_doc_comment() {
 
 #[test]
 fn the_parser_finds_what_the_schema_has() {
-    let schema = ["mod.rs", "collision.rs", "pfl.rs"]
+    let schema = ["mod.rs", "collision.rs", "pfl.rs", "output.rs"]
         .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
         .join("\n");
     let structs = parse_structs(&schema);
     // The sections are those `Scenario` serialises, in the same number.
-    let defaults = toml::Table::try_from(Scenario::default()).unwrap();
+    let defaults = defaults();
     let sections: Vec<&str> = structs["Scenario"]
         .fields
         .iter()

@@ -26,7 +26,17 @@ pub struct Options {
     /// Keep each case's log and plots in `DIR/cases/ID/` (memory per worker: that run's
     /// log).
     pub keep_logs: bool,
+    /// With `keep_logs`, also each case's `log.mcap` (as the base scenario's `[output]
+    /// mcap` asks too).
+    pub mcap: bool,
     pub shard: Option<Shard>,
+}
+
+/// Where a case's log goes, when kept: `DIR/ID/`, and whether with its `log.mcap`.
+#[derive(Clone, Debug)]
+pub struct KeptLogs {
+    pub dir: PathBuf,
+    pub mcap: bool,
 }
 
 /// What a sweep did.
@@ -146,7 +156,10 @@ fn run_in_pool(
     let new_rows: Vec<Result<Row, SweepError>> = pending
         .into_par_iter()
         .map(|(case, prepared)| {
-            let logs = opts.keep_logs.then(|| out.join("cases"));
+            let logs = opts.keep_logs.then(|| KeptLogs {
+                dir: out.join("cases"),
+                mcap: opts.mcap,
+            });
             let row = prepared_row(spec, &case, prepared, logs)?;
             journal.append(&row)?;
             progress(finished.fetch_add(1, Ordering::Relaxed) + 1, n_pending);
@@ -201,7 +214,7 @@ fn prepared_row(
     spec: &Spec,
     case: &Case,
     prepared: &Result<(), String>,
-    logs: Option<PathBuf>,
+    logs: Option<KeptLogs>,
 ) -> Result<Row, SweepError> {
     match prepared.as_ref().map(|()| case.scenario(&spec.base)) {
         Ok(Ok(sc)) => match crate::panics::catch(|| run_case(case, &sc, logs)) {
@@ -280,7 +293,7 @@ fn case_row(case: &Case, status: &str, message: &str) -> Row {
 /// field of its summary flattened (`units` is the table's metadata, not a column), and
 /// the two columns the trade-off needs that the summary has no field for: the lowest fs
 /// over every tick, and whether fs fell below 0.95 in a run that never touched anything.
-pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row, SweepError> {
+pub fn run_case(case: &Case, sc: &Scenario, logs: Option<KeptLogs>) -> Result<Row, SweepError> {
     // Test hook: no valid input is known to panic any more (sizes, positions and speeds
     // are range-checked), so the unit tests of the panic path ask for one by this seed.
     #[cfg(test)]
@@ -292,19 +305,37 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<PathBuf>) -> Result<Row
         Err(e) => return Ok(case_row(case, "invalid", &e.to_string())),
     };
     sim.set_logging(logs.is_some());
+    let other = |e: report::ReportError| SweepError::Other(format!("{e:#}"));
+    // The case's folder, and its log.mcap written tick by tick when asked.
+    let (dir, mut mcap) = match &logs {
+        Some(l) => {
+            let dir = l.dir.join(case.id.to_string());
+            std::fs::create_dir_all(&dir).map_err(|e| {
+                SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
+            })?;
+            let mcap = (l.mcap || sc.output.mcap)
+                .then(|| report::McapLog::create(&dir.join("log.mcap"), &sim))
+                .transpose()
+                .map_err(other)?;
+            (Some(dir), mcap)
+        }
+        None => (None, None),
+    };
     // fs starts at 1 (full speed); each tick's record has the fs it ran with.
     let mut min_fs: f64 = 1.0;
     while !sim.finished() {
-        sim.run_for(1);
+        match mcap.as_mut() {
+            Some(m) => report::run_recording(&mut sim, 1, m).map_err(other)?,
+            None => sim.run_for(1),
+        }
         min_fs = min_fs.min(sim.record().fs);
     }
     let row = summary_row(case, &sim, min_fs);
-    if let Some(dir) = logs {
-        let dir = dir.join(case.id.to_string());
-        std::fs::create_dir_all(&dir).map_err(|e| {
-            SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
-        })?;
-        report::write_run(&dir, &sim).map_err(|e| SweepError::Other(format!("{e}")))?;
+    if let Some(dir) = dir {
+        if let Some(m) = mcap {
+            m.finish(&sim.summary()).map_err(other)?;
+        }
+        report::write_run(&dir, &sim).map_err(other)?;
     }
     Ok(row)
 }

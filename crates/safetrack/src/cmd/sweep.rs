@@ -29,6 +29,10 @@ pub struct Args {
     /// one run's statistics).
     #[arg(long)]
     pub keep_logs: bool,
+    /// With --keep-logs, also each case's log.mcap (the run as ROS 2 messages,
+    /// docs/guide/mcap.md), as a base scenario's `[output] mcap = true` asks too.
+    #[arg(long)]
+    pub mcap: bool,
     /// Run only shard K of N (K from 1 to N) into DIR/shards/K-of-N.parquet; `auto`: from a
     /// Slurm job array (SLURM_ARRAY_TASK_ID, _MIN, _COUNT) or a Kubernetes indexed job
     /// (JOB_COMPLETION_INDEX, with --shards N).
@@ -102,9 +106,20 @@ pub fn run(args: Args) -> Result<i32> {
     if out.is_file() {
         bail!("{}: is a file; --out names a folder", out.display());
     }
+    if args.mcap && !args.keep_logs {
+        bail!("--mcap writes each kept case's log.mcap: add --keep-logs (no case log is kept without it)");
+    }
+    if spec.base.output.mcap && !args.keep_logs {
+        eprintln!(
+            "note: {}: the base scenario's [output] mcap = true writes a log.mcap only for \
+             the cases whose logs are kept (--keep-logs); none are",
+            spec.file()
+        );
+    }
     let opts = Options {
         jobs: args.jobs,
         keep_logs: args.keep_logs,
+        mcap: args.mcap,
         shard,
     };
     let show_bar = !args.quiet && std::io::stderr().is_terminal();

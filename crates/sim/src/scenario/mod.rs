@@ -16,9 +16,11 @@ pub use crate::estimator::EstimatorKind;
 use crate::integrator::Integrator;
 
 mod collision;
+mod output;
 mod overrides;
 pub mod pfl;
 pub mod ranges;
+pub use output::OutputSpec;
 pub use pfl::PflSpec;
 mod validate;
 
@@ -85,6 +87,8 @@ pub struct Scenario {
     pub collision: CollisionSpec,
     pub live: LiveSpec,
     pub pfl: PflSpec,
+    #[serde(skip_serializing_if = "OutputSpec::is_default")]
+    pub output: OutputSpec,
     /// `[[obstacles]]`: shaped obstacles every selected link collides with (kept last: a
     /// TOML array of tables follows the plain tables).
     pub obstacles: Vec<ObstacleBodySpec>,
@@ -495,6 +499,7 @@ impl Default for Scenario {
             collision: CollisionSpec::default(),
             live: LiveSpec::default(),
             pfl: PflSpec::default(),
+            output: OutputSpec::default(),
             obstacles: Vec::new(),
             events: Vec::new(),
             origin: Origin {
