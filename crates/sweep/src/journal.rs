@@ -43,6 +43,14 @@ impl Journal {
                 path.display()
             ))
         };
+        // A FIFO there would block the open, a device stream forever: the type first, as
+        // for every file the program reads (dynamics::regular_file).
+        dynamics::regular_file_kind(path).map_err(|e| {
+            SweepError::Other(format!(
+                "{}: {e}; a sweep's journal is a file it writes: choose another --out",
+                path.display()
+            ))
+        })?;
         let mut file = OpenOptions::new()
             .read(true)
             .append(true)
@@ -317,5 +325,30 @@ mod tests {
         };
         let e = Journal::open(&path, &other).err().unwrap().to_string();
         assert!(e.contains("another sweep"), "{e}");
+    }
+
+    /// Issue 22: a FIFO where the journal goes blocked the open; refused by its type.
+    #[cfg(unix)]
+    #[test]
+    fn a_journal_path_that_is_a_fifo_is_refused_without_blocking() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("journal.jsonl");
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+        let header = Header {
+            fingerprint: "f".into(),
+            cases: 1,
+            shard: None,
+        };
+        let e = Journal::open(&path, &header)
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(
+            e.contains(
+                "journal.jsonl: is a FIFO (named pipe), not a regular file; a sweep's journal"
+            ),
+            "{e}"
+        );
     }
 }

@@ -345,6 +345,8 @@ pub fn write_csv(path: &Path, rows: &[Row], meta: &TableMeta) -> Result<(), Swee
 pub fn read_parquet(path: &Path) -> Result<(Vec<Row>, HashMap<String, String>), SweepError> {
     let bad =
         |e: String| SweepError::Other(format!("{}: cannot read the table: {e}", path.display()));
+    // A shard file that is a FIFO would block the open (dynamics::regular_file).
+    dynamics::regular_file_kind(path).map_err(|e| bad(e.to_string()))?;
     let file = File::open(path).map_err(|e| bad(e.to_string()))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(e.to_string()))?;
     let metadata = builder.schema().metadata().clone();
