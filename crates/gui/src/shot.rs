@@ -64,6 +64,11 @@ pub struct Capture {
     pub scope_x_ranges: Vec<[f64; 2]>,
     pub scope_held: bool,
     pub scope_y_zoomed: Vec<bool>,
+    /// Each scope's value range, envelope column width (s) and drawn points of the
+    /// series that are not per joint (see [`crate::scopes::Drawn`]).
+    pub scope_y_ranges: Vec<[f64; 2]>,
+    pub scope_column_widths: Vec<f64>,
+    pub scope_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
 }
 
 pub(crate) enum ShotStage {
@@ -264,6 +269,9 @@ impl GuiApp {
                         scope_x_ranges: drawn.x_ranges.clone(),
                         scope_held: self.scope_view.held,
                         scope_y_zoomed: self.scope_view.y_zoomed.clone(),
+                        scope_y_ranges: drawn.y_ranges.clone(),
+                        scope_column_widths: drawn.column_widths.clone(),
+                        scope_traces: drawn.traces.clone(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

@@ -107,6 +107,13 @@ pub fn palette(k: usize) -> Color32 {
     Color32::from_rgb(r, g, b)
 }
 
+/// The colour of the contact force fn: that of a single run in the exported
+/// `contact_force.png` (palette 0, red), and not the orange of j1 and the 3D view's contact
+/// sphere and collision shapes.
+pub fn normal_force_color() -> Color32 {
+    palette(0)
+}
+
 /// The legend name of each joint: the model's joint names without the prefix they all
 /// share up to an underscore ("right_j0".."right_j6" → "j0".."j6"), so seven entries fit
 /// a scope's width; the prefix is returned separately for the header.
@@ -203,7 +210,7 @@ pub fn series<'a>(kind: ScopeKind, data: &'a ScopeData, names: &[String]) -> Vec
         ScopeKind::NormalForce => vec![
             Series {
                 name: "fn".into(),
-                color: palette(1),
+                color: normal_force_color(),
                 reference: false,
                 source: Source::Scalar(&data.normal_force),
             },
