@@ -35,7 +35,11 @@ pub struct Capture {
     pub contact_link_estimate: Option<String>,
     /// Ticks the scopes held when the frame was taken.
     pub scope_ticks: usize,
+    /// The instant the window showed (its time label, s) and the values it showed then:
+    /// the time stamp s (s) and the contact force fn (N).
     pub sim_time: f64,
+    pub shown_s: f64,
+    pub shown_normal_force: f64,
     /// Smoothed time between frames and CPU time per frame (ms), as the status bar showed
     /// them, and the loop's real-time factor over the run to `after`.
     pub frame_ms: f32,
@@ -243,6 +247,8 @@ impl GuiApp {
                         robot_colors,
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
+                        shown_s: self.state.snapshot.s,
+                        shown_normal_force: self.state.snapshot.normal_force,
                         frame_ms: self.stats.interval * 1e3,
                         frame_ms_median: self.frame_times.quantile_ms(0.5),
                         frame_ms_p95: self.frame_times.quantile_ms(0.95),

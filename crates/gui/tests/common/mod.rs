@@ -36,11 +36,14 @@ pub fn wait_for(state: &mut AppState, what: &str, done: impl Fn(&AppState) -> bo
     }
 }
 
-/// Runs as fast as the pace allows to `t` and waits until the loop stopped (there, or
-/// earlier on a failure).
+/// Runs as fast as the pace allows to `t` and waits until the loop stopped (there, at the
+/// end of the run, whose last shown instant is one period before its duration, or earlier
+/// on a failure).
 pub fn run_to(state: &mut AppState, t: f64) {
     state.run_until(t);
     wait_for(state, &format!("t = {t}"), |s| {
-        s.failed().is_some() || (s.snapshot.status != Status::Running && s.snapshot.t + 1e-9 >= t)
+        s.failed().is_some()
+            || s.snapshot.status == Status::Finished
+            || (s.snapshot.status != Status::Running && s.snapshot.t + 1e-9 >= t)
     });
 }
