@@ -234,7 +234,7 @@ impl GuiApp {
         let iso = if snap.verdicts.is_empty() {
             String::new()
         } else {
-            format!("   ISO/TS 15066 {}", snap.iso_verdict)
+            format!("   ISO/TS 15066 {}", crate::panel::iso_text(snap))
         };
         let overlay = match self.state.replay.cursor {
             Some(c) => format!(

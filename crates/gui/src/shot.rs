@@ -31,6 +31,8 @@ pub struct Capture {
     pub ghost_pixels: Vec<[f32; 2]>,
     /// The live verdict and contact links the panel showed.
     pub iso_verdict: &'static str,
+    /// The verdict as the window said it ("no contact yet" before any contact).
+    pub iso_shown: String,
     pub contact_link: Option<String>,
     pub contact_link_estimate: Option<String>,
     /// Ticks the scopes held when the frame was taken.
@@ -236,6 +238,7 @@ impl GuiApp {
                     let capture = Capture {
                         ghost_pixels,
                         iso_verdict: self.state.snapshot.iso_verdict,
+                        iso_shown: crate::panel::iso_text(&self.state.snapshot),
                         contact_link: self.state.snapshot.contact_link.clone(),
                         contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),
                         obstacle_pixels,
