@@ -75,6 +75,7 @@ pub struct Capture {
     pub scope_y_ranges: Vec<[f64; 2]>,
     pub scope_column_widths: Vec<f64>,
     pub scope_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    pub scope_fs_ticks: Vec<Vec<String>>,
 }
 
 pub(crate) enum ShotStage {
@@ -281,6 +282,7 @@ impl GuiApp {
                         scope_y_ranges: drawn.y_ranges.clone(),
                         scope_column_widths: drawn.column_widths.clone(),
                         scope_traces: drawn.traces.clone(),
+                        scope_fs_ticks: drawn.fs_ticks.clone(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

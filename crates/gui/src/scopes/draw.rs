@@ -121,6 +121,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
             let kind = view.slots[slot];
             let columns = columns_of(slot);
             let series = kinds::series(kind, data, cx.joint_names);
+            // s (s) grows with the run while fs stays in 0..1: fs is drawn times a 1–2–5
+            // factor reaching s's largest value, and read on its own axis at the right.
+            let fs_scale = if kind == ScopeKind::TimeStamp {
+                fs_scale(data)
+            } else {
+                1.0
+            };
             let range = data.range(
                 if view.held { f64::NEG_INFINITY } else { x0 },
                 if view.held { f64::INFINITY } else { x1 },
@@ -220,6 +227,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let y_zoomed = view.y_zoomed.get(slot).copied().unwrap_or(false);
                 let x_ticks = RefCell::new(Vec::new());
                 let y_ticks = RefCell::new(Vec::new());
+                let fs_ticks = RefCell::new(Vec::new());
                 let x_major = Cell::new(0.0);
                 let y_major = Cell::new(0.0);
                 let held = view.held;
@@ -239,9 +247,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         .label("t (s)")
                         .label_spacing(30.0..=X_TICK_SPACING as f32 - 5.0)
                         .formatter(|m, _| label(m, &x_major, &x_ticks))])
-                    .custom_y_axes(vec![AxisHints::new_y()
-                        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
-                        .formatter(|m, _| label(m, &y_major, &y_ticks))])
+                    .custom_y_axes(y_axes(fs_scale, &y_major, &y_ticks, &fs_ticks))
                     .show(ui, |p| {
                         let bounds = p.plot_bounds();
                         if p.response().hovered() {
@@ -269,7 +275,9 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         }
                         let mut traces = Vec::new();
                         for s in &series {
-                            let points = draw_series(p, data, s, visible.clone(), a, b, columns);
+                            let scale = if s.name == "fs" { fs_scale } else { 1.0 };
+                            let points =
+                                draw_series(p, data, s, visible.clone(), (a, b), columns, scale);
                             // Kept for the window tests; the joint scopes' are not (seven
                             // series of thousands of points copied every frame).
                             if !joint_kind {
@@ -310,6 +318,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 drawn.y_ranges.push([b.min()[1], b.max()[1]]);
                 drawn.x_ticks.push(distinct(x_ticks.into_inner()));
                 drawn.y_ticks.push(distinct(y_ticks.into_inner()));
+                drawn.fs_ticks.push(distinct(fs_ticks.into_inner()));
             });
         }
     });
@@ -404,11 +413,11 @@ fn draw_series(
     data: &ScopeData,
     s: &Series<'_>,
     visible: std::ops::Range<usize>,
-    a: f64,
-    b: f64,
+    (a, b): (f64, f64),
     columns: usize,
+    scale: f64,
 ) -> Vec<[f64; 2]> {
-    let e = reduce::envelope(&data.t, |i| s.source.at(i), visible, a, b, columns);
+    let e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
     let points = reduce::trace(&e);
     if points.is_empty() {
         return points;
@@ -421,6 +430,44 @@ fn draw_series(
     }
     p.line(line);
     points
+}
+
+/// The factor fs is drawn times in the time-stamp scope: the 1–2–5 value at or above the
+/// largest s held (at least 1), so fs's 0..1 spans as much of the plot as s does.
+fn fs_scale(data: &ScopeData) -> f64 {
+    let s_max = data.s.iter().copied().fold(0.0, f64::max);
+    reduce::nice_step(s_max.max(1.0))
+}
+
+/// The value axes: the left one, and for the time stamp's fs (drawn `fs_scale` times) a
+/// right one labelled in fs.
+fn y_axes<'a>(
+    fs_scale: f64,
+    major: &'a Cell<f64>,
+    seen: &'a RefCell<Vec<String>>,
+    fs_seen: &'a RefCell<Vec<String>>,
+) -> Vec<AxisHints<'a>> {
+    let mut axes = vec![AxisHints::new_y()
+        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+        .formatter(move |m, _| label(m, major, seen))];
+    if fs_scale != 1.0 {
+        axes.push(
+            AxisHints::new_y()
+                .label("fs")
+                .placement(egui_plot::HPlacement::Right)
+                .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+                .formatter(move |m, _| {
+                    let step = major.get();
+                    if step <= 0.0 || (m.step_size - step).abs() > 1e-9 * step {
+                        return String::new();
+                    }
+                    let text = reduce::tick_label(m.value / fs_scale, step / fs_scale);
+                    fs_seen.borrow_mut().push(text.clone());
+                    text
+                }),
+        );
+    }
+    axes
 }
 
 /// 1–2–5 grid marks at least `spacing` points apart; remembers the labelled step so the

@@ -46,7 +46,7 @@ impl ScopeKind {
             ScopeKind::Positions => "q, qd dashed (rad)",
             ScopeKind::TrackingError => "error qd − q (rad)",
             ScopeKind::Velocities => "velocities (rad/s)",
-            ScopeKind::TimeStamp => "s (s) and fs",
+            ScopeKind::TimeStamp => "s (s), fs at right",
             ScopeKind::NormalForce => "normal force (N)",
         }
     }

@@ -206,6 +206,9 @@ pub struct Drawn {
     /// The labelled ticks of each scope's time axis and value axis, as drawn.
     pub x_ticks: Vec<Vec<String>>,
     pub y_ticks: Vec<Vec<String>>,
+    /// The labels of the time stamp scope's right axis (fs), empty where fs shares the
+    /// left one (s at most 1).
+    pub fs_ticks: Vec<Vec<String>>,
     /// The warnings shown on the scopes (e.g. "right_j3 alternates every tick").
     pub flags: Vec<String>,
     /// Each scope's time range as drawn (s), and its value range.
