@@ -61,6 +61,10 @@ pub struct GuiApp {
     pub(crate) shot: Option<ShotJob>,
     /// 3D view rectangle of the last frame (points).
     pub(crate) view_rect: egui::Rect,
+    /// The left panel's last frame: its content's size and the visible area's (points),
+    /// [content w, content h, visible w, visible h], the visible area's right edge and the
+    /// panel's.
+    pub(crate) panel_fit: [f32; 6],
     /// Size the window to the screen at the first frame that knows the screen's size.
     pub fit_to_screen: bool,
     pub view: ViewControls,
@@ -113,6 +117,7 @@ impl GuiApp {
             stats: FrameStats::default(),
             shot,
             view_rect: egui::Rect::NOTHING,
+            panel_fit: [0.0; 6],
             fit_to_screen: false,
             view: ViewControls::default(),
             frame_times: FrameTimes::default(),
@@ -508,9 +513,27 @@ impl eframe::App for GuiApp {
             .default_size(300.0)
             .resizable(true)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    panel::controls(ui, &mut self.state, &mut self.scope_view)
-                });
+                // A solid bar, shown whenever the panel holds more than fits: egui's
+                // floating one appeared only on hover, so rows cut off at the bottom gave
+                // no sign of it (issue 23, defect 4).
+                ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
+                let panel_right = ui.max_rect().max.x;
+                let out = egui::ScrollArea::vertical()
+                    .scroll_bar_visibility(
+                        egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded,
+                    )
+                    .show(ui, |ui| {
+                        panel::controls(ui, &mut self.state, &mut self.scope_view)
+                    });
+                let r = out.inner_rect;
+                self.panel_fit = [
+                    out.content_size.x,
+                    out.content_size.y,
+                    r.width(),
+                    r.height(),
+                    r.max.x,
+                    panel_right,
+                ];
             });
         egui::Panel::bottom("scopes")
             .frame(panel)

@@ -373,25 +373,26 @@ fn contact_status(ui: &mut egui::Ui, snap: &Snapshot) {
     };
     let overall = iso_text(snap);
     ui.colored_label(colour(&overall), format!("ISO/TS 15066 so far: {overall}"));
-    egui::Grid::new("verdicts").num_columns(4).show(ui, |ui| {
-        for v in &snap.verdicts {
-            let limit = |l: Option<f64>| l.map_or("–".to_owned(), |l| format!("{l:.0}"));
-            ui.label(format!("{} ({})", v.name, v.region));
-            ui.label(format!(
-                "peak {:.0}/{} N",
+    // Two lines an obstacle (name and verdict, then the figures), so a row fits the
+    // panel's default width: on one line the verdict was cut ("no_limi").
+    for v in &snap.verdicts {
+        let limit = |l: Option<f64>| l.map_or("–".to_owned(), |l| format!("{l:.0}"));
+        let text = verdict_text(v.verdict, v.peak_time.is_some(), finished(snap));
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("{} ({}):", v.name, v.region));
+            ui.colored_label(colour(&text), text);
+        });
+        ui.label(
+            RichText::new(format!(
+                "    peak {:.0}/{} N   0.5 s {:.0}/{} N",
                 v.peak_contact_force,
-                limit(v.transient_limit)
-            ));
-            ui.label(format!(
-                "0.5 s {:.0}/{} N",
+                limit(v.transient_limit),
                 v.max_mean_contact_force_0_5s,
                 limit(v.quasi_static_limit)
-            ));
-            let text = verdict_text(v.verdict, v.peak_time.is_some(), finished(snap));
-            ui.colored_label(colour(&text), text);
-            ui.end_row();
-        }
-    });
+            ))
+            .size(12.0),
+        );
+    }
 }
 
 /// What a verdict cell says: before the first contact there is no verdict yet (a "pass"

@@ -76,6 +76,9 @@ pub struct Capture {
     pub scope_column_widths: Vec<f64>,
     pub scope_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
     pub scope_fs_ticks: Vec<Vec<String>>,
+    /// The left panel in pixels: its content's width and height, the visible area's width
+    /// and height, the visible area's right edge and the panel's.
+    pub panel_fit: [f32; 6],
 }
 
 pub(crate) enum ShotStage {
@@ -283,6 +286,7 @@ impl GuiApp {
                         scope_column_widths: drawn.column_widths.clone(),
                         scope_traces: drawn.traces.clone(),
                         scope_fs_ticks: drawn.fs_ticks.clone(),
+                        panel_fit: self.panel_fit.map(|v| v * ppp),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
