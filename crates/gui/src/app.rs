@@ -227,14 +227,20 @@ impl GuiApp {
                 );
             }
         }
-        // After the 3D paint callback, so that the buttons are drawn over the scene.
-        self.view.toolbar(
-            ui,
-            rect,
-            &mut self.camera,
-            robot.as_deref(),
-            self.state.snapshot.t,
-        );
+        // After the 3D paint callback, so that the buttons are drawn over the scene. A
+        // `--record` run draws no buttons and no hint line: its frames are the scene, the
+        // top line and the colour key (issue 23, defect 7); the live "rec" keeps its
+        // buttons (its stop button is there) and leaves out the hint.
+        let batch = self.record.is_some();
+        if !batch {
+            self.view.toolbar(
+                ui,
+                rect,
+                &mut self.camera,
+                robot.as_deref(),
+                self.state.snapshot.t,
+            );
+        }
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
@@ -281,6 +287,9 @@ impl GuiApp {
                 colour,
             );
             x = drawn.right() + 14.0;
+        }
+        if batch || self.view.recording() {
+            return;
         }
         let hint = fitted_line(
             ui.painter(),
