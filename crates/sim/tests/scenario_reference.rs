@@ -304,8 +304,9 @@ struct Rendered {
 }
 
 fn render() -> Rendered {
-    // The schema: the sections of mod.rs and the whole-arm contact ones of collision.rs.
-    let schema = ["mod.rs", "collision.rs", "pfl.rs"]
+    // The schema: the sections of mod.rs, the whole-arm contact ones of collision.rs,
+    // pfl.rs's and the `[[disturbances]]` of disturbance.rs.
+    let schema = ["mod.rs", "collision.rs", "pfl.rs", "disturbance.rs"]
         .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
         .join("\n");
     let structs = parse_structs(&schema);
@@ -479,7 +480,7 @@ fn every_field_has_a_doc_comment() {
 
 #[test]
 fn the_parser_finds_what_the_schema_has() {
-    let schema = ["mod.rs", "collision.rs", "pfl.rs"]
+    let schema = ["mod.rs", "collision.rs", "pfl.rs", "disturbance.rs"]
         .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
         .join("\n");
     let structs = parse_structs(&schema);
