@@ -313,10 +313,17 @@ struct Rendered {
 }
 
 fn render() -> Rendered {
-    // The schema: the sections of mod.rs and the whole-arm contact ones of collision.rs.
-    let schema = ["mod.rs", "collision.rs", "pfl.rs", "output.rs"]
-        .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
-        .join("\n");
+    // The schema: the sections of mod.rs, the whole-arm contact ones of collision.rs,
+    // pfl.rs's, the `[[disturbances]]` of disturbance.rs and the `[output]` of output.rs.
+    let schema = [
+        "mod.rs",
+        "collision.rs",
+        "pfl.rs",
+        "disturbance.rs",
+        "output.rs",
+    ]
+    .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
+    .join("\n");
     let structs = parse_structs(&schema);
     let enums = all_enums();
     let defaults = defaults();
@@ -488,9 +495,15 @@ fn every_field_has_a_doc_comment() {
 
 #[test]
 fn the_parser_finds_what_the_schema_has() {
-    let schema = ["mod.rs", "collision.rs", "pfl.rs", "output.rs"]
-        .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
-        .join("\n");
+    let schema = [
+        "mod.rs",
+        "collision.rs",
+        "pfl.rs",
+        "disturbance.rs",
+        "output.rs",
+    ]
+    .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
+    .join("\n");
     let structs = parse_structs(&schema);
     // The sections are those `Scenario` serialises, in the same number.
     let defaults = defaults();
