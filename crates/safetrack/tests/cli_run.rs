@@ -513,8 +513,18 @@ fn a_killed_run_leaves_staging_that_the_next_run_removes() {
         .spawn()
         .unwrap();
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
-    // The output folder exists, so its staging is inside it (same filesystem).
-    while stagings(&res, "res").is_empty() {
+    // The output folder exists, so its staging is inside it (same filesystem). Killed
+    // between making the folder and writing its lock file, the run would leave a folder
+    // that is not provably its own, which the next run rightly keeps: wait for the lock.
+    let locked = |res: &Path| {
+        let found = stagings(res, "res");
+        !found.is_empty()
+            && res
+                .join(&found[0])
+                .join(".safetrack-staging.lock")
+                .is_file()
+    };
+    while !locked(&res) {
         assert!(
             std::time::Instant::now() < deadline,
             "no staging folder seen"
