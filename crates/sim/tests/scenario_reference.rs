@@ -312,10 +312,10 @@ struct Rendered {
     undocumented: Vec<String>,
 }
 
-fn render() -> Rendered {
-    // The schema: the sections of mod.rs, the whole-arm contact ones of collision.rs,
-    // pfl.rs's, the `[[disturbances]]` of disturbance.rs and the `[output]` of output.rs.
-    let schema = [
+/// The schema's source: the sections of mod.rs, the whole-arm contact ones of collision.rs,
+/// pfl.rs's, the `[[disturbances]]` of disturbance.rs and the `[output]` of output.rs.
+fn schema() -> String {
+    [
         "mod.rs",
         "collision.rs",
         "pfl.rs",
@@ -323,7 +323,11 @@ fn render() -> Rendered {
         "output.rs",
     ]
     .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
-    .join("\n");
+    .join("\n")
+}
+
+fn render() -> Rendered {
+    let schema = schema();
     let structs = parse_structs(&schema);
     let enums = all_enums();
     let defaults = defaults();
@@ -495,15 +499,7 @@ fn every_field_has_a_doc_comment() {
 
 #[test]
 fn the_parser_finds_what_the_schema_has() {
-    let schema = [
-        "mod.rs",
-        "collision.rs",
-        "pfl.rs",
-        "disturbance.rs",
-        "output.rs",
-    ]
-    .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
-    .join("\n");
+    let schema = schema();
     let structs = parse_structs(&schema);
     // The sections are those `Scenario` serialises, in the same number.
     let defaults = defaults();
