@@ -41,7 +41,6 @@ impl Scenario {
             );
         }
         finite("robot.gravity", &r.gravity)?;
-        self.validate_disturbances()?;
 
         let t = &self.trajectory;
         finite("trajectory.q0", &t.q0)?;
