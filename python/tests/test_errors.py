@@ -317,11 +317,18 @@ def test_ctrl_c_stops_a_run_soon_and_leaves_it_usable():
     import time
 
     sim = st.Simulation(st.Scenario.seed().with_set("simulation.duration=60.0"))
+    # Python's own Ctrl-C handler, whatever this process inherited: started in the
+    # background by a shell without job control (nohup ... &), SIGINT comes ignored and
+    # Python then installs no handler, so no KeyboardInterrupt could ever come.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.run()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.run()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     late = time.monotonic() - start - 0.3
     assert late < 2.0, f"stopped {late:.2f} s after the signal"
     done = sim.ticks_done
