@@ -9,7 +9,7 @@ use crate::spatial::{axis_angle, Motion, Pose};
 /// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
 /// algorithm starts here.
 #[inline]
-pub(crate) fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
+pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     assert_eq!(
         q.len(),

@@ -38,7 +38,8 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
 pub use kinematics::{
-    forward_kinematics, frame_pose_at, frame_transform, place_bodies, update_frames,
+    body_placements, forward_kinematics, frame_pose_at, frame_transform, place_bodies,
+    update_frames,
 };
 pub use mesh_path::{resolve_mesh_path, PackageSearch};
 pub use model::{

@@ -1,8 +1,9 @@
-//! Sphere-on-the-hand against a plane (scenario.md §6): a linear spring-damper normal force
-//! with the damping ramped in over the first `ramp` metres of penetration, never pulling,
-//! and regularised Coulomb friction.
+//! The contact law (scenario.md §6): a linear spring-damper normal force with the damping
+//! ramped in over the first `ramp` metres of penetration, never pulling, and regularised
+//! Coulomb friction; the hand sphere and the plane it was written for. The collision world
+//! applies it (the hand sphere against the plane in [`crate::collision::HandWall`]).
 
-use dynamics::{Data, FrameId, Model};
+use dynamics::FrameId;
 use nalgebra::Vector3;
 
 use crate::scenario;
@@ -65,8 +66,9 @@ pub struct ContactState {
     pub centre: Vector3<f64>,
     /// Contact point pc = c - r n (m), the sphere point nearest the plane (also when apart).
     pub point: Vector3<f64>,
-    /// Velocity of the hand's body point at pc (m/s); zero when apart.
-    pub point_velocity: Vector3<f64>,
+    /// Speed at which the hand's point at pc closes on the plane along −n, relative to
+    /// the plane (m/s, positive approaching); zero when apart.
+    pub approach_speed: f64,
     /// Normal force fn ≥ 0 (N).
     pub normal_force: f64,
     /// F = fn n + ft (N), applied to the hand at pc.
@@ -81,7 +83,7 @@ impl ContactState {
         penetration: f64::NAN,
         centre: Vector3::new(0.0, 0.0, 0.0),
         point: Vector3::new(f64::NAN, f64::NAN, f64::NAN),
-        point_velocity: Vector3::new(0.0, 0.0, 0.0),
+        approach_speed: 0.0,
         normal_force: 0.0,
         force: Vector3::new(0.0, 0.0, 0.0),
     };
@@ -112,69 +114,6 @@ impl ContactLaw {
         let vt = vc - n * vn;
         let ft = vt * (-self.friction * f_n / vt.norm().max(self.slip_velocity));
         (f_n, n * f_n + ft)
-    }
-}
-
-/// The sphere against a plane, with the law of the force between them.
-#[derive(Clone, Debug)]
-pub struct SpherePlaneContact {
-    pub sphere: Sphere,
-    pub law: ContactLaw,
-}
-
-impl SpherePlaneContact {
-    pub fn new(sphere: Sphere, law: ContactLaw) -> Self {
-        Self { sphere, law }
-    }
-
-    /// Evaluates the contact at state (`q` rad, `v` rad/s) against `plane`; when in contact
-    /// and `tau_ext` is given, also adds the generalized force `J(pc)ᵀ F` (N·m) into it.
-    /// Allocation-free.
-    pub fn evaluate(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        v: &[f64],
-        plane: &Plane,
-        tau_ext: Option<&mut [f64]>,
-    ) -> ContactState {
-        let frame = self.sphere.frame;
-        let pose = dynamics::frame_pose_at(model, data, q, frame);
-        let n = plane.normal;
-        let r = self.sphere.radius;
-        let centre = pose.transform_point(&self.sphere.offset);
-        let point = centre - n * r;
-        let penetration = r - n.dot(&(centre - plane.point));
-        if penetration <= 0.0 || model.frame_body(frame).is_none() {
-            return ContactState {
-                in_contact: penetration > 0.0,
-                penetration,
-                centre,
-                point,
-                ..ContactState::NONE
-            };
-        }
-        // The hand's body point at pc: its velocity and Jᵀ F by the world's walk along the
-        // joint twists `frame_pose_at` just left in `data.joint_motion` (one implementation
-        // of a force at a point, the collision world's), and the law on the velocity
-        // relative to the plane, as every obstacle's (a wall moving into a still hand is
-        // damped as the hand moving into it).
-        let body = model.frame_body(frame);
-        let vc = crate::collision::point_velocity(model, data, v, body, &point);
-        let (normal_force, force) = self.law.force(penetration, &n, &(vc - plane.velocity));
-        if let Some(tau_ext) = tau_ext {
-            crate::collision::add_jt_force(model, data, body, &point, &force, tau_ext);
-        }
-        ContactState {
-            in_contact: true,
-            penetration,
-            centre,
-            point,
-            point_velocity: vc,
-            normal_force,
-            force,
-        }
     }
 }
 
@@ -219,47 +158,5 @@ mod tests {
         // Below v_slip friction is proportional to the slip speed.
         let (_, v) = p.force(1e-3, &n, &Vector3::new(0.0, 0.5e-3, 0.0));
         assert!((v.y + 0.5 * 100.0 * 0.5).abs() < 1e-9);
-    }
-
-    #[test]
-    fn generalized_force_matches_jacobian_transpose() {
-        let model = crate::test_support::sawyer();
-        let mut data = Data::new(&model);
-        let hand = model.frame_id("right_hand").unwrap();
-        let sphere = Sphere {
-            frame: hand,
-            offset: Vector3::zeros(),
-            radius: 0.03,
-        };
-        let c = SpherePlaneContact::new(sphere, params());
-        let q = crate::test_support::SEED_Q0;
-        let v = [0.1, 0.2, -0.1, 0.3, 0.0, 0.1, 0.2];
-        let hand_pos = dynamics::frame_pose_at(&model, &mut data, &q, hand).translation;
-        let n = Vector3::new(-1.0, 0.0, 0.0);
-        let plane = Plane {
-            point: hand_pos - n * 0.029,
-            normal: n,
-            velocity: Vector3::zeros(),
-        };
-        let mut tau = [0.0; 7];
-        let s = c.evaluate(&model, &mut data, &q, &v, &plane, Some(&mut tau));
-        assert!(s.in_contact);
-        assert!((s.penetration - 1e-3).abs() < 1e-12);
-        // Compare with the Jacobian at pc and a finite-difference point velocity.
-        let local = dynamics::frame_pose_at(&model, &mut data, &q, hand)
-            .inverse()
-            .transform_point(&s.point);
-        let mut jac = nalgebra::Matrix6xX::zeros(7);
-        dynamics::frame_jacobian(&model, &mut data, &q, hand, &local, &mut jac);
-        let f6 = nalgebra::Vector6::new(s.force.x, s.force.y, s.force.z, 0.0, 0.0, 0.0);
-        let expect = jac.transpose() * f6;
-        for j in 0..7 {
-            assert!((tau[j] - expect[j]).abs() < 1e-9);
-        }
-        let h = 1e-7;
-        let qp: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + h * b).collect();
-        let moved = dynamics::frame_pose_at(&model, &mut data, &qp, hand).transform_point(&local);
-        let fd = (moved - s.point) / h;
-        assert!((fd - s.point_velocity).norm() < 1e-5);
     }
 }

@@ -63,7 +63,7 @@ pub mod simulation;
 pub mod stability;
 pub mod stats;
 
-pub use contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
+pub use contact::{ContactLaw, ContactState, Plane, Sphere};
 /// The rules of the control parameters, shared by every caller that checks one.
 pub use control::params;
 pub use estimator::EstimatorKind;

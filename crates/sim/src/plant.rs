@@ -1,12 +1,13 @@
-//! The simulated robot: forward dynamics `M q̈ + C q̇ + G = u - τf + J(pc)ᵀ F` with the
-//! sphere-plane contact re-evaluated at every integrator stage, `u` held over the control
-//! period (zero-order hold), optional joint friction.
+//! The simulated robot: forward dynamics `M q̈ + C q̇ + G = u - τf + Σ J(pc)ᵀ F` with the
+//! collision world's contacts (the hand sphere against the wall, the link shapes against
+//! the obstacles) re-evaluated at every integrator stage, `u` held over the control period
+//! (zero-order hold), optional joint friction.
 
 use dynamics::{Data, Model};
 use nalgebra::Vector3;
 
-use crate::collision::CollisionWorld;
-use crate::contact::{ContactState, Plane, SpherePlaneContact};
+use crate::collision::{CollisionWorld, HandWall};
+use crate::contact::ContactState;
 use crate::integrator::{Integrator, Stepper};
 use crate::scenario;
 use crate::scene::Scene;
@@ -57,7 +58,6 @@ pub struct Plant {
     /// Simulated time (s).
     t: f64,
     q_init: Vec<f64>,
-    contact: SpherePlaneContact,
     friction: JointFriction,
     has_friction: bool,
     stepper: Stepper,
@@ -71,74 +71,74 @@ pub struct Plant {
     force_mean: Vector3<f64>,
     /// Scratch: J(pc)ᵀ F of one stage (N·m).
     tau_stage: Vec<f64>,
-    /// The hand sphere touches the `[obstacle]` plane (the seed's contact).
-    plane_on: bool,
-    /// Whole-arm contact, when the scenario has obstacles or self-collision.
-    world: Option<CollisionWorld>,
+    /// Every contact: the hand sphere against the wall, and the link shapes against the
+    /// obstacles when the scenario has whole-arm contact.
+    world: CollisionWorld,
+    /// The scenario has obstacles or self-collision (the world has more than the hand).
+    whole_arm: bool,
 }
 
 impl Plant {
-    /// A plant starting at rest at `q0` (rad), time 0.
+    /// A plant starting at rest at `q0` (rad), time 0, its contacts those of `world`
+    /// (which holds the hand sphere; `whole_arm`: also link shapes against obstacles).
     pub fn new(
         model: Model,
         q0: &[f64],
-        contact: SpherePlaneContact,
+        world: CollisionWorld,
+        whole_arm: bool,
         friction: JointFriction,
         integrator: Integrator,
         substeps: u32,
     ) -> Self {
-        let n = model.dof();
-        assert_eq!(q0.len(), n, "q0 length checked by the scenario");
+        let dof = model.dof();
+        assert_eq!(q0.len(), dof, "q0 length checked by the scenario");
+        assert!(
+            world.hand().is_some(),
+            "the plant's world holds the hand sphere"
+        );
+        // The free obstacles' offsets and velocities ride after the joints.
+        let n = dof + 3 * world.obstacles.iter().filter(|o| o.free.is_some()).count();
+        let mut q_init = q0.to_vec();
+        q_init.resize(n, 0.0);
         Self {
             data: Data::new(&model),
-            q: q0.to_vec(),
+            q: q_init.clone(),
             v: vec![0.0; n],
-            dof: n,
+            dof,
             t: 0.0,
-            q_init: q0.to_vec(),
-            contact,
+            q_init,
             has_friction: !friction.is_none(),
             friction,
             stepper: Stepper::new(integrator, n),
             substeps: substeps.max(1),
-            tau: vec![0.0; n],
-            tau_contact_mean: vec![0.0; n],
-            tau_stage: vec![0.0; n],
+            tau: vec![0.0; dof],
+            tau_contact_mean: vec![0.0; dof],
+            tau_stage: vec![0.0; dof],
             force_mean: Vector3::zeros(),
-            plane_on: true,
-            world: None,
+            world,
+            whole_arm,
             model,
         }
     }
 
-    /// Adds whole-arm contact against `world`'s obstacles; `plane_on` keeps (or removes)
-    /// the hand sphere's plane.
-    pub fn set_world(&mut self, world: Option<CollisionWorld>, plane_on: bool) {
-        let free = world.as_ref().map_or(0, |w| {
-            w.obstacles.iter().filter(|o| o.free.is_some()).count()
-        });
-        let n = self.dof + 3 * free;
-        self.q.resize(n, 0.0);
-        self.v.resize(n, 0.0);
-        self.q_init.resize(n, 0.0);
-        self.stepper = Stepper::new(self.stepper.kind(), n);
-        self.world = world;
-        self.plane_on = plane_on;
-    }
-
     /// The whole-arm contact world (its contacts are those of the last [`Plant::sense`]
-    /// or integrator stage).
+    /// or integrator stage); `None` when the scenario has no obstacle or self-collision.
     pub fn world(&self) -> Option<&CollisionWorld> {
-        self.world.as_ref()
+        self.whole_arm.then_some(&self.world)
     }
 
     pub fn world_mut(&mut self) -> Option<&mut CollisionWorld> {
-        self.world.as_mut()
+        self.whole_arm.then_some(&mut self.world)
     }
 
-    /// Whether the hand sphere's plane is on.
-    pub fn plane_on(&self) -> bool {
-        self.plane_on
+    /// Every contact of the plant, the hand sphere's included, whole-arm or not.
+    pub fn collision(&self) -> &CollisionWorld {
+        &self.world
+    }
+
+    /// The hand sphere and its wall, with their last contact.
+    pub fn hand(&self) -> &HandWall {
+        self.world.hand().expect("checked at construction")
     }
 
     /// Back to rest at the initial configuration, time 0.
@@ -148,9 +148,7 @@ impl Plant {
         self.t = 0.0;
         self.tau_contact_mean.fill(0.0);
         self.force_mean = Vector3::zeros();
-        if let Some(w) = self.world.as_mut() {
-            w.forget();
-        }
+        self.world.forget();
     }
 
     pub fn model(&self) -> &Model {
@@ -168,11 +166,6 @@ impl Plant {
     pub fn time(&self) -> f64 {
         self.t
     }
-    /// The contact sphere and its law.
-    pub fn contact(&self) -> &SpherePlaneContact {
-        &self.contact
-    }
-
     /// Sets the state directly (tests, benchmarks).
     pub fn set_state(&mut self, q: &[f64], v: &[f64], t: f64) {
         self.q[..self.dof].copy_from_slice(q);
@@ -180,30 +173,26 @@ impl Plant {
         self.t = t;
     }
 
-    /// The contact at the current state (time `t`, s) against the plane where `scene` has
-    /// it: what a force sensor on the hand would read (for the record; the controller
-    /// never sees it). The whole-arm contacts at this state are then in [`Plant::world`].
+    /// The hand sphere's contact at the current state (time `t`, s) against the wall where
+    /// `scene` has it: what a force sensor on the hand would read (for the record; the
+    /// controller never sees it). The whole-arm contacts at this state are then in
+    /// [`Plant::world`].
     pub fn sense(&mut self, scene: &Scene, t: f64) -> ContactState {
-        let plane = &scene.plane_at(t);
         let Self {
             model,
             data,
             q,
             v,
             dof,
-            contact,
-            plane_on,
             world,
             ..
         } = self;
         let (q, x) = q.split_at(*dof);
         let (v, xd) = v.split_at(*dof);
-        let cs = contact_stage(contact, *plane_on, model, data, q, v, plane, None);
-        if let Some(w) = world {
-            w.set_free_states(x, xd);
-            w.evaluate(model, data, v, scene, t, None);
-        }
-        cs
+        dynamics::body_placements(model, data, q);
+        world.set_free_states(x, xd);
+        world.evaluate(model, data, v, scene, t, None);
+        *self.hand().state()
     }
 
     /// `J(pc)ᵀ F` averaged over the last [`Plant::advance`] (N·m): the external torque that
@@ -256,7 +245,6 @@ impl Plant {
             q,
             v,
             dof,
-            contact,
             friction,
             has_friction,
             stepper,
@@ -264,7 +252,6 @@ impl Plant {
             tau_stage,
             tau_contact_mean,
             force_mean,
-            plane_on,
             world,
             ..
         } = self;
@@ -285,33 +272,21 @@ impl Plant {
                 }
             }
             tau_stage.fill(0.0);
-            let plane = scene.plane_at(ts);
-            let cs = contact_stage(
-                contact,
-                *plane_on,
-                model,
-                data,
-                qs,
-                vs,
-                &plane,
-                Some(tau_stage),
-            );
+            dynamics::body_placements(model, data, qs);
+            world.set_free_states(xs, xds);
+            world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
             let w = weights[stage % weights.len()];
-            *force_mean += cs.force * w;
-            if let Some(world) = world.as_mut() {
-                world.set_free_states(xs, xds);
-                world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
-                for f in world.obstacle_forces() {
-                    *force_mean += f * w;
-                }
-                world.free_accelerations(xdds);
+            *force_mean += world.hand_force() * w;
+            for f in world.obstacle_forces() {
+                *force_mean += f * w;
             }
+            world.free_accelerations(xdds);
             stage += 1;
             for j in 0..tau.len() {
                 tau[j] += tau_stage[j];
                 tau_contact_mean[j] += w * tau_stage[j];
             }
-            // `contact_stage` has just computed the body placements at qs.
+            // The bodies are placed at qs (above).
             let a = dynamics::forward_dynamics_from_placements(model, data, vs, tau, None);
             acc.copy_from_slice(a.as_slice());
         });
@@ -322,30 +297,5 @@ impl Plant {
         let (q, v) = (&self.q[..self.dof], &self.v[..self.dof]);
         dynamics::kinetic_energy(&self.model, &mut self.data, q, v)
             + dynamics::potential_energy(&self.model, &mut self.data, q)
-    }
-}
-
-/// The hand sphere against the plane when it is on; either way the bodies are left placed
-/// at `q` (with their world joint twists) in `data`, as the forward dynamics and the
-/// whole-arm contacts expect.
-#[allow(clippy::too_many_arguments)]
-fn contact_stage(
-    contact: &SpherePlaneContact,
-    plane_on: bool,
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    v: &[f64],
-    plane: &Plane,
-    tau: Option<&mut [f64]>,
-) -> ContactState {
-    if plane_on {
-        contact.evaluate(model, data, q, v, plane, tau)
-    } else {
-        let pose = dynamics::frame_pose_at(model, data, q, contact.sphere.frame);
-        ContactState {
-            centre: pose.transform_point(&contact.sphere.offset),
-            ..ContactState::NONE
-        }
     }
 }

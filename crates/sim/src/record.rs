@@ -179,18 +179,18 @@ impl TickRecord {
         self.obstacles.fill(ObstacleSample::default());
         if hand.in_contact {
             best = hand.normal_force;
-            self.contact_link = model.frame_body(plant.contact().sphere.frame);
+            self.contact_link = model.frame_body(plant.hand().sphere.frame);
         }
         self.contacts.clear();
         let mut k = 0;
-        if plant.plane_on() {
+        if plant.hand().on() {
             if hand.in_contact {
                 // The wall's one patch: the hand sphere, closing along −n.
                 self.obstacles[0] = ObstacleSample {
                     force: hand.normal_force,
                     force_sum: hand.normal_force,
                     body: self.contact_link,
-                    approach_speed: -hand.point_velocity.dot(&self.plane_normal),
+                    approach_speed: hand.approach_speed,
                     point: hand.point,
                     normal: self.plane_normal,
                     reflected_mass: None,

@@ -182,12 +182,15 @@ fn plant_conserves_energy_without_contact_or_torque() {
     let model = sim::load_model(&sc).unwrap();
     let hand = model.frame_id("right_hand").unwrap();
     let sphere = sim::Sphere::new(hand, &sc.contact);
-    let contact = sim::SpherePlaneContact::new(sphere, sim::ContactLaw::from(&sc.contact));
+    // The wall on but 5 m away: the hand sphere is evaluated and touches nothing.
+    let hand =
+        sim::collision::HandWall::new(&model, sphere, sim::ContactLaw::from(&sc.contact), true);
     let scene = sim::Scene::new(&sc);
     let mut plant = sim::Plant::new(
         model,
         &sc.trajectory.q0,
-        contact,
+        sim::collision::CollisionWorld::empty().with_hand(hand),
+        false,
         sim::JointFriction::new(&sc.plant, 7),
         sim::Integrator::Rk4,
         10,

@@ -11,8 +11,9 @@
 //! along x is then its link mass, exactly.
 
 use nalgebra::Vector3;
+use sim::collision::HandWall;
 use sim::collision::{CollisionWorld, Other};
-use sim::contact::{ContactLaw, Sphere, SpherePlaneContact};
+use sim::contact::{ContactLaw, Sphere};
 use sim::{Integrator, JointFriction, Plant, Scenario};
 
 const URDF: &str = r#"<robot name="ram">
@@ -73,23 +74,22 @@ fn impact(support: &str) -> Impact {
     let model = sim::load_model(&sc).unwrap();
     let world = CollisionWorld::new(&model, &sc, &[0.0]).unwrap();
     let frame = model.frame_id("ram").unwrap();
-    let contact = SpherePlaneContact::new(
-        Sphere {
-            frame,
-            offset: Vector3::zeros(),
-            radius: 0.03,
-        },
-        ContactLaw::from(&sc.contact),
-    );
+    let sphere = Sphere {
+        frame,
+        offset: Vector3::zeros(),
+        radius: 0.03,
+    };
+    // No wall: the hand sphere touches nothing, the ram's own shape meets the obstacle.
+    let hand = HandWall::new(&model, sphere, ContactLaw::from(&sc.contact), false);
     let mut plant = Plant::new(
         model,
         &[0.0],
-        contact,
+        world.with_hand(hand),
+        true,
         JointFriction::new(&sc.plant, 1),
         Integrator::Rk4,
         1,
     );
-    plant.set_world(Some(world), false);
     plant.set_state(&[0.0], &[V], 0.0);
     // Motors off: u = 0 throughout. 10 µs steps resolve the impact (half-period
     // π √(μ/K) ≈ 8 ms) with some 800 steps.

@@ -174,18 +174,19 @@ fn energy_is_conserved_with_the_contact_world_present_and_untouched() {
     let model = sim::load_model(&sc).unwrap();
     let hand = model.frame_id("right_hand").unwrap();
     let sphere = sim::Sphere::new(hand, &sc.contact);
-    let contact = sim::SpherePlaneContact::new(sphere, sim::ContactLaw::from(&sc.contact));
+    let hand =
+        sim::collision::HandWall::new(&model, sphere, sim::ContactLaw::from(&sc.contact), false);
     let scene = sim::Scene::new(&sc);
     let world = CollisionWorld::new(&model, &sc, &sc.trajectory.q0).unwrap();
     let mut plant = sim::Plant::new(
         model,
         &sc.trajectory.q0,
-        contact,
+        world.with_hand(hand),
+        true,
         sim::JointFriction::new(&sc.plant, 7),
         sim::Integrator::Rk4,
         10,
     );
-    plant.set_world(Some(world), false);
     plant.set_state(
         &sc.trajectory.q0,
         &[0.3, -0.2, 0.5, 0.1, -0.6, 0.4, 1.0],

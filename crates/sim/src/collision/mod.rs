@@ -15,7 +15,9 @@
 //! as a sphere at the same depth (not four times), and as the face tips onto an edge the
 //! force and its centre of pressure move continuously (a point leaving carries no share).
 
+mod hand;
 pub mod motion;
+mod press;
 mod self_pairs;
 pub mod shape;
 #[cfg(test)]
@@ -31,7 +33,10 @@ use crate::iso::BodyModel;
 use crate::iso::Region;
 use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind, FREE_SUPPORT_HZ};
 use crate::scene::Scene;
+pub use hand::HandWall;
 pub use motion::Motion;
+pub use press::patch_normal_force;
+use press::{deepest_and_total, press, Touch};
 pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};
 
 /// A collision shape fixed to a link.
@@ -169,6 +174,11 @@ pub struct CollisionWorld {
     warm: Vec<Option<parry3d_f64::math::Vector>>,
     /// Force on each obstacle's side of the contacts, as the force on the links (N).
     obstacle_force: Vec<Vector3<f64>>,
+    /// The hand sphere and the wall (the plant's and the simulation's world has it; the
+    /// estimator's and the speed limiter's copies, and `dynamics --info`'s, do not).
+    hand: Option<HandWall>,
+    /// The wall's force on the hand in the last evaluation (N, world).
+    hand_force: Vector3<f64>,
 }
 
 /// A pair of links left out of self-collision, and why.
@@ -234,6 +244,8 @@ impl CollisionWorld {
             self_pairs: Vec::new(),
             self_note: None,
             self_law: law,
+            hand: None,
+            hand_force: Vector3::zeros(),
         };
         if sc.collision.self_collision {
             let excluded = world.excluded_pairs(model, q0);
@@ -266,7 +278,17 @@ impl CollisionWorld {
         let mut unread = Vec::new();
         let links = link_shapes(model, |_| true, Some(&mut unread))
             .expect("with a list for them, unreadable shapes are not errors");
-        let world = CollisionWorld {
+        (Self::bare(links), unread)
+    }
+
+    /// No link shape and no obstacle: the world of a run without whole-arm contact, which
+    /// holds only the hand sphere and its wall ([`CollisionWorld::with_hand`]).
+    pub fn empty() -> Self {
+        Self::bare(Vec::new())
+    }
+
+    fn bare(links: Vec<LinkShape>) -> Self {
+        CollisionWorld {
             warm: Vec::new(),
             contacts: Vec::new(),
             obstacle_force: Vec::new(),
@@ -281,8 +303,26 @@ impl CollisionWorld {
                 friction: 0.0,
                 slip_velocity: 1.0,
             },
-        };
-        (world, unread)
+            hand: None,
+            hand_force: Vector3::zeros(),
+        }
+    }
+
+    /// This world with the hand sphere and its wall in it, evaluated first at every
+    /// stage.
+    pub fn with_hand(mut self, hand: HandWall) -> Self {
+        self.hand = Some(hand);
+        self
+    }
+
+    /// The hand sphere and its wall, with their last contact.
+    pub fn hand(&self) -> Option<&HandWall> {
+        self.hand.as_ref()
+    }
+
+    /// The wall's force on the hand in the last evaluation (N, world; zero apart).
+    pub fn hand_force(&self) -> Vector3<f64> {
+        self.hand_force
     }
 
     /// Why self-collision checks no pair, when it is on and none is left (see
@@ -464,8 +504,9 @@ impl CollisionWorld {
 
     /// Contacts at the state whose bodies `data` holds placed (with `data.joint_motion`
     /// the world joint twists), joint velocities `v` (rad/s), obstacles where `scene` has
-    /// them at time `t` (s). Adds each point's `Jᵀ F` (N·m) into `tau` when given.
-    /// Allocation-free.
+    /// them at time `t` (s): the hand sphere against the wall first, then every link
+    /// shape against the obstacles and each other. Adds each point's `Jᵀ F` (N·m) into
+    /// `tau` when given. Allocation-free.
     pub fn evaluate(
         &mut self,
         model: &Model,
@@ -475,6 +516,9 @@ impl CollisionWorld {
         t: f64,
         mut tau: Option<&mut [f64]>,
     ) {
+        if let Some(h) = self.hand.as_mut() {
+            self.hand_force = h.evaluate(model, data, v, &scene.plane_at(t), tau.as_deref_mut());
+        }
         self.place_obstacles(scene, t);
         self.place_links(data);
         self.contacts.clear();
@@ -555,16 +599,22 @@ impl CollisionWorld {
         let body = self.links[link.0].body;
         let mut sum = Vector3::zeros();
         for p in pts.iter().filter(|p| p.depth > 0.0) {
-            let share = p.depth / total;
-            let rel = point_velocity(model, data, v, body, &p.point)
-                - point_velocity(model, data, v, link.1, &p.point)
-                - other_velocity;
-            let (fn_, f) = law.force(deepest, &p.normal, &rel);
-            let (fn_, f) = (fn_ * share, f * share);
-            if let Some(tau) = tau.as_deref_mut() {
-                add_jt_force(model, data, body, &p.point, &f, tau);
-                add_jt_force(model, data, link.1, &p.point, &(-f), tau);
-            }
+            let touch = Touch {
+                bodies: (body, link.1),
+                point: p.point,
+                normal: p.normal,
+                depth: deepest,
+                share: p.depth / total,
+            };
+            let (fn_, f, rel) = press(
+                model,
+                data,
+                v,
+                &touch,
+                law,
+                other_velocity,
+                tau.as_deref_mut(),
+            );
             sum += f;
             // Room for every pair's points was reserved at construction.
             if self.contacts.len() < self.contacts.capacity() {
@@ -603,31 +653,6 @@ impl CollisionWorld {
     }
 }
 
-/// The deepest of the pair's penetrating points' depths and the sum of them (m): the law
-/// is evaluated at the first, and each point takes its depth over the second as its share.
-fn deepest_and_total(pts: &[PairPoint]) -> (f64, f64) {
-    pts.iter()
-        .filter(|p| p.depth > 0.0)
-        .fold((0.0_f64, 0.0), |(m, s), p| (m.max(p.depth), s + p.depth))
-}
-
-/// Total normal force (N) of one pair's contact patch at zero relative velocity: what
-/// [`CollisionWorld::evaluate`] applies to the pair's points `pts` (from [`pair_points`],
-/// world frame, depths in m) summed over them, each point's share of `law` evaluated at the
-/// deepest depth. So it is `law.stiffness` × the deepest depth however many points the
-/// patch has (the damper needs a relative velocity), 0 when no point penetrates. Lets a
-/// test check the law on a patch without a model. Allocation-free.
-pub fn patch_normal_force(law: &ContactLaw, pts: &[PairPoint]) -> f64 {
-    let (deepest, total) = deepest_and_total(pts);
-    if total <= 0.0 {
-        return 0.0;
-    }
-    pts.iter()
-        .filter(|p| p.depth > 0.0)
-        .map(|p| law.force(deepest, &p.normal, &Vector3::zeros()).0 * (p.depth / total))
-        .sum()
-}
-
 /// Broad phase against an obstacle: the link's bounding sphere (about its shape frame)
 /// meets the obstacle's bounding box, or for a plane, reaches below it. A sphere for the
 /// link: it follows a turning shape with no support-map queries. A box for the obstacle:
@@ -662,42 +687,6 @@ fn box_distance_sq(c: parry3d_f64::math::Vector, o: &ObstacleBody) -> f64 {
 
 fn spheres_meet(a: &dynamics::Pose, ra: f64, b: &dynamics::Pose, rb: f64) -> bool {
     (a.translation - b.translation).norm_squared() <= (ra + rb) * (ra + rb)
-}
-
-/// Velocity (m/s) of body `body`'s point at `p` (world): Σ over the joints on the path to
-/// the root of S_j × v_j; zero for the fixed base. The linear Jacobian at p has column
-/// j = S_j.lin + S_j.ang × p for those joints (S_j the world-frame joint twist in
-/// `data.joint_motion`), zero elsewhere: walking the path gives J v without forming J.
-pub(crate) fn point_velocity(
-    model: &Model,
-    data: &Data,
-    v: &[f64],
-    body: Option<usize>,
-    p: &Vector3<f64>,
-) -> Vector3<f64> {
-    let mut out = Vector3::zeros();
-    let mut j = body;
-    while let Some(b) = j {
-        out += data.joint_motion[b].point_velocity(p) * v[b];
-        j = model.parent(b);
-    }
-    out
-}
-
-/// `tau += J(p)ᵀ f` for a force `f` (N) on body `body` at `p` (m, world).
-pub(crate) fn add_jt_force(
-    model: &Model,
-    data: &Data,
-    body: Option<usize>,
-    p: &Vector3<f64>,
-    f: &Vector3<f64>,
-    tau: &mut [f64],
-) {
-    let mut j = body;
-    while let Some(b) = j {
-        tau[b] += data.joint_motion[b].point_velocity(p).dot(f);
-        j = model.parent(b);
-    }
 }
 
 /// The collision shapes of the links `selected` names; an error names the link and shape.

@@ -39,8 +39,8 @@ impl Simulation {
         let name = self.scenario.source_name();
         let mut out = Vec::new();
         let plane = self.scene.plane.plane_at(0.0);
-        let sphere = &self.plant.contact().sphere;
-        if self.plant.plane_on() {
+        let sphere = &self.plant.hand().sphere;
+        if self.plant.hand().on() {
             let depth =
                 sphere.radius - (self.record.sphere_centre - plane.point).dot(&plane.normal);
             if depth > 0.0 {

@@ -17,8 +17,8 @@ use control::{
 use dynamics::Model;
 use nalgebra::Vector3;
 
-use crate::collision::CollisionWorld;
-use crate::contact::{ContactLaw, ContactState, Plane, Sphere, SpherePlaneContact};
+use crate::collision::{CollisionWorld, HandWall};
+use crate::contact::{ContactLaw, ContactState, Plane, Sphere};
 use crate::estimator::{Delay, Estimator};
 use crate::events::TimedEvent;
 use crate::log::Log;
@@ -210,26 +210,37 @@ impl Simulation {
             ComputedTorque::new(model.clone(), c.natural_frequency, c.damping_ratio)?;
         controller.set_torque_limits(c.torque_limits);
         let mut estimator = Estimator::new(model.clone(), s.estimator, s.observer_gain, sphere)?;
-        let world = match sc.whole_arm_contact() {
-            true => Some(CollisionWorld::new(&model, sc, &t.q0)?),
-            false => None,
+        let whole_arm = sc.whole_arm_contact();
+        let world = match whole_arm {
+            true => CollisionWorld::new(&model, sc, &t.q0)?,
+            false => CollisionWorld::empty(),
         };
-        estimator.set_isolation(sc.collision.isolation_threshold, world.clone());
-        let pfl = world
-            .as_ref()
-            .and_then(|w| crate::pfl::Pfl::new(&sc.pfl, &model, w));
-        let contact = SpherePlaneContact::new(sphere, ContactLaw::from(&sc.contact));
+        // The estimator's and the speed limiter's copies: the obstacles' geometry, not the
+        // hand sphere's wall (the estimator has the sphere itself).
+        estimator.set_isolation(
+            sc.collision.isolation_threshold,
+            whole_arm.then(|| world.clone()),
+        );
+        let pfl = whole_arm
+            .then(|| crate::pfl::Pfl::new(&sc.pfl, &model, &world))
+            .flatten();
+        let hand = HandWall::new(
+            &model,
+            sphere,
+            ContactLaw::from(&sc.contact),
+            sc.obstacle.enabled,
+        );
+        let contact_room = world.contacts_capacity();
         let m = &sc.simulation;
-        let mut plant = Plant::new(
+        let plant = Plant::new(
             plant_model(sc, model)?,
             &t.q0,
-            contact,
+            world.with_hand(hand),
+            whole_arm,
             JointFriction::new(&sc.plant, n),
             m.integrator,
             m.substeps,
         );
-        let contact_room = world.as_ref().map_or(0, |w| w.contacts_capacity());
-        plant.set_world(world, sc.obstacle.enabled);
         let judged = crate::stats::judged_obstacles(sc);
         let names = plant.model().joint_names();
         let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
@@ -676,7 +687,7 @@ impl Simulation {
     }
     /// The contact sphere (frame, offset, radius).
     pub fn sphere(&self) -> &Sphere {
-        &self.plant.contact().sphere
+        &self.plant.hand().sphere
     }
     /// The plant's current joint positions (rad) and velocities (rad/s).
     pub fn q(&self) -> &[f64] {
