@@ -548,8 +548,13 @@ impl McapLog {
             );
         }
         if let Some(world) = sim.collision_world() {
-            for (o, m) in world.obstacles.iter().zip(&self.obstacles) {
-                let (rot, pos) = o.pose();
+            for (i, m) in self
+                .obstacles
+                .iter()
+                .enumerate()
+                .take(world.obstacles.len())
+            {
+                let (rot, pos) = world.obstacle_pose(i);
                 let centre = pos + rot * m.offset;
                 marker(
                     &mut self.cdr,

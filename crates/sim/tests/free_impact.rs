@@ -110,7 +110,7 @@ fn impact(support: &str) -> Impact {
             .sum();
         peak = peak.max(f);
         if peak > 0.0 && f == 0.0 {
-            let hand = w.obstacles[0].free.map_or(0.0, |f| f.velocity.x);
+            let hand = w.free_state(0).velocity.x;
             after = Some((hand, plant.v()[0]));
             break;
         }

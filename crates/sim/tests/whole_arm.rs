@@ -369,3 +369,25 @@ fn self_collision_with_every_pair_excluded_is_a_warning_naming_them() {
     let sim = Simulation::new(&off).unwrap();
     assert!(sim.warnings().iter().all(|w| !w.contains("self_collision")));
 }
+
+#[test]
+fn copies_of_a_world_share_its_model_and_keep_their_own_data() {
+    let sc = Scenario::load(Some(&scenario("forearm.toml")), &[]).unwrap();
+    let model = sim::load_model(&sc).unwrap();
+    let plant_side = CollisionWorld::new(&model, &sc, &sc.trajectory.q0).unwrap();
+    let mut estimator_side = plant_side.clone();
+    // One model: the shapes and laws exist once, however many holders.
+    assert!(std::sync::Arc::ptr_eq(
+        plant_side.model(),
+        estimator_side.model()
+    ));
+    // Data apart: placing the copy's obstacle 0.3 m up leaves the original where it was.
+    let mut scene = Scene::new(&sc);
+    scene.set_offset(0, Some(Vector3::new(0.0, 0.0, 0.3)), true);
+    estimator_side.place_obstacles(&scene, 0.0);
+    let (_, moved) = estimator_side.obstacle_pose(0);
+    let (_, still) = plant_side.obstacle_pose(0);
+    let start = Vector3::from(sc.obstacles[0].position);
+    assert!((moved - start - Vector3::new(0.0, 0.0, 0.3)).norm() < 1e-12);
+    assert!(still.norm() < 1e-12, "never placed: {still}");
+}

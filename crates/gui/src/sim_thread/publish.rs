@@ -43,11 +43,9 @@ impl Worker {
         world.force = r.force;
         world.wall = self.scenario.obstacle.enabled;
         if let Some(cw) = simulation.collision_world() {
-            world.obstacles = cw
-                .obstacles
-                .iter()
-                .map(|o| {
-                    let (rotation, position) = o.pose();
+            world.obstacles = (0..cw.obstacles.len())
+                .map(|i| {
+                    let (rotation, position) = cw.obstacle_pose(i);
                     ObstaclePose { rotation, position }
                 })
                 .collect();

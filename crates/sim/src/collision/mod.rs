@@ -16,159 +16,49 @@
 //! force and its centre of pressure move continuously (a point leaving carries no share).
 
 mod hand;
+mod model;
 pub mod motion;
 mod press;
+mod queries;
 mod self_pairs;
 pub mod shape;
 #[cfg(test)]
 mod tests;
 
-use dynamics::{Data, FrameId, Model};
+use std::ops::Deref;
+use std::sync::Arc;
+
+use dynamics::{Data, Model};
 use nalgebra::Vector3;
-use parry3d_f64::bounding_volume::Aabb;
-use parry3d_f64::math::Pose as PPose;
 
 use crate::contact::ContactLaw;
-use crate::iso::BodyModel;
-use crate::iso::Region;
-use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind, FREE_SUPPORT_HZ};
+use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind};
 use crate::scene::Scene;
 pub use hand::HandWall;
+use model::Placement;
+pub use model::{
+    CollisionModel, ContactPoint, FreeBody, FreeState, LinkShape, ObstacleBody, Other,
+};
 pub use motion::Motion;
+use parry3d_f64::math::Pose as PPose;
 pub use press::patch_normal_force;
 use press::{deepest_and_total, press, Touch};
 pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};
 
-/// A collision shape fixed to a link.
-#[derive(Clone, Debug)]
-pub struct LinkShape {
-    pub link: String,
-    pub frame: FrameId,
-    /// The moving body it rides on, `None` for the fixed base.
-    pub body: Option<usize>,
-    /// Shape frame in the body frame (world frame for the base) (m).
-    pub local: dynamics::Pose,
-    pub geom: Geom,
-    /// World pose now of the URDF-style shape frame (m). Kept in nalgebra's form: the
-    /// broad phase needs only its translation, and parry's form (a quaternion) is made
-    /// only for the few pairs that pass it.
-    world: dynamics::Pose,
-}
-
-impl LinkShape {
-    /// Parry's pose of the shape frame now.
-    fn pose(&self) -> PPose {
-        shape::parry_pose(&self.world.rotation, &self.world.translation)
-    }
-}
-
-/// One `[[obstacles]]` entry, ready to collide.
-#[derive(Clone, Debug)]
-pub struct ObstacleBody {
-    pub name: String,
-    pub region: Region,
-    pub geom: Geom,
-    pub law: ContactLaw,
-    /// The body model of ISO/TS 15066 Annex A it stands for, overrides applied; `None`
-    /// for an object.
-    pub body_model: Option<BodyModel>,
-    /// A `"free"` obstacle's moving mass and its state; `None` when clamped.
-    pub free: Option<FreeBody>,
-    pose: PPose,
-    /// The (rotation, position) `pose` and `aabb` were made from.
-    placed: Option<(nalgebra::Matrix3<f64>, Vector3<f64>)>,
-    velocity: Vector3<f64>,
-    /// World bounding box now (m); unused for a plane.
-    aabb: Aabb,
-}
-
-/// A `"free"` obstacle: a mass that translates under the contact force, held to its pose
-/// (its keyframes') by a critically damped spring of [`FREE_SUPPORT_HZ`]. Its state is
-/// integrated by the plant with the robot's; the world holds the stage's copy.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FreeBody {
-    /// m_H (kg).
-    pub mass: f64,
-    /// The support's spring k_s (N/m) and damper c_s (N·s/m).
-    pub support_stiffness: f64,
-    pub support_damping: f64,
-    /// Displacement from the keyframes' pose (m, world) and its rate (m/s).
-    pub offset: Vector3<f64>,
-    pub velocity: Vector3<f64>,
-}
-
-impl FreeBody {
-    fn new(mass: f64) -> Self {
-        let w = 2.0 * std::f64::consts::PI * FREE_SUPPORT_HZ;
-        Self {
-            mass,
-            support_stiffness: mass * w * w,
-            support_damping: 2.0 * mass * w,
-            offset: Vector3::zeros(),
-            velocity: Vector3::zeros(),
-        }
-    }
-
-    /// The body's acceleration (m/s², world) under `force` (N, on the body) and its
-    /// support, at its current offset and velocity.
-    pub fn acceleration(&self, force: &Vector3<f64>) -> Vector3<f64> {
-        (force - self.offset * self.support_stiffness - self.velocity * self.support_damping)
-            / self.mass
-    }
-}
-
-impl ObstacleBody {
-    /// World pose now: rotation and position (m).
-    pub fn pose(&self) -> (nalgebra::Matrix3<f64>, Vector3<f64>) {
-        let q = self.pose.rotation;
-        let m = parry3d_f64::math::Mat3::from_quat(q);
-        let c = |i: usize| shape::from_p(m.col(i));
-        (
-            nalgebra::Matrix3::from_columns(&[c(0), c(1), c(2)]),
-            shape::from_p(self.pose.translation),
-        )
-    }
-}
-
-/// What the other side of a contact is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Other {
-    Obstacle(usize),
-    Link(usize),
-}
-
-/// One contact point of the last evaluation, world frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactPoint {
-    /// Index of the link shape in [`CollisionWorld::links`].
-    pub link: usize,
-    pub other: Other,
-    /// On the link's surface (m).
-    pub point: Vector3<f64>,
-    /// Unit normal pushing the link out (from the other side into the link).
-    pub normal: Vector3<f64>,
-    /// Penetration (m).
-    pub depth: f64,
-    /// Force on the link (N) and its normal part (N).
-    pub force: Vector3<f64>,
-    pub normal_force: f64,
-    /// Speed at which the link's surface closes on the other side's along the normal
-    /// (m/s, −n·v_rel; positive approaching).
-    pub approach_speed: f64,
-}
-
-/// The link shapes, the obstacles and the pairs to test, with room for every contact
-/// point preallocated.
+/// A collision model and one holder's data over it: the link shapes and obstacles
+/// (shared, [`CollisionModel`], reached through `Deref`), where they are now, the contacts
+/// of the last evaluation with room for every contact point preallocated.
 #[derive(Clone, Debug)]
 pub struct CollisionWorld {
-    pub links: Vec<LinkShape>,
-    pub obstacles: Vec<ObstacleBody>,
-    /// Link-shape pairs that collide with each other (self-collision).
-    self_pairs: Vec<(usize, usize)>,
-    /// With self-collision on and no pair left to check: why, one line for the run's
-    /// warnings (else the option would do nothing without a word).
-    self_note: Option<String>,
-    self_law: ContactLaw,
+    model: Arc<CollisionModel>,
+    /// World pose now of each link shape's URDF-style frame (m). Kept in nalgebra's form:
+    /// the broad phase needs only its translation, and parry's form (a quaternion) is made
+    /// only for the few pairs that pass it.
+    link_poses: Vec<dynamics::Pose>,
+    /// Each obstacle's placement now.
+    placed: Vec<Placement>,
+    /// Each obstacle's free state (zero for a clamped one).
+    free: Vec<FreeState>,
     contacts: Vec<ContactPoint>,
     /// Each link-obstacle pair's last separating axis (GJK's warm start), link-major.
     warm: Vec<Option<parry3d_f64::math::Vector>>,
@@ -179,6 +69,13 @@ pub struct CollisionWorld {
     hand: Option<HandWall>,
     /// The wall's force on the hand in the last evaluation (N, world).
     hand_force: Vector3<f64>,
+}
+
+impl Deref for CollisionWorld {
+    type Target = CollisionModel;
+    fn deref(&self) -> &CollisionModel {
+        &self.model
+    }
 }
 
 /// A pair of links left out of self-collision, and why.
@@ -229,41 +126,35 @@ impl CollisionWorld {
                     friction: o.friction.unwrap_or(c.friction),
                     slip_velocity: o.slip_velocity.unwrap_or(c.slip_velocity),
                 },
-                pose: PPose::IDENTITY,
-                placed: None,
-                velocity: Vector3::zeros(),
-                aabb: Aabb::new_invalid(),
             });
         }
-        let mut world = CollisionWorld {
-            warm: vec![None; links.len() * obstacles.len()],
-            contacts: Vec::new(),
-            obstacle_force: vec![Vector3::zeros(); obstacles.len()],
+        let mut world = Self::bare(CollisionModel {
             links,
             obstacles,
             self_pairs: Vec::new(),
             self_note: None,
             self_law: law,
-            hand: None,
-            hand_force: Vector3::zeros(),
-        };
+        });
         if sc.collision.self_collision {
             let excluded = world.excluded_pairs(model, q0);
-            for a in 0..world.links.len() {
-                for b in a + 1..world.links.len() {
-                    let (la, lb) = (&world.links[a].link, &world.links[b].link);
+            let (mut pairs, links) = (Vec::new(), &world.links);
+            for a in 0..links.len() {
+                for b in a + 1..links.len() {
+                    let (la, lb) = (&links[a].link, &links[b].link);
                     let out = la == lb
                         || excluded
                             .iter()
                             .any(|e| (&e.a == la && &e.b == lb) || (&e.a == lb && &e.b == la));
                     if !out {
-                        world.self_pairs.push((a, b));
+                        pairs.push((a, b));
                     }
                 }
             }
-            if world.self_pairs.is_empty() {
-                world.self_note = Some(self_pairs::no_self_pairs_note(&excluded));
+            let m = Arc::get_mut(&mut world.model).expect("no copy made yet");
+            if pairs.is_empty() {
+                m.self_note = Some(self_pairs::no_self_pairs_note(&excluded));
             }
+            m.self_pairs = pairs;
         }
         let pairs = world.links.len() * world.obstacles.len() + world.self_pairs.len();
         world.contacts = Vec::with_capacity(pairs * POINTS_PER_PAIR);
@@ -278,20 +169,34 @@ impl CollisionWorld {
         let mut unread = Vec::new();
         let links = link_shapes(model, |_| true, Some(&mut unread))
             .expect("with a list for them, unreadable shapes are not errors");
-        (Self::bare(links), unread)
+        (Self::bare(Self::links_only(links)), unread)
     }
 
     /// No link shape and no obstacle: the world of a run without whole-arm contact, which
     /// holds only the hand sphere and its wall ([`CollisionWorld::with_hand`]).
     pub fn empty() -> Self {
-        Self::bare(Vec::new())
+        Self::bare(Self::links_only(Vec::new()))
     }
 
-    fn bare(links: Vec<LinkShape>) -> Self {
+    /// Data for `model`, placed nowhere yet, with no room for contacts.
+    fn bare(model: CollisionModel) -> Self {
+        let (nl, no) = (model.links.len(), model.obstacles.len());
         CollisionWorld {
-            warm: Vec::new(),
+            link_poses: vec![dynamics::Pose::IDENTITY; nl],
+            placed: vec![Placement::none(); no],
+            free: vec![FreeState::default(); no],
+            warm: vec![None; nl * no],
             contacts: Vec::new(),
-            obstacle_force: Vec::new(),
+            obstacle_force: vec![Vector3::zeros(); no],
+            hand: None,
+            hand_force: Vector3::zeros(),
+            model: Arc::new(model),
+        }
+    }
+
+    /// A model with `links` and nothing else, contact-free.
+    fn links_only(links: Vec<LinkShape>) -> CollisionModel {
+        CollisionModel {
             links,
             obstacles: Vec::new(),
             self_pairs: Vec::new(),
@@ -303,9 +208,12 @@ impl CollisionWorld {
                 friction: 0.0,
                 slip_velocity: 1.0,
             },
-            hand: None,
-            hand_force: Vector3::zeros(),
         }
+    }
+
+    /// The model this world's data is of (shared with every copy of the world).
+    pub fn model(&self) -> &Arc<CollisionModel> {
+        &self.model
     }
 
     /// This world with the hand sphere and its wall in it, evaluated first at every
@@ -367,20 +275,27 @@ impl CollisionWorld {
     /// each free obstacle in order, its offset (m) and velocity (m/s), three entries each.
     pub fn set_free_states(&mut self, x: &[f64], xd: &[f64]) {
         let mut k = 0;
-        for f in self.obstacles.iter_mut().filter_map(|o| o.free.as_mut()) {
-            f.offset = Vector3::new(x[k], x[k + 1], x[k + 2]);
-            f.velocity = Vector3::new(xd[k], xd[k + 1], xd[k + 2]);
-            k += 3;
+        for (o, f) in self.model.obstacles.iter().zip(&mut self.free) {
+            if o.free.is_some() {
+                f.offset = Vector3::new(x[k], x[k + 1], x[k + 2]);
+                f.velocity = Vector3::new(xd[k], xd[k + 1], xd[k + 2]);
+                k += 3;
+            }
         }
+    }
+
+    /// Obstacle `i`'s free state (zero for a clamped one).
+    pub fn free_state(&self, i: usize) -> &FreeState {
+        &self.free[i]
     }
 
     /// Each free obstacle's acceleration (m/s²) under the opposite of the last
     /// evaluation's contact force on the links, into `a` (three entries each, in order).
     pub fn free_accelerations(&self, a: &mut [f64]) {
         let mut k = 0;
-        for (o, f) in self.obstacles.iter().zip(&self.obstacle_force) {
+        for (i, o) in self.obstacles.iter().enumerate() {
             if let Some(b) = &o.free {
-                let acc = b.acceleration(&(-f));
+                let acc = b.acceleration(&self.free[i], &(-self.obstacle_force[i]));
                 a[k..k + 3].copy_from_slice(acc.as_slice());
                 k += 3;
             }
@@ -390,115 +305,45 @@ impl CollisionWorld {
     /// Poses the obstacles where `scene` has them at time `t` (s), a free obstacle's
     /// push added.
     pub fn place_obstacles(&mut self, scene: &Scene, t: f64) {
-        for (i, o) in self.obstacles.iter_mut().enumerate() {
+        for (i, o) in self.model.obstacles.iter().enumerate() {
             let (r, mut p, velocity) = scene.pose_at(i, t);
-            o.velocity = velocity;
-            if let Some(f) = &o.free {
-                p += f.offset;
-                o.velocity += f.velocity;
+            let pl = &mut self.placed[i];
+            pl.velocity = velocity;
+            if o.free.is_some() {
+                p += self.free[i].offset;
+                pl.velocity += self.free[i].velocity;
             }
             // A still obstacle (most are) keeps its parry pose and box from the last stage.
-            if o.placed.is_some_and(|(r0, p0)| r0 == r && p0 == p) {
+            if pl.from.is_some_and(|(r0, p0)| r0 == r && p0 == p) {
                 continue;
             }
-            o.placed = Some((r, p));
-            o.pose = shape::parry_pose(&r, &p);
+            pl.from = Some((r, p));
+            pl.pose = shape::parry_pose(&r, &p);
             if !o.geom.plane {
-                o.aabb = o.geom.full.compute_aabb(&o.geom.parry_pose(&o.pose));
+                pl.aabb = o.geom.full.compute_aabb(&o.geom.parry_pose(&pl.pose));
             }
         }
+    }
+
+    /// Obstacle `i`'s world pose now: rotation and position (m).
+    pub fn obstacle_pose(&self, i: usize) -> (nalgebra::Matrix3<f64>, Vector3<f64>) {
+        self.placed[i].rotation_position()
     }
 
     /// Takes the obstacles where `from` (a world of the same scenario) has them now:
     /// keyframes and live offsets as the plant's world placed them.
     pub fn copy_obstacle_poses(&mut self, from: &CollisionWorld) {
-        for (o, f) in self.obstacles.iter_mut().zip(&from.obstacles) {
-            o.pose = f.pose;
-            o.placed = f.placed;
-            o.velocity = f.velocity;
-            o.aabb = f.aabb;
-        }
-    }
-
-    /// For each body's shapes against obstacle `obstacle`, at the last link placements: a
-    /// lower bound of the gap (m) from each shape's bounding sphere, into `lower` (one per
-    /// body; `INFINITY` for a body with no shape). Cheap: no support-map query, one pass
-    /// over the shapes.
-    pub fn gap_bounds(&self, obstacle: usize, lower: &mut [f64]) {
-        let o = &self.obstacles[obstacle];
-        lower.fill(f64::INFINITY);
-        for l in &self.links {
-            let Some(b) = l.body else {
-                continue;
-            };
-            let c = shape::to_p(&l.world.translation);
-            let d = if o.geom.plane {
-                plane_height(c, o)
-            } else {
-                box_distance_sq(c, o).sqrt()
-            };
-            lower[b] = lower[b].min(d - l.geom.bound);
-        }
-    }
-
-    /// Body `body`'s shapes' bounding spheres at the last link placements: each centre
-    /// (m, world) and radius (m), those [`CollisionWorld::gap_bounds`] takes.
-    pub fn bounding_spheres(&self, body: usize) -> impl Iterator<Item = (&Vector3<f64>, f64)> {
-        self.links
-            .iter()
-            .filter(move |l| l.body == Some(body))
-            .map(|l| (&l.world.translation, l.geom.bound))
-    }
-
-    /// The nearest pair between body `body`'s shapes and obstacle `obstacle` within a gap
-    /// of `reach` (m), at the link placements of the last [`CollisionWorld::place_links`]:
-    /// the point on the link (m, world), the unit normal pushing the link away from the
-    /// obstacle, and the gap (m, negative in penetration). `None` if farther. A shape
-    /// whose bounding sphere is farther than `reach` from the obstacle's box is not
-    /// queried; the others start GJK from their last separating axis (this world's warm
-    /// starts: call it on a world of its own, as the speed limiter does).
-    pub fn nearest_pair(
-        &mut self,
-        body: usize,
-        obstacle: usize,
-        reach: f64,
-    ) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
-        let o = &self.obstacles[obstacle];
-        let no = self.obstacles.len();
-        let mut best: Option<(Vector3<f64>, Vector3<f64>, f64)> = None;
-        let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-        for (li, l) in self.links.iter().enumerate() {
-            if l.body != Some(body) || !within(l, o, reach) {
-                continue;
-            }
-            let warm = &mut self.warm[li * no + obstacle];
-            let n = shape::pair_points_warm(
-                &l.geom,
-                &l.pose(),
-                &o.geom,
-                &o.pose,
-                reach,
-                &mut pts,
-                warm,
-            );
-            for p in &pts[..n] {
-                if best.is_none_or(|(_, _, gap)| -p.depth < gap) {
-                    best = Some((p.point, p.normal, -p.depth));
-                }
-            }
-        }
-        best
+        self.placed.copy_from_slice(&from.placed);
     }
 
     /// Poses the link shapes at the body placements in `data` (after
-    /// `dynamics::frame_pose_at` or any algorithm that places the bodies).
+    /// `dynamics::body_placements` or any algorithm that places the bodies).
     pub fn place_links(&mut self, data: &Data) {
-        for l in &mut self.links {
-            let world = match l.body {
+        for (l, pose) in self.model.links.iter().zip(&mut self.link_poses) {
+            *pose = match l.body {
                 Some(b) => data.body_pose[b].compose(&l.local),
                 None => l.local,
             };
-            l.world = world;
         }
     }
 
@@ -521,166 +366,182 @@ impl CollisionWorld {
         }
         self.place_obstacles(scene, t);
         self.place_links(data);
-        self.contacts.clear();
-        self.obstacle_force.fill(Vector3::zeros());
+        let Self {
+            model: cm,
+            link_poses,
+            placed,
+            warm,
+            contacts,
+            obstacle_force,
+            ..
+        } = self;
+        contacts.clear();
+        obstacle_force.fill(Vector3::zeros());
+        let no = cm.obstacles.len();
         let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-        for li in 0..self.links.len() {
-            for oi in 0..self.obstacles.len() {
-                let (l, o) = (&self.links[li], &self.obstacles[oi]);
-                if !near_obstacle(l, o) {
+        for (li, l) in cm.links.iter().enumerate() {
+            for (oi, o) in cm.obstacles.iter().enumerate() {
+                let pl = &placed[oi];
+                if !within(l, &link_poses[li], o, pl, 0.0) {
                     continue;
                 }
-                let warm = &mut self.warm[li * self.obstacles.len() + oi];
                 let n = shape::pair_points_warm(
                     &l.geom,
-                    &l.pose(),
+                    &parry_of(&link_poses[li]),
                     &o.geom,
-                    &o.pose,
+                    &pl.pose,
                     0.0,
                     &mut pts,
-                    warm,
+                    &mut warm[li * no + oi],
                 );
-                let (law, vel) = (o.law, o.velocity);
-                let f = self.apply(
+                let pair = Pair {
+                    link: li,
+                    bodies: (l.body, None),
+                    other: Other::Obstacle(oi),
+                    law: &o.law,
+                    other_velocity: pl.velocity,
+                };
+                obstacle_force[oi] += apply(
+                    contacts,
                     model,
                     data,
                     v,
-                    (li, None),
-                    Other::Obstacle(oi),
+                    &pair,
                     &pts[..n],
-                    &law,
-                    &vel,
                     tau.as_deref_mut(),
                 );
-                self.obstacle_force[oi] += f;
             }
         }
-        for k in 0..self.self_pairs.len() {
-            let (a, b) = self.self_pairs[k];
-            let (la, lb) = (&self.links[a], &self.links[b]);
-            if !spheres_meet(&la.world, la.geom.bound, &lb.world, lb.geom.bound) {
+        for &(a, b) in &cm.self_pairs {
+            let (la, lb) = (&cm.links[a], &cm.links[b]);
+            let (pa, pb) = (&link_poses[a], &link_poses[b]);
+            if !spheres_meet(pa, la.geom.bound, pb, lb.geom.bound) {
                 continue;
             }
-            let n = pair_points(&la.geom, &la.pose(), &lb.geom, &lb.pose(), 0.0, &mut pts);
-            let law = self.self_law;
-            self.apply(
+            let n = pair_points(
+                &la.geom,
+                &parry_of(pa),
+                &lb.geom,
+                &parry_of(pb),
+                0.0,
+                &mut pts,
+            );
+            let pair = Pair {
+                link: a,
+                bodies: (la.body, lb.body),
+                other: Other::Link(b),
+                law: &cm.self_law,
+                other_velocity: Vector3::zeros(),
+            };
+            apply(
+                contacts,
                 model,
                 data,
                 v,
-                (a, lb.body),
-                Other::Link(b),
+                &pair,
                 &pts[..n],
-                &law,
-                &Vector3::zeros(),
                 tau.as_deref_mut(),
             );
         }
     }
+}
 
-    /// Forces of one pair's points on link shape `link.0` (and their opposite on body
-    /// `link.1`, for self-collision); returns the pair's total force on the link (N).
-    #[allow(clippy::too_many_arguments)]
-    fn apply(
-        &mut self,
-        model: &Model,
-        data: &Data,
-        v: &[f64],
-        link: (usize, Option<usize>),
-        other: Other,
-        pts: &[PairPoint],
-        law: &ContactLaw,
-        other_velocity: &Vector3<f64>,
-        mut tau: Option<&mut [f64]>,
-    ) -> Vector3<f64> {
-        let (deepest, total) = deepest_and_total(pts);
-        if total <= 0.0 {
-            return Vector3::zeros();
-        }
-        let body = self.links[link.0].body;
-        let mut sum = Vector3::zeros();
-        for p in pts.iter().filter(|p| p.depth > 0.0) {
-            let touch = Touch {
-                bodies: (body, link.1),
+/// One pair of an evaluation: link shape `link` on body `bodies.0`, pressed by `other`
+/// (on body `bodies.1` for self-collision; an obstacle moving at `other_velocity` m/s).
+struct Pair<'a> {
+    link: usize,
+    bodies: (Option<usize>, Option<usize>),
+    other: Other,
+    law: &'a ContactLaw,
+    other_velocity: Vector3<f64>,
+}
+
+/// Forces of one pair's points `pts` on its link shape (and their opposite on the other
+/// body, for self-collision), each point's recorded in `contacts`; returns the pair's total
+/// force on the link (N).
+fn apply(
+    contacts: &mut Vec<ContactPoint>,
+    model: &Model,
+    data: &Data,
+    v: &[f64],
+    pair: &Pair,
+    pts: &[PairPoint],
+    mut tau: Option<&mut [f64]>,
+) -> Vector3<f64> {
+    let (deepest, total) = deepest_and_total(pts);
+    if total <= 0.0 {
+        return Vector3::zeros();
+    }
+    let mut sum = Vector3::zeros();
+    for p in pts.iter().filter(|p| p.depth > 0.0) {
+        let touch = Touch {
+            bodies: pair.bodies,
+            point: p.point,
+            normal: p.normal,
+            depth: deepest,
+            share: p.depth / total,
+        };
+        let (fn_, f, rel) = press(
+            model,
+            data,
+            v,
+            &touch,
+            pair.law,
+            &pair.other_velocity,
+            tau.as_deref_mut(),
+        );
+        sum += f;
+        // Room for every pair's points was reserved at construction.
+        if contacts.len() < contacts.capacity() {
+            contacts.push(ContactPoint {
+                link: pair.link,
+                other: pair.other,
                 point: p.point,
                 normal: p.normal,
-                depth: deepest,
-                share: p.depth / total,
-            };
-            let (fn_, f, rel) = press(
-                model,
-                data,
-                v,
-                &touch,
-                law,
-                other_velocity,
-                tau.as_deref_mut(),
-            );
-            sum += f;
-            // Room for every pair's points was reserved at construction.
-            if self.contacts.len() < self.contacts.capacity() {
-                self.contacts.push(ContactPoint {
-                    link: link.0,
-                    other,
-                    point: p.point,
-                    normal: p.normal,
-                    depth: p.depth,
-                    force: f,
-                    normal_force: fn_,
-                    approach_speed: -p.normal.dot(&rel),
-                });
-            }
+                depth: p.depth,
+                force: f,
+                normal_force: fn_,
+                approach_speed: -p.normal.dot(&rel),
+            });
         }
-        sum
     }
-
-    /// The point of body `body`'s shapes nearest to any obstacle, within `reach` (m), at
-    /// the placements of the last evaluation or [`CollisionWorld::place_links`]; `None` if
-    /// every obstacle is farther. Used to point the force estimate (identification).
-    pub fn nearest_point(&self, body: usize, reach: f64) -> Option<Vector3<f64>> {
-        let mut best: Option<(f64, Vector3<f64>)> = None;
-        let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-        for l in self.links.iter().filter(|l| l.body == Some(body)) {
-            for o in &self.obstacles {
-                let n = pair_points(&l.geom, &l.pose(), &o.geom, &o.pose, reach, &mut pts);
-                for p in &pts[..n] {
-                    if best.is_none_or(|(d, _)| p.depth > d) {
-                        best = Some((p.depth, p.point));
-                    }
-                }
-            }
-        }
-        best.map(|(_, p)| p)
-    }
+    sum
 }
 
-/// Broad phase against an obstacle: the link's bounding sphere (about its shape frame)
-/// meets the obstacle's bounding box, or for a plane, reaches below it. A sphere for the
-/// link: it follows a turning shape with no support-map queries. A box for the obstacle:
-/// it is computed once per stage, and a flat table's box is tight where its sphere is not.
-fn near_obstacle(l: &LinkShape, o: &ObstacleBody) -> bool {
-    within(l, o, 0.0)
+/// Parry's form of a shape frame's world pose.
+fn parry_of(w: &dynamics::Pose) -> PPose {
+    shape::parry_pose(&w.rotation, &w.translation)
 }
 
-/// [`near_obstacle`] with a gap of `reach` (m) allowed: the link's bounding sphere grown
-/// by it meets the obstacle's box (or reaches below the plane).
-fn within(l: &LinkShape, o: &ObstacleBody, reach: f64) -> bool {
-    let c = shape::to_p(&l.world.translation);
+/// Broad phase against an obstacle, with a gap of `reach` (m) allowed: the link's bounding
+/// sphere (about its shape frame, placed at `lp`) grown by `reach` meets the obstacle's
+/// bounding box, or for a plane, reaches below it. A sphere for the link: it follows a
+/// turning shape with no support-map queries. A box for the obstacle: it is computed once
+/// per stage, and a flat table's box is tight where its sphere is not.
+fn within(
+    l: &LinkShape,
+    lp: &dynamics::Pose,
+    o: &ObstacleBody,
+    pl: &Placement,
+    reach: f64,
+) -> bool {
+    let c = shape::to_p(&lp.translation);
     let r = l.geom.bound + reach;
     if o.geom.plane {
-        return plane_height(c, o) <= r;
+        return plane_height(c, pl) <= r;
     }
-    box_distance_sq(c, o) <= r * r
+    box_distance_sq(c, pl) <= r * r
 }
 
-/// Height (m) of the point `c` above the plane obstacle `o`, along its normal.
-fn plane_height(c: parry3d_f64::math::Vector, o: &ObstacleBody) -> f64 {
-    let n = o.pose.rotation * parry3d_f64::math::Vector::Z;
-    n.dot(c - o.pose.translation)
+/// Height (m) of the point `c` above a plane obstacle placed at `pl`, along its normal.
+fn plane_height(c: parry3d_f64::math::Vector, pl: &Placement) -> f64 {
+    let n = pl.pose.rotation * parry3d_f64::math::Vector::Z;
+    n.dot(c - pl.pose.translation)
 }
 
-/// Squared distance (m²) from the point `c` to the obstacle's world bounding box.
-fn box_distance_sq(c: parry3d_f64::math::Vector, o: &ObstacleBody) -> f64 {
-    let (lo, hi) = (o.aabb.mins, o.aabb.maxs);
+/// Squared distance (m²) from the point `c` to an obstacle's world bounding box.
+fn box_distance_sq(c: parry3d_f64::math::Vector, pl: &Placement) -> f64 {
+    let (lo, hi) = (pl.aabb.mins, pl.aabb.maxs);
     let d = (lo - c).max(c - hi).max(parry3d_f64::math::Vector::ZERO);
     d.length_squared()
 }
@@ -722,7 +583,6 @@ fn link_shapes(
             body: frame.body,
             local: frame.placement.compose(&g.origin),
             geom,
-            world: dynamics::Pose::IDENTITY,
         });
     }
     Ok(links)

@@ -3,7 +3,7 @@
 
 use dynamics::{Data, Model};
 
-use super::{pair_points, CollisionWorld, ExcludedPair, PairPoint, POINTS_PER_PAIR};
+use super::{pair_points, parry_of, CollisionWorld, ExcludedPair, PairPoint, POINTS_PER_PAIR};
 
 impl CollisionWorld {
     /// Pairs of links left out of self-collision: those on one body or on a parent and
@@ -29,7 +29,8 @@ impl CollisionWorld {
                     "adjacent"
                 } else {
                     let mut pts = [PairPoint::default(); POINTS_PER_PAIR];
-                    let n = pair_points(&sa.geom, &sa.pose(), &sb.geom, &sb.pose(), 0.0, &mut pts);
+                    let (pa, pb) = (parry_of(&self.link_poses[a]), parry_of(&self.link_poses[b]));
+                    let n = pair_points(&sa.geom, &pa, &sb.geom, &pb, 0.0, &mut pts);
                     if pts[..n].iter().any(|p| p.depth > 0.0) {
                         "overlapping at q0"
                     } else {

@@ -188,13 +188,10 @@ impl Simulation {
             plane_offset: self.scene.plane.displacement_at(t),
         };
         if let Some(world) = self.plant.world() {
-            for (i, (slot, o)) in (self.record.obstacle_offsets.iter_mut())
-                .zip(&world.obstacles)
-                .enumerate()
-            {
-                // A free obstacle's push (the plant's state at this tick) rides on it.
-                *slot = self.scene.motion(i).displacement_at(t)
-                    + o.free.map_or(Vector3::zeros(), |f| f.offset);
+            for (i, slot) in self.record.obstacle_offsets.iter_mut().enumerate() {
+                // A free obstacle's push (the plant's state at this tick, zero for a
+                // clamped one) rides on it.
+                *slot = self.scene.motion(i).displacement_at(t) + world.free_state(i).offset;
             }
         }
     }
