@@ -316,3 +316,32 @@ def test_sweep_keep_logs_mcap_from_python(tmp_path):
     for case, ticks in [(0, 50), (1, 100)]:
         topics = Counter(c.topic for _, c, _, _ in decoded(tmp_path / "o" / "cases" / str(case) / "log.mcap"))
         assert topics["/joint_states"] == ticks
+
+
+def test_the_mcap_view_draws_the_run_from_the_file_alone(run_dir, tmp_path):
+    """tools/mcap_view.py (the guide's picture of a run in place of Foxglove's) reads only
+    the MCAP: its instant is the summary's peak, and the hand frame it composes from
+    /tf and /tf_static is one sphere radius from log.csv's contact point there."""
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "tools" / "mcap_view.py"
+    spec = importlib.util.spec_from_file_location("mcap_view", path)
+    view = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(view)
+    png = tmp_path / "view.png"
+    at = view.draw(str(run_dir / "log.mcap"), str(png))
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert at == pytest.approx(summary["obstacles"][0]["peak_time"], abs=1e-9)
+    assert png.stat().st_size > 20_000
+    topics = view.read(str(run_dir / "log.mcap"))
+    static = [view.transform(tf) for _, m in topics["/tf_static"] for tf in m.transforms]
+    moving = [view.transform(tf) for m in view.at_tick(topics["/tf"], at) for tf in m.transforms]
+    hand = view.world_poses(static, moving)["right_hand"][1]
+    row = next(r for r in read_csv(run_dir / "log.csv") if abs(r["t"] - at) < 1e-9)
+    point = np.array([row["contact_point_x"], row["contact_point_y"], row["contact_point_z"]])
+    import tomllib
+
+    contact = tomllib.loads((run_dir / "scenario.toml").read_text())["contact"]
+    assert contact["offset"] == [0.0, 0.0, 0.0], "the sphere is centred on right_hand"
+    radius = contact["radius"]
+    assert np.linalg.norm(hand - point) == pytest.approx(radius, abs=1e-9)
