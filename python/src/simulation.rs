@@ -528,12 +528,14 @@ impl PySimulation {
         let sim = self.lock(py)?;
         let s = sim.live_settings();
         let d = PyDict::new(py);
-        d.set_item("scaling_enabled", s.scaling_enabled)?;
-        d.set_item("natural_frequency", s.natural_frequency)?;
-        d.set_item("damping_ratio", s.damping_ratio)?;
-        d.set_item("tau_low", s.tau_low)?;
-        d.set_item("tau_stop", s.tau_stop)?;
-        d.set_item("estimator", estimator_name(s.estimator))?;
+        // Every scalar setting by its log column, in the table's form.
+        for k in &sim::live::LIVE_KEYS {
+            match (k.get)(&s.scalars) {
+                sim::live::LiveValue::Switch(b) => d.set_item(k.column, b)?,
+                sim::live::LiveValue::Number(x) => d.set_item(k.column, x)?,
+                sim::live::LiveValue::Estimator(e) => d.set_item(k.column, estimator_name(e))?,
+            }
+        }
         d.set_item("plane_offset", s.plane_offset)?;
         // Each [[obstacles]] entry's live offset asked for (m, world), None: its keyframes.
         let asked = s

@@ -7,22 +7,14 @@
 use nalgebra::Vector3;
 
 use crate::estimator::EstimatorKind;
-use crate::live::LiveSettings;
+use crate::live::{all_keys, live_key, LiveKind, LiveSettings, LiveValue, LIVE_KEYS};
 use crate::scenario::{ranges, EventSpec, Scenario, ScenarioError};
 
 /// One live setting changed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Change {
-    ScalingEnabled(bool),
-    /// ωn (rad/s).
-    NaturalFrequency(f64),
-    /// ζ.
-    DampingRatio(f64),
-    /// N·m.
-    TauLow(f64),
-    /// N·m.
-    TauStop(f64),
-    Estimator(EstimatorKind),
+    /// [`LIVE_KEYS`]`[i]` takes the value.
+    Set(usize, LiveValue),
     /// The plane's offset along its normal (m, + towards the robot); `None`: its keyframes.
     PlaneOffset(Option<f64>),
     /// `[[obstacles]]` entry `index` displaced from its position at t = 0 (m, world).
@@ -35,19 +27,6 @@ pub struct TimedEvent {
     pub t: f64,
     pub changes: Vec<Change>,
 }
-
-/// The keys an event may set (`obstacles.NAME.offset` stands for every `[[obstacles]]`
-/// entry).
-pub const EVENT_KEYS: [&str; 8] = [
-    "scaling.enabled",
-    "scaling.tau_low",
-    "scaling.tau_stop",
-    "scaling.estimator",
-    "controller.natural_frequency",
-    "controller.damping_ratio",
-    "obstacle.offset",
-    "obstacles.NAME.offset",
-];
 
 /// The value of an offset that hands the obstacle back to its keyframes.
 pub const SCRIPTED: &str = "scripted";
@@ -69,23 +48,26 @@ pub fn parse_change(key: &str, value: &toml::Value, obstacles: &[&str]) -> Resul
         }
     };
     let scripted = value.as_str() == Some(SCRIPTED);
+    if let Some(i) = live_key(key) {
+        let k = &LIVE_KEYS[i];
+        let v = match k.kind {
+            LiveKind::Switch => match value.as_bool() {
+                Some(b) => LiveValue::Switch(b),
+                None => return Err(format!("\"{key}\" must be true or false, got {value}")),
+            },
+            LiveKind::Number => LiveValue::Number(finite(k.unit)?),
+            LiveKind::Estimator => match value.clone().try_into::<EstimatorKind>() {
+                Ok(e) => LiveValue::Estimator(e),
+                Err(_) => {
+                    return Err(format!(
+                        "\"{key}\" must be \"seed\" or \"momentum\", got {value}"
+                    ))
+                }
+            },
+        };
+        return Ok(Change::Set(i, v));
+    }
     Ok(match key {
-        "scaling.enabled" => match value.as_bool() {
-            Some(b) => Change::ScalingEnabled(b),
-            None => return Err(format!("\"{key}\" must be true or false, got {value}")),
-        },
-        "scaling.tau_low" => Change::TauLow(finite("N·m")?),
-        "scaling.tau_stop" => Change::TauStop(finite("N·m")?),
-        "controller.natural_frequency" => Change::NaturalFrequency(finite("rad/s")?),
-        "controller.damping_ratio" => Change::DampingRatio(finite("dimensionless")?),
-        "scaling.estimator" => match value.clone().try_into::<EstimatorKind>() {
-            Ok(k) => Change::Estimator(k),
-            Err(_) => {
-                return Err(format!(
-                    "\"{key}\" must be \"seed\" or \"momentum\", got {value}"
-                ))
-            }
-        },
         "obstacle.offset" if scripted => Change::PlaneOffset(None),
         "obstacle.offset" => {
             let x = finite("m")?;
@@ -99,7 +81,7 @@ pub fn parse_change(key: &str, value: &toml::Value, obstacles: &[&str]) -> Resul
             let Some(name) = name else {
                 return Err(format!(
                     "unknown key \"{key}\"; known: {}",
-                    EVENT_KEYS.join(", ")
+                    all_keys().collect::<Vec<_>>().join(", ")
                 ));
             };
             let Some(index) = obstacles.iter().position(|o| *o == name) else {
@@ -136,12 +118,7 @@ impl Change {
     /// The settings after this change.
     pub fn apply_to(&self, s: &mut LiveSettings) {
         match *self {
-            Change::ScalingEnabled(b) => s.scaling_enabled = b,
-            Change::NaturalFrequency(v) => s.natural_frequency = v,
-            Change::DampingRatio(v) => s.damping_ratio = v,
-            Change::TauLow(v) => s.tau_low = v,
-            Change::TauStop(v) => s.tau_stop = v,
-            Change::Estimator(k) => s.estimator = k,
+            Change::Set(i, v) => (LIVE_KEYS[i].set)(&mut s.scalars, v),
             Change::PlaneOffset(o) => s.plane_offset = o,
             Change::ObstacleOffset(i, o) => {
                 if let Some(slot) = s.obstacle_offsets.get_mut(i) {
@@ -244,22 +221,6 @@ impl Scenario {
     }
 }
 
-impl LiveSettings {
-    /// The settings a scenario starts with (no offsets).
-    pub fn of_scenario(sc: &Scenario) -> Self {
-        Self {
-            scaling_enabled: sc.scaling.enabled,
-            natural_frequency: sc.controller.natural_frequency,
-            damping_ratio: sc.controller.damping_ratio,
-            tau_low: sc.scaling.tau_low,
-            tau_stop: sc.scaling.tau_stop,
-            estimator: sc.scaling.estimator,
-            plane_offset: None,
-            obstacle_offsets: vec![None; sc.obstacles.len()],
-        }
-    }
-}
-
 fn offset_value(o: Option<f64>) -> toml::Value {
     match o {
         Some(x) => toml::Value::Float(x),
@@ -281,30 +242,11 @@ pub fn changed_keys(old: &LiveSettings, new: &LiveSettings, obstacles: &[String]
     let mut put = |k: &str, v: toml::Value| {
         set.insert(k.to_string(), v);
     };
-    if old.scaling_enabled != new.scaling_enabled {
-        put("scaling.enabled", toml::Value::Boolean(new.scaling_enabled));
-    }
-    for (k, a, b) in [
-        ("scaling.tau_low", old.tau_low, new.tau_low),
-        ("scaling.tau_stop", old.tau_stop, new.tau_stop),
-        (
-            "controller.natural_frequency",
-            old.natural_frequency,
-            new.natural_frequency,
-        ),
-        (
-            "controller.damping_ratio",
-            old.damping_ratio,
-            new.damping_ratio,
-        ),
-    ] {
+    for k in &LIVE_KEYS {
+        let (a, b) = ((k.get)(&old.scalars), (k.get)(&new.scalars));
         if a != b {
-            put(k, toml::Value::Float(b));
+            put(k.key, b.toml());
         }
-    }
-    if old.estimator != new.estimator {
-        let v = toml::Value::try_from(new.estimator).expect("an estimator serialises");
-        put("scaling.estimator", v);
     }
     if old.plane_offset != new.plane_offset {
         put("obstacle.offset", offset_value(new.plane_offset));
@@ -326,12 +268,9 @@ pub fn changed_keys(old: &LiveSettings, new: &LiveSettings, obstacles: &[String]
 /// with these live settings (what a GUI reset keeps), as a scenario.
 pub fn scenario_with_settings(base: &Scenario, s: &LiveSettings) -> Scenario {
     let mut sc = base.clone();
-    sc.scaling.enabled = s.scaling_enabled;
-    sc.controller.natural_frequency = s.natural_frequency;
-    sc.controller.damping_ratio = s.damping_ratio;
-    sc.scaling.tau_low = s.tau_low;
-    sc.scaling.tau_stop = s.tau_stop;
-    sc.scaling.estimator = s.estimator;
+    for k in &LIVE_KEYS {
+        (k.put)(&mut sc, (k.get)(&s.scalars));
+    }
     let start = LiveSettings::of_scenario(&sc);
     let names: Vec<String> = sc.obstacles.iter().map(|o| o.name.clone()).collect();
     let set = changed_keys(&start, s, &names);
@@ -361,12 +300,19 @@ mod tests {
         .unwrap();
         assert_eq!(e.len(), 3);
         assert_eq!(e[0].t, 2.3);
-        assert!(e[0].changes.contains(&Change::ScalingEnabled(false)));
-        assert!(e[0].changes.contains(&Change::NaturalFrequency(12.0)));
-        assert!(e[1].changes.contains(&Change::PlaneOffset(Some(0.01))));
-        assert!(e[1]
+        let set = |key: &str, v: LiveValue| Change::Set(live_key(key).unwrap(), v);
+        assert!(e[0]
             .changes
-            .contains(&Change::Estimator(EstimatorKind::Momentum)));
+            .contains(&set("scaling.enabled", LiveValue::Switch(false))));
+        assert!(e[0].changes.contains(&set(
+            "controller.natural_frequency",
+            LiveValue::Number(12.0)
+        )));
+        assert!(e[1].changes.contains(&Change::PlaneOffset(Some(0.01))));
+        assert!(e[1].changes.contains(&set(
+            "scaling.estimator",
+            LiveValue::Estimator(EstimatorKind::Momentum)
+        )));
         assert_eq!(e[2].changes, vec![Change::PlaneOffset(None)]);
     }
 

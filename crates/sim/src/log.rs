@@ -1,6 +1,7 @@
 //! The run's time series: one row per logged control tick, columns fixed at construction,
 //! stored row-major in one preallocated buffer so recording a row allocates nothing.
 
+use crate::live::LIVE_KEYS;
 use crate::record::TickRecord;
 
 #[derive(Clone, Debug)]
@@ -42,18 +43,29 @@ const PFL_UNITS: [&str; 5] = ["m", "m/s", "m/s", "m/s", "kg"];
 /// (`estimator` 0 for `"seed"`, 1 for `"momentum"`; `plane_offset` the plane point's
 /// displacement along its normal from `obstacle.point`, m), then `offset_OBSTACLE_x/_y/_z`
 /// for each `[[obstacles]]` entry: its position minus its position at t = 0 (m, world).
-pub const LIVE_COLUMNS: [&str; 7] = [
-    "scaling_enabled",
-    "natural_frequency",
-    "damping_ratio",
-    "tau_low",
-    "tau_stop",
-    "estimator",
-    "plane_offset",
-];
+pub const LIVE_COLUMNS: [&str; 7] = live_columns();
+
+/// [`crate::live::LIVE_KEYS`]' columns, then the plane's displacement.
+const fn live_columns() -> [&'static str; 7] {
+    let mut out = ["plane_offset"; 7];
+    let mut i = 0;
+    while i < LIVE_KEYS.len() {
+        out[i] = LIVE_KEYS[i].column;
+        i += 1;
+    }
+    out
+}
 
 /// The unit of each [`LIVE_COLUMNS`] column.
-const LIVE_UNITS: [&str; 7] = ["1", "rad/s", "1", "N·m", "N·m", "1", "m"];
+const LIVE_UNITS: [&str; 7] = {
+    let mut out = ["m"; 7];
+    let mut i = 0;
+    while i < LIVE_KEYS.len() {
+        out[i] = LIVE_KEYS[i].unit;
+        i += 1;
+    }
+    out
+};
 
 /// The unit of each scalar column, in [`SCALAR_COLUMNS`] order (`"1"` for a ratio or a
 /// flag).
@@ -325,20 +337,10 @@ impl Log {
         for i in 0..n {
             self.data.push(link(sample(i).body));
         }
-        let l = &r.live;
-        let estimator = match l.estimator {
-            crate::estimator::EstimatorKind::Seed => 0.0,
-            crate::estimator::EstimatorKind::Momentum => 1.0,
-        };
-        self.data.extend_from_slice(&[
-            f64::from(u8::from(l.scaling_enabled)),
-            l.natural_frequency,
-            l.damping_ratio,
-            l.tau_low,
-            l.tau_stop,
-            estimator,
-            l.plane_offset,
-        ]);
+        for k in &LIVE_KEYS {
+            self.data.push((k.get)(&r.live.scalars).logged());
+        }
+        self.data.push(r.live.plane_offset);
         for i in 0..self.movable_names.len() {
             let o = r.obstacle_offsets.get(i).copied().unwrap_or_default();
             self.data.extend_from_slice(&v3(&o));

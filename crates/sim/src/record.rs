@@ -91,17 +91,17 @@ pub struct TickRecord {
 /// The live settings of one tick, as the log writes them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LiveRow {
-    pub scaling_enabled: bool,
-    /// ωn (rad/s) and ζ.
-    pub natural_frequency: f64,
-    pub damping_ratio: f64,
-    /// Scaling thresholds (N·m).
-    pub tau_low: f64,
-    pub tau_stop: f64,
-    pub estimator: crate::estimator::EstimatorKind,
+    pub scalars: crate::live::LiveScalars,
     /// The plane point's displacement along the normal from `obstacle.point` (m, + towards
     /// the robot), by keyframes or by a live offset.
     pub plane_offset: f64,
+}
+
+impl std::ops::Deref for LiveRow {
+    type Target = crate::live::LiveScalars;
+    fn deref(&self) -> &crate::live::LiveScalars {
+        &self.scalars
+    }
 }
 
 impl TickRecord {
@@ -140,12 +140,14 @@ impl TickRecord {
             obstacles: vec![ObstacleSample::default(); obstacles],
             contacts: Vec::with_capacity(contacts),
             live: LiveRow {
-                scaling_enabled: false,
-                natural_frequency: 0.0,
-                damping_ratio: 0.0,
-                tau_low: 0.0,
-                tau_stop: 0.0,
-                estimator: crate::estimator::EstimatorKind::Seed,
+                scalars: crate::live::LiveScalars {
+                    scaling_enabled: false,
+                    natural_frequency: 0.0,
+                    damping_ratio: 0.0,
+                    tau_low: 0.0,
+                    tau_stop: 0.0,
+                    estimator: crate::estimator::EstimatorKind::Seed,
+                },
                 plane_offset: 0.0,
             },
             obstacle_offsets: vec![Vector3::zeros(); movable],

@@ -8,7 +8,7 @@ use super::{SimError, Simulation};
 use crate::collision::{CollisionWorld, Other};
 use crate::estimator::EstimatorKind;
 use crate::events::Change;
-use crate::live::LiveSettings;
+use crate::live::{LiveScalars, LiveSettings, LIVE_KEYS};
 use crate::record::LiveRow;
 use crate::stability;
 use control::params;
@@ -84,16 +84,12 @@ impl Simulation {
             if e.t > t + 0.5 * self.dt {
                 break;
             }
-            // The changes of one event together: gains and thresholds as pairs, so an event
-            // that moves both thresholds is checked as a whole (as it was when loaded).
-            let (mut wn, mut zeta) = self.controller.gains();
-            let (mut lo, mut hi) = self.scaling.thresholds();
+            // The changes of one event together: the scalars as a whole, so an event that
+            // moves both thresholds is checked as a whole (as it was when loaded).
+            let mut scalars = self.live_scalars();
             for k in 0..self.events[self.next_event].changes.len() {
                 match self.events[self.next_event].changes[k] {
-                    Change::NaturalFrequency(v) => wn = v,
-                    Change::DampingRatio(v) => zeta = v,
-                    Change::TauLow(v) => lo = v,
-                    Change::TauStop(v) => hi = v,
+                    Change::Set(i, v) => (LIVE_KEYS[i].set)(&mut scalars, v),
                     c => self.apply_change(c),
                 }
             }
@@ -101,10 +97,7 @@ impl Simulation {
             // (the GUI) may make a pair invalid, which then keeps the old one and is
             // reported (`refused_events`).
             let t_event = self.events[self.next_event].t;
-            for result in [
-                self.set_gains(wn, zeta),
-                self.set_scaling_thresholds(lo, hi),
-            ] {
+            for result in self.apply_scalars(&scalars) {
                 if let Err(SimError::Parameter(e)) = result {
                     if self.refused_events.len() < self.refused_events.capacity() {
                         self.refused_events.push((t_event, e));
@@ -124,7 +117,7 @@ impl Simulation {
     /// Sets one live setting from the next tick on by the key and value an `[[events]]`
     /// entry would give (`"scaling.tau_low"`, `"obstacle.offset"`,
     /// `"obstacles.NAME.offset"` as `[x, y, z]` or `"scripted"`; the list is
-    /// [`crate::events::EVENT_KEYS`]): the events' one table of keys, types and ranges, so
+    /// [`crate::live::LIVE_KEYS`] and the offsets): the one table of keys, types and rules, so
     /// a caller (Python) can set whatever an event can. A refused value leaves the loop as
     /// it was; the error is one line, naming the key.
     pub fn set_live(&mut self, key: &str, value: &toml::Value) -> Result<(), String> {
@@ -132,41 +125,54 @@ impl Simulation {
             .map(|o| o.name.as_str())
             .collect();
         let change = crate::events::parse_change(key, value, &names)?;
-        let (wn, zeta) = self.controller.gains();
-        let (lo, hi) = self.scaling.thresholds();
-        let checked = match change {
-            Change::NaturalFrequency(v) => self.set_gains(v, zeta),
-            Change::DampingRatio(v) => self.set_gains(wn, v),
-            Change::TauLow(v) => self.set_scaling_thresholds(v, hi),
-            Change::TauStop(v) => self.set_scaling_thresholds(lo, v),
-            c => {
-                self.apply_change(c);
-                Ok(())
-            }
-        };
-        checked.map_err(|e| format!("\"{key}\": {e}"))
+        if let Change::Set(i, v) = change {
+            let mut scalars = self.live_scalars();
+            (LIVE_KEYS[i].set)(&mut scalars, v);
+            let [gains, thresholds] = self.apply_scalars(&scalars);
+            return gains.and(thresholds).map_err(|e| format!("\"{key}\": {e}"));
+        }
+        self.apply_change(change);
+        Ok(())
     }
 
+    /// An offset change (a scalar one goes through [`Simulation::apply_scalars`]).
     fn apply_change(&mut self, c: Change) {
         match c {
-            Change::ScalingEnabled(on) => self.set_scaling_enabled(on),
-            Change::Estimator(k) => self.set_estimator(k),
             Change::PlaneOffset(Some(o)) => self.set_plane_offset(o),
             Change::PlaneOffset(None) => self.clear_plane_offset(),
             Change::ObstacleOffset(i, o) => self.set_obstacle_offset(i, o),
-            Change::NaturalFrequency(v) => {
-                let _ = self.set_gains(v, self.controller.gains().1);
-            }
-            Change::DampingRatio(v) => {
-                let _ = self.set_gains(self.controller.gains().0, v);
-            }
-            Change::TauLow(v) => {
-                let _ = self.set_scaling_thresholds(v, self.scaling.thresholds().1);
-            }
-            Change::TauStop(v) => {
-                let _ = self.set_scaling_thresholds(self.scaling.thresholds().0, v);
+            Change::Set(i, v) => {
+                let mut scalars = self.live_scalars();
+                (LIVE_KEYS[i].set)(&mut scalars, v);
+                let _ = self.apply_scalars(&scalars);
             }
         }
+    }
+
+    /// The scalar live settings in force.
+    pub fn live_scalars(&self) -> LiveScalars {
+        let (natural_frequency, damping_ratio) = self.controller.gains();
+        let (tau_low, tau_stop) = self.scaling.thresholds();
+        LiveScalars {
+            scaling_enabled: self.scaling.enabled(),
+            natural_frequency,
+            damping_ratio,
+            tau_low,
+            tau_stop,
+            estimator: self.estimator.kind(),
+        }
+    }
+
+    /// Puts `s` in force from the next tick on: the switch and the estimator always, the
+    /// gains and the thresholds each as a pair if its rule holds (else that pair stays as
+    /// it was): the results of the gains' and the thresholds' rules.
+    fn apply_scalars(&mut self, s: &LiveScalars) -> [Result<(), SimError>; 2] {
+        self.set_scaling_enabled(s.scaling_enabled);
+        self.set_estimator(s.estimator);
+        [
+            self.set_gains(s.natural_frequency, s.damping_ratio),
+            self.set_scaling_thresholds(s.tau_low, s.tau_stop),
+        ]
     }
 
     /// Every obstacle one period towards the offset asked for, at `live.max_offset_speed`.
@@ -176,15 +182,8 @@ impl Simulation {
 
     /// The live settings in force and the obstacles' displacements, into the record.
     pub(super) fn record_live(&mut self, t: f64) {
-        let (natural_frequency, damping_ratio) = self.controller.gains();
-        let (tau_low, tau_stop) = self.scaling.thresholds();
         self.record.live = LiveRow {
-            scaling_enabled: self.scaling.enabled(),
-            natural_frequency,
-            damping_ratio,
-            tau_low,
-            tau_stop,
-            estimator: self.estimator.kind(),
+            scalars: self.live_scalars(),
             plane_offset: self.scene.plane.displacement_at(t),
         };
         if let Some(world) = self.plant.world() {
@@ -207,15 +206,8 @@ impl Simulation {
 
     /// The live settings the loop holds now (offsets: the ones asked for).
     pub fn live_settings(&self) -> LiveSettings {
-        let (natural_frequency, damping_ratio) = self.controller.gains();
-        let (tau_low, tau_stop) = self.scaling.thresholds();
         LiveSettings {
-            scaling_enabled: self.scaling.enabled(),
-            natural_frequency,
-            damping_ratio,
-            tau_low,
-            tau_stop,
-            estimator: self.estimator.kind(),
+            scalars: self.live_scalars(),
             plane_offset: self.scene.plane.offset(),
             obstacle_offsets: self.scene.offsets().collect(),
         }
@@ -234,10 +226,8 @@ impl Simulation {
                 params::finite("obstacle_offset", *x)?;
             }
         }
-        self.set_gains(s.natural_frequency, s.damping_ratio)?;
-        self.set_scaling_thresholds(s.tau_low, s.tau_stop)?;
-        self.set_scaling_enabled(s.scaling_enabled);
-        self.set_estimator(s.estimator);
+        let [gains, thresholds] = self.apply_scalars(&s.scalars);
+        gains.and(thresholds)?;
         match s.plane_offset {
             Some(offset) => self.set_plane_offset(offset),
             None => self.clear_plane_offset(),
