@@ -61,6 +61,10 @@ pub struct GuiApp {
     pub(crate) shot: Option<ShotJob>,
     /// 3D view rectangle of the last frame (points).
     pub(crate) view_rect: egui::Rect,
+    /// The left panel's last frame: its content's size and the visible area's (points),
+    /// [content w, content h, visible w, visible h], the visible area's right edge and the
+    /// panel's.
+    pub(crate) panel_fit: [f32; 6],
     /// Size the window to the screen at the first frame that knows the screen's size.
     pub fit_to_screen: bool,
     pub view: ViewControls,
@@ -113,6 +117,7 @@ impl GuiApp {
             stats: FrameStats::default(),
             shot,
             view_rect: egui::Rect::NOTHING,
+            panel_fit: [0.0; 6],
             fit_to_screen: false,
             view: ViewControls::default(),
             frame_times: FrameTimes::default(),
@@ -222,19 +227,25 @@ impl GuiApp {
                 );
             }
         }
-        // After the 3D paint callback, so that the buttons are drawn over the scene.
-        self.view.toolbar(
-            ui,
-            rect,
-            &mut self.camera,
-            robot.as_deref(),
-            self.state.snapshot.t,
-        );
+        // After the 3D paint callback, so that the buttons are drawn over the scene. A
+        // `--record` run draws no buttons and no hint line: its frames are the scene, the
+        // top line and the colour key (issue 23, defect 7); the live "rec" keeps its
+        // buttons (its stop button is there) and leaves out the hint.
+        let batch = self.record.is_some();
+        if !batch {
+            self.view.toolbar(
+                ui,
+                rect,
+                &mut self.camera,
+                robot.as_deref(),
+                self.state.snapshot.t,
+            );
+        }
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
         } else {
-            format!("   ISO/TS 15066 {}", snap.iso_verdict)
+            format!("   ISO/TS 15066 {}", crate::panel::iso_text(snap))
         };
         let overlay = match self.state.replay.cursor {
             Some(c) => format!(
@@ -276,6 +287,9 @@ impl GuiApp {
                 colour,
             );
             x = drawn.right() + 14.0;
+        }
+        if batch || self.view.recording() {
+            return;
         }
         let hint = fitted_line(
             ui.painter(),
@@ -508,9 +522,27 @@ impl eframe::App for GuiApp {
             .default_size(300.0)
             .resizable(true)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    panel::controls(ui, &mut self.state, &mut self.scope_view)
-                });
+                // A solid bar, shown whenever the panel holds more than fits: egui's
+                // floating one appeared only on hover, so rows cut off at the bottom gave
+                // no sign of it (issue 23, defect 4).
+                ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
+                let panel_right = ui.max_rect().max.x;
+                let out = egui::ScrollArea::vertical()
+                    .scroll_bar_visibility(
+                        egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded,
+                    )
+                    .show(ui, |ui| {
+                        panel::controls(ui, &mut self.state, &mut self.scope_view)
+                    });
+                let r = out.inner_rect;
+                self.panel_fit = [
+                    out.content_size.x,
+                    out.content_size.y,
+                    r.width(),
+                    r.height(),
+                    r.max.x,
+                    panel_right,
+                ];
             });
         egui::Panel::bottom("scopes")
             .frame(panel)

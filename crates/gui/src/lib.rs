@@ -95,14 +95,9 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
         let outcome = record(&opts, base)?;
         let fps = outcome.fps;
         eprintln!(
-            "{}; frame median {} ms, 95th percentile {} ms",
+            "{}; {}",
             record_video::assemble(&outcome.dir, outcome.frames, fps),
-            outcome
-                .frame_ms_median
-                .map_or("-".into(), |v| format!("{v:.1}")),
-            outcome
-                .frame_ms_p95
-                .map_or("-".into(), |v| format!("{v:.1}")),
+            frame_times_text(outcome.frame_ms_median, outcome.frame_ms_p95)
         );
         if let Some(e) = outcome.error {
             anyhow::bail!("the recording stopped: {e}");
@@ -132,6 +127,15 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
             Ok(())
         }
         None => open_window(opts, None, None),
+    }
+}
+
+/// The frame times a run reports: median and 95th percentile (ms), or that too few
+/// frames were drawn to measure them (it printed "frame median - ms").
+pub fn frame_times_text(median: Option<f32>, p95: Option<f32>) -> String {
+    match (median, p95) {
+        (Some(m), Some(p)) => format!("frame median {m:.1} ms, 95th percentile {p:.1} ms"),
+        _ => "frame times not measured (too few frames drawn)".to_owned(),
     }
 }
 
@@ -300,6 +304,19 @@ mod tests {
         assert_eq!(&buf[..8], &[255, 0, 0, 255, 0, 255, 0, 255]);
         assert_eq!(&buf[12..16], &[10, 20, 30, 255]);
         std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn frame_times_say_when_they_were_not_measured() {
+        assert_eq!(
+            frame_times_text(Some(12.34), Some(20.0)),
+            "frame median 12.3 ms, 95th percentile 20.0 ms"
+        );
+        let none = frame_times_text(None, None);
+        assert!(
+            !none.contains('-') && none.contains("not measured"),
+            "{none}"
+        );
     }
 
     #[test]

@@ -371,28 +371,53 @@ fn contact_status(ui: &mut egui::Ui, snap: &Snapshot) {
         "pass" => Color32::from_rgb(120, 220, 130),
         _ => Color32::from_gray(200),
     };
-    ui.colored_label(
-        colour(snap.iso_verdict),
-        format!("ISO/TS 15066 so far: {}", snap.iso_verdict),
-    );
-    egui::Grid::new("verdicts").num_columns(4).show(ui, |ui| {
-        for v in &snap.verdicts {
-            let limit = |l: Option<f64>| l.map_or("–".to_owned(), |l| format!("{l:.0}"));
-            ui.label(format!("{} ({})", v.name, v.region));
-            ui.label(format!(
-                "peak {:.0}/{} N",
+    let overall = iso_text(snap);
+    ui.colored_label(colour(&overall), format!("ISO/TS 15066 so far: {overall}"));
+    // Two lines an obstacle (name and verdict, then the figures), so a row fits the
+    // panel's default width: on one line the verdict was cut ("no_limi").
+    for v in &snap.verdicts {
+        let limit = |l: Option<f64>| l.map_or("–".to_owned(), |l| format!("{l:.0}"));
+        let text = verdict_text(v.verdict, v.peak_time.is_some(), finished(snap));
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("{} ({}):", v.name, v.region));
+            ui.colored_label(colour(&text), text);
+        });
+        ui.label(
+            RichText::new(format!(
+                "    peak {:.0}/{} N   0.5 s {:.0}/{} N",
                 v.peak_contact_force,
-                limit(v.transient_limit)
-            ));
-            ui.label(format!(
-                "0.5 s {:.0}/{} N",
+                limit(v.transient_limit),
                 v.max_mean_contact_force_0_5s,
                 limit(v.quasi_static_limit)
-            ));
-            ui.colored_label(colour(v.verdict), v.verdict);
-            ui.end_row();
-        }
-    });
+            ))
+            .size(12.0),
+        );
+    }
+}
+
+/// What a verdict cell says: before the first contact there is no verdict yet (a "pass"
+/// at t = 0, with no tick run, claimed what nothing had shown); once the run is over
+/// without a contact, the run's verdict, said to be without one.
+pub fn verdict_text(verdict: &str, touched: bool, finished: bool) -> String {
+    match (touched, finished) {
+        (true, _) => verdict.to_owned(),
+        (false, false) => NO_CONTACT_YET.to_owned(),
+        (false, true) => format!("{verdict} (no contact)"),
+    }
+}
+
+/// The words of a verdict before any contact.
+pub const NO_CONTACT_YET: &str = "no contact yet";
+
+fn finished(snap: &Snapshot) -> bool {
+    matches!(snap.status, Status::Finished)
+}
+
+/// The run's ISO/TS 15066 verdict so far as the window says it ([`verdict_text`]):
+/// touched once any obstacle was.
+pub fn iso_text(snap: &Snapshot) -> String {
+    let touched = snap.verdicts.iter().any(|v| v.peak_time.is_some());
+    verdict_text(snap.iso_verdict, touched, finished(snap))
 }
 
 pub fn status_text(status: &Status) -> String {
@@ -412,4 +437,17 @@ fn number_field(ui: &mut egui::Ui, text: &mut String) -> bool {
 
 fn entered(ui: &egui::Ui, response: &egui::Response) -> bool {
     response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_verdict_before_a_contact() {
+        assert_eq!(verdict_text("pass", false, false), NO_CONTACT_YET);
+        assert_eq!(verdict_text("pass", true, false), "pass");
+        assert_eq!(verdict_text("fail", true, true), "fail");
+        assert_eq!(verdict_text("pass", false, true), "pass (no contact)");
+    }
 }

@@ -31,11 +31,17 @@ pub struct Capture {
     pub ghost_pixels: Vec<[f32; 2]>,
     /// The live verdict and contact links the panel showed.
     pub iso_verdict: &'static str,
+    /// The verdict as the window said it ("no contact yet" before any contact).
+    pub iso_shown: String,
     pub contact_link: Option<String>,
     pub contact_link_estimate: Option<String>,
     /// Ticks the scopes held when the frame was taken.
     pub scope_ticks: usize,
+    /// The instant the window showed (its time label, s) and the values it showed then:
+    /// the time stamp s (s) and the contact force fn (N).
     pub sim_time: f64,
+    pub shown_s: f64,
+    pub shown_normal_force: f64,
     /// Smoothed time between frames and CPU time per frame (ms), as the status bar showed
     /// them, and the loop's real-time factor over the run to `after`.
     pub frame_ms: f32,
@@ -64,6 +70,15 @@ pub struct Capture {
     pub scope_x_ranges: Vec<[f64; 2]>,
     pub scope_held: bool,
     pub scope_y_zoomed: Vec<bool>,
+    /// Each scope's value range, envelope column width (s) and drawn points of the
+    /// series that are not per joint (see [`crate::scopes::Drawn`]).
+    pub scope_y_ranges: Vec<[f64; 2]>,
+    pub scope_column_widths: Vec<f64>,
+    pub scope_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    pub scope_fs_ticks: Vec<Vec<String>>,
+    /// The left panel in pixels: its content's width and height, the visible area's width
+    /// and height, the visible area's right edge and the panel's.
+    pub panel_fit: [f32; 6],
 }
 
 pub(crate) enum ShotStage {
@@ -227,6 +242,7 @@ impl GuiApp {
                     let capture = Capture {
                         ghost_pixels,
                         iso_verdict: self.state.snapshot.iso_verdict,
+                        iso_shown: crate::panel::iso_text(&self.state.snapshot),
                         contact_link: self.state.snapshot.contact_link.clone(),
                         contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),
                         obstacle_pixels,
@@ -238,6 +254,8 @@ impl GuiApp {
                         robot_colors,
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
+                        shown_s: self.state.snapshot.s,
+                        shown_normal_force: self.state.snapshot.normal_force,
                         frame_ms: self.stats.interval * 1e3,
                         frame_ms_median: self.frame_times.quantile_ms(0.5),
                         frame_ms_p95: self.frame_times.quantile_ms(0.95),
@@ -264,6 +282,11 @@ impl GuiApp {
                         scope_x_ranges: drawn.x_ranges.clone(),
                         scope_held: self.scope_view.held,
                         scope_y_zoomed: self.scope_view.y_zoomed.clone(),
+                        scope_y_ranges: drawn.y_ranges.clone(),
+                        scope_column_widths: drawn.column_widths.clone(),
+                        scope_traces: drawn.traces.clone(),
+                        scope_fs_ticks: drawn.fs_ticks.clone(),
+                        panel_fit: self.panel_fit.map(|v| v * ppp),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

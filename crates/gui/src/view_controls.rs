@@ -118,6 +118,11 @@ impl ViewControls {
         }
     }
 
+    /// The "rec" button's recording is on: the view's hint line is left out of the frames.
+    pub fn recording(&self) -> bool {
+        self.recorder.is_some()
+    }
+
     /// The record button: a PNG per 1/30 s of simulated time into a new folder
     /// safetrack-out/video(-N), then an MP4 when ffmpeg is on PATH.
     fn record_controls(&mut self, ui: &mut egui::Ui, t: f64) {

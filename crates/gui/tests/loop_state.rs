@@ -32,8 +32,10 @@ fn scopes_hold_the_ticks_run() {
     assert!(state.scopes.is_empty());
     run_to(&mut state, 0.3);
     assert_eq!(state.snapshot.status, Status::Paused);
-    // One sample per control tick, in time order, with a torque per joint.
-    assert_eq!(state.scopes.len(), 300);
+    // One sample per control tick, in time order, with a torque per joint: the rows of
+    // t = 0 to the shown 0.300 s.
+    assert_eq!(state.scopes.len(), 301);
+    assert_eq!(state.scopes.last_time(), Some(state.snapshot.t));
     assert!(state.scopes.t.windows(2).all(|w| w[1] > w[0]));
     assert_eq!(state.scopes.u.len(), state.snapshot.joint_names.len());
     assert!(
@@ -235,7 +237,7 @@ fn a_panic_in_the_loop_shows_and_resets() {
         |n| matches!(n, gui::sim_thread::Notice::Error(m) if m.contains("nothing to export"))
     ));
     run_to(&mut state, 0.2);
-    assert_eq!(state.scopes.len(), 200);
+    assert_eq!(state.scopes.len(), 201, "the rows of 0 to 0.200 s");
 }
 
 #[test]
@@ -299,7 +301,8 @@ fn a_finished_run_continues_past_its_duration_and_its_record_follows() {
     wait_for(&mut state, "the end of the run", |s| {
         s.snapshot.status == Status::Finished
     });
-    assert!((state.snapshot.t - 5.0).abs() < 1e-9);
+    // The last tick's instant, 4.999 s: the last row of log.csv.
+    assert!((state.snapshot.t - (5.0 - state.snapshot.period)).abs() < 1e-9);
     let (_, recorded) = state.history.span().unwrap();
     assert!(recorded > 4.98, "the record reaches the end ({recorded} s)");
 
@@ -311,8 +314,8 @@ fn a_finished_run_continues_past_its_duration_and_its_record_follows() {
     assert!((state.snapshot.t - 6.0).abs() < 1e-9);
     assert_eq!(
         state.scopes.len(),
-        6000,
-        "one sample per tick, none lost at the seam"
+        6001,
+        "one sample per tick (rows 0 to 6.000 s), none lost at the seam"
     );
     let (_, recorded) = state.history.span().unwrap();
     assert!(

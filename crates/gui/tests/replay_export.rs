@@ -99,13 +99,14 @@ fn column(dir: &Path, name: &str) -> Vec<f64> {
 fn a_run_changed_live_exports_a_scenario_that_reproduces_its_summary() {
     let mut state = AppState::new(sim::Scenario::seed(), None).unwrap();
     state.set_speed(Speed::Max);
-    run_to(&mut state, 2.0);
+    // The window shows the 1.999 s row; a change applies at the next tick, t = 2.0 s.
+    run_to(&mut state, 1.999);
     state.set_scaling(false);
     state.fields.wn = "12".into();
     state.fields.zeta = "0.9".into();
     state.submit_gains().unwrap();
     state.set_plane_offset(0.02);
-    run_to(&mut state, 2.5);
+    run_to(&mut state, 2.499);
     state.fields.tau_low = "1.5".into();
     state.fields.tau_stop = "5".into();
     state.submit_thresholds().unwrap();
@@ -143,7 +144,7 @@ fn a_run_changed_live_exports_a_scenario_that_reproduces_its_summary() {
     state.reset();
     wait_for(&mut state, "the reset", |s| s.snapshot.ticks == 0);
     state.set_speed(Speed::Max);
-    run_to(&mut state, 1.0);
+    run_to(&mut state, 0.999);
     state.set_scaling(true);
     run_to(&mut state, 5.0);
     let second = tmp.0.join("second");
@@ -171,7 +172,8 @@ fn a_live_change_and_a_scenario_event_of_one_tick_export_in_the_order_they_appli
     let sc = sim::Scenario::load(None, &sets).unwrap();
     let mut state = AppState::new(sc, None).unwrap();
     state.set_speed(Speed::Max);
-    run_to(&mut state, 2.0);
+    // Shown: the 1.999 s row; the live change applies at the next tick, 2.0 s.
+    run_to(&mut state, 1.999);
     state.fields.wn = "6".into();
     state.submit_gains().unwrap();
     run_to(&mut state, 3.0);

@@ -54,5 +54,27 @@ fn record_writes_one_png_per_frame_into_a_new_folder() {
         sizes.push((info.width, info.height));
     }
     assert!(sizes.windows(2).all(|w| w[0] == w[1]), "{sizes:?}");
+
+    // No button row in the frames (issue 23, defect 7): the toolbar's "ghost q_d" toggle
+    // is on by default, drawn in egui's selection colour, which nothing else in the view
+    // uses; the top 70 rows of a frame hold none of it.
+    let selected = eframe::egui::Visuals::dark().selection.bg_fill;
+    let path = gui::record_video::frame_path(&outcome.dir, 0);
+    let mut reader =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()))
+            .read_info()
+            .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let (w, channels) = (info.width as usize, info.color_type.samples());
+    let button_pixels = (0..70.min(info.height as usize))
+        .flat_map(|y| (0..w).map(move |x| (y * w + x) * channels))
+        .filter(|&i| {
+            (buf[i] as i32 - selected.r() as i32).abs() <= 6
+                && (buf[i + 1] as i32 - selected.g() as i32).abs() <= 6
+                && (buf[i + 2] as i32 - selected.b() as i32).abs() <= 6
+        })
+        .count();
+    assert_eq!(button_pixels, 0, "the toolbar is drawn into the frames");
     assert!(!gui::record_video::frame_path(&outcome.dir, 4).exists());
 }

@@ -16,6 +16,8 @@ pub struct Log {
     pfl_names: Vec<String>,
     /// `[pfl]` limits the speed: the `pfl_cap` column.
     pfl_on: bool,
+    /// `[[disturbances]]` entries: the `push{k}_*` columns.
+    pushes: usize,
     data: Vec<f64>,
 }
 
@@ -157,6 +159,7 @@ impl Log {
             link_unit: "index: -1 none".to_string(),
             pfl_names: Vec::new(),
             pfl_on: false,
+            pushes: 0,
             data: Vec::with_capacity(rows * width),
         }
     }
@@ -179,6 +182,21 @@ impl Log {
         }
         self.pfl_names = names.iter().map(|o| o.to_string()).collect();
         self.pfl_on = limiting;
+        self.data = Vec::with_capacity(rows * self.columns.len());
+        self
+    }
+
+    /// For each of `n` `[[disturbances]]` entries k, last: `push{k}_fx/_fy/_fz`, its force
+    /// over the tick (N, world), and `push{k}_px/_py/_pz`, its point of application at `t`
+    /// (m, world). A log without disturbances has none of these columns.
+    pub fn with_pushes(mut self, n: usize) -> Self {
+        let rows = self.data.capacity() / self.columns.len();
+        for k in 0..n {
+            for c in ["fx", "fy", "fz", "px", "py", "pz"] {
+                self.columns.push(format!("push{k}_{c}"));
+            }
+        }
+        self.pushes = n;
         self.data = Vec::with_capacity(rows * self.columns.len());
         self
     }
@@ -219,7 +237,8 @@ impl Log {
             .chain(LIVE_UNITS)
             .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()))
             .chain(self.pfl_on.then_some("1"))
-            .chain(self.pfl_names.iter().flat_map(|_| PFL_UNITS));
+            .chain(self.pfl_names.iter().flat_map(|_| PFL_UNITS))
+            .chain((0..self.pushes).flat_map(|_| ["N", "N", "N", "m", "m", "m"]));
         self.columns
             .iter()
             .map(String::as_str)
@@ -357,6 +376,11 @@ impl Log {
                     p.reflected_mass,
                 ]);
             }
+        }
+        for k in 0..self.pushes {
+            let (f, p) = r.pushes.get(k).copied().unwrap_or_default();
+            self.data.extend_from_slice(&v3(&f));
+            self.data.extend_from_slice(&v3(&p));
         }
     }
 }

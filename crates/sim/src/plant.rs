@@ -44,6 +44,16 @@ impl JointFriction {
     }
 }
 
+/// An external force on a link (`[[disturbances]]`): the body it acts on, the point of
+/// application in that body's frame (m), and the force held over the current control
+/// period (N, world frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Push {
+    pub body: usize,
+    pub point: Vector3<f64>,
+    pub force: Vector3<f64>,
+}
+
 #[derive(Clone, Debug)]
 pub struct Plant {
     model: Model,
@@ -75,6 +85,8 @@ pub struct Plant {
     plane_on: bool,
     /// Whole-arm contact, when the scenario has obstacles or self-collision.
     world: Option<CollisionWorld>,
+    /// External forces on links (empty: none, and nothing is added).
+    pushes: Vec<Push>,
 }
 
 impl Plant {
@@ -107,6 +119,7 @@ impl Plant {
             force_mean: Vector3::zeros(),
             plane_on: true,
             world: None,
+            pushes: Vec::new(),
             model,
         }
     }
@@ -134,6 +147,20 @@ impl Plant {
 
     pub fn world_mut(&mut self) -> Option<&mut CollisionWorld> {
         self.world.as_mut()
+    }
+
+    /// The external forces on links; their `force` is what acts over the next
+    /// [`Plant::advance`] (set it before each).
+    pub fn set_pushes(&mut self, pushes: Vec<Push>) {
+        self.pushes = pushes;
+    }
+
+    pub fn pushes(&self) -> &[Push] {
+        &self.pushes
+    }
+
+    pub fn pushes_mut(&mut self) -> &mut [Push] {
+        &mut self.pushes
     }
 
     /// Whether the hand sphere's plane is on.
@@ -266,6 +293,7 @@ impl Plant {
             force_mean,
             plane_on,
             world,
+            pushes,
             ..
         } = self;
         let weights = stepper.stage_weights();
@@ -296,6 +324,11 @@ impl Plant {
                 &plane,
                 Some(tau_stage),
             );
+            // The pushes at the body placements and joint twists `contact_stage` left at qs.
+            for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
+                let at = data.body_pose[p.body].transform_point(&p.point);
+                crate::collision::add_jt_force(model, data, Some(p.body), &at, &p.force, tau_stage);
+            }
             let w = weights[stage % weights.len()];
             *force_mean += cs.force * w;
             if let Some(world) = world.as_mut() {

@@ -86,6 +86,9 @@ pub struct TickRecord {
     /// body-region obstacle's figures (empty when off).
     pub pfl_cap: f64,
     pub pfl: Vec<crate::pfl::PflSample>,
+    /// Each `[[disturbances]]` entry over tick i: its force (N, world) and its point of
+    /// application at t_i (m, world).
+    pub pushes: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// The live settings of one tick, as the log writes them.
@@ -151,6 +154,7 @@ impl TickRecord {
             obstacle_offsets: vec![Vector3::zeros(); movable],
             pfl_cap: 1.0,
             pfl: Vec::new(),
+            pushes: Vec::new(),
         }
     }
 }

@@ -313,11 +313,17 @@ struct Rendered {
 }
 
 /// The schema's source: the sections of mod.rs, the whole-arm contact ones of collision.rs,
-/// pfl.rs's and the `[output]` of output.rs.
+/// pfl.rs's, the `[[disturbances]]` of disturbance.rs and the `[output]` of output.rs.
 fn schema() -> String {
-    ["mod.rs", "collision.rs", "pfl.rs", "output.rs"]
-        .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
-        .join("\n")
+    [
+        "mod.rs",
+        "collision.rs",
+        "pfl.rs",
+        "disturbance.rs",
+        "output.rs",
+    ]
+    .map(|f| std::fs::read_to_string(root().join("crates/sim/src/scenario").join(f)).unwrap())
+    .join("\n")
 }
 
 fn render() -> Rendered {

@@ -5,9 +5,7 @@
 use std::cell::{Cell, RefCell};
 
 use eframe::egui::{self, Color32, RichText, Vec2};
-use egui_plot::{
-    AxisHints, FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints,
-};
+use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
 
 use super::kinds::{self, ScopeKind, Series};
 use super::reduce::{self, ALTERNATION_WINDOW};
@@ -103,7 +101,14 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     let width = ui.available_width();
     let each = ((width - (n as f32 - 1.0) * spacing) / n as f32).max(120.0);
     let panel_height = ui.available_height();
-    let columns = ((each * ui.ctx().pixels_per_point()) as usize).clamp(50, 2000);
+    let ppp = ui.ctx().pixels_per_point();
+    // One envelope column per pixel of the data rectangle (last frame's; the slot's width
+    // before the first), so a column never spans two pixels' worth of ticks.
+    let last_rects = view.drawn.plot_rects.clone();
+    let columns_of = |slot: usize| {
+        let w = last_rects.get(slot).map_or(each, |r| r[2] - r[0]);
+        ((w * ppp) as usize).clamp(50, 2000)
+    };
     let link = egui::Id::unique("scope-time-axis");
     let (prefix, short) = kinds::short_names(cx.joint_names);
 
@@ -114,7 +119,15 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     ui.horizontal_top(|ui| {
         for slot in 0..n {
             let kind = view.slots[slot];
+            let columns = columns_of(slot);
             let series = kinds::series(kind, data, cx.joint_names);
+            // s (s) grows with the run while fs stays in 0..1: fs is drawn times a 1–2–5
+            // factor reaching s's largest value, and read on its own axis at the right.
+            let fs_scale = if kind == ScopeKind::TimeStamp {
+                fs_scale(data)
+            } else {
+                1.0
+            };
             let range = data.range(
                 if view.held { f64::NEG_INFINITY } else { x0 },
                 if view.held { f64::INFINITY } else { x1 },
@@ -176,7 +189,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                             )
                             .on_hover_text(format!(
                                 "{f}: the signal flips direction at (almost) every control \
-                                 tick; the band is its min–max per pixel, the line its mean"
+                                 tick; each pixel column is drawn from its min to its max"
                             ));
                         }
                     });
@@ -214,6 +227,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let y_zoomed = view.y_zoomed.get(slot).copied().unwrap_or(false);
                 let x_ticks = RefCell::new(Vec::new());
                 let y_ticks = RefCell::new(Vec::new());
+                let fs_ticks = RefCell::new(Vec::new());
                 let x_major = Cell::new(0.0);
                 let y_major = Cell::new(0.0);
                 let held = view.held;
@@ -233,9 +247,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         .label("t (s)")
                         .label_spacing(30.0..=X_TICK_SPACING as f32 - 5.0)
                         .formatter(|m, _| label(m, &x_major, &x_ticks))])
-                    .custom_y_axes(vec![AxisHints::new_y()
-                        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
-                        .formatter(|m, _| label(m, &y_major, &y_ticks))])
+                    .custom_y_axes(y_axes(fs_scale, &y_major, &y_ticks, &fs_ticks))
                     .show(ui, |p| {
                         let bounds = p.plot_bounds();
                         if p.response().hovered() {
@@ -261,8 +273,16 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 );
                             }
                         }
+                        let mut traces = Vec::new();
                         for s in &series {
-                            draw_series(p, data, s, visible.clone(), a, b, columns);
+                            let scale = if s.name == "fs" { fs_scale } else { 1.0 };
+                            let points =
+                                draw_series(p, data, s, visible.clone(), (a, b), columns, scale);
+                            // Kept for the window tests; the joint scopes' are not (seven
+                            // series of thousands of points copied every frame).
+                            if !joint_kind {
+                                traces.push((s.name.clone(), points));
+                            }
                         }
                         if let Some(c) = cx.cursor {
                             p.vline(
@@ -274,6 +294,8 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         }
                         let r = p.response();
                         (
+                            traces,
+                            (b - a) / columns as f64,
                             r.hovered()
                                 .then(|| p.pointer_coordinate().map(|c| c.x))
                                 .flatten(),
@@ -282,7 +304,9 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         )
                     });
                 let _ = range;
-                let (hover, double, drag) = response.inner;
+                let (traces, width, hover, double, drag) = response.inner;
+                drawn.traces.push(traces);
+                drawn.column_widths.push(width);
                 hovered = hovered.or(hover);
                 reset |= double;
                 panned |= drag;
@@ -291,8 +315,10 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                     .push(rect4(response.transform.frame().to_owned()));
                 let b = response.transform.bounds();
                 drawn.x_ranges.push([b.min()[0], b.max()[0]]);
+                drawn.y_ranges.push([b.min()[1], b.max()[1]]);
                 drawn.x_ticks.push(distinct(x_ticks.into_inner()));
                 drawn.y_ticks.push(distinct(y_ticks.into_inner()));
+                drawn.fs_ticks.push(distinct(fs_ticks.into_inner()));
             });
         }
     });
@@ -379,45 +405,69 @@ fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
     });
 }
 
-/// One series: the raw ticks where there is at most one per pixel column, otherwise the
-/// column's min–max as a translucent band and its mean as the line.
+/// One series: the raw ticks where there is at most one per pixel column, otherwise a
+/// stroke over each column's min–max ([`reduce::trace`]), so no peak is drawn short.
+/// Returns the points drawn (s, value).
 fn draw_series(
     p: &mut egui_plot::PlotUi<'_>,
     data: &ScopeData,
     s: &Series<'_>,
     visible: std::ops::Range<usize>,
-    a: f64,
-    b: f64,
+    (a, b): (f64, f64),
     columns: usize,
-) {
-    let e = reduce::envelope(&data.t, |i| s.source.at(i), visible, a, b, columns);
-    if e.t.is_empty() {
-        return;
+    scale: f64,
+) -> Vec<[f64; 2]> {
+    let e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
+    let points = reduce::trace(&e);
+    if points.is_empty() {
+        return points;
     }
-    // A band thinner than a pixel everywhere draws nothing a line does not: it is left out
-    // (seven torques' bands cost a software rasteriser a few ms a frame). The transform is
-    // last frame's; the band is a reading aid, so one frame's lag does not matter.
-    let value_per_pixel = p.transform().dvalue_dpos()[1].abs();
-    let visible_band = e
-        .min
-        .iter()
-        .zip(&e.max)
-        .any(|(lo, hi)| hi - lo > 1.5 * value_per_pixel);
-    if e.banded && visible_band {
-        p.add(
-            FilledArea::new(format!("{} band", s.name), &e.t, &e.min, &e.max)
-                .fill_color(s.color.gamma_multiply(0.35))
-                .allow_hover(false),
-        );
-    }
-    let points: Vec<[f64; 2]> = e.t.iter().zip(&e.mean).map(|(&t, &v)| [t, v]).collect();
-    let mut line = Line::new(s.name.clone(), PlotPoints::from(points)).color(s.color);
+    let mut line = Line::new(s.name.clone(), PlotPoints::from(points.clone())).color(s.color);
     if s.reference {
         line = line.style(LineStyle::dashed_dense()).width(1.0);
     } else {
         line = line.width(1.5);
     }
     p.line(line);
+    points
+}
+
+/// The factor fs is drawn times in the time-stamp scope: the 1–2–5 value at or above the
+/// largest s held (at least 1), so fs's 0..1 spans as much of the plot as s does.
+fn fs_scale(data: &ScopeData) -> f64 {
+    let s_max = data.s.iter().copied().fold(0.0, f64::max);
+    reduce::nice_step(s_max.max(1.0))
+}
+
+/// The value axes: the left one, and for the time stamp's fs (drawn `fs_scale` times) a
+/// right one labelled in fs.
+fn y_axes<'a>(
+    fs_scale: f64,
+    major: &'a Cell<f64>,
+    seen: &'a RefCell<Vec<String>>,
+    fs_seen: &'a RefCell<Vec<String>>,
+) -> Vec<AxisHints<'a>> {
+    let mut axes = vec![AxisHints::new_y()
+        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+        .formatter(move |m, _| label(m, major, seen))];
+    if fs_scale != 1.0 {
+        axes.push(
+            AxisHints::new_y()
+                .label("fs")
+                .placement(egui_plot::HPlacement::Right)
+                .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+                .formatter(move |m, _| {
+                    let step = major.get();
+                    if step <= 0.0 || (m.step_size - step).abs() > 1e-9 * step {
+                        return String::new();
+                    }
+                    let text = reduce::tick_label(m.value / fs_scale, step / fs_scale);
+                    fs_seen.borrow_mut().push(text.clone());
+                    text
+                }),
+        );
+    }
+    axes
 }
 
 /// 1–2–5 grid marks at least `spacing` points apart; remembers the labelled step so the

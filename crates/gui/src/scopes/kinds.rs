@@ -46,7 +46,7 @@ impl ScopeKind {
             ScopeKind::Positions => "q, qd dashed (rad)",
             ScopeKind::TrackingError => "error qd − q (rad)",
             ScopeKind::Velocities => "velocities (rad/s)",
-            ScopeKind::TimeStamp => "s (s) and fs",
+            ScopeKind::TimeStamp => "s (s), fs at right",
             ScopeKind::NormalForce => "normal force (N)",
         }
     }
@@ -105,6 +105,13 @@ pub struct Series<'a> {
 pub fn palette(k: usize) -> Color32 {
     let [r, g, b] = report::palette::series_rgb(k);
     Color32::from_rgb(r, g, b)
+}
+
+/// The colour of the contact force fn: that of a single run in the exported
+/// `contact_force.png` (palette 0, red), and not the orange of j1 and the 3D view's contact
+/// sphere and collision shapes.
+pub fn normal_force_color() -> Color32 {
+    palette(0)
 }
 
 /// The legend name of each joint: the model's joint names without the prefix they all
@@ -203,7 +210,7 @@ pub fn series<'a>(kind: ScopeKind, data: &'a ScopeData, names: &[String]) -> Vec
         ScopeKind::NormalForce => vec![
             Series {
                 name: "fn".into(),
-                color: palette(1),
+                color: normal_force_color(),
                 reference: false,
                 source: Source::Scalar(&data.normal_force),
             },

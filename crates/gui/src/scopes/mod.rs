@@ -6,7 +6,7 @@ mod kinds;
 pub mod reduce;
 
 pub use draw::{show, Context, CURSOR_COLOR};
-pub use kinds::ScopeKind;
+pub use kinds::{normal_force_color, ScopeKind};
 
 /// What one control tick contributes to the scopes (from `sim::TickRecord`).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -206,10 +206,19 @@ pub struct Drawn {
     /// The labelled ticks of each scope's time axis and value axis, as drawn.
     pub x_ticks: Vec<Vec<String>>,
     pub y_ticks: Vec<Vec<String>>,
+    /// The labels of the time stamp scope's right axis (fs), empty where fs shares the
+    /// left one (s at most 1).
+    pub fs_ticks: Vec<Vec<String>>,
     /// The warnings shown on the scopes (e.g. "right_j3 alternates every tick").
     pub flags: Vec<String>,
-    /// Each scope's time range as drawn (s).
+    /// Each scope's time range as drawn (s), and its value range.
     pub x_ranges: Vec<[f64; 2]>,
+    pub y_ranges: Vec<[f64; 2]>,
+    /// Each scope's envelope column width (s): columns are `[k w, (k + 1) w)`.
+    pub column_widths: Vec<f64>,
+    /// The points drawn of each series (name, (s, value)), for the scopes that are not
+    /// per joint.
+    pub traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
 }
 
 /// Most scope slots the panel holds.

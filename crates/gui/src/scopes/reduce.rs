@@ -80,6 +80,27 @@ pub fn envelope(
     out
 }
 
+/// The line a scope draws of an envelope: where a column holds one tick, that tick; where
+/// it holds several, a vertical stroke from its min to its max (or max to min, whichever
+/// starts nearer where the line already is). So every column's drawn extent is exactly
+/// the min..max of the ticks it covers: an impact peak one tick wide is drawn to its top,
+/// not averaged away with its neighbours (issue 23, defect 1).
+pub fn trace(e: &Envelope) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(2 * e.t.len());
+    for k in 0..e.t.len() {
+        let (t, lo, hi) = (e.t[k], e.min[k], e.max[k]);
+        if lo == hi {
+            out.push([t, lo]);
+            continue;
+        }
+        let rising = out.last().is_none_or(|p| p[1] <= 0.5 * (lo + hi));
+        let (a, b) = if rising { (lo, hi) } else { (hi, lo) };
+        out.push([t, a]);
+        out.push([t, b]);
+    }
+    out
+}
+
 /// Ticks [`alternates`] looks back over.
 pub const ALTERNATION_WINDOW: usize = 64;
 
@@ -216,6 +237,46 @@ mod tests {
         assert_eq!(k, e.t.len());
         // The ±1 alternation makes a band about 2 wide around the sine.
         assert!(e.max[50] - e.min[50] > 1.9);
+    }
+
+    #[test]
+    fn the_trace_reaches_every_columns_min_and_max() {
+        // A one-tick impact peak among a slow ramp: averaged with its column's neighbours
+        // the line stayed far below it (the seed's 215.8 N drawn at ~130 N).
+        let t = times(5000);
+        let v: Vec<f64> = (0..5000)
+            .map(|i| match i {
+                1453 => 215.8,
+                1454 => 150.0,
+                _ => (i as f64 * 1e-3).min(2.0) * 40.0,
+            })
+            .collect();
+        let columns = 300;
+        let e = envelope(&t, |i| v[i], 0..5000, 0.0, 5.0, columns);
+        let line = trace(&e);
+        let width = 5.0 / columns as f64;
+        let column = |x: f64| (x / width).floor() as i64;
+        // Per column: the ticks' min and max, and the drawn points' min and max.
+        let mut ticks = std::collections::BTreeMap::<i64, (f64, f64)>::new();
+        for i in 0..5000 {
+            let m = ticks
+                .entry(column(t[i]))
+                .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+            *m = (m.0.min(v[i]), m.1.max(v[i]));
+        }
+        let mut drawn = std::collections::BTreeMap::<i64, (f64, f64)>::new();
+        for p in &line {
+            let m = drawn
+                .entry(column(p[0]))
+                .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+            *m = (m.0.min(p[1]), m.1.max(p[1]));
+        }
+        assert_eq!(ticks, drawn);
+        let top = line.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(top, 215.8);
+        // The line is continuous in time order and no longer than two points a column.
+        assert!(line.windows(2).all(|w| w[0][0] <= w[1][0]));
+        assert!(line.len() <= 2 * e.t.len());
     }
 
     #[test]

@@ -45,7 +45,8 @@ pub enum Command {
     /// Back to t = 0 keeping the live settings.
     Reset,
     SetSpeed(Speed),
-    /// Run at the current speed until simulated time reaches the value, then pause.
+    /// Run at the current speed until the shown instant ([`Snapshot::t`]) reaches the
+    /// value, then pause.
     RunUntil(f64),
     SetScaling(bool),
     SetGains {
@@ -106,6 +107,9 @@ pub struct Snapshot {
     /// Bumped at every reset, load or rebuild: the UI then clears its scopes.
     pub generation: u64,
     pub status: Status,
+    /// The instant everything shown is of (s): the last control tick's t_i, the log.csv
+    /// row whose values (s, fs, fn, the contact forces, the arm) the window shows; 0 before
+    /// the first tick. The plant itself has integrated one period further.
     pub t: f64,
     pub s: f64,
     pub fs: f64,

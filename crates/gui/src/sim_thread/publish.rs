@@ -28,8 +28,14 @@ impl Worker {
             dynamics::forward_kinematics(model, &mut self.data, qd);
             world.desired_poses = self.data.frame_pose.clone();
         }
-        let q = simulation.q();
-        if q.iter().all(|v| v.is_finite()) {
+        // The arm of the last tick's record, the instant the forces and values shown are
+        // of (the plant has moved one period on).
+        let q = if simulation.ticks_done() > 0 {
+            simulation.record().q.as_slice()
+        } else {
+            simulation.q()
+        };
+        if q.len() == model.dof() && q.iter().all(|v| v.is_finite()) {
             dynamics::forward_kinematics(model, &mut self.data, q);
         }
         world.frame_poses = self.data.frame_pose.clone();
@@ -111,7 +117,7 @@ impl Worker {
         Snapshot {
             generation: self.generation,
             status: self.status.clone(),
-            t: self.time(),
+            t: self.shown_time(),
             s,
             fs,
             normal_force,

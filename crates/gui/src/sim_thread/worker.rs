@@ -228,7 +228,10 @@ impl Worker {
             }
             Command::RunUntil(t) => {
                 if matches!(self.status, Status::Paused | Status::Running) {
-                    self.stop_at = Some(t);
+                    // The shown instant is the last tick's t_i, one period behind the
+                    // plant: the tick of t_i must run for the window to show t_i.
+                    let dt = self.period();
+                    self.stop_at = Some(if t < 0.5 * dt { t } else { t + dt });
                     self.status = Status::Running;
                     self.reanchor(now);
                 }
@@ -454,7 +457,7 @@ impl Worker {
 
     /// Keeps the drawn world for the replay when the next frame is due.
     pub(super) fn record_frame(&mut self) {
-        let t = self.time();
+        let t = self.shown_time();
         if self.sim.is_some() && t + 1e-9 >= self.next_frame_t {
             let world = self.world();
             self.frames.push((t, world));
@@ -493,6 +496,14 @@ impl Worker {
 
     pub(super) fn time(&self) -> f64 {
         self.sim.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    /// The instant the window shows (s): the last tick's t_i (see [`Snapshot::t`]).
+    pub(super) fn shown_time(&self) -> f64 {
+        match &self.sim {
+            Some(sim) if sim.ticks_done() > 0 => sim.record().t,
+            _ => self.time(),
+        }
     }
 
     pub(super) fn period(&self) -> f64 {

@@ -41,15 +41,17 @@ pub struct Args {
     /// Start with the camera at a standard view: front, side, top or iso.
     #[arg(long, value_name = "VIEW", value_parser = parse_camera)]
     pub camera: Option<gui::camera::Preset>,
-    /// Start with frame triads, joint axes drawn; without the ghost of the desired pose.
+    /// Start with each link frame's triad (x red, y green, z blue) drawn.
     #[arg(long)]
     pub triads: bool,
+    /// Start with each joint's axis drawn.
     #[arg(long)]
     pub joint_axes: bool,
+    /// Start without the ghost of the desired pose qd(s).
     #[arg(long)]
     pub no_ghost: bool,
-    /// Draw the meshes as the files have them (by default they are simplified for
-    /// drawing, to within 1 mm of the file's surface).
+    /// Draw the meshes as the files have them (by default each is simplified for drawing:
+    /// meshoptimizer's error bound 0.5 mm, the drawn surface within 1 mm of the file's).
     #[arg(long)]
     pub full_meshes: bool,
     /// Multisample anti-aliasing samples (0, 2, 4, 8) asked of the GL; default 0 (costly

@@ -16,6 +16,8 @@ pub use crate::estimator::EstimatorKind;
 use crate::integrator::Integrator;
 
 mod collision;
+pub mod disturbance;
+pub use disturbance::{DisturbanceSpec, ForceKeyframe};
 mod output;
 mod overrides;
 pub mod pfl;
@@ -94,6 +96,8 @@ pub struct Scenario {
     pub obstacles: Vec<ObstacleBodySpec>,
     /// `[[events]]`: live settings changed at given times, in time order.
     pub events: Vec<EventSpec>,
+    /// `[[disturbances]]`: external forces on links over time (see [`DisturbanceSpec`]).
+    pub disturbances: Vec<DisturbanceSpec>,
     /// Where the values came from, for error messages and relative paths.
     #[serde(skip)]
     origin: Origin,
@@ -502,6 +506,7 @@ impl Default for Scenario {
             output: OutputSpec::default(),
             obstacles: Vec::new(),
             events: Vec::new(),
+            disturbances: Vec::new(),
             origin: Origin {
                 name: "builtin:seed".into(),
                 ..Origin::default()

@@ -41,6 +41,7 @@ impl Scenario {
             );
         }
         finite("robot.gravity", &r.gravity)?;
+        self.validate_disturbances()?;
 
         let t = &self.trajectory;
         finite("trajectory.q0", &t.q0)?;

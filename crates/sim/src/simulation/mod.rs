@@ -30,6 +30,7 @@ use crate::sensing::Sensing;
 use crate::stability;
 
 mod live;
+mod push;
 use crate::stats::{Stats, Summary};
 
 /// Errors of building or steering a simulation.
@@ -132,6 +133,8 @@ pub struct Simulation {
     /// on each body (the points are taken in its coordinates).
     reflect: dynamics::Data,
     body_frame: Vec<dynamics::FrameId>,
+    /// `[[disturbances]]`: each entry's link frame and point on it (m).
+    push_frames: push::PushFrames,
     /// `[pfl]`'s speed limiter, and the path tangent q'(s) it reads (a workspace).
     pfl: Option<crate::pfl::Pfl>,
     path: Desired,
@@ -230,6 +233,8 @@ impl Simulation {
         );
         let contact_room = world.as_ref().map_or(0, |w| w.contacts_capacity());
         plant.set_world(world, sc.obstacle.enabled);
+        let (pushes, push_frames) = push::resolve(sc, plant.model())?;
+        plant.set_pushes(pushes);
         let judged = crate::stats::judged_obstacles(sc);
         let names = plant.model().joint_names();
         let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
@@ -249,6 +254,7 @@ impl Simulation {
             let refs: Vec<&str> = pfl_names.iter().map(String::as_str).collect();
             log = log.with_pfl(&refs, p.limiting());
         }
+        let log = log.with_pushes(sc.disturbances.len());
 
         let body_frame = (0..n)
             .map(|b| {
@@ -259,6 +265,7 @@ impl Simulation {
         let mut sim = Simulation {
             reflect: dynamics::Data::new(plant.model()),
             body_frame,
+            push_frames,
             pfl,
             path: Desired::zeros(n),
             placed: dynamics::Data::new(controller.model()),
@@ -344,6 +351,7 @@ impl Simulation {
         let plane_on = self.scenario.obstacle.enabled;
         let isolated = (self.estimator).identify(self.sensing.last().q, &self.scene, plane_on, t); // links, F̂
         self.snapshot(t, &ts, &plane, &contact, isolated);
+        self.apply_pushes(t);
         self.plant.advance(&self.signals.u, dt, &self.scene);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
         self.close_tick();
