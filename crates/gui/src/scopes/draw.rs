@@ -102,13 +102,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     let each = ((width - (n as f32 - 1.0) * spacing) / n as f32).max(120.0);
     let panel_height = ui.available_height();
     let ppp = ui.ctx().pixels_per_point();
-    // One envelope column per pixel of the data rectangle (last frame's; the slot's width
-    // before the first), so a column never spans two pixels' worth of ticks.
-    let last_rects = view.drawn.plot_rects.clone();
-    let columns_of = |slot: usize| {
-        let w = last_rects.get(slot).map_or(each, |r| r[2] - r[0]);
-        ((w * ppp) as usize).clamp(50, 2000)
-    };
     let link = egui::Id::unique("scope-time-axis");
     let (prefix, short) = kinds::short_names(cx.joint_names);
 
@@ -119,7 +112,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     ui.horizontal_top(|ui| {
         for slot in 0..n {
             let kind = view.slots[slot];
-            let columns = columns_of(slot);
             let series = kinds::series(kind, data, cx.joint_names);
             // s (s) grows with the run while fs stays in 0..1: fs is drawn times a 1–2–5
             // factor reaching s's largest value, and read on its own axis at the right.
@@ -263,6 +255,19 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         };
                         p.set_auto_bounds([false, !y_zoomed]);
                         let visible = data.range(a, b);
+                        // One envelope column per physical pixel of this frame's data
+                        // rectangle (egui_plot lays it out before calling us), so a
+                        // column never spans two pixels' worth of ticks, and the pixel
+                        // grid the columns are drawn on.
+                        let frame = p.response().rect;
+                        let columns = ((frame.width() * ppp) as usize).clamp(50, 4000);
+                        let grid = reduce::PixelGrid::new(
+                            a,
+                            b,
+                            frame.min.x as f64,
+                            frame.max.x as f64,
+                            ppp as f64,
+                        );
                         if kind == ScopeKind::TauExtNorm {
                             for (stop, y) in [(false, cx.tau_low), (true, cx.tau_stop)] {
                                 p.hline(
@@ -276,8 +281,15 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         let mut traces = Vec::new();
                         for s in &series {
                             let scale = if s.name == "fs" { fs_scale } else { 1.0 };
-                            let points =
-                                draw_series(p, data, s, visible.clone(), (a, b), columns, scale);
+                            let points = draw_series(
+                                p,
+                                data,
+                                s,
+                                visible.clone(),
+                                (a, b),
+                                (columns, grid),
+                                scale,
+                            );
                             // Kept for the window tests; the joint scopes' are not (seven
                             // series of thousands of points copied every frame).
                             if !joint_kind {
@@ -406,23 +418,37 @@ fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
 }
 
 /// One series: the raw ticks where there is at most one per pixel column, otherwise a
-/// stroke over each column's min–max ([`reduce::trace`]), so no peak is drawn short.
-/// Returns the points drawn (s, value).
+/// stroke over each column's min–max ([`reduce::trace`]) on a pixel centre inside the
+/// column ([`reduce::place_on_pixels`]), so no peak is drawn short. Returns the points
+/// drawn (s, value).
+///
+/// Drawn as a stroked polyline, never as egui_plot's band: egui_plot 0.38 turns a line
+/// with several points per pixel into a filled band whose outline joins each bucket's
+/// extreme to its neighbours' with straight edges, so a one-column peak became a triangle
+/// narrowing to nothing at its top. Above the height where it is under a pixel wide and
+/// between two pixel centres it covered no pixel: the seed's 215.8 N impact was drawn to
+/// 120.3 N (issue 23, defect 1). A 1.5 point stroke on a pixel centre covers that pixel
+/// at full colour up to the peak whatever the plot's width and position.
 fn draw_series(
     p: &mut egui_plot::PlotUi<'_>,
     data: &ScopeData,
     s: &Series<'_>,
     visible: std::ops::Range<usize>,
     (a, b): (f64, f64),
-    columns: usize,
+    (columns, grid): (usize, Option<reduce::PixelGrid>),
     scale: f64,
 ) -> Vec<[f64; 2]> {
-    let e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
+    let mut e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
+    if let Some(grid) = &grid {
+        reduce::place_on_pixels(&mut e, grid);
+    }
     let points = reduce::trace(&e);
     if points.is_empty() {
         return points;
     }
-    let mut line = Line::new(s.name.clone(), PlotPoints::from(points.clone())).color(s.color);
+    let mut line = Line::new(s.name.clone(), PlotPoints::from(points.clone()))
+        .color(s.color)
+        .allow_band(false);
     if s.reference {
         line = line.style(LineStyle::dashed_dense()).width(1.0);
     } else {

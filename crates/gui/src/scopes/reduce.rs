@@ -15,6 +15,9 @@ pub struct Envelope {
     pub mean: Vec<f64>,
     /// Several ticks share a column somewhere: draw `min..max` as a band.
     pub banded: bool,
+    /// The columns' width (s) when the ticks were reduced to columns `[k w, (k + 1) w)`;
+    /// `None` when the envelope holds the ticks themselves (at most one per column).
+    pub width: Option<f64>,
 }
 
 /// Reduces ticks `range` of `value(i)` at times `t[i]` to columns `(t1 - t0) / columns`
@@ -48,6 +51,7 @@ pub fn envelope(
         return out;
     }
     let width = ((t1 - t0) / columns as f64).max(f64::MIN_POSITIVE);
+    out.width = Some(width);
     let mut column = None;
     let (mut lo, mut hi, mut sum, mut t_sum, mut count) = (0.0, 0.0, 0.0, 0.0, 0usize);
     let flush = |out: &mut Envelope, lo: f64, hi: f64, sum: f64, t_sum: f64, count: usize| {
@@ -99,6 +103,77 @@ pub fn trace(e: &Envelope) -> Vec<[f64; 2]> {
         out.push([t, b]);
     }
     out
+}
+
+/// Where a scope's time axis lands on the screen: time `t` (s) is drawn at
+/// `left + (t - t0) * points_per_second` (points), and a physical pixel is
+/// `1 / pixels_per_point` points wide, its centre at `(i + 0.5) / pixels_per_point`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelGrid {
+    pub t0: f64,
+    pub left: f64,
+    pub points_per_second: f64,
+    pub pixels_per_point: f64,
+}
+
+impl PixelGrid {
+    /// The grid of a data rectangle from `left` to `right` (points) showing `t0..t1` (s).
+    pub fn new(t0: f64, t1: f64, left: f64, right: f64, pixels_per_point: f64) -> Option<Self> {
+        let points_per_second = (right - left) / (t1 - t0);
+        (points_per_second.is_finite()
+            && points_per_second > 0.0
+            && pixels_per_point.is_finite()
+            && pixels_per_point > 0.0)
+            .then_some(Self {
+                t0,
+                left,
+                points_per_second,
+                pixels_per_point,
+            })
+    }
+
+    /// The screen position of time `t` (points).
+    pub fn x_of(&self, t: f64) -> f64 {
+        self.left + (t - self.t0) * self.points_per_second
+    }
+
+    /// The time drawn at screen position `x` (points).
+    pub fn time_of(&self, x: f64) -> f64 {
+        self.t0 + (x - self.left) / self.points_per_second
+    }
+
+    /// The time of the first physical pixel centre in the time span `[lo, hi)`, if the
+    /// span holds one (a span at least a pixel wide always does).
+    pub fn centre_in(&self, lo: f64, hi: f64) -> Option<f64> {
+        let ppp = self.pixels_per_point;
+        let first = (self.x_of(lo) * ppp - 0.5).ceil() + 0.5;
+        // The round trip through the screen may land a hair outside the span: try the
+        // next centre before giving up.
+        [first, first + 1.0]
+            .into_iter()
+            .map(|c| self.time_of(c / ppp))
+            .find(|t| (lo..hi).contains(t))
+    }
+}
+
+/// Draws each column of a reduced envelope at the centre of a physical pixel inside it
+/// (its mean time otherwise), so the vertical stroke over its min..max falls on one pixel
+/// column instead of straddling two at a fraction of its colour each. Where the ticks were
+/// kept as they are (`width` `None`) nothing moves.
+pub fn place_on_pixels(e: &mut Envelope, grid: &PixelGrid) {
+    let Some(width) = e.width else {
+        return;
+    };
+    for t in &mut e.t {
+        // Every tick of column k lies in [k w, (k + 1) w), so does their mean.
+        let k = (*t / width).floor();
+        let (lo, hi) = (k * width, (k + 1.0) * width);
+        if let Some(c) = grid.centre_in(lo, hi) {
+            if (c / width).floor() == k {
+                *t = c;
+            }
+        }
+    }
 }
 
 /// Ticks [`alternates`] looks back over.
@@ -277,6 +352,52 @@ mod tests {
         // The line is continuous in time order and no longer than two points a column.
         assert!(line.windows(2).all(|w| w[0][0] <= w[1][0]));
         assert!(line.len() <= 2 * e.t.len());
+    }
+
+    #[test]
+    fn reduced_columns_sit_on_pixel_centres() {
+        // The seed's force scope (0..5 s on 286 px) and scrolled windows whose column grid
+        // (fixed in time) is out of phase with the pixels, at 1 and 1.5 pixels per point.
+        let t = times(9000);
+        let v = |i: usize| (i as f64 * 0.37).sin();
+        for &(t0, left, width_pt, ppp) in &[
+            (0.0, 662.0, 286.0, 1.0),
+            (1.2345, 661.5, 286.0, 1.0),
+            (3.7, 300.25, 400.5, 1.5),
+            (0.01, 0.0, 97.0, 2.0),
+        ] {
+            let t1 = t0 + 5.0;
+            let columns = (width_pt * ppp) as usize;
+            let range = 0..t.partition_point(|&x| x <= t1);
+            let range = t.partition_point(|&x| x < t0)..range.end;
+            let mut e = envelope(&t, v, range, t0, t1, columns);
+            let before = e.clone();
+            let grid = PixelGrid::new(t0, t1, left, left + width_pt, ppp).unwrap();
+            place_on_pixels(&mut e, &grid);
+            let w = e.width.unwrap();
+            assert_eq!((e.min.clone(), e.max.clone()), (before.min, before.max));
+            for (k, (&placed, &mean)) in e.t.iter().zip(&before.t).enumerate() {
+                assert_eq!(
+                    (placed / w).floor(),
+                    (mean / w).floor(),
+                    "column {k} left its column"
+                );
+                let px = grid.x_of(placed) * ppp - 0.5;
+                assert!(
+                    (px - px.round()).abs() < 1e-6,
+                    "column {k} at pixel {px} (t0 {t0}, ppp {ppp}), not a centre"
+                );
+            }
+        }
+        // Ticks kept as they are do not move.
+        let mut sparse = envelope(&t, v, 10..60, 0.01, 0.06, 400);
+        let kept = sparse.clone();
+        place_on_pixels(
+            &mut sparse,
+            &PixelGrid::new(0.01, 0.06, 3.3, 403.3, 1.0).unwrap(),
+        );
+        assert_eq!(sparse, kept);
+        assert!(PixelGrid::new(1.0, 1.0, 0.0, 10.0, 1.0).is_none());
     }
 
     #[test]

@@ -99,3 +99,86 @@ pub fn assert_panel_fits(capture: &gui::Capture, what: &str) {
         "{what}: no scroll bar drawn right of x = {x0} (runs per column {runs:?})"
     );
 }
+
+/// The force scope `k` of `capture` never hides a maximum (issue 23, defect 1): in every
+/// envelope column the drawn fn holds exactly the min and max of the ticks an independent
+/// headless run of `scenario` logs in that column, and on the screen the highest pixel of
+/// fn's colour is within 3 pixels of the run's peak.
+pub fn assert_force_scope_draws_the_log(
+    capture: &gui::Capture,
+    scenario: &sim::Scenario,
+    k: usize,
+) {
+    use std::collections::BTreeMap;
+    let (name, drawn) = &capture.scope_traces[k][0];
+    assert_eq!(name, "fn");
+    let [x0, x1] = capture.scope_x_ranges[k];
+    let width = capture.scope_column_widths[k];
+    // One column per pixel of the data rectangle: none wider than a pixel's time.
+    let plot_px = capture.scope_plot_rects[k][2] - capture.scope_plot_rects[k][0];
+    let pixel = (x1 - x0) / plot_px.floor() as f64;
+    assert!(
+        width > 0.0 && width <= pixel * (1.0 + 1e-9),
+        "column width {width} s, a pixel {pixel} s"
+    );
+
+    // The log of an independent headless run: fn at each tick the window held.
+    let mut simulation = sim::Simulation::new(scenario).unwrap();
+    let mut log = Vec::new();
+    for _ in 0..capture.scope_ticks {
+        simulation.tick();
+        let r = simulation.record();
+        log.push((r.t, r.normal_force));
+    }
+    let column = |t: f64| (t / width).floor() as i64;
+    let mut expected = BTreeMap::<i64, (f64, f64)>::new();
+    for &(t, f) in log.iter().filter(|(t, _)| (x0..=x1).contains(t)) {
+        let m = expected
+            .entry(column(t))
+            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        *m = (m.0.min(f), m.1.max(f));
+    }
+    let mut shown = BTreeMap::<i64, (f64, f64)>::new();
+    for p in drawn {
+        let m = shown
+            .entry(column(p[0]))
+            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        *m = (m.0.min(p[1]), m.1.max(p[1]));
+    }
+    assert!(expected.len() > 100, "{} columns", expected.len());
+    let mismatched: Vec<_> = expected
+        .iter()
+        .filter(|(c, m)| shown.get(c) != Some(m))
+        .take(5)
+        .map(|(c, m)| (c, m, shown.get(c)))
+        .collect();
+    assert!(
+        mismatched.is_empty(),
+        "columns whose drawn extent is not the log's min..max: {mismatched:?}"
+    );
+    let peak = log.iter().map(|p| p.1).fold(0.0, f64::max);
+    assert!(peak > 150.0, "the seed's impact peak ({peak} N)");
+
+    // On the screen: the highest pixel of fn's colour in the scope is at the peak.
+    let [w, _] = capture.image.size;
+    let [px0, py0, px1, py1] = capture.scope_plot_rects[k];
+    let [y_lo, y_hi] = capture.scope_y_ranges[k];
+    let c = gui::scopes::normal_force_color();
+    let top = (py0 as usize..py1 as usize)
+        .find(|&y| {
+            (px0 as usize + 1..px1 as usize - 1).any(|x| {
+                let p = capture.image.pixels[y * w + x].to_srgba_unmultiplied();
+                (p[0] as i32 - c.r() as i32).abs() < 30
+                    && (p[1] as i32 - c.g() as i32).abs() < 30
+                    && (p[2] as i32 - c.b() as i32).abs() < 30
+            })
+        })
+        .expect("fn is drawn");
+    let per_pixel = (y_hi - y_lo) / (py1 - py0) as f64;
+    let top_value = y_hi - (top as f64 + 0.5 - py0 as f64) * per_pixel;
+    eprintln!("peak {peak:.1} N, drawn to {top_value:.1} N ({per_pixel:.2} N per pixel)");
+    assert!(
+        top_value >= peak - 3.0 * per_pixel,
+        "the {peak:.1} N peak is drawn at {top_value:.1} N"
+    );
+}
