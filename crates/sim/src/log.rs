@@ -201,6 +201,25 @@ impl Log {
         self
     }
 
+    /// Adds one more `[[disturbances]]` entry's `push{k}_*` columns (see
+    /// [`Log::with_pushes`]), giving each row already held the values `fill(row)` returns
+    /// for them (fx, fy, fz, px, py, pz). Re-lays the buffer out with room for as many
+    /// rows as before: it allocates, once per entry added to a running run.
+    pub fn add_push(&mut self, mut fill: impl FnMut(&[f64]) -> [f64; 6]) {
+        let (w, rows, held) = (self.width(), self.capacity_rows(), self.rows());
+        let k = self.pushes;
+        for c in ["fx", "fy", "fz", "px", "py", "pz"] {
+            self.columns.push(format!("push{k}_{c}"));
+        }
+        self.pushes += 1;
+        let mut data = Vec::with_capacity(rows.max(held) * self.width());
+        for row in self.data.chunks_exact(w) {
+            data.extend_from_slice(row);
+            data.extend_from_slice(&fill(row));
+        }
+        self.data = data;
+    }
+
     /// Names the links the link columns' indices stand for: their unit in `log.units.json`
     /// is `index` with its legend after a colon (`index: -1 none, 0 right_l0, ...`), body
     /// `i` being `names[i]`.

@@ -118,3 +118,107 @@ fn a_bad_disturbance_is_refused_with_its_field() {
     let e = bad(r#"disturbances = [{ link = "right_l4", forse = 1, keyframes = [] }]"#);
     assert!(e.contains("disturbances"), "{e}");
 }
+
+/// The log of `simulation` as (column, bits of every row), for exact comparison.
+fn log_bits(simulation: &sim::Simulation) -> Vec<(String, Vec<u64>)> {
+    let log = simulation.log();
+    (log.columns().iter().enumerate())
+        .map(|(i, c)| (c.clone(), log.column(i).map(f64::to_bits).collect()))
+        .collect()
+}
+
+#[test]
+fn a_live_grab_is_logged_and_replayed_bit_for_bit_from_per_tick_keyframes() {
+    // The seed (scaling on, the hand towards the wall); at 0.3 s a viewer adds an entry on
+    // right_l4 and pulls it with a 400 N/m spring towards a point 8 cm off for 0.4 s.
+    let sc = sim::Scenario::seed();
+    let mut live = sim::Simulation::new(&sc).unwrap();
+    let point = [0.05, 0.0, 0.02];
+    for _ in 0..300 {
+        live.tick();
+    }
+    let k = live.add_disturbance("right_l4", point).unwrap();
+    assert_eq!(k, 0);
+    let start = live.record().pushes[k].1;
+    let target = start + Vector3::new(0.0, 0.08, -0.03);
+    let grab = sim::Grab {
+        entry: k,
+        target,
+        stiffness: 400.0,
+    };
+    live.set_grab(Some(grab)).unwrap();
+    let mut keyframes = Vec::new();
+    for _ in 0..400 {
+        let r = live.tick();
+        let (f, p) = r.pushes[k];
+        // The spring at the tick's state.
+        assert_eq!(f, 400.0 * (target - p));
+        keyframes.push(sim::scenario::ForceKeyframe {
+            t: r.t,
+            force: [f.x, f.y, f.z],
+        });
+    }
+    live.set_grab(None).unwrap();
+    for _ in 0..500 {
+        live.tick();
+    }
+    assert!(keyframes[0].force[1] > 25.0, "{:?}", keyframes[0]);
+    let log = live.log();
+    assert_eq!(log.rows(), 1200);
+    let fy = log.series("push0_fy");
+    assert!(fy[..300].iter().chain(&fy[700..]).all(|&f| f == 0.0));
+    assert!(fy[300..700].iter().all(|&f| f > 0.0));
+    // The observer sees the pull: ‖τ̂ext‖ well above its value before the grab.
+    let tau = log.series("tau_ext_norm");
+    assert!(
+        tau[650] > 2.0 * tau[299].max(0.5),
+        "τ̂ext {} before, {} while pulled",
+        tau[299],
+        tau[650]
+    );
+
+    // A run of the scenario with the entry and those keyframes from the start.
+    let mut replayed = sc.clone();
+    replayed.disturbances = vec![sim::scenario::DisturbanceSpec {
+        link: "right_l4".into(),
+        point,
+        keyframes,
+    }];
+    let text = toml::to_string(&replayed).unwrap();
+    let replayed: sim::Scenario = toml::from_str(&text).unwrap();
+    let mut again = sim::Simulation::new(&replayed).unwrap();
+    for _ in 0..1200 {
+        again.tick();
+    }
+    let (a, b) = (log_bits(&live), log_bits(&again));
+    assert_eq!(
+        a.iter().map(|c| &c.0).collect::<Vec<_>>(),
+        b.iter().map(|c| &c.0).collect::<Vec<_>>()
+    );
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        let first = x.iter().zip(y).position(|(p, q)| p != q);
+        assert!(first.is_none(), "{name} differs from row {first:?} on");
+    }
+}
+
+#[test]
+fn a_bad_grab_is_refused_in_one_line() {
+    let mut simulation = sim::Simulation::new(&sim::Scenario::seed()).unwrap();
+    let e = simulation
+        .add_disturbance("right_l9", [0.0; 3])
+        .unwrap_err();
+    assert!(e.to_string().contains("right_l9"), "{e}");
+    let e = simulation.add_disturbance("base", [0.0; 3]).unwrap_err();
+    assert!(e.to_string().contains("fixed"), "{e}");
+    let grab = |entry, stiffness| sim::Grab {
+        entry,
+        target: Vector3::zeros(),
+        stiffness,
+    };
+    let e = simulation.set_grab(Some(grab(0, 100.0))).unwrap_err();
+    assert!(e.contains("no disturbance 0"), "{e}");
+    let k = simulation.add_disturbance("right_l4", [0.0; 3]).unwrap();
+    let e = simulation.set_grab(Some(grab(k, f64::NAN))).unwrap_err();
+    assert!(e.contains("stiffness") && !e.contains('\n'), "{e}");
+    simulation.set_grab(Some(grab(k, 100.0))).unwrap();
+}

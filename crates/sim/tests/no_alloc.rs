@@ -196,3 +196,32 @@ fn ticks_allocate_nothing_while_events_apply_and_obstacles_move() {
         Some(nalgebra::Vector3::new(0.0, 0.0, 0.01))
     );
 }
+
+/// A viewer's spring (the GUI's Ctrl+drag): adding the entry allocates, once; grabbing,
+/// moving the target every tick and letting go do not, and neither do the ticks.
+#[test]
+fn ticks_allocate_nothing_while_a_grab_moves() {
+    let mut sc = Scenario::seed();
+    sc.simulation.duration = 1.0;
+    let mut sim = Simulation::new(&sc).unwrap();
+    for _ in 0..200 {
+        sim.tick();
+    }
+    let k = sim.add_disturbance("right_l4", [0.05, 0.0, 0.0]).unwrap();
+    let start = sim.record().pushes[k].1;
+    let n = allocations(|| {
+        for i in 0..600 {
+            let target = start + nalgebra::Vector3::new(0.0, 1e-4 * i as f64, 0.0);
+            let grab = (i < 500).then_some(sim::Grab {
+                entry: k,
+                target,
+                stiffness: 300.0,
+            });
+            sim.set_grab(grab).unwrap();
+            sim.tick();
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations");
+    assert_eq!(sim.log().rows(), 800);
+    assert!(sim.log().series("push0_fy")[600] > 0.0);
+}

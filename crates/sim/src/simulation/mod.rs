@@ -31,7 +31,9 @@ use crate::stability;
 
 mod live;
 mod push;
+
 use crate::stats::{Stats, Summary};
+pub use push::Grab;
 
 /// Errors of building or steering a simulation.
 #[derive(Debug, thiserror::Error)]
@@ -135,6 +137,8 @@ pub struct Simulation {
     body_frame: Vec<dynamics::FrameId>,
     /// `[[disturbances]]`: each entry's link frame and point on it (m).
     push_frames: push::PushFrames,
+    /// A viewer's spring on one of the entries (the GUI's Ctrl+drag), if held.
+    grab: Option<push::Grab>,
     /// `[pfl]`'s speed limiter, and the path tangent q'(s) it reads (a workspace).
     pfl: Option<crate::pfl::Pfl>,
     path: Desired,
@@ -266,6 +270,7 @@ impl Simulation {
             reflect: dynamics::Data::new(plant.model()),
             body_frame,
             push_frames,
+            grab: None,
             pfl,
             path: Desired::zeros(n),
             placed: dynamics::Data::new(controller.model()),
@@ -607,6 +612,7 @@ impl Simulation {
             p.reset();
         }
         self.signals.holding = false;
+        self.grab = None;
         self.log.clear();
         self.stats.reset();
         self.start();
