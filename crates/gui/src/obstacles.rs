@@ -122,6 +122,15 @@ pub struct ContactArrow {
     pub force: Vector3<f64>,
 }
 
+/// The mouse push held now: the grabbed point and the spring's force on it at the shown
+/// tick, and the point the pointer pulls it towards (m, N, world).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PushArrow {
+    pub point: Vector3<f64>,
+    pub force: Vector3<f64>,
+    pub target: Vector3<f64>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -361,6 +361,8 @@ pub struct WorldView {
     pub obstacles: Vec<ObstaclePose>,
     /// Whole-arm contact points now, with the force on the link at each.
     pub contacts: Vec<ContactArrow>,
+    /// The mouse push held now (Ctrl+drag), if any.
+    pub push: Option<crate::obstacles::PushArrow>,
 }
 
 /// Meshes that do not depend on the model, made once.

@@ -104,8 +104,19 @@ pub struct AppState {
     /// The recorded run and the replay cursor on it.
     pub history: History,
     pub replay: Replay,
+    /// The mouse push's spring (N/m), set in the panel ([`PUSH_STIFFNESS_RANGE`]).
+    pub push_stiffness: f64,
+    /// A Ctrl+drag is holding a point (the loop was sent a grab).
+    pub grabbing: bool,
     generation: u64,
 }
+
+/// The mouse push's default stiffness (N/m): a 10 cm drag pulls with 30 N, about what a
+/// person leaning on the arm does, and the seed's ‖τ̂ext‖ passes its 2 N·m tau_low.
+pub const PUSH_STIFFNESS: f64 = 300.0;
+/// The panel's range (N/m): 1 cm of drag is 0.1 to 50 N. Above that the spring held over
+/// each control period (1 ms) on a light wrist link nears instability.
+pub const PUSH_STIFFNESS_RANGE: std::ops::RangeInclusive<f64> = 10.0..=5000.0;
 
 impl AppState {
     pub fn new(scenario: sim::Scenario, waker: Option<Waker>) -> anyhow::Result<Self> {
@@ -128,6 +139,8 @@ impl AppState {
             notices: Vec::new(),
             history: History::default(),
             replay: Replay::default(),
+            push_stiffness: PUSH_STIFFNESS,
+            grabbing: false,
         };
         state.refresh_fields();
         state.sync();
@@ -388,6 +401,34 @@ impl AppState {
             return;
         }
         self.sim.send(Command::ApplySet(text.to_owned()));
+    }
+
+    /// Ctrl+drag started on `point` of `link` (m, in the link's frame): pull it towards
+    /// `target` (m, world) with the panel's stiffness from the next tick on.
+    pub fn grab(&mut self, link: &str, point: [f64; 3], target: Vector3<f64>) {
+        self.sim.send(Command::Grab {
+            link: link.to_string(),
+            point,
+            target,
+            stiffness: self.push_stiffness,
+        });
+        self.grabbing = true;
+    }
+
+    /// The drag moved: the spring's new target (m, world).
+    pub fn move_grab(&mut self, target: Vector3<f64>) {
+        if self.grabbing {
+            self.sim.send(Command::MoveGrab {
+                target,
+                stiffness: self.push_stiffness,
+            });
+        }
+    }
+
+    pub fn release(&mut self) {
+        if std::mem::take(&mut self.grabbing) {
+            self.sim.send(Command::Release);
+        }
     }
 
     pub fn export(&mut self) {

@@ -21,8 +21,11 @@ use crate::scene::{RobotScene, WorldView};
 use crate::scopes::Sample;
 use crate::timeline;
 
+mod mouse_push;
 mod publish;
 mod worker;
+
+pub use mouse_push::MAX_GRABS;
 
 use worker::Worker;
 
@@ -74,6 +77,23 @@ pub enum Command {
     Export(PathBuf),
     /// Continue the run this many seconds past its duration (at least 0.5 s).
     Extend(f64),
+    /// Ctrl+drag: grab `point` of `link` (m, in the link's frame) with a spring of
+    /// `stiffness` (N/m) towards `target` (m, world) from the next tick on. Adds a
+    /// `[[disturbances]]` entry to the run (its log columns and, on Export, its keyframes).
+    Grab {
+        link: String,
+        point: [f64; 3],
+        target: Vector3<f64>,
+        stiffness: f64,
+    },
+    /// The held grab's new target (m, world) and stiffness (N/m); sent every frame of a
+    /// drag, it carries no allocation.
+    MoveGrab {
+        target: Vector3<f64>,
+        stiffness: f64,
+    },
+    /// Lets go of the held grab: no force from the next tick on.
+    Release,
     /// Test hook: make the next tick panic inside the loop's thread.
     #[doc(hidden)]
     InjectPanic,

@@ -66,6 +66,14 @@ impl Worker {
                 force: c.force,
             })
             .collect();
+        world.push = simulation.grab().and_then(|g| {
+            let &(force, point) = r.pushes.get(g.entry)?;
+            Some(crate::obstacles::PushArrow {
+                point,
+                force,
+                target: g.target,
+            })
+        });
         world
     }
 

@@ -41,6 +41,8 @@ pub(super) struct Worker {
     pub(super) next_frame_t: f64,
     /// Refused `[[events]]` already told to the user (`Simulation::refused_events`).
     pub(super) refused_seen: usize,
+    /// The mouse pushes of this run (Ctrl+drag), as Export writes them.
+    pub(super) mouse: super::mouse_push::MousePushes,
 }
 
 impl Worker {
@@ -79,6 +81,7 @@ impl Worker {
             frames: Vec::new(),
             next_frame_t: 0.0,
             refused_seen: 0,
+            mouse: Default::default(),
         };
         worker.take_model_geometry();
         worker.record_frame();
@@ -315,6 +318,14 @@ impl Worker {
                     }
                 }
             }
+            Command::Grab {
+                link,
+                point,
+                target,
+                stiffness,
+            } => self.grab(link, point, target, stiffness),
+            Command::MoveGrab { target, stiffness } => self.move_grab(target, stiffness),
+            Command::Release => self.release(),
             Command::InjectPanic => self.panic_next = true,
             Command::Shutdown => {}
         }
@@ -390,6 +401,9 @@ impl Worker {
                 e
             })
             .collect();
+        // The mouse pushes after the scenario's own entries, in the order the loop added
+        // them (the order of their push{k} columns).
+        sc.disturbances.extend(self.mouse.exported());
         sc
     }
 
@@ -403,6 +417,7 @@ impl Worker {
                 self.recorded.clear();
                 self.scenario = scenario;
                 self.sim = Some(simulation);
+                self.mouse = Default::default();
                 self.new_robot = true;
                 self.take_model_geometry();
                 self.after_reset();
@@ -424,9 +439,15 @@ impl Worker {
         self.recorded.clear();
         let failed = matches!(self.status, Status::Failed(_));
         match (&mut self.sim, failed) {
-            (Some(sim), false) => sim.reset(),
+            (Some(sim), false) => {
+                // The same loop: its mouse entries stay, without force (`sim.reset` let
+                // go of the grab).
+                sim.reset();
+                self.mouse.restart();
+            }
             _ => match sim::Simulation::new(&self.scenario) {
                 Ok(mut simulation) => {
+                    self.mouse = Default::default();
                     // The loop accepted these settings before, so they apply.
                     if let Err(e) = simulation.apply_live(&self.settings) {
                         self.notices
@@ -641,6 +662,7 @@ impl Worker {
                 ));
             }
         }
+        self.keep_grab_force();
         self.record_frame();
     }
 
