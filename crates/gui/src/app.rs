@@ -71,6 +71,9 @@ pub struct GuiApp {
     pub frame_times: FrameTimes,
     /// `--record`: the loop is driven frame by frame into a PNG sequence.
     pub record: Option<RecordJob>,
+    /// A Ctrl+drag holds a link: the drag plane's point and unit normal (m, world), the
+    /// plane through the grabbed point facing the camera at the grab.
+    pub(crate) drag_plane: Option<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)>,
 }
 
 impl GuiApp {
@@ -122,7 +125,60 @@ impl GuiApp {
             view: ViewControls::default(),
             frame_times: FrameTimes::default(),
             record: None,
+            drag_plane: None,
         }
+    }
+
+    /// Ctrl+drag on a link pushes it (issue 23, New): at the press, the link point under
+    /// the pointer is grabbed; while the button is held the spring's target follows the
+    /// pointer on the plane through that point facing the camera; the release lets go.
+    /// Returns whether a push holds the drag (the camera then does not move).
+    fn mouse_push(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        response: &egui::Response,
+        ctrl: bool,
+    ) -> bool {
+        let size = [rect.width(), rect.height()];
+        let ray_at = |p: egui::Pos2, camera: &OrbitCamera| {
+            crate::grab::ray(camera, [p.x - rect.min.x, p.y - rect.min.y], size)
+        };
+        if self.drag_plane.is_none()
+            && ctrl
+            && response.drag_started_by(egui::PointerButton::Primary)
+            && self.state.replay.cursor.is_none()
+        {
+            let origin = ui.input(|i| i.pointer.press_origin());
+            let hit = origin
+                .and_then(|p| ray_at(p, &self.camera))
+                .zip(self.state.robot.clone())
+                .and_then(|(ray, robot)| {
+                    let world = &self.state.snapshot.world;
+                    crate::grab::pick(&robot, world, self.state.collision_shapes, &ray)
+                });
+            if let Some(hit) = hit {
+                self.state.grab(&hit.link, hit.local, hit.world);
+                let normal = crate::grab::view_direction(&self.camera);
+                self.drag_plane = Some((hit.world, normal));
+            }
+        }
+        let Some((point, normal)) = self.drag_plane else {
+            return false;
+        };
+        if response.dragged_by(egui::PointerButton::Primary) {
+            let pointer = response.interact_pointer_pos();
+            if let Some(target) = pointer
+                .and_then(|p| ray_at(p, &self.camera))
+                .and_then(|ray| crate::grab::drag_target(&ray, &point, &normal))
+            {
+                self.state.move_grab(target);
+            }
+        } else {
+            self.state.release();
+            self.drag_plane = None;
+        }
+        true
     }
 
     /// The window at 85 % of the screen (within 640×480 … 1920×1200 points), once.
@@ -176,8 +232,10 @@ impl GuiApp {
     fn draw_view(&mut self, ui: &mut egui::Ui, rect: egui::Rect, response: &egui::Response) {
         let robot = self.state.robot.clone();
         self.view.keys(ui.ctx(), &mut self.camera, robot.as_deref());
-        let shift = ui.input(|i| i.modifiers.shift);
-        if response.dragged_by(egui::PointerButton::Primary) && !shift {
+        let (shift, ctrl) = ui.input(|i| (i.modifiers.shift, i.modifiers.command));
+        if self.mouse_push(ui, rect, response, ctrl) {
+            // The drag pushes the arm: the camera stays.
+        } else if response.dragged_by(egui::PointerButton::Primary) && !shift {
             let d = response.drag_delta();
             self.camera.orbit(d.x, d.y);
         } else if response.dragged_by(egui::PointerButton::Secondary)
@@ -276,6 +334,7 @@ impl GuiApp {
         ui.painter()
             .galley(rect.left_top() + egui::vec2(10.0, 8.0), top, Color32::WHITE);
         let world = self.state.shown_world();
+        overlay::push_arrow(ui.painter(), rect, &self.camera, world);
         overlay::force_labels(ui.painter(), rect, &self.camera, world);
         let mut x = rect.left() + 10.0;
         for (text, colour) in overlay::colour_key(world) {
@@ -293,8 +352,9 @@ impl GuiApp {
         }
         let hint = fitted_line(
             ui.painter(),
-            "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view   \
-             space: play/pause   S: step   R: reset   Left/Right: replay step"
+            "drag: orbit   right-drag / shift-drag: pan   Ctrl+drag: push a link   wheel: zoom   \
+             double-click: reset view   space: play/pause   S: step   R: reset   \
+             Left/Right: replay step"
                 .into(),
             egui::FontId::proportional(12.0),
             Color32::from_gray(170),

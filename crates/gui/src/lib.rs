@@ -15,6 +15,7 @@
 pub mod app;
 pub mod camera;
 pub mod frame_times;
+pub mod grab;
 pub mod mesh;
 pub mod obstacles;
 pub mod overlay;

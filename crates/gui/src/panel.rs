@@ -351,6 +351,21 @@ fn object_controls(ui: &mut egui::Ui, st: &mut AppState, snap: &Snapshot) {
     }
     ui.checkbox(&mut st.collision_shapes, "show collision shapes")
         .on_hover_text("draw the links' collision shapes (what touches) instead of their visuals");
+    ui.horizontal(|ui| {
+        ui.label("Ctrl+drag push");
+        let r = crate::state::PUSH_STIFFNESS_RANGE;
+        ui.add(
+            egui::DragValue::new(&mut st.push_stiffness)
+                .range(r)
+                .speed(5.0)
+                .suffix(" N/m"),
+        )
+        .on_hover_text(
+            "the spring of a Ctrl+drag on a link: the force on the grabbed point is this \
+             times its distance to the pointer's point (on the plane facing the camera); \
+             logged as push{k}_* and exported as [[disturbances]]",
+        );
+    });
 }
 
 /// The link in contact and the one the estimator isolates, and the ISO/TS 15066 verdict
