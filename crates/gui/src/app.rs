@@ -74,6 +74,8 @@ pub struct GuiApp {
     /// A Ctrl+drag holds a link: the drag plane's point and unit normal (m, world), the
     /// plane through the grabbed point facing the camera at the grab.
     pub(crate) drag_plane: Option<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)>,
+    /// Screenshot mode's scripted Ctrl+drag: where it pressed (points).
+    pub(crate) push_press: Option<egui::Pos2>,
 }
 
 impl GuiApp {
@@ -126,6 +128,7 @@ impl GuiApp {
             frame_times: FrameTimes::default(),
             record: None,
             drag_plane: None,
+            push_press: None,
         }
     }
 
@@ -179,6 +182,62 @@ impl GuiApp {
             self.drag_plane = None;
         }
         true
+    }
+
+    /// Screenshot mode's scripted Ctrl+drag ([`crate::shot::ScriptedPush`]): the press at
+    /// the centre of the link's first drawn shape, the drag over the next frames, then the
+    /// pointer held there with Ctrl and the button down until the capture.
+    fn scripted_push(&mut self, raw_input: &mut egui::RawInput) {
+        let Some(job) = &self.shot else { return };
+        let Some(push) = &job.push else { return };
+        let n = match job.stage {
+            ShotStage::Pushing(n) => n,
+            ShotStage::PushRunning | ShotStage::Settling(_) | ShotStage::Requested => {
+                crate::shot::PUSH_DRAG_FRAMES
+            }
+            _ => return,
+        };
+        let from = match &mut self.push_press {
+            Some(p) => *p,
+            None => {
+                let Some(robot) = self.state.robot.as_deref() else {
+                    return;
+                };
+                let world = &self.state.snapshot.world;
+                let r = self.view_rect;
+                let centre = robot
+                    .visuals
+                    .iter()
+                    .find(|v| robot.frame_names.get(v.frame) == Some(&push.link))
+                    .and_then(|v| {
+                        let pose = world.frame_poses.get(v.frame)?;
+                        let m = scene::pose_matrix(pose) * v.origin;
+                        let c = m.fixed_view::<3, 1>(0, 3).into_owned();
+                        self.camera.project(c, [r.width(), r.height()])
+                    });
+                let Some(c) = centre else { return };
+                let p = r.min + egui::vec2(c[0], c[1]);
+                self.push_press = Some(p);
+                p
+            }
+        };
+        let ctrl = egui::Modifiers {
+            ctrl: true,
+            command: true,
+            ..Default::default()
+        };
+        let k = n.min(crate::shot::PUSH_DRAG_FRAMES) as f32 / crate::shot::PUSH_DRAG_FRAMES as f32;
+        let at = from + egui::vec2(push.drag[0], push.drag[1]) * k;
+        raw_input.events.push(egui::Event::ModifiersChanged(ctrl));
+        raw_input.events.push(egui::Event::PointerMoved(at));
+        if n == 0 {
+            raw_input.events.push(egui::Event::PointerButton {
+                pos: from,
+                button: egui::PointerButton::Primary,
+                pressed: true,
+                modifiers: ctrl,
+            });
+        }
     }
 
     /// The window at 85 % of the screen (within 640×480 … 1920×1200 points), once.
@@ -528,6 +587,7 @@ impl eframe::App for GuiApp {
     /// Screenshot mode's scripted input: a wheel turn over the first scope once the run
     /// reached its time (for the window tests of the scopes' zoom).
     fn raw_input_hook(&mut self, _ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        self.scripted_push(raw_input);
         let Some(job) = &mut self.shot else { return };
         let Some((amount, shift)) = job.scope_wheel else {
             return;

@@ -75,6 +75,8 @@ pub struct Options {
     /// Screenshot mode, for the window tests: before the capture, one wheel turn of this
     /// many points over the first scope, with Shift held when the flag is set.
     pub scope_wheel: Option<(f32, bool)>,
+    /// Screenshot mode, for the window tests: a scripted Ctrl+drag at `after`.
+    pub push: Option<shot::ScriptedPush>,
 }
 
 /// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
@@ -152,6 +154,7 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     )
     .with_scope_wheel(opts.scope_wheel);
     job.replay_at = opts.replay_at;
+    job.push = opts.push.clone();
     open_window(opts.clone(), Some(job), None)?;
     let capture = result
         .lock()

@@ -122,7 +122,17 @@ pub fn push_arrow(
     let half = galley.size() / 2.0 + egui::vec2(4.0, 4.0);
     let reach = (half.x * d.x.abs() + half.y * d.y.abs()).max(8.0);
     let centre = tip + d * (reach + 4.0);
-    let at = centre - galley.size() / 2.0;
+    // Kept inside the view (below its top line): a long pull points off the screen.
+    let inside = rect.shrink2(egui::vec2(4.0, 4.0));
+    let size = galley.size();
+    let at = centre - size / 2.0;
+    let at = egui::pos2(
+        at.x.clamp(inside.left(), (inside.right() - size.x).max(inside.left())),
+        at.y.clamp(
+            inside.top() + 26.0,
+            (inside.bottom() - size.y).max(inside.top()),
+        ),
+    );
     let back = egui::Rect::from_min_size(at, galley.size()).expand(2.0);
     painter.rect_filled(back, 3.0, Color32::from_black_alpha(190));
     painter.galley(at, galley, PUSH_COLOR);

@@ -79,10 +79,20 @@ pub struct Capture {
     /// The left panel in pixels: its content's width and height, the visible area's width
     /// and height, the visible area's right edge and the panel's.
     pub panel_fit: [f32; 6],
+    /// The mouse push held in the shown world, the grabbed point's pixel, the time
+    /// stamp's rate fs shown, and the notices the window showed (errors and infos).
+    pub push: Option<crate::obstacles::PushArrow>,
+    pub push_pixel: Option<[f32; 2]>,
+    pub shown_fs: f64,
+    pub notices: Vec<String>,
 }
 
 pub(crate) enum ShotStage {
     Running,
+    /// The scripted Ctrl+drag: frame n of the press and the drag, then the run on to
+    /// `after + hold` with the button held.
+    Pushing(u32),
+    PushRunning,
     Settling(u32),
     Requested,
     Done,
@@ -101,7 +111,22 @@ pub struct ShotJob {
     pub replay_at: Option<f64>,
     /// A wheel turn to send over the first scope before the capture (points, Shift).
     pub(crate) scope_wheel: Option<(f32, bool)>,
+    /// A Ctrl+drag to script once at `after` (see [`ScriptedPush`]).
+    pub push: Option<ScriptedPush>,
 }
+
+/// Screenshot mode, for the window tests of the mouse push: at `after`, press with Ctrl at
+/// the centre of `link`'s first drawn shape, drag by `drag` (points) over six frames, then
+/// run `hold` more seconds with the button held, and capture while it still pushes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScriptedPush {
+    pub link: String,
+    pub drag: [f32; 2],
+    pub hold: f64,
+}
+
+/// Frames of the scripted drag after the press.
+pub(crate) const PUSH_DRAG_FRAMES: u32 = 6;
 
 impl ShotJob {
     pub fn new(after: f64, speed: Speed, result: Arc<Mutex<Option<Capture>>>) -> Self {
@@ -115,6 +140,7 @@ impl ShotJob {
             started: Instant::now(),
             timeout: Duration::from_secs(600),
             scope_wheel: None,
+            push: None,
         }
     }
 
@@ -148,6 +174,28 @@ impl GuiApp {
                     if let Some(t) = job.replay_at {
                         self.state.seek(t);
                     }
+                    job.stage = match job.push {
+                        Some(_) => ShotStage::Pushing(0),
+                        None => ShotStage::Settling(0),
+                    };
+                }
+            }
+            ShotStage::Pushing(n) => {
+                // The hook sent frame n's events before this frame ran.
+                if n > PUSH_DRAG_FRAMES {
+                    let hold = job.push.as_ref().map_or(0.0, |p| p.hold);
+                    self.state.run_until(job.after + hold);
+                    job.stage = ShotStage::PushRunning;
+                } else {
+                    job.stage = ShotStage::Pushing(n + 1);
+                }
+            }
+            ShotStage::PushRunning => {
+                let hold = job.push.as_ref().map_or(0.0, |p| p.hold);
+                let done = snap.status != Status::Running
+                    && (snap.t + 1e-9 >= (job.after + hold).min(snap.duration)
+                        || snap.status != Status::Paused);
+                if done {
                     job.stage = ShotStage::Settling(0);
                 }
             }
@@ -287,6 +335,15 @@ impl GuiApp {
                         scope_traces: drawn.traces.clone(),
                         scope_fs_ticks: drawn.fs_ticks.clone(),
                         panel_fit: self.panel_fit.map(|v| v * ppp),
+                        push: world.push,
+                        push_pixel: world.push.and_then(|p| project(p.point)),
+                        shown_fs: self.state.snapshot.fs,
+                        notices: self
+                            .state
+                            .notices
+                            .iter()
+                            .map(|n| format!("{n:?}"))
+                            .collect(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);
