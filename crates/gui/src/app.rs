@@ -76,6 +76,8 @@ pub struct GuiApp {
     pub(crate) drag_plane: Option<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)>,
     /// Screenshot mode's scripted Ctrl+drag: where it pressed (points).
     pub(crate) push_press: Option<egui::Pos2>,
+    /// The force labels of the last frame (points), for the window tests.
+    pub(crate) force_label_rects: Vec<egui::Rect>,
 }
 
 impl GuiApp {
@@ -129,6 +131,7 @@ impl GuiApp {
             record: None,
             drag_plane: None,
             push_press: None,
+            force_label_rects: Vec::new(),
         }
     }
 
@@ -394,7 +397,7 @@ impl GuiApp {
             .galley(rect.left_top() + egui::vec2(10.0, 8.0), top, Color32::WHITE);
         let world = self.state.shown_world();
         overlay::push_arrow(ui.painter(), rect, &self.camera, world);
-        overlay::force_labels(ui.painter(), rect, &self.camera, world);
+        self.force_label_rects = overlay::force_labels(ui.painter(), rect, &self.camera, world);
         let mut x = rect.left() + 10.0;
         for (text, colour) in overlay::colour_key(world) {
             let drawn = ui.painter().text(

@@ -85,6 +85,8 @@ pub struct Capture {
     pub push_pixel: Option<[f32; 2]>,
     pub shown_fs: f64,
     pub notices: Vec<String>,
+    /// The force labels' boxes in pixels (min x, min y, max x, max y).
+    pub force_label_rects: Vec<[f32; 4]>,
 }
 
 pub(crate) enum ShotStage {
@@ -338,6 +340,11 @@ impl GuiApp {
                         push: world.push,
                         push_pixel: world.push.and_then(|p| project(p.point)),
                         shown_fs: self.state.snapshot.fs,
+                        force_label_rects: self
+                            .force_label_rects
+                            .iter()
+                            .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v * ppp))
+                            .collect(),
                         notices: self
                             .state
                             .notices
