@@ -679,6 +679,7 @@ impl eframe::App for GuiApp {
                     tau_low: snap.settings.tau_low,
                     tau_stop: snap.settings.tau_stop,
                     cursor: self.state.replay.cursor,
+                    force_limits: scopes::force_limits(&snap.verdicts),
                 };
                 scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });

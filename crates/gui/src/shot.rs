@@ -87,6 +87,8 @@ pub struct Capture {
     pub notices: Vec<String>,
     /// The force labels' boxes in pixels (min x, min y, max x, max y).
     pub force_label_rects: Vec<[f32; 4]>,
+    /// The limit lines drawn on each scope (label, value).
+    pub scope_limits: Vec<Vec<(String, f64)>>,
 }
 
 pub(crate) enum ShotStage {
@@ -336,6 +338,7 @@ impl GuiApp {
                         scope_column_widths: drawn.column_widths.clone(),
                         scope_traces: drawn.traces.clone(),
                         scope_fs_ticks: drawn.fs_ticks.clone(),
+                        scope_limits: drawn.limits.clone(),
                         panel_fit: self.panel_fit.map(|v| v * ppp),
                         push: world.push,
                         push_pixel: world.push.and_then(|p| project(p.point)),

@@ -32,6 +32,46 @@ pub struct Context<'a> {
     /// The timeline's replay cursor (s): marked on every scope, which then shows the window
     /// around it instead of the newest ticks.
     pub cursor: Option<f64>,
+    /// The ISO/TS 15066 limits of the body-region obstacles (from their verdicts), drawn
+    /// on the force scope: fn is the largest normal force of the obstacles the verdicts
+    /// judge, so it is read against them.
+    pub force_limits: Vec<ForceLimit>,
+}
+
+/// One limit line of the force scope: its label and value (N), transient or quasi-static.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForceLimit {
+    pub label: String,
+    pub newtons: f64,
+    pub transient: bool,
+}
+
+/// The limit lines of every obstacle whose region has limits: its transient limit (a
+/// peak must stay under it) and its quasi-static one (the largest 0.5 s mean must),
+/// labelled "NAME transient" and "NAME quasi-static". Objects (no limit) draw none.
+pub fn force_limits(verdicts: &[sim::iso::Verdict]) -> Vec<ForceLimit> {
+    let mut out = Vec::new();
+    for v in verdicts {
+        for (limit, transient, kind) in [
+            (v.transient_limit, true, "transient"),
+            (v.quasi_static_limit, false, "quasi-static"),
+        ] {
+            if let Some(newtons) = limit.filter(|l| l.is_finite()) {
+                out.push(ForceLimit {
+                    label: format!("{} {kind} {newtons:.0} N", v.name),
+                    newtons,
+                    transient,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The colour of a limit line: the transient one red as tau_stop, the quasi-static one
+/// orange as tau_low (the stronger bound the stronger colour).
+pub fn limit_color(transient: bool) -> Color32 {
+    threshold_color(transient)
 }
 
 /// The zoom a wheel turn asks for: plain wheel zooms time, Shift+wheel the value axis
@@ -196,6 +236,11 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                             legend_entry(ui, "tau_low", threshold_color(false), true);
                             legend_entry(ui, "tau_stop", threshold_color(true), true);
                         }
+                        if kind == ScopeKind::NormalForce {
+                            for l in &cx.force_limits {
+                                legend_entry(ui, &l.label, limit_color(l.transient), true);
+                            }
+                        }
                         for (j, s) in series.iter().enumerate() {
                             if s.reference && kind == ScopeKind::Positions {
                                 continue;
@@ -278,6 +323,30 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 );
                             }
                         }
+                        if kind == ScopeKind::NormalForce {
+                            for l in &cx.force_limits {
+                                p.hline(
+                                    HLine::new(l.label.clone(), l.newtons)
+                                        .color(limit_color(l.transient))
+                                        .style(LineStyle::dashed_loose())
+                                        .width(1.5)
+                                        .allow_hover(false),
+                                );
+                                // Its label on the line, at the left end (the newest
+                                // ticks are at the right).
+                                p.text(
+                                    egui_plot::Text::new(
+                                        l.label.clone(),
+                                        egui_plot::PlotPoint::new(a, l.newtons),
+                                        RichText::new(&l.label)
+                                            .size(11.0)
+                                            .color(limit_color(l.transient)),
+                                    )
+                                    .anchor(egui::Align2::LEFT_BOTTOM)
+                                    .allow_hover(false),
+                                );
+                            }
+                        }
                         let mut traces = Vec::new();
                         for s in &series {
                             let scale = if s.name == "fs" { fs_scale } else { 1.0 };
@@ -318,6 +387,16 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let _ = range;
                 let (traces, width, hover, double, drag) = response.inner;
                 drawn.traces.push(traces);
+                drawn.limits.push(match kind {
+                    ScopeKind::NormalForce => (cx.force_limits.iter())
+                        .map(|l| (l.label.clone(), l.newtons))
+                        .collect(),
+                    ScopeKind::TauExtNorm => vec![
+                        ("tau_low".to_string(), cx.tau_low),
+                        ("tau_stop".to_string(), cx.tau_stop),
+                    ],
+                    _ => Vec::new(),
+                });
                 drawn.column_widths.push(width);
                 hovered = hovered.or(hover);
                 reset |= double;
@@ -531,6 +610,34 @@ fn rect4(r: egui::Rect) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_body_region_draws_its_two_limits_and_an_object_none() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let sc = sim::Scenario::from_file(root.join("scenarios/chest.toml")).unwrap();
+        let mut simulation = sim::Simulation::new(&sc).unwrap();
+        simulation.tick();
+        let (verdicts, _) = simulation.verdicts();
+        let chest = verdicts.iter().find(|v| v.name == "chest").unwrap();
+        let lines = force_limits(&verdicts);
+        let transient = chest.transient_limit.unwrap();
+        let quasi = chest.quasi_static_limit.unwrap();
+        assert!(lines.contains(&ForceLimit {
+            label: format!("chest transient {transient:.0} N"),
+            newtons: transient,
+            transient: true,
+        }));
+        assert!(lines.contains(&ForceLimit {
+            label: format!("chest quasi-static {quasi:.0} N"),
+            newtons: quasi,
+            transient: false,
+        }));
+        // The box of box_on_table is an object: no limit to draw.
+        let sc = sim::Scenario::from_file(root.join("scenarios/box_on_table.toml")).unwrap();
+        let mut simulation = sim::Simulation::new(&sc).unwrap();
+        simulation.tick();
+        assert_eq!(force_limits(&simulation.verdicts().0), vec![]);
+    }
 
     #[test]
     fn wheel_zooms_time_shift_wheel_zooms_values() {

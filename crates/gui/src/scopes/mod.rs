@@ -5,7 +5,7 @@ mod draw;
 mod kinds;
 pub mod reduce;
 
-pub use draw::{show, Context, CURSOR_COLOR};
+pub use draw::{force_limits, limit_color, show, Context, ForceLimit, CURSOR_COLOR};
 pub use kinds::{normal_force_color, ScopeKind};
 
 /// What one control tick contributes to the scopes (from `sim::TickRecord`).
@@ -219,6 +219,8 @@ pub struct Drawn {
     /// The points drawn of each series (name, (s, value)), for the scopes that are not
     /// per joint.
     pub traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    /// The limit lines drawn on each scope (label, value).
+    pub limits: Vec<Vec<(String, f64)>>,
 }
 
 /// Most scope slots the panel holds.
