@@ -154,6 +154,8 @@ pub fn run(args: Args) -> Result<i32> {
         record: args.record,
         fps: args.fps,
         scope_wheel: None,
+        // The scripted Ctrl+drag is the window tests' (the mouse pushes in a window).
+        push: None,
     })?;
     Ok(0)
 }
