@@ -61,12 +61,23 @@ pub struct GuiApp {
     pub(crate) shot: Option<ShotJob>,
     /// 3D view rectangle of the last frame (points).
     pub(crate) view_rect: egui::Rect,
+    /// The left panel's last frame: its content's size and the visible area's (points),
+    /// [content w, content h, visible w, visible h], the visible area's right edge and the
+    /// panel's.
+    pub(crate) panel_fit: [f32; 6],
     /// Size the window to the screen at the first frame that knows the screen's size.
     pub fit_to_screen: bool,
     pub view: ViewControls,
     pub frame_times: FrameTimes,
     /// `--record`: the loop is driven frame by frame into a PNG sequence.
     pub record: Option<RecordJob>,
+    /// A Ctrl+drag holds a link: the drag plane's point and unit normal (m, world), the
+    /// plane through the grabbed point facing the camera at the grab.
+    pub(crate) drag_plane: Option<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)>,
+    /// Screenshot mode's scripted Ctrl+drag: where it pressed (points).
+    pub(crate) push_press: Option<egui::Pos2>,
+    /// The force labels of the last frame (points), for the window tests.
+    pub(crate) force_label_rects: Vec<egui::Rect>,
 }
 
 impl GuiApp {
@@ -113,10 +124,122 @@ impl GuiApp {
             stats: FrameStats::default(),
             shot,
             view_rect: egui::Rect::NOTHING,
+            panel_fit: [0.0; 6],
             fit_to_screen: false,
             view: ViewControls::default(),
             frame_times: FrameTimes::default(),
             record: None,
+            drag_plane: None,
+            push_press: None,
+            force_label_rects: Vec::new(),
+        }
+    }
+
+    /// Ctrl+drag on a link pushes it (issue 23, New): at the press, the link point under
+    /// the pointer is grabbed; while the button is held the spring's target follows the
+    /// pointer on the plane through that point facing the camera; the release lets go.
+    /// Returns whether a push holds the drag (the camera then does not move).
+    fn mouse_push(
+        &mut self,
+        ui: &egui::Ui,
+        rect: egui::Rect,
+        response: &egui::Response,
+        ctrl: bool,
+    ) -> bool {
+        let size = [rect.width(), rect.height()];
+        let ray_at = |p: egui::Pos2, camera: &OrbitCamera| {
+            crate::grab::ray(camera, [p.x - rect.min.x, p.y - rect.min.y], size)
+        };
+        if self.drag_plane.is_none()
+            && ctrl
+            && response.drag_started_by(egui::PointerButton::Primary)
+            && self.state.replay.cursor.is_none()
+        {
+            let origin = ui.input(|i| i.pointer.press_origin());
+            let hit = origin
+                .and_then(|p| ray_at(p, &self.camera))
+                .zip(self.state.robot.clone())
+                .and_then(|(ray, robot)| {
+                    let world = &self.state.snapshot.world;
+                    crate::grab::pick(&robot, world, self.state.collision_shapes, &ray)
+                });
+            if let Some(hit) = hit {
+                self.state.grab(&hit.link, hit.local, hit.world);
+                let normal = crate::grab::view_direction(&self.camera);
+                self.drag_plane = Some((hit.world, normal));
+            }
+        }
+        let Some((point, normal)) = self.drag_plane else {
+            return false;
+        };
+        if response.dragged_by(egui::PointerButton::Primary) {
+            let pointer = response.interact_pointer_pos();
+            if let Some(target) = pointer
+                .and_then(|p| ray_at(p, &self.camera))
+                .and_then(|ray| crate::grab::drag_target(&ray, &point, &normal))
+            {
+                self.state.move_grab(target);
+            }
+        } else {
+            self.state.release();
+            self.drag_plane = None;
+        }
+        true
+    }
+
+    /// Screenshot mode's scripted Ctrl+drag ([`crate::shot::ScriptedPush`]): the press at
+    /// the centre of the link's first drawn shape, the drag over the next frames, then the
+    /// pointer held there with Ctrl and the button down until the capture.
+    fn scripted_push(&mut self, raw_input: &mut egui::RawInput) {
+        let Some(job) = &self.shot else { return };
+        let Some(push) = &job.push else { return };
+        let n = match job.stage {
+            ShotStage::Pushing(n) => n,
+            ShotStage::PushRunning | ShotStage::Settling(_) | ShotStage::Requested => {
+                crate::shot::PUSH_DRAG_FRAMES
+            }
+            _ => return,
+        };
+        let from = match &mut self.push_press {
+            Some(p) => *p,
+            None => {
+                let Some(robot) = self.state.robot.as_deref() else {
+                    return;
+                };
+                let world = &self.state.snapshot.world;
+                let r = self.view_rect;
+                let centre = robot
+                    .visuals
+                    .iter()
+                    .find(|v| robot.frame_names.get(v.frame) == Some(&push.link))
+                    .and_then(|v| {
+                        let pose = world.frame_poses.get(v.frame)?;
+                        let m = scene::pose_matrix(pose) * v.origin;
+                        let c = m.fixed_view::<3, 1>(0, 3).into_owned();
+                        self.camera.project(c, [r.width(), r.height()])
+                    });
+                let Some(c) = centre else { return };
+                let p = r.min + egui::vec2(c[0], c[1]);
+                self.push_press = Some(p);
+                p
+            }
+        };
+        let ctrl = egui::Modifiers {
+            ctrl: true,
+            command: true,
+            ..Default::default()
+        };
+        let k = n.min(crate::shot::PUSH_DRAG_FRAMES) as f32 / crate::shot::PUSH_DRAG_FRAMES as f32;
+        let at = from + egui::vec2(push.drag[0], push.drag[1]) * k;
+        raw_input.events.push(egui::Event::ModifiersChanged(ctrl));
+        raw_input.events.push(egui::Event::PointerMoved(at));
+        if n == 0 {
+            raw_input.events.push(egui::Event::PointerButton {
+                pos: from,
+                button: egui::PointerButton::Primary,
+                pressed: true,
+                modifiers: ctrl,
+            });
         }
     }
 
@@ -171,8 +294,10 @@ impl GuiApp {
     fn draw_view(&mut self, ui: &mut egui::Ui, rect: egui::Rect, response: &egui::Response) {
         let robot = self.state.robot.clone();
         self.view.keys(ui.ctx(), &mut self.camera, robot.as_deref());
-        let shift = ui.input(|i| i.modifiers.shift);
-        if response.dragged_by(egui::PointerButton::Primary) && !shift {
+        let (shift, ctrl) = ui.input(|i| (i.modifiers.shift, i.modifiers.command));
+        if self.mouse_push(ui, rect, response, ctrl) {
+            // The drag pushes the arm: the camera stays.
+        } else if response.dragged_by(egui::PointerButton::Primary) && !shift {
             let d = response.drag_delta();
             self.camera.orbit(d.x, d.y);
         } else if response.dragged_by(egui::PointerButton::Secondary)
@@ -222,19 +347,25 @@ impl GuiApp {
                 );
             }
         }
-        // After the 3D paint callback, so that the buttons are drawn over the scene.
-        self.view.toolbar(
-            ui,
-            rect,
-            &mut self.camera,
-            robot.as_deref(),
-            self.state.snapshot.t,
-        );
+        // After the 3D paint callback, so that the buttons are drawn over the scene. A
+        // `--record` run draws no buttons and no hint line: its frames are the scene, the
+        // top line and the colour key (issue 23, defect 7); the live "rec" keeps its
+        // buttons (its stop button is there) and leaves out the hint.
+        let batch = self.record.is_some();
+        if !batch {
+            self.view.toolbar(
+                ui,
+                rect,
+                &mut self.camera,
+                robot.as_deref(),
+                self.state.snapshot.t,
+            );
+        }
         let snap = &self.state.snapshot;
         let iso = if snap.verdicts.is_empty() {
             String::new()
         } else {
-            format!("   ISO/TS 15066 {}", snap.iso_verdict)
+            format!("   ISO/TS 15066 {}", crate::panel::iso_text(snap))
         };
         let overlay = match self.state.replay.cursor {
             Some(c) => format!(
@@ -265,7 +396,8 @@ impl GuiApp {
         ui.painter()
             .galley(rect.left_top() + egui::vec2(10.0, 8.0), top, Color32::WHITE);
         let world = self.state.shown_world();
-        overlay::force_labels(ui.painter(), rect, &self.camera, world);
+        overlay::push_arrow(ui.painter(), rect, &self.camera, world);
+        self.force_label_rects = overlay::force_labels(ui.painter(), rect, &self.camera, world);
         let mut x = rect.left() + 10.0;
         for (text, colour) in overlay::colour_key(world) {
             let drawn = ui.painter().text(
@@ -277,10 +409,14 @@ impl GuiApp {
             );
             x = drawn.right() + 14.0;
         }
+        if batch || self.view.recording() {
+            return;
+        }
         let hint = fitted_line(
             ui.painter(),
-            "drag: orbit   right-drag / shift-drag: pan   wheel: zoom   double-click: reset view   \
-             space: play/pause   S: step   R: reset   Left/Right: replay step"
+            "drag: orbit   right-drag / shift-drag: pan   Ctrl+drag: push a link   wheel: zoom   \
+             double-click: reset view   space: play/pause   S: step   R: reset   \
+             Left/Right: replay step"
                 .into(),
             egui::FontId::proportional(12.0),
             Color32::from_gray(170),
@@ -454,6 +590,7 @@ impl eframe::App for GuiApp {
     /// Screenshot mode's scripted input: a wheel turn over the first scope once the run
     /// reached its time (for the window tests of the scopes' zoom).
     fn raw_input_hook(&mut self, _ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        self.scripted_push(raw_input);
         let Some(job) = &mut self.shot else { return };
         let Some((amount, shift)) = job.scope_wheel else {
             return;
@@ -508,9 +645,27 @@ impl eframe::App for GuiApp {
             .default_size(300.0)
             .resizable(true)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    panel::controls(ui, &mut self.state, &mut self.scope_view)
-                });
+                // A solid bar, shown whenever the panel holds more than fits: egui's
+                // floating one appeared only on hover, so rows cut off at the bottom gave
+                // no sign of it (issue 23, defect 4).
+                ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
+                let panel_right = ui.max_rect().max.x;
+                let out = egui::ScrollArea::vertical()
+                    .scroll_bar_visibility(
+                        egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded,
+                    )
+                    .show(ui, |ui| {
+                        panel::controls(ui, &mut self.state, &mut self.scope_view)
+                    });
+                let r = out.inner_rect;
+                self.panel_fit = [
+                    out.content_size.x,
+                    out.content_size.y,
+                    r.width(),
+                    r.height(),
+                    r.max.x,
+                    panel_right,
+                ];
             });
         egui::Panel::bottom("scopes")
             .frame(panel)
@@ -524,6 +679,7 @@ impl eframe::App for GuiApp {
                     tau_low: snap.settings.tau_low,
                     tau_stop: snap.settings.tau_stop,
                     cursor: self.state.replay.cursor,
+                    force_limits: scopes::force_limits(&snap.verdicts),
                 };
                 scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });

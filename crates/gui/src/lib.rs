@@ -15,6 +15,7 @@
 pub mod app;
 pub mod camera;
 pub mod frame_times;
+pub mod grab;
 pub mod mesh;
 pub mod obstacles;
 pub mod overlay;
@@ -74,6 +75,8 @@ pub struct Options {
     /// Screenshot mode, for the window tests: before the capture, one wheel turn of this
     /// many points over the first scope, with Shift held when the flag is set.
     pub scope_wheel: Option<(f32, bool)>,
+    /// Screenshot mode, for the window tests: a scripted Ctrl+drag at `after`.
+    pub push: Option<shot::ScriptedPush>,
 }
 
 /// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
@@ -95,14 +98,9 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
         let outcome = record(&opts, base)?;
         let fps = outcome.fps;
         eprintln!(
-            "{}; frame median {} ms, 95th percentile {} ms",
+            "{}; {}",
             record_video::assemble(&outcome.dir, outcome.frames, fps),
-            outcome
-                .frame_ms_median
-                .map_or("-".into(), |v| format!("{v:.1}")),
-            outcome
-                .frame_ms_p95
-                .map_or("-".into(), |v| format!("{v:.1}")),
+            frame_times_text(outcome.frame_ms_median, outcome.frame_ms_p95)
         );
         if let Some(e) = outcome.error {
             anyhow::bail!("the recording stopped: {e}");
@@ -135,6 +133,15 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
     }
 }
 
+/// The frame times a run reports: median and 95th percentile (ms), or that too few
+/// frames were drawn to measure them (it printed "frame median - ms").
+pub fn frame_times_text(median: Option<f32>, p95: Option<f32>) -> String {
+    match (median, p95) {
+        (Some(m), Some(p)) => format!("frame median {m:.1} ms, 95th percentile {p:.1} ms"),
+        _ => "frame times not measured (too few frames drawn)".to_owned(),
+    }
+}
+
 /// Screenshot mode in-process: runs the scenario for `opts.after` simulated seconds as fast
 /// as possible, draws the window, and returns the captured frame. Needs a display (X11 or
 /// Wayland; Xvfb will do). A process can open a window only once.
@@ -147,6 +154,7 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
     )
     .with_scope_wheel(opts.scope_wheel);
     job.replay_at = opts.replay_at;
+    job.push = opts.push.clone();
     open_window(opts.clone(), Some(job), None)?;
     let capture = result
         .lock()
@@ -300,6 +308,19 @@ mod tests {
         assert_eq!(&buf[..8], &[255, 0, 0, 255, 0, 255, 0, 255]);
         assert_eq!(&buf[12..16], &[10, 20, 30, 255]);
         std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn frame_times_say_when_they_were_not_measured() {
+        assert_eq!(
+            frame_times_text(Some(12.34), Some(20.0)),
+            "frame median 12.3 ms, 95th percentile 20.0 ms"
+        );
+        let none = frame_times_text(None, None);
+        assert!(
+            !none.contains('-') && none.contains("not measured"),
+            "{none}"
+        );
     }
 
     #[test]

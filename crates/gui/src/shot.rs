@@ -31,11 +31,17 @@ pub struct Capture {
     pub ghost_pixels: Vec<[f32; 2]>,
     /// The live verdict and contact links the panel showed.
     pub iso_verdict: &'static str,
+    /// The verdict as the window said it ("no contact yet" before any contact).
+    pub iso_shown: String,
     pub contact_link: Option<String>,
     pub contact_link_estimate: Option<String>,
     /// Ticks the scopes held when the frame was taken.
     pub scope_ticks: usize,
+    /// The instant the window showed (its time label, s) and the values it showed then:
+    /// the time stamp s (s) and the contact force fn (N).
     pub sim_time: f64,
+    pub shown_s: f64,
+    pub shown_normal_force: f64,
     /// Smoothed time between frames and CPU time per frame (ms), as the status bar showed
     /// them, and the loop's real-time factor over the run to `after`.
     pub frame_ms: f32,
@@ -64,10 +70,33 @@ pub struct Capture {
     pub scope_x_ranges: Vec<[f64; 2]>,
     pub scope_held: bool,
     pub scope_y_zoomed: Vec<bool>,
+    /// Each scope's value range, envelope column width (s) and drawn points of the
+    /// series that are not per joint (see [`crate::scopes::Drawn`]).
+    pub scope_y_ranges: Vec<[f64; 2]>,
+    pub scope_column_widths: Vec<f64>,
+    pub scope_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    pub scope_fs_ticks: Vec<Vec<String>>,
+    /// The left panel in pixels: its content's width and height, the visible area's width
+    /// and height, the visible area's right edge and the panel's.
+    pub panel_fit: [f32; 6],
+    /// The mouse push held in the shown world, the grabbed point's pixel, the time
+    /// stamp's rate fs shown, and the notices the window showed (errors and infos).
+    pub push: Option<crate::obstacles::PushArrow>,
+    pub push_pixel: Option<[f32; 2]>,
+    pub shown_fs: f64,
+    pub notices: Vec<String>,
+    /// The force labels' boxes in pixels (min x, min y, max x, max y).
+    pub force_label_rects: Vec<[f32; 4]>,
+    /// The limit lines drawn on each scope (label, value).
+    pub scope_limits: Vec<Vec<(String, f64)>>,
 }
 
 pub(crate) enum ShotStage {
     Running,
+    /// The scripted Ctrl+drag: frame n of the press and the drag, then the run on to
+    /// `after + hold` with the button held.
+    Pushing(u32),
+    PushRunning,
     Settling(u32),
     Requested,
     Done,
@@ -86,7 +115,22 @@ pub struct ShotJob {
     pub replay_at: Option<f64>,
     /// A wheel turn to send over the first scope before the capture (points, Shift).
     pub(crate) scope_wheel: Option<(f32, bool)>,
+    /// A Ctrl+drag to script once at `after` (see [`ScriptedPush`]).
+    pub push: Option<ScriptedPush>,
 }
+
+/// Screenshot mode, for the window tests of the mouse push: at `after`, press with Ctrl at
+/// the centre of `link`'s first drawn shape, drag by `drag` (points) over six frames, then
+/// run `hold` more seconds with the button held, and capture while it still pushes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScriptedPush {
+    pub link: String,
+    pub drag: [f32; 2],
+    pub hold: f64,
+}
+
+/// Frames of the scripted drag after the press.
+pub(crate) const PUSH_DRAG_FRAMES: u32 = 6;
 
 impl ShotJob {
     pub fn new(after: f64, speed: Speed, result: Arc<Mutex<Option<Capture>>>) -> Self {
@@ -100,6 +144,7 @@ impl ShotJob {
             started: Instant::now(),
             timeout: Duration::from_secs(600),
             scope_wheel: None,
+            push: None,
         }
     }
 
@@ -133,6 +178,28 @@ impl GuiApp {
                     if let Some(t) = job.replay_at {
                         self.state.seek(t);
                     }
+                    job.stage = match job.push {
+                        Some(_) => ShotStage::Pushing(0),
+                        None => ShotStage::Settling(0),
+                    };
+                }
+            }
+            ShotStage::Pushing(n) => {
+                // The hook sent frame n's events before this frame ran.
+                if n > PUSH_DRAG_FRAMES {
+                    let hold = job.push.as_ref().map_or(0.0, |p| p.hold);
+                    self.state.run_until(job.after + hold);
+                    job.stage = ShotStage::PushRunning;
+                } else {
+                    job.stage = ShotStage::Pushing(n + 1);
+                }
+            }
+            ShotStage::PushRunning => {
+                let hold = job.push.as_ref().map_or(0.0, |p| p.hold);
+                let done = snap.status != Status::Running
+                    && (snap.t + 1e-9 >= (job.after + hold).min(snap.duration)
+                        || snap.status != Status::Paused);
+                if done {
                     job.stage = ShotStage::Settling(0);
                 }
             }
@@ -227,6 +294,7 @@ impl GuiApp {
                     let capture = Capture {
                         ghost_pixels,
                         iso_verdict: self.state.snapshot.iso_verdict,
+                        iso_shown: crate::panel::iso_text(&self.state.snapshot),
                         contact_link: self.state.snapshot.contact_link.clone(),
                         contact_link_estimate: self.state.snapshot.contact_link_estimate.clone(),
                         obstacle_pixels,
@@ -238,6 +306,8 @@ impl GuiApp {
                         robot_colors,
                         scope_ticks: self.state.scopes.len(),
                         sim_time: self.state.snapshot.t,
+                        shown_s: self.state.snapshot.s,
+                        shown_normal_force: self.state.snapshot.normal_force,
                         frame_ms: self.stats.interval * 1e3,
                         frame_ms_median: self.frame_times.quantile_ms(0.5),
                         frame_ms_p95: self.frame_times.quantile_ms(0.95),
@@ -264,6 +334,26 @@ impl GuiApp {
                         scope_x_ranges: drawn.x_ranges.clone(),
                         scope_held: self.scope_view.held,
                         scope_y_zoomed: self.scope_view.y_zoomed.clone(),
+                        scope_y_ranges: drawn.y_ranges.clone(),
+                        scope_column_widths: drawn.column_widths.clone(),
+                        scope_traces: drawn.traces.clone(),
+                        scope_fs_ticks: drawn.fs_ticks.clone(),
+                        scope_limits: drawn.limits.clone(),
+                        panel_fit: self.panel_fit.map(|v| v * ppp),
+                        push: world.push,
+                        push_pixel: world.push.and_then(|p| project(p.point)),
+                        shown_fs: self.state.snapshot.fs,
+                        force_label_rects: self
+                            .force_label_rects
+                            .iter()
+                            .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v * ppp))
+                            .collect(),
+                        notices: self
+                            .state
+                            .notices
+                            .iter()
+                            .map(|n| format!("{n:?}"))
+                            .collect(),
                     };
                     if let Ok(mut slot) = job.result.lock() {
                         *slot = Some(capture);

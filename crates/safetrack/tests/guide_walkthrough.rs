@@ -609,7 +609,24 @@ fn what_the_numbers_mean_runs_and_covers_every_key_and_column() {
     assert!(repo().join("docs/guide/seed_annotated.png").exists());
 }
 
-/// The index runs, and every relative link of the guide's pages points at a file.
+/// A Markdown heading's anchor as GitHub makes it: lower case, spaces to dashes, other
+/// punctuation dropped.
+fn slug(heading: &str) -> String {
+    heading
+        .trim_start_matches('#')
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The index runs, and every relative link of the guide's pages points at a file (and,
+/// with an anchor, at one of its headings).
 #[test]
 fn the_index_runs_and_links_resolve() {
     let tmp = workspace();
@@ -626,11 +643,20 @@ fn the_index_runs_and_links_resolve() {
             if target.contains("://") || target.starts_with('#') {
                 continue;
             }
+            let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
             assert!(
-                dir.join(target).exists(),
+                dir.join(file).exists(),
                 "{} links to {target}, which does not exist",
                 path.display()
             );
+            if !anchor.is_empty() && file.ends_with(".md") {
+                let page = std::fs::read_to_string(dir.join(file)).unwrap();
+                assert!(
+                    page.lines().any(|l| l.starts_with('#') && slug(l) == anchor),
+                    "{} links to {target}: {file} has no heading of that anchor",
+                    path.display()
+                );
+            }
         }
     }
     let top = std::fs::read_to_string(repo().join("README.md")).unwrap();

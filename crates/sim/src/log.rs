@@ -17,6 +17,8 @@ pub struct Log {
     pfl_names: Vec<String>,
     /// `[pfl]` limits the speed: the `pfl_cap` column.
     pfl_on: bool,
+    /// `[[disturbances]]` entries: the `push{k}_*` columns.
+    pushes: usize,
     data: Vec<f64>,
 }
 
@@ -169,6 +171,7 @@ impl Log {
             link_unit: "index: -1 none".to_string(),
             pfl_names: Vec::new(),
             pfl_on: false,
+            pushes: 0,
             data: Vec::with_capacity(rows * width),
         }
     }
@@ -193,6 +196,40 @@ impl Log {
         self.pfl_on = limiting;
         self.data = Vec::with_capacity(rows * self.columns.len());
         self
+    }
+
+    /// For each of `n` `[[disturbances]]` entries k, last: `push{k}_fx/_fy/_fz`, its force
+    /// over the tick (N, world), and `push{k}_px/_py/_pz`, its point of application at `t`
+    /// (m, world). A log without disturbances has none of these columns.
+    pub fn with_pushes(mut self, n: usize) -> Self {
+        let rows = self.data.capacity() / self.columns.len();
+        for k in 0..n {
+            for c in ["fx", "fy", "fz", "px", "py", "pz"] {
+                self.columns.push(format!("push{k}_{c}"));
+            }
+        }
+        self.pushes = n;
+        self.data = Vec::with_capacity(rows * self.columns.len());
+        self
+    }
+
+    /// Adds one more `[[disturbances]]` entry's `push{k}_*` columns (see
+    /// [`Log::with_pushes`]), giving each row already held the values `fill(row)` returns
+    /// for them (fx, fy, fz, px, py, pz). Re-lays the buffer out with room for as many
+    /// rows as before: it allocates, once per entry added to a running run.
+    pub fn add_push(&mut self, mut fill: impl FnMut(&[f64]) -> [f64; 6]) {
+        let (w, rows, held) = (self.width(), self.capacity_rows(), self.rows());
+        let k = self.pushes;
+        for c in ["fx", "fy", "fz", "px", "py", "pz"] {
+            self.columns.push(format!("push{k}_{c}"));
+        }
+        self.pushes += 1;
+        let mut data = Vec::with_capacity(rows.max(held) * self.width());
+        for row in self.data.chunks_exact(w) {
+            data.extend_from_slice(row);
+            data.extend_from_slice(&fill(row));
+        }
+        self.data = data;
     }
 
     /// Names the links the link columns' indices stand for: their unit in `log.units.json`
@@ -231,7 +268,8 @@ impl Log {
             .chain(LIVE_UNITS)
             .chain(std::iter::repeat_n("m", 3 * self.movable_names.len()))
             .chain(self.pfl_on.then_some("1"))
-            .chain(self.pfl_names.iter().flat_map(|_| PFL_UNITS));
+            .chain(self.pfl_names.iter().flat_map(|_| PFL_UNITS))
+            .chain((0..self.pushes).flat_map(|_| ["N", "N", "N", "m", "m", "m"]));
         self.columns
             .iter()
             .map(String::as_str)
@@ -359,6 +397,11 @@ impl Log {
                     p.reflected_mass,
                 ]);
             }
+        }
+        for k in 0..self.pushes {
+            let (f, p) = r.pushes.get(k).copied().unwrap_or_default();
+            self.data.extend_from_slice(&v3(&f));
+            self.data.extend_from_slice(&v3(&p));
         }
     }
 }

@@ -45,6 +45,16 @@ impl JointFriction {
     }
 }
 
+/// An external force on a link (`[[disturbances]]`): the body it acts on, the point of
+/// application in that body's frame (m), and the force held over the current control
+/// period (N, world frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Push {
+    pub body: usize,
+    pub point: Vector3<f64>,
+    pub force: Vector3<f64>,
+}
+
 #[derive(Clone, Debug)]
 pub struct Plant {
     model: Model,
@@ -76,6 +86,8 @@ pub struct Plant {
     world: CollisionWorld,
     /// The scenario has obstacles or self-collision (the world has more than the hand).
     whole_arm: bool,
+    /// External forces on links (empty: none, and nothing is added).
+    pushes: Vec<Push>,
 }
 
 impl Plant {
@@ -117,6 +129,7 @@ impl Plant {
             force_mean: Vector3::zeros(),
             world,
             whole_arm,
+            pushes: Vec::new(),
             model,
         }
     }
@@ -139,6 +152,20 @@ impl Plant {
     /// The hand sphere and its wall, with their last contact.
     pub fn hand(&self) -> &HandWall {
         self.world.hand().expect("checked at construction")
+    }
+
+    /// The external forces on links; their `force` is what acts over the next
+    /// [`Plant::advance`] (set it before each).
+    pub fn set_pushes(&mut self, pushes: Vec<Push>) {
+        self.pushes = pushes;
+    }
+
+    pub fn pushes(&self) -> &[Push] {
+        &self.pushes
+    }
+
+    pub fn pushes_mut(&mut self) -> &mut [Push] {
+        &mut self.pushes
     }
 
     /// Back to rest at the initial configuration, time 0.
@@ -253,6 +280,7 @@ impl Plant {
             tau_contact_mean,
             force_mean,
             world,
+            pushes,
             ..
         } = self;
         let weights = stepper.stage_weights();
@@ -275,6 +303,11 @@ impl Plant {
             dynamics::body_placements(model, data, qs);
             world.set_free_states(xs, xds);
             world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
+            // The pushes at the body placements and joint twists placed above.
+            for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
+                let at = data.body_pose[p.body].transform_point(&p.point);
+                crate::collision::add_jt_force(model, data, Some(p.body), &at, &p.force, tau_stage);
+            }
             let w = weights[stage % weights.len()];
             *force_mean += world.hand_force() * w;
             for f in world.obstacle_forces() {

@@ -5,9 +5,7 @@
 use std::cell::{Cell, RefCell};
 
 use eframe::egui::{self, Color32, RichText, Vec2};
-use egui_plot::{
-    AxisHints, FilledArea, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints,
-};
+use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
 
 use super::kinds::{self, ScopeKind, Series};
 use super::reduce::{self, ALTERNATION_WINDOW};
@@ -34,6 +32,46 @@ pub struct Context<'a> {
     /// The timeline's replay cursor (s): marked on every scope, which then shows the window
     /// around it instead of the newest ticks.
     pub cursor: Option<f64>,
+    /// The ISO/TS 15066 limits of the body-region obstacles (from their verdicts), drawn
+    /// on the force scope: fn is the largest normal force of the obstacles the verdicts
+    /// judge, so it is read against them.
+    pub force_limits: Vec<ForceLimit>,
+}
+
+/// One limit line of the force scope: its label and value (N), transient or quasi-static.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForceLimit {
+    pub label: String,
+    pub newtons: f64,
+    pub transient: bool,
+}
+
+/// The limit lines of every obstacle whose region has limits: its transient limit (a
+/// peak must stay under it) and its quasi-static one (the largest 0.5 s mean must),
+/// labelled "NAME transient" and "NAME quasi-static". Objects (no limit) draw none.
+pub fn force_limits(verdicts: &[sim::iso::Verdict]) -> Vec<ForceLimit> {
+    let mut out = Vec::new();
+    for v in verdicts {
+        for (limit, transient, kind) in [
+            (v.transient_limit, true, "transient"),
+            (v.quasi_static_limit, false, "quasi-static"),
+        ] {
+            if let Some(newtons) = limit.filter(|l| l.is_finite()) {
+                out.push(ForceLimit {
+                    label: format!("{} {kind} {newtons:.0} N", v.name),
+                    newtons,
+                    transient,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The colour of a limit line: the transient one red as tau_stop, the quasi-static one
+/// orange as tau_low (the stronger bound the stronger colour).
+pub fn limit_color(transient: bool) -> Color32 {
+    threshold_color(transient)
 }
 
 /// The zoom a wheel turn asks for: plain wheel zooms time, Shift+wheel the value axis
@@ -103,7 +141,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     let width = ui.available_width();
     let each = ((width - (n as f32 - 1.0) * spacing) / n as f32).max(120.0);
     let panel_height = ui.available_height();
-    let columns = ((each * ui.ctx().pixels_per_point()) as usize).clamp(50, 2000);
+    let ppp = ui.ctx().pixels_per_point();
     let link = egui::Id::unique("scope-time-axis");
     let (prefix, short) = kinds::short_names(cx.joint_names);
 
@@ -115,6 +153,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
         for slot in 0..n {
             let kind = view.slots[slot];
             let series = kinds::series(kind, data, cx.joint_names);
+            // s (s) grows with the run while fs stays in 0..1: fs is drawn times a 1–2–5
+            // factor reaching s's largest value, and read on its own axis at the right.
+            let fs_scale = if kind == ScopeKind::TimeStamp {
+                fs_scale(data)
+            } else {
+                1.0
+            };
             let range = data.range(
                 if view.held { f64::NEG_INFINITY } else { x0 },
                 if view.held { f64::INFINITY } else { x1 },
@@ -176,7 +221,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                             )
                             .on_hover_text(format!(
                                 "{f}: the signal flips direction at (almost) every control \
-                                 tick; the band is its min–max per pixel, the line its mean"
+                                 tick; each pixel column is drawn from its min to its max"
                             ));
                         }
                     });
@@ -190,6 +235,11 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         if kind == ScopeKind::TauExtNorm {
                             legend_entry(ui, "tau_low", threshold_color(false), true);
                             legend_entry(ui, "tau_stop", threshold_color(true), true);
+                        }
+                        if kind == ScopeKind::NormalForce {
+                            for l in &cx.force_limits {
+                                legend_entry(ui, &l.label, limit_color(l.transient), true);
+                            }
                         }
                         for (j, s) in series.iter().enumerate() {
                             if s.reference && kind == ScopeKind::Positions {
@@ -214,6 +264,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let y_zoomed = view.y_zoomed.get(slot).copied().unwrap_or(false);
                 let x_ticks = RefCell::new(Vec::new());
                 let y_ticks = RefCell::new(Vec::new());
+                let fs_ticks = RefCell::new(Vec::new());
                 let x_major = Cell::new(0.0);
                 let y_major = Cell::new(0.0);
                 let held = view.held;
@@ -233,9 +284,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         .label("t (s)")
                         .label_spacing(30.0..=X_TICK_SPACING as f32 - 5.0)
                         .formatter(|m, _| label(m, &x_major, &x_ticks))])
-                    .custom_y_axes(vec![AxisHints::new_y()
-                        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
-                        .formatter(|m, _| label(m, &y_major, &y_ticks))])
+                    .custom_y_axes(y_axes(fs_scale, &y_major, &y_ticks, &fs_ticks))
                     .show(ui, |p| {
                         let bounds = p.plot_bounds();
                         if p.response().hovered() {
@@ -251,6 +300,19 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         };
                         p.set_auto_bounds([false, !y_zoomed]);
                         let visible = data.range(a, b);
+                        // One envelope column per physical pixel of this frame's data
+                        // rectangle (egui_plot lays it out before calling us), so a
+                        // column never spans two pixels' worth of ticks, and the pixel
+                        // grid the columns are drawn on.
+                        let frame = p.response().rect;
+                        let columns = ((frame.width() * ppp) as usize).clamp(50, 4000);
+                        let grid = reduce::PixelGrid::new(
+                            a,
+                            b,
+                            frame.min.x as f64,
+                            frame.max.x as f64,
+                            ppp as f64,
+                        );
                         if kind == ScopeKind::TauExtNorm {
                             for (stop, y) in [(false, cx.tau_low), (true, cx.tau_stop)] {
                                 p.hline(
@@ -261,8 +323,47 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 );
                             }
                         }
+                        if kind == ScopeKind::NormalForce {
+                            for l in &cx.force_limits {
+                                p.hline(
+                                    HLine::new(l.label.clone(), l.newtons)
+                                        .color(limit_color(l.transient))
+                                        .style(LineStyle::dashed_loose())
+                                        .width(1.5)
+                                        .allow_hover(false),
+                                );
+                                // Its label on the line, at the left end (the newest
+                                // ticks are at the right).
+                                p.text(
+                                    egui_plot::Text::new(
+                                        l.label.clone(),
+                                        egui_plot::PlotPoint::new(a, l.newtons),
+                                        RichText::new(&l.label)
+                                            .size(11.0)
+                                            .color(limit_color(l.transient)),
+                                    )
+                                    .anchor(egui::Align2::LEFT_BOTTOM)
+                                    .allow_hover(false),
+                                );
+                            }
+                        }
+                        let mut traces = Vec::new();
                         for s in &series {
-                            draw_series(p, data, s, visible.clone(), a, b, columns);
+                            let scale = if s.name == "fs" { fs_scale } else { 1.0 };
+                            let points = draw_series(
+                                p,
+                                data,
+                                s,
+                                visible.clone(),
+                                (a, b),
+                                (columns, grid),
+                                scale,
+                            );
+                            // Kept for the window tests; the joint scopes' are not (seven
+                            // series of thousands of points copied every frame).
+                            if !joint_kind {
+                                traces.push((s.name.clone(), points));
+                            }
                         }
                         if let Some(c) = cx.cursor {
                             p.vline(
@@ -274,6 +375,8 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         }
                         let r = p.response();
                         (
+                            traces,
+                            (b - a) / columns as f64,
                             r.hovered()
                                 .then(|| p.pointer_coordinate().map(|c| c.x))
                                 .flatten(),
@@ -282,7 +385,19 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         )
                     });
                 let _ = range;
-                let (hover, double, drag) = response.inner;
+                let (traces, width, hover, double, drag) = response.inner;
+                drawn.traces.push(traces);
+                drawn.limits.push(match kind {
+                    ScopeKind::NormalForce => (cx.force_limits.iter())
+                        .map(|l| (l.label.clone(), l.newtons))
+                        .collect(),
+                    ScopeKind::TauExtNorm => vec![
+                        ("tau_low".to_string(), cx.tau_low),
+                        ("tau_stop".to_string(), cx.tau_stop),
+                    ],
+                    _ => Vec::new(),
+                });
+                drawn.column_widths.push(width);
                 hovered = hovered.or(hover);
                 reset |= double;
                 panned |= drag;
@@ -291,8 +406,10 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                     .push(rect4(response.transform.frame().to_owned()));
                 let b = response.transform.bounds();
                 drawn.x_ranges.push([b.min()[0], b.max()[0]]);
+                drawn.y_ranges.push([b.min()[1], b.max()[1]]);
                 drawn.x_ticks.push(distinct(x_ticks.into_inner()));
                 drawn.y_ticks.push(distinct(y_ticks.into_inner()));
+                drawn.fs_ticks.push(distinct(fs_ticks.into_inner()));
             });
         }
     });
@@ -379,45 +496,83 @@ fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
     });
 }
 
-/// One series: the raw ticks where there is at most one per pixel column, otherwise the
-/// column's min–max as a translucent band and its mean as the line.
+/// One series: the raw ticks where there is at most one per pixel column, otherwise a
+/// stroke over each column's min–max ([`reduce::trace`]) on a pixel centre inside the
+/// column ([`reduce::place_on_pixels`]), so no peak is drawn short. Returns the points
+/// drawn (s, value).
+///
+/// Drawn as a stroked polyline, never as egui_plot's band: egui_plot 0.38 turns a line
+/// with several points per pixel into a filled band whose outline joins each bucket's
+/// extreme to its neighbours' with straight edges, so a one-column peak became a triangle
+/// narrowing to nothing at its top. Above the height where it is under a pixel wide and
+/// between two pixel centres it covered no pixel: the seed's 215.8 N impact was drawn to
+/// 120.3 N (issue 23, defect 1). A 1.5 point stroke on a pixel centre covers that pixel
+/// at full colour up to the peak whatever the plot's width and position.
 fn draw_series(
     p: &mut egui_plot::PlotUi<'_>,
     data: &ScopeData,
     s: &Series<'_>,
     visible: std::ops::Range<usize>,
-    a: f64,
-    b: f64,
-    columns: usize,
-) {
-    let e = reduce::envelope(&data.t, |i| s.source.at(i), visible, a, b, columns);
-    if e.t.is_empty() {
-        return;
+    (a, b): (f64, f64),
+    (columns, grid): (usize, Option<reduce::PixelGrid>),
+    scale: f64,
+) -> Vec<[f64; 2]> {
+    let mut e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
+    if let Some(grid) = &grid {
+        reduce::place_on_pixels(&mut e, grid);
     }
-    // A band thinner than a pixel everywhere draws nothing a line does not: it is left out
-    // (seven torques' bands cost a software rasteriser a few ms a frame). The transform is
-    // last frame's; the band is a reading aid, so one frame's lag does not matter.
-    let value_per_pixel = p.transform().dvalue_dpos()[1].abs();
-    let visible_band = e
-        .min
-        .iter()
-        .zip(&e.max)
-        .any(|(lo, hi)| hi - lo > 1.5 * value_per_pixel);
-    if e.banded && visible_band {
-        p.add(
-            FilledArea::new(format!("{} band", s.name), &e.t, &e.min, &e.max)
-                .fill_color(s.color.gamma_multiply(0.35))
-                .allow_hover(false),
-        );
+    let points = reduce::trace(&e);
+    if points.is_empty() {
+        return points;
     }
-    let points: Vec<[f64; 2]> = e.t.iter().zip(&e.mean).map(|(&t, &v)| [t, v]).collect();
-    let mut line = Line::new(s.name.clone(), PlotPoints::from(points)).color(s.color);
+    let mut line = Line::new(s.name.clone(), PlotPoints::from(points.clone()))
+        .color(s.color)
+        .allow_band(false);
     if s.reference {
         line = line.style(LineStyle::dashed_dense()).width(1.0);
     } else {
         line = line.width(1.5);
     }
     p.line(line);
+    points
+}
+
+/// The factor fs is drawn times in the time-stamp scope: the 1–2–5 value at or above the
+/// largest s held (at least 1), so fs's 0..1 spans as much of the plot as s does.
+fn fs_scale(data: &ScopeData) -> f64 {
+    let s_max = data.s.iter().copied().fold(0.0, f64::max);
+    reduce::nice_step(s_max.max(1.0))
+}
+
+/// The value axes: the left one, and for the time stamp's fs (drawn `fs_scale` times) a
+/// right one labelled in fs.
+fn y_axes<'a>(
+    fs_scale: f64,
+    major: &'a Cell<f64>,
+    seen: &'a RefCell<Vec<String>>,
+    fs_seen: &'a RefCell<Vec<String>>,
+) -> Vec<AxisHints<'a>> {
+    let mut axes = vec![AxisHints::new_y()
+        .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+        .formatter(move |m, _| label(m, major, seen))];
+    if fs_scale != 1.0 {
+        axes.push(
+            AxisHints::new_y()
+                .label("fs")
+                .placement(egui_plot::HPlacement::Right)
+                .label_spacing(14.0..=Y_TICK_SPACING as f32 - 2.0)
+                .formatter(move |m, _| {
+                    let step = major.get();
+                    if step <= 0.0 || (m.step_size - step).abs() > 1e-9 * step {
+                        return String::new();
+                    }
+                    let text = reduce::tick_label(m.value / fs_scale, step / fs_scale);
+                    fs_seen.borrow_mut().push(text.clone());
+                    text
+                }),
+        );
+    }
+    axes
 }
 
 /// 1–2–5 grid marks at least `spacing` points apart; remembers the labelled step so the
@@ -455,6 +610,34 @@ fn rect4(r: egui::Rect) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_body_region_draws_its_two_limits_and_an_object_none() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let sc = sim::Scenario::from_file(root.join("scenarios/chest.toml")).unwrap();
+        let mut simulation = sim::Simulation::new(&sc).unwrap();
+        simulation.tick();
+        let (verdicts, _) = simulation.verdicts();
+        let chest = verdicts.iter().find(|v| v.name == "chest").unwrap();
+        let lines = force_limits(&verdicts);
+        let transient = chest.transient_limit.unwrap();
+        let quasi = chest.quasi_static_limit.unwrap();
+        assert!(lines.contains(&ForceLimit {
+            label: format!("chest transient {transient:.0} N"),
+            newtons: transient,
+            transient: true,
+        }));
+        assert!(lines.contains(&ForceLimit {
+            label: format!("chest quasi-static {quasi:.0} N"),
+            newtons: quasi,
+            transient: false,
+        }));
+        // The box of box_on_table is an object: no limit to draw.
+        let sc = sim::Scenario::from_file(root.join("scenarios/box_on_table.toml")).unwrap();
+        let mut simulation = sim::Simulation::new(&sc).unwrap();
+        simulation.tick();
+        assert_eq!(force_limits(&simulation.verdicts().0), vec![]);
+    }
 
     #[test]
     fn wheel_zooms_time_shift_wheel_zooms_values() {

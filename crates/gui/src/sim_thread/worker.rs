@@ -41,6 +41,8 @@ pub(super) struct Worker {
     pub(super) next_frame_t: f64,
     /// Refused `[[events]]` already told to the user (`Simulation::refused_events`).
     pub(super) refused_seen: usize,
+    /// The mouse pushes of this run (Ctrl+drag), as Export writes them.
+    pub(super) mouse: super::mouse_push::MousePushes,
 }
 
 impl Worker {
@@ -79,6 +81,7 @@ impl Worker {
             frames: Vec::new(),
             next_frame_t: 0.0,
             refused_seen: 0,
+            mouse: Default::default(),
         };
         worker.take_model_geometry();
         worker.record_frame();
@@ -228,7 +231,10 @@ impl Worker {
             }
             Command::RunUntil(t) => {
                 if matches!(self.status, Status::Paused | Status::Running) {
-                    self.stop_at = Some(t);
+                    // The shown instant is the last tick's t_i, one period behind the
+                    // plant: the tick of t_i must run for the window to show t_i.
+                    let dt = self.period();
+                    self.stop_at = Some(if t < 0.5 * dt { t } else { t + dt });
                     self.status = Status::Running;
                     self.reanchor(now);
                 }
@@ -312,6 +318,14 @@ impl Worker {
                     }
                 }
             }
+            Command::Grab {
+                link,
+                point,
+                target,
+                stiffness,
+            } => self.grab(link, point, target, stiffness),
+            Command::MoveGrab { target, stiffness } => self.move_grab(target, stiffness),
+            Command::Release => self.release(),
             Command::InjectPanic => self.panic_next = true,
             Command::Shutdown => {}
         }
@@ -387,6 +401,9 @@ impl Worker {
                 e
             })
             .collect();
+        // The mouse pushes after the scenario's own entries, in the order the loop added
+        // them (the order of their push{k} columns).
+        sc.disturbances.extend(self.mouse.exported());
         sc
     }
 
@@ -400,6 +417,7 @@ impl Worker {
                 self.recorded.clear();
                 self.scenario = scenario;
                 self.sim = Some(simulation);
+                self.mouse = Default::default();
                 self.new_robot = true;
                 self.take_model_geometry();
                 self.after_reset();
@@ -421,9 +439,15 @@ impl Worker {
         self.recorded.clear();
         let failed = matches!(self.status, Status::Failed(_));
         match (&mut self.sim, failed) {
-            (Some(sim), false) => sim.reset(),
+            (Some(sim), false) => {
+                // The same loop: its mouse entries stay, without force (`sim.reset` let
+                // go of the grab).
+                sim.reset();
+                self.mouse.restart();
+            }
             _ => match sim::Simulation::new(&self.scenario) {
                 Ok(mut simulation) => {
+                    self.mouse = Default::default();
                     // The loop accepted these settings before, so they apply.
                     if let Err(e) = simulation.apply_live(&self.settings) {
                         self.notices
@@ -454,7 +478,7 @@ impl Worker {
 
     /// Keeps the drawn world for the replay when the next frame is due.
     pub(super) fn record_frame(&mut self) {
-        let t = self.time();
+        let t = self.shown_time();
         if self.sim.is_some() && t + 1e-9 >= self.next_frame_t {
             let world = self.world();
             self.frames.push((t, world));
@@ -493,6 +517,14 @@ impl Worker {
 
     pub(super) fn time(&self) -> f64 {
         self.sim.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    /// The instant the window shows (s): the last tick's t_i (see [`Snapshot::t`]).
+    pub(super) fn shown_time(&self) -> f64 {
+        match &self.sim {
+            Some(sim) if sim.ticks_done() > 0 => sim.record().t,
+            _ => self.time(),
+        }
     }
 
     pub(super) fn period(&self) -> f64 {
@@ -630,6 +662,7 @@ impl Worker {
                 ));
             }
         }
+        self.keep_grab_force();
         self.record_frame();
     }
 

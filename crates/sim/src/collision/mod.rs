@@ -41,6 +41,7 @@ pub use model::{
 };
 pub use motion::Motion;
 use parry3d_f64::math::Pose as PPose;
+pub(crate) use press::add_jt_force;
 pub use press::patch_normal_force;
 use press::{deepest_and_total, press, Touch};
 pub use shape::{pair_points, Geom, PairPoint, ShapeDesc};

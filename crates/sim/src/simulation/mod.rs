@@ -30,7 +30,10 @@ use crate::sensing::Sensing;
 use crate::stability;
 
 mod live;
+mod push;
+
 use crate::stats::{Stats, Summary};
+pub use push::Grab;
 
 /// Errors of building or steering a simulation.
 #[derive(Debug, thiserror::Error)]
@@ -132,6 +135,10 @@ pub struct Simulation {
     /// on each body (the points are taken in its coordinates).
     reflect: dynamics::Data,
     body_frame: Vec<dynamics::FrameId>,
+    /// `[[disturbances]]`: each entry's link frame and point on it (m).
+    push_frames: push::PushFrames,
+    /// A viewer's spring on one of the entries (the GUI's Ctrl+drag), if held.
+    grab: Option<push::Grab>,
     /// `[pfl]`'s speed limiter, and the path tangent q'(s) it reads (a workspace).
     pfl: Option<crate::pfl::Pfl>,
     path: Desired,
@@ -232,7 +239,7 @@ impl Simulation {
         );
         let contact_room = world.contacts_capacity();
         let m = &sc.simulation;
-        let plant = Plant::new(
+        let mut plant = Plant::new(
             plant_model(sc, model)?,
             &t.q0,
             world.with_hand(hand),
@@ -241,6 +248,8 @@ impl Simulation {
             m.integrator,
             m.substeps,
         );
+        let (pushes, push_frames) = push::resolve(sc, plant.model())?;
+        plant.set_pushes(pushes);
         let judged = crate::stats::judged_obstacles(sc);
         let names = plant.model().joint_names();
         let total_ticks = (m.duration / c.period).round().max(1.0) as usize;
@@ -260,6 +269,7 @@ impl Simulation {
             let refs: Vec<&str> = pfl_names.iter().map(String::as_str).collect();
             log = log.with_pfl(&refs, p.limiting());
         }
+        let log = log.with_pushes(sc.disturbances.len());
 
         let body_frame = (0..n)
             .map(|b| {
@@ -270,6 +280,8 @@ impl Simulation {
         let mut sim = Simulation {
             reflect: dynamics::Data::new(plant.model()),
             body_frame,
+            push_frames,
+            grab: None,
             pfl,
             path: Desired::zeros(n),
             placed: dynamics::Data::new(controller.model()),
@@ -355,6 +367,7 @@ impl Simulation {
         let plane_on = self.scenario.obstacle.enabled;
         let isolated = (self.estimator).identify(self.sensing.last().q, &self.scene, plane_on, t); // links, F̂
         self.snapshot(t, &ts, &plane, &contact, isolated);
+        self.apply_pushes(t);
         self.plant.advance(&self.signals.u, dt, &self.scene);
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
         self.close_tick();
@@ -610,6 +623,7 @@ impl Simulation {
             p.reset();
         }
         self.signals.holding = false;
+        self.grab = None;
         self.log.clear();
         self.stats.reset();
         self.start();
