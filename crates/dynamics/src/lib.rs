@@ -49,7 +49,10 @@ pub use reflected::{
     factor_mass_matrix, factor_mass_matrix_from_placements, factor_placed_mass_matrix,
     reflected_mass, reflected_mass_factored, reflected_masses_factored,
 };
-pub use regular_file::{read_regular_file, read_regular_text, regular_file_kind, FileError};
+pub use regular_file::{
+    open_regular_file, read_regular_file, read_regular_text, regular_file_kind, size as file_size,
+    FileError,
+};
 pub use rnea::{
     gravity_torque, gravity_torque_placed, inverse_dynamics, inverse_dynamics_placed,
     velocity_product,

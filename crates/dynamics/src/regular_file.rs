@@ -25,10 +25,15 @@ pub enum FileError {
     },
 }
 
-/// `n` bytes in the unit a person reads: `64 MiB`, `1.5 MiB`, `900 bytes`.
-fn size(n: u64) -> String {
+/// `n` bytes in the unit a person reads: `64 MiB`, `1.5 MiB`, `2 GiB`, `900 bytes`.
+pub fn size(n: u64) -> String {
     const MIB: u64 = 1 << 20;
-    if n >= MIB && n.is_multiple_of(MIB) {
+    const GIB: u64 = 1 << 30;
+    if n >= GIB && n.is_multiple_of(GIB) {
+        format!("{} GiB", n / GIB)
+    } else if n >= GIB {
+        format!("{:.1} GiB", n as f64 / GIB as f64)
+    } else if n >= MIB && n.is_multiple_of(MIB) {
         format!("{} MiB", n / MIB)
     } else if n >= MIB {
         format!("{:.1} MiB", n as f64 / MIB as f64)
@@ -44,15 +49,11 @@ pub fn read_regular_file(
     limit: u64,
     what: &'static str,
 ) -> Result<Vec<u8>, FileError> {
-    let meta = std::fs::metadata(path).map_err(FileError::Io)?;
-    check(&meta, limit, what)?;
-    let file = std::fs::File::open(path).map_err(FileError::Io)?;
-    // The path may have been replaced between the two calls: check what was opened. (A
-    // FIFO swapped in within that window would still block the open itself; std has no
-    // portable non-blocking open, and the window is two system calls wide.)
-    let meta = file.metadata().map_err(FileError::Io)?;
-    check(&meta, limit, what)?;
-    let mut bytes = Vec::with_capacity(meta.len().min(limit.saturating_add(1)) as usize);
+    let (file, len) = open_regular_file(path)?;
+    if len > limit {
+        return Err(FileError::TooLarge { len, limit, what });
+    }
+    let mut bytes = Vec::with_capacity(len.min(limit.saturating_add(1)) as usize);
     // `take` bounds the read even if the file grows meanwhile (or lies about its size, as
     // files under /proc do).
     file.take(limit.saturating_add(1))
@@ -66,6 +67,21 @@ pub fn read_regular_file(
         });
     }
     Ok(bytes)
+}
+
+/// Opens the regular file `path` for a caller that streams it, and returns it with its
+/// size (bytes, as its metadata says): refused by its type, before the open, as
+/// [`read_regular_file`] does. The caller bounds what it reads (`Read::take`).
+pub fn open_regular_file(path: &Path) -> Result<(std::fs::File, u64), FileError> {
+    let meta = std::fs::metadata(path).map_err(FileError::Io)?;
+    kind(&meta)?;
+    let file = std::fs::File::open(path).map_err(FileError::Io)?;
+    // The path may have been replaced between the two calls: check what was opened. (A
+    // FIFO swapped in within that window would still block the open itself; std has no
+    // portable non-blocking open, and the window is two system calls wide.)
+    let meta = file.metadata().map_err(FileError::Io)?;
+    kind(&meta)?;
+    Ok((file, meta.len()))
 }
 
 /// [`read_regular_file`] of UTF-8 text; a file that is not is an I/O error of kind
@@ -91,18 +107,6 @@ pub fn regular_file_kind(path: &Path) -> Result<bool, FileError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
         Err(e) => Err(FileError::Io(e)),
     }
-}
-
-fn check(meta: &std::fs::Metadata, limit: u64, what: &'static str) -> Result<(), FileError> {
-    kind(meta)?;
-    if meta.len() > limit {
-        return Err(FileError::TooLarge {
-            len: meta.len(),
-            limit,
-            what,
-        });
-    }
-    Ok(())
 }
 
 /// Refuses directories, devices, FIFOs and sockets by their type.

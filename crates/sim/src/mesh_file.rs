@@ -22,7 +22,10 @@ pub const MESH_FORMATS: &str = "STL, OBJ and COLLADA (.stl, .obj, .dae)";
 
 /// Largest mesh file read (bytes): 64 MiB, as for a URDF. The reference Sawyer's largest
 /// mesh is 1.6 MB; a COLLADA file's XML tree takes several times its size in memory.
+/// A binary STL may be larger ([`MAX_STREAMED_STL_BYTES`]): it is streamed to its hull.
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
+
+pub use stl_stream::MAX_STREAMED_STL_BYTES;
 
 /// A triangle surface read from a file: positions (m, the mesh's frame, scaled) and
 /// counter-clockwise triangles seen from outside (turned when a negative scale mirrors
@@ -78,11 +81,68 @@ impl MeshFormat {
 
 /// Reads a mesh file, scaled per axis (the URDF's `scale`). The error is one line saying
 /// what is wrong with the file (the caller names the file and who asked for it).
+///
+/// A file of at most [`MAX_MESH_BYTES`] is read whole. A binary STL above that, up to
+/// [`MAX_STREAMED_STL_BYTES`], is streamed and only its convex hull kept (see
+/// `stl_stream.rs`): the mesh returned is that hull. Anything larger is refused with the
+/// fix (decimate the mesh, or give the link a primitive shape).
 pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<TriMesh, String> {
-    let bytes = dynamics::read_regular_file(path, MAX_MESH_BYTES, "mesh file")
-        .map_err(|e| e.to_string())?;
-    parse_mesh(&bytes, path, scale)
+    use std::io::Read;
+    let (file, len) = dynamics::open_regular_file(path).map_err(|e| e.to_string())?;
+    let io = |e: std::io::Error| dynamics::FileError::Io(e).to_string();
+    if len <= MAX_MESH_BYTES {
+        let mut bytes = Vec::with_capacity(len as usize);
+        // `take`: a file that grows meanwhile, or lies about its size, is still bounded.
+        (&file)
+            .take(MAX_MESH_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_MESH_BYTES {
+            let e = dynamics::FileError::TooLarge {
+                len: bytes.len() as u64,
+                limit: MAX_MESH_BYTES,
+                what: "mesh file",
+            };
+            return Err(e.to_string());
+        }
+        return parse_mesh(&bytes, path, scale);
+    }
+    let mut head = Vec::with_capacity(84);
+    (&file).take(84).read_to_end(&mut head).map_err(io)?;
+    let format = MeshFormat::detect(path, &head);
+    let binary_stl = stl_stream::is_binary_by_size(&head, len);
+    if format == Some(MeshFormat::Stl) && binary_stl && len <= MAX_STREAMED_STL_BYTES {
+        return stl_stream::binary_stl_hull(file, len, scale);
+    }
+    let size = dynamics::file_size;
+    let why = match (format, binary_stl) {
+        (Some(MeshFormat::Stl), true) => format!(
+            "is a binary STL of {}, over the {} one may be",
+            size(len),
+            size(MAX_STREAMED_STL_BYTES)
+        ),
+        (Some(MeshFormat::Stl), false) => format!(
+            "is {}, over the {} a mesh file may be (a binary STL, whose convex hull is read \
+             streaming, may be up to {}; this one is ASCII or its size does not match its \
+             triangle count)",
+            size(len),
+            size(MAX_MESH_BYTES),
+            size(MAX_STREAMED_STL_BYTES)
+        ),
+        _ => format!(
+            "is {}, over the {} a mesh file may be (a binary STL may be up to {})",
+            size(len),
+            size(MAX_MESH_BYTES),
+            size(MAX_STREAMED_STL_BYTES)
+        ),
+    };
+    Err(format!("{why}: {TOO_LARGE_FIX}"))
 }
+
+/// What to do about a mesh file too large to read.
+pub const TOO_LARGE_FIX: &str = "decimate it to fewer triangles (MeshLab's Simplification: \
+    Quadric Edge Collapse Decimation, or `meshlabserver`; Blender's Decimate modifier) and \
+    save it as binary STL, or use a primitive shape (box, cylinder, sphere) instead";
 
 /// One warning per mesh file of `model` (visual or collision) that cannot be found or
 /// read, each one line naming the model, the links that use it, the mesh and why. For the
@@ -136,26 +196,45 @@ pub fn model_mesh_warnings(model: &dynamics::Model) -> Vec<String> {
 /// with `solid` and is all ASCII is an ASCII STL, whose size says nothing.
 fn check_binary_stl_count(bytes: &[u8]) -> Result<(), String> {
     const HEADER: usize = 84;
-    const TRIANGLE: usize = 50;
     let ascii = bytes.trim_ascii_start().starts_with(b"solid") && bytes.is_ascii();
     if ascii || bytes.len() < HEADER {
         return Ok(());
     }
     let declared = u32::from_le_bytes(bytes[80..HEADER].try_into().expect("4 bytes"));
-    let body = bytes.len() - HEADER;
+    match binary_stl_count_problem(
+        declared,
+        bytes.len(),
+        bytes.ends_with(b"\n"),
+        bytes.ends_with(b"\r\n"),
+    ) {
+        Some(problem) => Err(problem),
+        None => Ok(()),
+    }
+}
+
+/// The refusal of a binary STL of `len` bytes that declares `declared` triangles, if its
+/// size does not hold them (a line break after them, `\n` or `\r\n`, allowed).
+fn binary_stl_count_problem(
+    declared: u32,
+    len: usize,
+    ends_nl: bool,
+    ends_crlf: bool,
+) -> Option<String> {
+    const HEADER: usize = 84;
+    const TRIANGLE: usize = 50;
+    let body = len - HEADER;
     // Some exporters end the file with a line break; the parser allows it, so do we.
     let body = match body % TRIANGLE {
-        1 if bytes.ends_with(b"\n") => body - 1,
-        2 if bytes.ends_with(b"\r\n") => body - 2,
+        1 if ends_nl => body - 1,
+        2 if ends_crlf => body - 2,
         _ => body,
     };
     if body.is_multiple_of(TRIANGLE) && body / TRIANGLE == declared as usize {
-        return Ok(());
+        return None;
     }
-    Err(format!(
-        "is a binary STL declaring {declared} triangles, but its {} bytes hold {}{} \
+    Some(format!(
+        "is a binary STL declaring {declared} triangles, but its {len} bytes hold {}{} \
          (84 bytes of header and count, 50 a triangle): the file is cut or padded",
-        bytes.len(),
         body / TRIANGLE,
         if body.is_multiple_of(TRIANGLE) {
             String::new()
@@ -236,22 +315,35 @@ fn surface(meshes: &[mesh_loader::Mesh], scale: [f64; 3]) -> Result<TriMesh, Str
             }
         }
     }
-    if positions.iter().flatten().any(|x| !x.is_finite()) {
-        return Err("holds a non-finite vertex (after scaling)".into());
-    }
-    // A vertex farther than any position a scenario may name (m, the mesh's frame) is a
-    // wrong unit or scale, and would overflow the geometry's distance queries.
-    let far = crate::scenario::ranges::MAX_POSITION_M;
-    if let Some(x) = positions.iter().flatten().find(|x| x.abs() > far) {
-        return Err(format!(
-            "holds a vertex {x:.3e} m from its origin (after scaling), over the {far} m a \
-             mesh may reach: check the file's unit and the URDF's scale"
-        ));
+    // Non-finite first, then too far, as a streamed STL says it of its first such vertex.
+    let coords = || positions.iter().flatten().copied();
+    let bad = coords()
+        .find(|x| !x.is_finite())
+        .or_else(|| coords().find_map(|x| vertex_problem(x).map(|_| x)));
+    if let Some(problem) = bad.and_then(vertex_problem) {
+        return Err(problem);
     }
     Ok(TriMesh {
         positions,
         triangles,
     })
+}
+
+/// What is wrong with a vertex coordinate `x` (m, after scaling), if anything: not finite,
+/// or farther than any position a scenario may name (a wrong unit or scale, which would
+/// overflow the geometry's distance queries).
+fn vertex_problem(x: f64) -> Option<String> {
+    let far = crate::scenario::ranges::MAX_POSITION_M;
+    if !x.is_finite() {
+        Some("holds a non-finite vertex (after scaling)".into())
+    } else if x.abs() > far {
+        Some(format!(
+            "holds a vertex {x:.3e} m from its origin (after scaling), over the {far} m a \
+             mesh may reach: check the file's unit and the URDF's scale"
+        ))
+    } else {
+        None
+    }
 }
 
 /// Twice the area of triangle a b c.
@@ -305,5 +397,6 @@ fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
 }
 
 pub mod samples;
+mod stl_stream;
 #[cfg(test)]
 mod tests;

@@ -169,3 +169,100 @@ fn only_regular_files_of_bounded_size_are_read() {
     let e = read_mesh(&dir.path().join("missing.dae"), [1.0; 3]).unwrap_err();
     assert!(e.starts_with("cannot be read"), "{e}");
 }
+
+/// A binary STL of `triangles` triangles: the 12 of a box of `size`, then `triangles - 12`
+/// small ones inside it (deterministic corners), written to `path` as it goes.
+fn write_box_with_inside(path: &Path, size: [f64; 3], triangles: u32) {
+    use std::io::Write;
+    let boxed = box_stl_binary(size);
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    w.write_all(&boxed[..80]).unwrap();
+    w.write_all(&triangles.to_le_bytes()).unwrap();
+    w.write_all(&boxed[84..]).unwrap();
+    let mut x = 1u64;
+    let mut inside = |k: usize| {
+        // xorshift64: any spread of corners does.
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.9 * size[k]
+    };
+    for _ in 12..triangles {
+        w.write_all(&[0u8; 12]).unwrap();
+        for _ in 0..3 {
+            for k in 0..3 {
+                w.write_all(&(inside(k) as f32).to_le_bytes()).unwrap();
+            }
+        }
+        w.write_all(&[0u8; 2]).unwrap();
+    }
+    w.flush().unwrap();
+}
+
+/// Issue 22: an STL over the 64 MiB read whole was refused (and one of 1e7 triangles ran
+/// for 15 min before). A binary STL is now streamed to its hull, up to 1 GiB: a box with
+/// 1.35 million triangles inside it reads as the box alone.
+#[test]
+fn a_binary_stl_over_64_mib_is_streamed_to_its_hull() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.stl");
+    let triangles = (MAX_MESH_BYTES / 50 + 1000) as u32;
+    write_box_with_inside(&path, SIZE, triangles);
+    assert!(std::fs::metadata(&path).unwrap().len() > MAX_MESH_BYTES);
+    let hull = read_mesh(&path, [1.0; 3]).unwrap();
+    check_box("streamed box", &hull, SIZE);
+    // Scaled and mirrored: still the box, facing outwards.
+    let hull = read_mesh(&path, [-2.0, 1.0, 1.0]).unwrap();
+    check_box(
+        "streamed box, mirrored",
+        &hull,
+        [2.0 * SIZE[0], SIZE[1], SIZE[2]],
+    );
+    // Every vertex is checked as in a file read whole.
+    let e = read_mesh(&path, [1e306; 3]).unwrap_err();
+    assert!(e.contains("over the 1000 m a mesh may reach"), "{e}");
+    // A count that disagrees with the size: the file is not taken for a binary STL.
+    {
+        use std::io::{Seek, Write};
+        let mut f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        f.seek(std::io::SeekFrom::Start(80)).unwrap();
+        f.write_all(&(triangles - 1).to_le_bytes()).unwrap();
+    }
+    let e = read_mesh(&path, [1.0; 3]).unwrap_err();
+    assert!(
+        e.contains("over the 64 MiB a mesh file may be")
+            && e.contains("does not match its triangle count")
+            && e.contains("decimate it"),
+        "{e}"
+    );
+    assert!(!e.contains('\n'));
+}
+
+/// Above 1 GiB a binary STL is refused by its size, unread, with the fix.
+#[test]
+fn a_binary_stl_over_the_streaming_limit_is_refused_with_the_fix() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.stl");
+    let triangles = (MAX_STREAMED_STL_BYTES / 50 * 3 / 2) as u32;
+    let mut f = std::fs::File::create(&path).unwrap();
+    f.write_all(&[b' '; 80]).unwrap();
+    f.write_all(&triangles.to_le_bytes()).unwrap();
+    // Sparse: nothing is written past the header.
+    f.set_len(84 + 50 * u64::from(triangles)).unwrap();
+    let e = read_mesh(&path, [1.0; 3]).unwrap_err();
+    assert!(
+        e.starts_with("is a binary STL of 1.5 GiB, over the 1 GiB one may be: decimate it")
+            && e.contains("MeshLab")
+            && e.contains("primitive shape"),
+        "{e}"
+    );
+    // An OBJ of the same size: over the 64 MiB, and the fix.
+    let obj = dir.path().join("huge.obj");
+    std::fs::rename(&path, &obj).unwrap();
+    let e = read_mesh(&obj, [1.0; 3]).unwrap_err();
+    assert!(
+        e.starts_with("is 1.5 GiB, over the 64 MiB a mesh file may be (a binary STL may be up to 1 GiB): decimate"),
+        "{e}"
+    );
+}
