@@ -8,6 +8,7 @@
 //! point sees the same draws.
 
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 use sim::Scenario;
@@ -41,24 +42,35 @@ impl Case {
     }
 }
 
+/// Sweeps of at most this many cases are checked whole before anything runs (some 0.1 ms
+/// a case); a larger one has a sample checked first ([`Spec::sample_ids`]) and each other
+/// case checked as it runs, so it starts at once.
+pub const CHECK_ALL_UP_TO: u64 = 4096;
+
+/// Sweeps of at most this many cases keep the fingerprint of every case's overrides that
+/// earlier versions wrote (their journals and tables resume and merge as before); a
+/// larger one's is of the sweep's definition, found without enumerating its cases.
+pub const CASE_FINGERPRINT_UP_TO: u64 = 100_000;
+
 impl Spec {
     /// How many cases the sweep holds.
     pub fn case_count(&self) -> u64 {
-        let grid: u64 = self.axes.iter().map(|a| a.values.len() as u64).product();
+        let grid: u64 = self.axes.iter().map(|a| a.values.len()).product();
         grid * self.random.as_ref().map_or(1, |r| r.n)
     }
 
-    /// Case `id` (< [`Spec::case_count`]).
+    /// Case `id` (< [`Spec::case_count`]): found from the id alone (mixed radix over the
+    /// axes, the last fastest, then the draw).
     pub fn case(&self, id: u64) -> Case {
         let n = self.random.as_ref().map_or(1, |r| r.n);
         let (mut grid, draw) = (id / n, id % n);
         let mut values = vec![(String::new(), toml::Value::Integer(0)); self.axes.len()];
         // Last axis fastest: peel indices off from the end.
         for (k, axis) in self.axes.iter().enumerate().rev() {
-            let len = axis.values.len() as u64;
-            let i = (grid % len) as usize;
+            let len = axis.values.len();
+            let i = grid % len;
             grid /= len;
-            values[k] = (axis.field.clone(), axis.values[i].clone());
+            values[k] = (axis.field.clone(), axis.values.get(i));
         }
         if let Some(r) = &self.random {
             for (k, f) in r.fields.iter().enumerate() {
@@ -73,9 +85,11 @@ impl Spec {
         (0..self.case_count()).map(|id| self.case(id)).collect()
     }
 
-    /// Checks every value of every axis (and each `[random]` field's bounds) on the base
+    /// Checks the values of every axis (and each `[random]` field's bounds) on the base
     /// scenario: a field that does not exist or a value of the wrong type is an error of
-    /// the sweep file, located at the value.
+    /// the sweep file, located at the value. An axis of more than 64 values has its first,
+    /// last and 14 spread between checked (a generated axis has one type throughout; a
+    /// long list's other values are checked with their cases).
     pub fn check_fields(&self) -> Result<(), SweepError> {
         let located = |line: usize, field: String, e: sim::ScenarioError| SweepError::Spec {
             file: self.file(),
@@ -84,10 +98,16 @@ impl Spec {
             message: e.message,
         };
         for axis in &self.axes {
-            for (i, (v, line)) in axis.values.iter().zip(&axis.lines).enumerate() {
+            for i in spread(axis.values.len(), 64, 16) {
+                let v = axis.values.get(i);
                 let mut sc = self.base.clone();
-                sc.apply_set(&format!("{}={v}", axis.field))
-                    .map_err(|e| located(*line, format!("axes.\"{}\"[{i}]", axis.field), e))?;
+                sc.apply_set(&format!("{}={v}", axis.field)).map_err(|e| {
+                    located(
+                        axis.values.line(i),
+                        format!("axes.\"{}\"[{i}]", axis.field),
+                        e,
+                    )
+                })?;
             }
         }
         if let Some(r) = &self.random {
@@ -106,67 +126,145 @@ impl Spec {
         Ok(())
     }
 
-    /// Builds and validates every case of `ids` before anything runs, on all cores: the
-    /// fields first ([`Spec::check_fields`], an error of the file), then each case's
-    /// scenario (`Scenario::validate`, and against its robot: joint counts, the contact
-    /// frame, the stability check the run would make). Returns, per case, `Ok` or the
-    /// one-line reason it is invalid. Scenarios are not kept (a worker rebuilds its case's),
-    /// so memory does not grow with the number of cases.
-    pub fn prepare(&self, ids: &[u64]) -> Result<Vec<Result<(), String>>, SweepError> {
-        self.check_fields()?;
-        let build = |id: u64| -> Result<Scenario, String> {
-            let sc = self
-                .case(id)
-                .scenario(&self.base)
-                .map_err(|e| e.to_string())?;
-            sc.validate().map_err(|e| e.to_string())?;
-            Ok(sc)
-        };
-        let keys: Vec<Result<String, String>> = ids
-            .par_iter()
-            .map(|&id| build(id).map(|sc| robot_key(&sc)))
-            .collect();
-        // The robot is loaded once per distinct [robot] section, not once per case.
-        let mut models: HashMap<String, Result<dynamics::Model, String>> = HashMap::new();
-        for (id, key) in ids.iter().zip(&keys) {
-            if let Ok(key) = key {
-                if !models.contains_key(key) {
-                    let sc = build(*id).expect("built once already");
-                    models.insert(key.clone(), sim::load_model(&sc).map_err(|e| e.to_string()));
-                }
+    /// The cases of `shard` (all, unsharded) checked before a sweep runs: every one when
+    /// there are at most [`CHECK_ALL_UP_TO`], else the first, the last and 14 drawn
+    /// between (the same ones every time), in id order.
+    pub fn sample_ids(&self, shard: Option<Shard>) -> Vec<u64> {
+        let (offset, step) = shard.map_or((0, 1), |s| (s.k - 1, s.n));
+        let len = shard_len(self.case_count(), shard);
+        let picks: Vec<u64> = if len <= CHECK_ALL_UP_TO {
+            (0..len).collect()
+        } else {
+            let mut v = vec![0, len - 1];
+            let mut x = 0x5eed_u64;
+            for _ in 0..14 {
+                x = splitmix64(x);
+                v.push(x % len);
             }
-        }
-        Ok(ids
-            .par_iter()
-            .zip(keys)
-            .map(|(&id, key)| {
-                let key = key?;
-                let model = models[&key].as_ref().map_err(Clone::clone)?;
-                let sc = build(id)?;
-                let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-                sc.validate_for_model(model.dof(), &frames)
-                    .map_err(|e| e.to_string())?;
-                sim::stability::check_before_run(model, &sc).map_err(|e| e.to_string())?;
-                Ok(())
-            })
-            .collect())
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        picks.into_iter().map(|i| offset + i * step).collect()
     }
 
-    /// A fingerprint of what the sweep computes: the base scenario (every field) and every
-    /// case's overrides. A folder of results belongs to one fingerprint; resuming or
-    /// merging with another is refused.
+    /// Builds and validates every case of `ids` before anything runs, on all cores: the
+    /// fields first ([`Spec::check_fields`], an error of the file), then each case as
+    /// [`Checker::check`] does. Returns, per case, `Ok` or the one-line reason it is
+    /// invalid.
+    pub fn prepare(&self, ids: &[u64]) -> Result<Vec<Result<(), String>>, SweepError> {
+        self.check_fields()?;
+        let checker = Checker::new(self);
+        Ok(ids.par_iter().map(|&id| checker.check(id)).collect())
+    }
+
+    /// A fingerprint of what the sweep computes: the base scenario (every field) and its
+    /// cases. A folder of results belongs to one fingerprint; resuming or merging with
+    /// another is refused. Up to [`CASE_FINGERPRINT_UP_TO`] cases, of every case's
+    /// overrides; above, of the axes' and `[random]`'s definitions (a range as its ends,
+    /// not its values), so it costs nothing however many cases there are.
     pub fn fingerprint(&self) -> String {
         let mut h = Fnv::new();
         h.write(self.base.to_toml_string().as_bytes());
         h.write(self.base.urdf_location().as_bytes());
-        for id in 0..self.case_count() {
-            h.write(&id.to_le_bytes());
-            for s in self.case(id).sets() {
-                h.write(s.as_bytes());
-                h.write(&[0]);
+        if self.case_count() <= CASE_FINGERPRINT_UP_TO {
+            for id in 0..self.case_count() {
+                h.write(&id.to_le_bytes());
+                for s in self.case(id).sets() {
+                    h.write(s.as_bytes());
+                    h.write(&[0]);
+                }
+            }
+            return format!("{:016x}", h.0);
+        }
+        h.write(b"definition 2\0");
+        h.write(&self.case_count().to_le_bytes());
+        for a in &self.axes {
+            h.write(a.field.as_bytes());
+            h.write(&[0]);
+            match &a.values {
+                crate::spec::Values::List { values, .. } => {
+                    for v in values {
+                        h.write(v.to_string().as_bytes());
+                        h.write(&[0]);
+                    }
+                }
+                crate::spec::Values::Range { first, count, .. } => {
+                    h.write(format!("range {first} {count}\0").as_bytes());
+                }
+                crate::spec::Values::Steps { from, to, steps, .. } => {
+                    h.write(format!("steps {from:?} {to:?} {steps}\0").as_bytes());
+                }
+            }
+        }
+        if let Some(r) = &self.random {
+            h.write(format!("random {} {}\0", r.n, r.seed).as_bytes());
+            for f in &r.fields {
+                h.write(format!("{} {:?}\0", f.field, f.dist).as_bytes());
             }
         }
         format!("{:016x}", h.0)
+    }
+}
+
+/// How many of `total` cases `shard` holds.
+pub fn shard_len(total: u64, shard: Option<Shard>) -> u64 {
+    match shard {
+        None => total,
+        Some(s) => (total + s.n - s.k) / s.n,
+    }
+}
+
+/// Indices `0..len`: all of them when at most `all_up_to`, else `picks` spread evenly
+/// with both ends.
+fn spread(len: u64, all_up_to: u64, picks: u64) -> Vec<u64> {
+    if len <= all_up_to {
+        return (0..len).collect();
+    }
+    let mut v: Vec<u64> = (0..picks).map(|k| k * (len - 1) / (picks - 1)).collect();
+    v.dedup();
+    v
+}
+
+/// Checks one case as `safetrack run` would check it before running: its scenario built
+/// (`Scenario::validate`) and, against its robot, the joint counts, the contact frame and
+/// the stability check. The robot is loaded once per distinct `[robot]` section, shared by
+/// the threads.
+pub struct Checker<'a> {
+    spec: &'a Spec,
+    models: Mutex<HashMap<String, Arc<Result<dynamics::Model, String>>>>,
+}
+
+impl<'a> Checker<'a> {
+    pub fn new(spec: &'a Spec) -> Checker<'a> {
+        Checker {
+            spec,
+            models: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// `Ok`, or the one-line reason case `id` is invalid.
+    pub fn check(&self, id: u64) -> Result<(), String> {
+        let sc = self
+            .spec
+            .case(id)
+            .scenario(&self.spec.base)
+            .map_err(|e| e.to_string())?;
+        sc.validate().map_err(|e| e.to_string())?;
+        let key = robot_key(&sc);
+        let model = {
+            let mut models = self.models.lock().unwrap_or_else(|p| p.into_inner());
+            models
+                .entry(key)
+                .or_insert_with(|| Arc::new(sim::load_model(&sc).map_err(|e| e.to_string())))
+                .clone()
+        };
+        let model = model.as_ref().as_ref().map_err(Clone::clone)?;
+        let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+        sc.validate_for_model(model.dof(), &frames)
+            .map_err(|e| e.to_string())?;
+        sim::stability::check_before_run(model, &sc).map_err(|e| e.to_string())?;
+        Ok(())
     }
 }
 

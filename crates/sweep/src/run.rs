@@ -99,28 +99,29 @@ fn run_in_pool(
     progress: impl Fn(u64, u64) + Sync + Send,
 ) -> Result<Outcome, SweepError> {
     let total = spec.case_count();
-    let ids: Vec<u64> = (0..total)
-        .filter(|id| opts.shard.is_none_or(|s| s.holds(*id)))
-        .collect();
-    let prepared = spec.prepare(&ids)?;
-    let invalid: Vec<String> = ids
+    let in_shard = |id: u64| opts.shard.is_none_or(|s| s.holds(id));
+    let shard_cases = crate::cases::shard_len(total, opts.shard);
+    // Checked before anything runs: every case of a small sweep, a sample of a large one
+    // (the others are checked each as it runs, by the same checks).
+    let sample = spec.sample_ids(opts.shard);
+    let prepared: HashMap<u64, Result<(), String>> =
+        sample.iter().copied().zip(spec.prepare(&sample)?).collect();
+    let invalid: Vec<String> = sample
         .iter()
-        .zip(&prepared)
-        .filter_map(|(id, p)| p.as_ref().err().map(|e| format!("case {id}: {e}")))
+        .filter_map(|id| prepared[id].as_ref().err().map(|e| format!("case {id}: {e}")))
         .collect();
     // A shard of only invalid cases still writes its table (the merge needs it).
-    if opts.shard.is_none() && !ids.is_empty() && invalid.len() == ids.len() {
+    let all_checked = sample.len() as u64 == shard_cases;
+    if opts.shard.is_none() && all_checked && !sample.is_empty() && invalid.len() == sample.len()
+    {
         return Err(SweepError::Other(format!(
-            "{}: every case{} is invalid, nothing was run; the first: {}",
+            "{}: every case is invalid, nothing was run; the first: {}",
             spec.file(),
-            opts.shard
-                .map(|s| format!(" of shard {}/{}", s.k, s.n))
-                .unwrap_or_default(),
             invalid[0]
         )));
     }
-    let first_valid = ids.iter().zip(&prepared).find(|(_, p)| p.is_ok());
-    check_metric(spec, first_valid.map(|(id, _)| *id))?;
+    let first_valid = sample.iter().find(|id| prepared[id].is_ok());
+    check_metric(spec, first_valid.copied())?;
     std::fs::create_dir_all(out).map_err(|e| {
         SweepError::Other(format!(
             "{}: cannot create the output folder: {e}",
@@ -142,25 +143,29 @@ fn run_in_pool(
         shard: opts.shard.map(|s| format!("{}/{}", s.k, s.n)),
     };
     let (journal, done) = Journal::open(&journal_path, &header)?;
-    let pending: Vec<(Case, &Result<(), String>)> = ids
-        .iter()
-        .zip(&prepared)
-        .filter(|(id, _)| !done.contains_key(id))
-        .map(|(id, p)| (spec.case(*id), p))
-        .collect();
-    before_run(&invalid, pending.len() as u64);
+    let done_here = done.keys().filter(|id| in_shard(**id)).count() as u64;
+    let n_pending = shard_cases - done_here;
+    before_run(&invalid, n_pending);
 
+    // The pending cases, enumerated lazily from their ids: nothing is built for a case
+    // until a worker takes it.
+    let checker = crate::cases::Checker::new(spec);
     let start = Instant::now();
     let finished = AtomicU64::new(0);
-    let n_pending = pending.len() as u64;
-    let new_rows: Vec<Result<Row, SweepError>> = pending
+    let new_rows: Vec<Result<Row, SweepError>> = (0..total)
         .into_par_iter()
-        .map(|(case, prepared)| {
+        .filter(|id| in_shard(*id) && !done.contains_key(id))
+        .map(|id| {
             let logs = opts.keep_logs.then(|| KeptLogs {
                 dir: out.join("cases"),
                 mcap: opts.mcap,
             });
-            let row = prepared_row(spec, &case, prepared, logs)?;
+            let case = spec.case(id);
+            let checked = match prepared.get(&id) {
+                Some(p) => p.clone(),
+                None => checker.check(id),
+            };
+            let row = prepared_row(spec, &case, &checked, logs)?;
             journal.append(&row)?;
             progress(finished.fetch_add(1, Ordering::Relaxed) + 1, n_pending);
             Ok(row)
@@ -192,7 +197,7 @@ fn run_in_pool(
         crate::page::write_page(out, &rows, &crate::page::PageSpec::of(spec))?;
     }
     Ok(Outcome {
-        cases: ids.len() as u64,
+        cases: shard_cases,
         skipped,
         done_now: n_pending,
         ok: count("ok"),

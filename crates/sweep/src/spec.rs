@@ -52,9 +52,70 @@ pub struct Spec {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
     pub field: String,
-    pub values: Vec<toml::Value>,
-    /// 1-based line of each value in the sweep file (the key's for generated ones).
-    pub lines: Vec<usize>,
+    pub values: Values,
+}
+
+/// The values of an axis: listed in the file, or generated (kept as their rule, so an axis
+/// of ten million seeds takes no memory and case `id` is found from its index alone).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Values {
+    /// Each value as the file lists it, with its 1-based line.
+    List {
+        values: Vec<toml::Value>,
+        lines: Vec<usize>,
+    },
+    /// `{ range = [first, first + count - 1] }`: integers, given on `line`.
+    Range { first: i64, count: u64, line: usize },
+    /// `{ from, to, steps }`: `steps` floats, both ends included, given on `line`.
+    Steps {
+        from: f64,
+        to: f64,
+        steps: u64,
+        line: usize,
+    },
+}
+
+impl Values {
+    /// How many values.
+    pub fn len(&self) -> u64 {
+        match self {
+            Values::List { values, .. } => values.len() as u64,
+            Values::Range { count, .. } => *count,
+            Values::Steps { steps, .. } => *steps,
+        }
+    }
+
+    /// Never true: an axis has a value at least (the file is refused otherwise).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Value `i` (< [`Values::len`]).
+    pub fn get(&self, i: u64) -> toml::Value {
+        match self {
+            Values::List { values, .. } => values[i as usize].clone(),
+            Values::Range { first, .. } => toml::Value::Integer(first + i as i64),
+            // from + i (to − from) / (steps − 1), the last exactly `to`.
+            Values::Steps { from, to, steps, .. } => toml::Value::Float(if i + 1 == *steps {
+                *to
+            } else {
+                from + (to - from) * i as f64 / (*steps - 1) as f64
+            }),
+        }
+    }
+
+    /// The 1-based line of value `i` in the sweep file (the key's for a generated one).
+    pub fn line(&self, i: u64) -> usize {
+        match self {
+            Values::List { lines, .. } => lines[i as usize],
+            Values::Range { line, .. } | Values::Steps { line, .. } => *line,
+        }
+    }
+
+    /// Every value, in order.
+    pub fn iter(&self) -> impl Iterator<Item = toml::Value> + '_ {
+        (0..self.len()).map(|i| self.get(i))
+    }
 }
 
 /// `[random]`: `n` draws per grid point, the same `n` draws at every grid point (common
@@ -196,7 +257,7 @@ impl Spec {
         let mut seen: Vec<(&str, usize)> = Vec::new();
         let fields = axes
             .iter()
-            .map(|a: &Axis| (a.field.as_str(), a.lines[0]))
+            .map(|a: &Axis| (a.field.as_str(), a.values.line(0)))
             .chain(
                 random
                     .iter()
@@ -245,7 +306,7 @@ impl Spec {
         let grid = self
             .axes
             .iter()
-            .fold(1u64, |n, a| n.saturating_mul(a.values.len() as u64));
+            .fold(1u64, |n, a| n.saturating_mul(a.values.len()));
         grid.saturating_mul(self.random.as_ref().map_or(1, |r| r.n))
     }
 
@@ -285,7 +346,7 @@ fn parse_axes(text: &str, t: &DeTable<'_>, err: &ErrFn<'_>) -> Result<Vec<Axis>,
         let field = key.get_ref().to_string();
         let shown = format!("axes.\"{field}\"");
         let line = line_of(text, key.span().start);
-        let (values, lines) = match value.get_ref() {
+        let values = match value.get_ref() {
             DeValue::Array(a) => {
                 if a.is_empty() {
                     return Err(err(Some(line), &shown, "has no values".into()));
@@ -296,13 +357,9 @@ fn parse_axes(text: &str, t: &DeTable<'_>, err: &ErrFn<'_>) -> Result<Vec<Axis>,
                     values.push(to_value(text, e));
                     lines.push(line_of(text, e.span().start));
                 }
-                (values, lines)
+                Values::List { values, lines }
             }
-            DeValue::Table(g) => {
-                let values = generated(text, g, &shown, line, err)?;
-                let lines = vec![line; values.len()];
-                (values, lines)
-            }
+            DeValue::Table(g) => generated(text, g, &shown, line, err)?,
             _ => return Err(err(
                 Some(line),
                 &shown,
@@ -310,11 +367,7 @@ fn parse_axes(text: &str, t: &DeTable<'_>, err: &ErrFn<'_>) -> Result<Vec<Axis>,
                     .into(),
             )),
         };
-        axes.push(Axis {
-            field,
-            values,
-            lines,
-        });
+        axes.push(Axis { field, values });
     }
     Ok(axes)
 }
@@ -326,7 +379,7 @@ fn generated(
     shown: &str,
     line: usize,
     err: &ErrFn<'_>,
-) -> Result<Vec<toml::Value>, SweepError> {
+) -> Result<Values, SweepError> {
     let get = |k: &str| {
         g.iter()
             .find(|(key, _)| key.get_ref().as_ref() == k)
@@ -364,7 +417,11 @@ fn generated(
                 format!("{count} values, more than a sweep may hold ({MAX_CASES})"),
             ));
         }
-        return Ok((a..=b).map(toml::Value::Integer).collect());
+        return Ok(Values::Range {
+            first: a,
+            count: count as u64,
+            line,
+        });
     }
     let mut sorted = keys.clone();
     sorted.sort();
@@ -390,20 +447,12 @@ fn generated(
                 ))
             }
         };
-        if steps == 1 {
-            return Ok(vec![toml::Value::Float(from)]);
-        }
-        // from + i (to − from) / (steps − 1), the last exactly `to`.
-        return Ok((0..steps)
-            .map(|i| {
-                let x = if i + 1 == steps {
-                    to
-                } else {
-                    from + (to - from) * i as f64 / (steps - 1) as f64
-                };
-                toml::Value::Float(x)
-            })
-            .collect());
+        return Ok(Values::Steps {
+            from,
+            to,
+            steps: steps as u64,
+            line,
+        });
     }
     Err(err(
         Some(line),

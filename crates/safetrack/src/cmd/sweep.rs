@@ -124,6 +124,29 @@ pub fn run(args: Args) -> Result<i32> {
     };
     let show_bar = !args.quiet && std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::hidden();
+    // A large sweep starts at once: a sample is checked first, the other cases as they
+    // run. Say so, and show the bar from the start.
+    let cases = sweep::cases::shard_len(spec.case_count(), shard);
+    if !args.quiet && cases > sweep::cases::CHECK_ALL_UP_TO {
+        eprintln!(
+            "sweep: {cases} cases{}: checking {} of them now (the first, the last and some \
+             between), each of the others as it runs",
+            shard
+                .map(|s| format!(" in shard {}/{}", s.k, s.n))
+                .unwrap_or_default(),
+            spec.sample_ids(shard).len()
+        );
+    }
+    if show_bar {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{prefix:>8} {spinner} {msg}, {elapsed}")
+                .expect("a valid template"),
+        );
+        bar.set_prefix("sweep");
+        bar.set_message("checking the cases");
+        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    }
     let what = shard
         .map(|s| format!(" (shard {}/{})", s.k, s.n))
         .unwrap_or_default();
@@ -132,16 +155,18 @@ pub fn run(args: Args) -> Result<i32> {
         out,
         &opts,
         |invalid, pending| {
-            for m in invalid.iter().take(10) {
-                eprintln!("invalid: {m}");
-            }
-            if invalid.len() > 10 {
-                eprintln!(
-                    "invalid: … and {} more (every one is a row with status invalid)",
-                    invalid.len() - 10
-                );
-            }
-            if show_bar && pending > 0 {
+            bar.suspend(|| {
+                for m in invalid.iter().take(10) {
+                    eprintln!("invalid: {m}");
+                }
+                if invalid.len() > 10 {
+                    eprintln!(
+                        "invalid: … and {} more (every one is a row with status invalid)",
+                        invalid.len() - 10
+                    );
+                }
+            });
+            if show_bar {
                 bar.set_length(pending);
                 bar.set_style(
                     indicatif::ProgressStyle::with_template(
@@ -150,8 +175,7 @@ pub fn run(args: Args) -> Result<i32> {
                     .expect("a valid template")
                     .progress_chars("=> "),
                 );
-                bar.set_prefix("sweep");
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                bar.set_message("");
             }
         },
         |done, _| bar.set_position(done),
