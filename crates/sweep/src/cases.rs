@@ -192,7 +192,9 @@ impl Spec {
                 crate::spec::Values::Range { first, count, .. } => {
                     h.write(format!("range {first} {count}\0").as_bytes());
                 }
-                crate::spec::Values::Steps { from, to, steps, .. } => {
+                crate::spec::Values::Steps {
+                    from, to, steps, ..
+                } => {
                     h.write(format!("steps {from:?} {to:?} {steps}\0").as_bytes());
                 }
             }

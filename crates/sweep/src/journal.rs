@@ -19,6 +19,10 @@ use serde_json::json;
 use crate::table::{Cell, Row};
 use crate::SweepError;
 
+/// Largest journal read back, bytes: 4 GiB, some 1.6 million cases of 2.5 kB (every row
+/// is decoded into memory to rebuild the tables).
+pub const MAX_JOURNAL_BYTES: u64 = 4 << 30;
+
 /// What a journal belongs to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Header {
@@ -58,8 +62,32 @@ impl Journal {
             .open(path)
             .map_err(|e| io("open", e))?;
         lock(&file, path)?;
+        let len = file.metadata().map_err(|e| io("read", e))?.len();
+        let too_large = |len: u64| {
+            SweepError::Other(format!(
+                "{}: {}; nothing was run: a sweep this large runs as shards (--shard K/N), \
+                 each with a journal of its own",
+                path.display(),
+                dynamics::FileError::TooLarge {
+                    len,
+                    limit: MAX_JOURNAL_BYTES,
+                    what: "sweep journal",
+                }
+            ))
+        };
+        if len > MAX_JOURNAL_BYTES {
+            return Err(too_large(len));
+        }
         let mut text = String::new();
-        file.read_to_string(&mut text).map_err(|e| io("read", e))?;
+        // `take`: the file cannot grow past the bound while it is read (it is locked, but
+        // the lock is advisory).
+        (&mut file)
+            .take(MAX_JOURNAL_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| io("read", e))?;
+        if text.len() as u64 > MAX_JOURNAL_BYTES {
+            return Err(too_large(text.len() as u64));
+        }
         // Only complete lines count: a write cut by a crash leaves a tail without '\n'.
         let complete = text.rfind('\n').map_or(0, |i| i + 1);
         if complete < text.len() {
@@ -325,6 +353,30 @@ mod tests {
         };
         let e = Journal::open(&path, &other).err().unwrap().to_string();
         assert!(e.contains("another sweep"), "{e}");
+    }
+
+    /// Issue 22: a journal is read with a size limit, as every file the program reads; a
+    /// larger one is refused, unread, naming the file, its size, the limit and the fix.
+    #[test]
+    fn a_journal_over_its_size_limit_is_refused_unread() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("journal.jsonl");
+        // Sparse: nothing is written.
+        File::create(&path)
+            .unwrap()
+            .set_len(MAX_JOURNAL_BYTES + (1 << 29))
+            .unwrap();
+        let e = Journal::open(&path, &header())
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(
+            e.contains(
+                "journal.jsonl: is 4.5 GiB, over the 4 GiB a sweep journal may be; nothing was run"
+            ) && e.contains("--shard K/N"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'));
     }
 
     /// Issue 22: a FIFO where the journal goes blocked the open; refused by its type.

@@ -108,12 +108,16 @@ fn run_in_pool(
         sample.iter().copied().zip(spec.prepare(&sample)?).collect();
     let invalid: Vec<String> = sample
         .iter()
-        .filter_map(|id| prepared[id].as_ref().err().map(|e| format!("case {id}: {e}")))
+        .filter_map(|id| {
+            prepared[id]
+                .as_ref()
+                .err()
+                .map(|e| format!("case {id}: {e}"))
+        })
         .collect();
     // A shard of only invalid cases still writes its table (the merge needs it).
     let all_checked = sample.len() as u64 == shard_cases;
-    if opts.shard.is_none() && all_checked && !sample.is_empty() && invalid.len() == sample.len()
-    {
+    if opts.shard.is_none() && all_checked && !sample.is_empty() && invalid.len() == sample.len() {
         return Err(SweepError::Other(format!(
             "{}: every case is invalid, nothing was run; the first: {}",
             spec.file(),

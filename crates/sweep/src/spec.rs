@@ -96,7 +96,9 @@ impl Values {
             Values::List { values, .. } => values[i as usize].clone(),
             Values::Range { first, .. } => toml::Value::Integer(first + i as i64),
             // from + i (to − from) / (steps − 1), the last exactly `to`.
-            Values::Steps { from, to, steps, .. } => toml::Value::Float(if i + 1 == *steps {
+            Values::Steps {
+                from, to, steps, ..
+            } => toml::Value::Float(if i + 1 == *steps {
                 *to
             } else {
                 from + (to - from) * i as f64 / (*steps - 1) as f64

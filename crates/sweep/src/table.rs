@@ -108,6 +108,10 @@ pub fn flatten_into(row: &mut Row, name: &str, value: &serde_json::Value) {
 }
 
 /// The prefix of a summary key that is also a scenario section (see [`summary_column`]).
+/// Largest sweep table (`results.parquet`, a shard's `K-of-N.parquet`) read back, bytes:
+/// 1 GiB, some million cases; every row is decoded into memory.
+pub const MAX_TABLE_BYTES: u64 = 1 << 30;
+
 pub const SUMMARY_PREFIX: &str = "summary.";
 
 /// The sections of a scenario (`robot`, …, `obstacles`, `events`): the first part of
@@ -345,9 +349,20 @@ pub fn write_csv(path: &Path, rows: &[Row], meta: &TableMeta) -> Result<(), Swee
 pub fn read_parquet(path: &Path) -> Result<(Vec<Row>, HashMap<String, String>), SweepError> {
     let bad =
         |e: String| SweepError::Other(format!("{}: cannot read the table: {e}", path.display()));
-    // A shard file that is a FIFO would block the open (dynamics::regular_file).
-    dynamics::regular_file_kind(path).map_err(|e| bad(e.to_string()))?;
-    let file = File::open(path).map_err(|e| bad(e.to_string()))?;
+    // A shard file that is a FIFO would block the open (dynamics::regular_file), and one
+    // of any size would be decoded into memory: its type and size first.
+    let (file, len) = dynamics::open_regular_file(path).map_err(|e| bad(e.to_string()))?;
+    if len > MAX_TABLE_BYTES {
+        let e = dynamics::FileError::TooLarge {
+            len,
+            limit: MAX_TABLE_BYTES,
+            what: "sweep table",
+        };
+        return Err(bad(format!(
+            "{e}: too large to merge on one machine; read the tables with pyarrow or polars \
+             instead"
+        )));
+    }
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(e.to_string()))?;
     let metadata = builder.schema().metadata().clone();
     let reader = builder.build().map_err(|e| bad(e.to_string()))?;
@@ -436,6 +451,24 @@ fn partial_path(path: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 22: a shard's table is read with a size limit; a larger one is refused
+    /// unread, in one line naming it.
+    #[test]
+    fn a_table_over_its_size_limit_is_refused_unread() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("1-of-2.parquet");
+        File::create(&path)
+            .unwrap()
+            .set_len(MAX_TABLE_BYTES * 3 / 2)
+            .unwrap();
+        let e = read_parquet(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("1-of-2.parquet: cannot read the table: is 1.5 GiB, over the 1 GiB a sweep table may be: too large"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'));
+    }
 
     #[test]
     fn flattening_names_objects_and_arrays() {

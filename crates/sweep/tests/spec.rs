@@ -224,3 +224,70 @@ fn a_scenario_or_sweep_file_that_is_no_regular_file_says_what_it_is() {
         }
     }
 }
+
+/// Issue 22: a sweep of ten million cases spent minutes enumerating and checking every
+/// case before the first ran. Its cases are now found from their ids (an axis keeps its
+/// rule, not its values), a sample is checked, and the fingerprint is of the definition.
+#[test]
+fn a_sweep_of_ten_million_cases_is_enumerated_from_the_ids() {
+    let text =
+        "[axes]\n\"scaling.tau_stop\" = [4.0, 6.0]\n\"sensors.seed\" = { range = [1, 5000000] }\n";
+    let spec = parse(text).unwrap();
+    assert_eq!(spec.case_count(), 10_000_000);
+    let last = spec.case(9_999_999);
+    assert_eq!(
+        last.sets(),
+        ["scaling.tau_stop=6.0", "sensors.seed=5000000"]
+    );
+    assert_eq!(spec.case(5_000_000).sets()[1], "sensors.seed=1");
+    // The sample: first, last and some between, sorted, each once; in a shard, its own.
+    let ids = spec.sample_ids(None);
+    assert_eq!((ids[0], *ids.last().unwrap()), (0, 9_999_999));
+    assert!(ids.len() >= 8 && ids.len() <= 16, "{ids:?}");
+    assert!(ids.windows(2).all(|w| w[0] < w[1]));
+    let shard = Shard::new(3, 7).unwrap();
+    let in_shard = spec.sample_ids(Some(shard));
+    assert!(in_shard.iter().all(|id| shard.holds(*id)), "{in_shard:?}");
+    assert_eq!(in_shard[0], 2);
+    assert_eq!(
+        sweep::cases::shard_len(spec.case_count(), Some(shard)),
+        (0..10_000_000u64).filter(|id| shard.holds(*id)).count() as u64
+    );
+    assert!(spec.prepare(&ids).unwrap().iter().all(Result::is_ok));
+    // The definition's fingerprint: the same file the same, another range another.
+    assert_eq!(spec.fingerprint(), parse(text).unwrap().fingerprint());
+    let other = parse(&text.replace("[1, 5000000]", "[2, 5000001]")).unwrap();
+    assert_ne!(spec.fingerprint(), other.fingerprint());
+}
+
+/// A small sweep is checked whole before it runs; in a large one, a value the sample
+/// does not reach is checked with its case, which is then invalid with the reason.
+#[test]
+fn a_bad_value_beyond_the_sample_is_its_case_invalid() {
+    let mut list: Vec<String> = (0..100).map(|i| format!("{}.0", 4 + i)).collect();
+    list[37] = "\"high\"".into();
+    let text = format!(
+        "[axes]\n\"scaling.tau_stop\" = [{}]\n\"sensors.seed\" = {{ range = [1, 100] }}\n",
+        list.join(", ")
+    );
+    let spec = parse(&text).unwrap();
+    assert_eq!(spec.case_count(), 10_000);
+    // Value 37 is not among the 16 of the list checked up front.
+    spec.check_fields().unwrap();
+    let ids = spec.sample_ids(None);
+    assert!(ids.iter().all(|id| id / 100 != 37), "{ids:?}");
+    let checker = sweep::cases::Checker::new(&spec);
+    let e = checker.check(3700).unwrap_err();
+    assert!(
+        e.contains("scaling.tau_stop") && e.contains("high") && !e.contains('\n'),
+        "{e}"
+    );
+    assert!(checker.check(3600).is_ok());
+    // A list of up to 64 values is checked whole: the same value is a located file error.
+    let short = parse("[axes]\n\"scaling.tau_stop\" = [4.0, \"high\"]\n").unwrap();
+    let e = short.check_fields().unwrap_err().to_string();
+    assert!(
+        e.contains("sweeps/x.toml:2: axes.\"scaling.tau_stop\"[1]"),
+        "{e}"
+    );
+}
