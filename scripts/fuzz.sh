@@ -12,7 +12,9 @@
 #   FUZZ_SEED       libFuzzer's seed (default 1: CI explores the same inputs every run, so a
 #                   green run stays green until the code changes; 0 for a random one)
 #
-# The seed corpus: fuzz/seeds/TARGET plus, for urdf, the URDF files of the repository.
+# The seed corpus: fuzz/seeds/TARGET plus, for urdf, the URDF files of the repository
+# (scenario: scenarios/*.toml; sweep_spec: sweeps/*.toml). An stl input's first byte picks
+# the scale, the rest is the file.
 # What libFuzzer adds goes to a scratch corpus (fuzz/corpus/TARGET, not committed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -61,6 +63,9 @@ for target in $targets; do
   fi
   if [ "$target" = scenario ]; then
     cp -n scenarios/*.toml "$corpus"/
+  fi
+  if [ "$target" = sweep_spec ]; then
+    cp -n sweeps/*.toml "$corpus"/
   fi
   log="$(mktemp)"
   echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"

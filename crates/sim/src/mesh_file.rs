@@ -25,7 +25,7 @@ pub const MESH_FORMATS: &str = "STL, OBJ and COLLADA (.stl, .obj, .dae)";
 /// A binary STL may be larger ([`MAX_STREAMED_STL_BYTES`]): it is streamed to its hull.
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
 
-pub use stl_stream::MAX_STREAMED_STL_BYTES;
+pub use stl_stream::{parse_binary_stl_hull, MAX_STREAMED_STL_BYTES};
 
 /// A triangle surface read from a file: positions (m, the mesh's frame, scaled) and
 /// counter-clockwise triangles seen from outside (turned when a negative scale mirrors

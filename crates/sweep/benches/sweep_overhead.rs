@@ -55,8 +55,11 @@ fn main() {
         // Smoke test: 4 short cases, both worker counts, no figures.
         spec.axes.truncate(2);
         for a in &mut spec.axes {
-            a.values.truncate(2);
-            a.lines.truncate(2);
+            let n = a.values.len().min(2);
+            a.values = sweep::spec::Values::List {
+                values: a.values.iter().take(n as usize).collect(),
+                lines: (0..n).map(|i| a.values.line(i)).collect(),
+            };
         }
         spec.base.apply_set("simulation.duration=0.2").unwrap();
         spec.report.tune.clear();

@@ -1,8 +1,9 @@
 //! Sweeps: thousands of scenarios from one sweep file, on all cores, into one table.
 //!
 //! - [`Spec::from_file`] parses a sweep file (a base scenario, `[axes]`, `[random]`,
-//!   `[report]`; see `spec.rs` and `docs/guide/sweeps.md`); [`Spec::cases`] lists its cases
-//!   in a deterministic order, [`Spec::prepare`] validates every one before anything runs.
+//!   `[report]`; see `spec.rs` and `docs/guide/sweeps.md`); [`Spec::case`] gives case `id` from
+//!   the id alone, in a deterministic order; [`Spec::prepare`] validates cases before
+//!   anything runs (every one of a small sweep, [`Spec::sample_ids`] of a large one).
 //! - [`run::run`] runs the cases (rayon, `--jobs`), journals each finished one durably
 //!   (`journal.rs`), skips those already journaled, and writes `results.parquet`,
 //!   `results.csv` and `sweep.md` (or, for a shard, `shards/K-of-N.parquet`).

@@ -1,4 +1,6 @@
-//! Running a sweep: every case of this shard validated first, then run on a rayon pool,
+//! Running a sweep: the cases of this shard validated first (all of a small sweep, a
+//! sample of a large one, whose other cases are validated as they run), then run on a
+//! rayon pool, enumerated lazily from their ids,
 //! each finished case journaled at once; the tables and the page are rebuilt from the
 //! journal at the end.
 

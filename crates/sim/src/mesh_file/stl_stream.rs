@@ -26,7 +26,7 @@ const CHUNK_POINTS: usize = 1 << 20;
 /// Whether a file of `len` bytes whose first bytes are `head` (84 of them, or fewer in a
 /// shorter file) is a binary STL by its size: 84 bytes of header and count, 50 a triangle
 /// (an ASCII STL's size does not match the "count" its text makes, bar a line break).
-pub(super) fn is_binary_by_size(head: &[u8], len: u64) -> bool {
+pub fn is_binary_by_size(head: &[u8], len: u64) -> bool {
     if head.len() < 84 {
         return false;
     }
@@ -48,9 +48,32 @@ pub(super) fn binary_stl_hull(file: File, len: u64, scale: [f64; 3]) -> Result<T
         .map_err(io)?;
     file.read_exact(&mut tail[..tail_len]).map_err(io)?;
     file.seek(SeekFrom::Start(0)).map_err(io)?;
-    let tail = &tail[..tail_len];
     // `take`: the file may grow while it is read; what is read is what was measured.
-    let mut r = BufReader::with_capacity(1 << 20, file.take(len));
+    let r = BufReader::with_capacity(1 << 20, file.take(len));
+    hull_of_stream(r, len, &tail[..tail_len], scale)
+}
+
+/// [`binary_stl_hull`] of bytes in memory: what a binary STL over 64 MiB reads as, for
+/// tests and the fuzzer. A file that is no binary STL by its size is refused.
+pub fn parse_binary_stl_hull(bytes: &[u8], scale: [f64; 3]) -> Result<TriMesh, String> {
+    let len = bytes.len() as u64;
+    if !is_binary_by_size(bytes, len) {
+        return Err(format!(
+            "is no binary STL by its size ({len} bytes: 84 of header and count, 50 a triangle)"
+        ));
+    }
+    let tail = &bytes[bytes.len() - bytes.len().min(2)..];
+    hull_of_stream(bytes, len, tail, scale)
+}
+
+/// The hull of the binary STL read from `r`, `len` bytes ending in `tail`.
+fn hull_of_stream(
+    mut r: impl Read,
+    len: u64,
+    tail: &[u8],
+    scale: [f64; 3],
+) -> Result<TriMesh, String> {
+    let io = |e: std::io::Error| format!("cannot be read: {e}");
     let mut head = [0u8; 84];
     r.read_exact(&mut head).map_err(io)?;
     let declared = u32::from_le_bytes(head[80..84].try_into().expect("4 bytes"));
