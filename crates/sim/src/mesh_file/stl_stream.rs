@@ -112,12 +112,24 @@ fn hull_of_stream(
             "holds no triangles spanning a volume ({declared} triangles read as a binary STL)"
         ));
     }
-    let (vertices, triangles) = hull(&points)?.ok_or_else(|| {
+    let flat = || {
         format!(
             "its {declared} triangles span no volume (flat), so it has no convex hull for \
              a collision shape"
         )
-    })?;
+    };
+    let (vertices, triangles) = hull(&points)?.ok_or_else(flat)?;
+    // Parry gives coplanar points a flat "hull" of two-sided triangles: no volume.
+    let volume: f64 = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| vertices[i as usize]);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum();
+    if vertices.len() < 4 || !(volume > 0.0) {
+        return Err(flat());
+    }
     Ok(TriMesh {
         positions: vertices.iter().map(|v| [v.x, v.y, v.z]).collect(),
         triangles,

@@ -266,3 +266,23 @@ fn a_binary_stl_over_the_streaming_limit_is_refused_with_the_fix() {
         "{e}"
     );
 }
+
+/// Found by the stl fuzz target: four corners in one plane made parry's hull a flat one
+/// (three vertices, two-sided), read as a hull. A streamed STL that spans no volume is
+/// refused, as the whole read's collision shape is.
+#[test]
+fn a_flat_streamed_stl_is_refused() {
+    let mut b = box_stl_binary(SIZE);
+    // Every corner on z = 0.
+    for t in 0..12 {
+        for c in 0..3 {
+            let at = 84 + 50 * t + 12 + 12 * c + 8;
+            b[at..at + 4].copy_from_slice(&0f32.to_le_bytes());
+        }
+    }
+    let e = parse_binary_stl_hull(&b, [1.0; 3]).unwrap_err();
+    assert!(e.contains("span no volume (flat)"), "{e}");
+    // The box itself is its hull.
+    let hull = parse_binary_stl_hull(&box_stl_binary(SIZE), [1.0; 3]).unwrap();
+    check_box("hull of the box", &hull, SIZE);
+}
