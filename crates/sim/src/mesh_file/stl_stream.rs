@@ -127,7 +127,7 @@ fn hull_of_stream(
             a.dot(b.cross(c)) / 6.0
         })
         .sum();
-    if vertices.len() < 4 || !(volume > 0.0) {
+    if vertices.len() < 4 || volume.is_nan() || volume <= 0.0 {
         return Err(flat());
     }
     Ok(TriMesh {
