@@ -137,6 +137,16 @@ pub fn run(args: Args) -> Result<i32> {
             spec.sample_ids(shard).len()
         );
     }
+    // A journal row is some 2.5 kB: a resume reads at most MAX_JOURNAL_BYTES of them.
+    let resumable = sweep::journal::MAX_JOURNAL_BYTES / 2500;
+    if !args.quiet && cases > resumable {
+        eprintln!(
+            "note: {cases} cases in one journal: past some {resumable} finished cases the \
+             journal outgrows the {} a resume reads back; run this sweep as shards \
+             (--shard K/N, each under {resumable} cases) to keep it resumable",
+            dynamics::file_size(sweep::journal::MAX_JOURNAL_BYTES)
+        );
+    }
     if show_bar {
         bar.set_style(
             indicatif::ProgressStyle::with_template("{prefix:>8} {spinner} {msg}, {elapsed}")
