@@ -652,7 +652,8 @@ fn the_index_runs_and_links_resolve() {
             if !anchor.is_empty() && file.ends_with(".md") {
                 let page = std::fs::read_to_string(dir.join(file)).unwrap();
                 assert!(
-                    page.lines().any(|l| l.starts_with('#') && slug(l) == anchor),
+                    page.lines()
+                        .any(|l| l.starts_with('#') && slug(l) == anchor),
                     "{} links to {target}: {file} has no heading of that anchor",
                     path.display()
                 );
