@@ -5,31 +5,16 @@
 //! entry with a keyframe per tick) replayed by `safetrack run`'s path gives the same
 //! log.csv, every column and row to the bit.
 
-use std::path::{Path, PathBuf};
-
 use gui::sim_thread::{Notice, Speed, Status};
 use gui::state::AppState;
 use nalgebra::Vector3;
 
 mod common;
-use common::wait_for;
+use common::{wait_for, TempDir};
 
 fn run_to(state: &mut AppState, t: f64) {
     common::run_to(state, t);
     assert!(state.failed().is_none(), "{:?}", state.failed());
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .as_nanos();
-    let p = std::env::temp_dir().join(format!(
-        "safetrack-gui-{tag}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&p).unwrap();
-    p
 }
 
 fn column(text: &str, name: &str) -> Vec<f64> {
@@ -69,8 +54,8 @@ fn a_mouse_push_is_felt_logged_and_replayed_bit_for_bit() {
     });
     assert!(state.snapshot.world.push.is_none(), "let go");
 
-    let tmp = temp_dir("push");
-    let exported = tmp.join("exported");
+    let tmp = TempDir::new("push");
+    let exported = tmp.0.join("exported");
     state.export_path = exported.display().to_string();
     state.export();
     wait_for(&mut state, "the export", |s| {
@@ -97,7 +82,7 @@ fn a_mouse_push_is_felt_logged_and_replayed_bit_for_bit() {
     let scenario = sim::Scenario::from_file(exported.join("scenario.toml")).unwrap();
     assert_eq!(scenario.disturbances.len(), 1);
     assert_eq!(scenario.disturbances[0].link, "right_l4");
-    let again = tmp.join("again");
+    let again = tmp.0.join("again");
     let mut simulation = sim::Simulation::new(&scenario).unwrap();
     std::fs::create_dir_all(&again).unwrap();
     report::stream_run(&again, &mut simulation, |_, _| {}).unwrap();
@@ -105,5 +90,4 @@ fn a_mouse_push_is_felt_logged_and_replayed_bit_for_bit() {
     let first = log.lines().zip(replayed.lines()).position(|(a, b)| a != b);
     assert!(first.is_none(), "log.csv differs from line {first:?}");
     assert_eq!(log.len(), replayed.len());
-    let _ = std::fs::remove_dir_all(Path::new(&tmp));
 }

@@ -121,15 +121,7 @@ impl ContactLaw {
 mod tests {
     use super::*;
 
-    fn params() -> ContactLaw {
-        ContactLaw {
-            stiffness: 1e5,
-            damping: 1e3,
-            ramp: 1e-3,
-            friction: 0.5,
-            slip_velocity: 1e-3,
-        }
-    }
+    use crate::test_support::law as params;
 
     #[test]
     fn law_is_spring_plus_ramped_damper() {

@@ -89,4 +89,15 @@ pub(crate) mod test_support {
 
     /// The seed's start configuration (rad).
     pub const SEED_Q0: [f64; 7] = crate::scenario::SEED_Q0;
+
+    /// A contact law for unit tests: 100 N/mm, 1000 N·s/m ramped in over 1 mm, μ 0.5.
+    pub fn law() -> crate::contact::ContactLaw {
+        crate::contact::ContactLaw {
+            stiffness: 1e5,
+            damping: 1e3,
+            ramp: 1e-3,
+            friction: 0.5,
+            slip_velocity: 1e-3,
+        }
+    }
 }

@@ -113,15 +113,7 @@ mod tests {
     use super::*;
     use dynamics::Data;
 
-    fn law() -> ContactLaw {
-        ContactLaw {
-            stiffness: 1e5,
-            damping: 1e3,
-            ramp: 1e-3,
-            friction: 0.5,
-            slip_velocity: 1e-3,
-        }
-    }
+    use crate::test_support::law;
 
     #[test]
     fn generalized_force_matches_jacobian_transpose() {
