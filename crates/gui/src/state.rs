@@ -6,6 +6,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use nalgebra::Vector3;
+use sim::events::Change;
+use sim::live::LiveValue;
 use sim::EstimatorKind;
 
 use crate::scene::RobotScene;
@@ -268,15 +270,18 @@ impl AppState {
         }
         let offset = clamped;
         self.obstacle_offset = offset;
-        self.sim
-            .send(Command::SetObstacleOffset(index, Some(offset)));
+        self.sim.send(Command::Live(vec![Change::ObstacleOffset(
+            index,
+            Some(offset),
+        )]));
     }
 
     /// The chosen obstacle back to the scenario's motion.
     pub fn clear_obstacle_offset(&mut self) {
         let Some(index) = self.moving else { return };
         self.obstacle_offset = Vector3::zeros();
-        self.sim.send(Command::SetObstacleOffset(index, None));
+        self.sim
+            .send(Command::Live(vec![Change::ObstacleOffset(index, None)]));
     }
 
     /// The world the 3D view draws: the replay's frame, or the loop's latest state.
@@ -332,7 +337,10 @@ impl AppState {
 
     /// The scaling switch.
     pub fn set_scaling(&self, on: bool) {
-        self.sim.send(Command::SetScaling(on));
+        self.sim.send(Command::Live(vec![Change::set(
+            "scaling.enabled",
+            LiveValue::Switch(on),
+        )]));
     }
 
     /// The plane slider: clamps to its range and moves the plane in the loop.
@@ -349,17 +357,22 @@ impl AppState {
         }
         let offset = clamped;
         self.plane_offset = offset;
-        self.sim.send(Command::SetPlaneOffset(offset));
+        self.sim
+            .send(Command::Live(vec![Change::PlaneOffset(Some(offset))]));
     }
 
     /// Back to the scenario's plane motion (its keyframes).
     pub fn clear_plane_offset(&mut self) {
         self.plane_offset = 0.0;
-        self.sim.send(Command::ClearPlaneOffset);
+        self.sim
+            .send(Command::Live(vec![Change::PlaneOffset(None)]));
     }
 
     pub fn set_estimator(&self, kind: EstimatorKind) {
-        self.sim.send(Command::SetEstimator(kind));
+        self.sim.send(Command::Live(vec![Change::set(
+            "scaling.estimator",
+            LiveValue::Estimator(kind),
+        )]));
     }
 
     /// Applies the typed ωn and ζ, or refuses them with a message (nothing is sent).
@@ -367,7 +380,10 @@ impl AppState {
         let result = parse_gains(&self.fields.wn, &self.fields.zeta);
         self.fields.gains_error = result.as_ref().err().cloned();
         let (wn, zeta) = result?;
-        self.sim.send(Command::SetGains { wn, zeta });
+        self.sim.send(Command::Live(vec![
+            Change::set("controller.natural_frequency", LiveValue::Number(wn)),
+            Change::set("controller.damping_ratio", LiveValue::Number(zeta)),
+        ]));
         Ok(())
     }
 
@@ -376,7 +392,10 @@ impl AppState {
         let result = parse_thresholds(&self.fields.tau_low, &self.fields.tau_stop);
         self.fields.thresholds_error = result.as_ref().err().cloned();
         let (tau_low, tau_stop) = result?;
-        self.sim.send(Command::SetThresholds { tau_low, tau_stop });
+        self.sim.send(Command::Live(vec![
+            Change::set("scaling.tau_low", LiveValue::Number(tau_low)),
+            Change::set("scaling.tau_stop", LiveValue::Number(tau_stop)),
+        ]));
         Ok(())
     }
 

@@ -115,6 +115,13 @@ pub fn parse_change(key: &str, value: &toml::Value, obstacles: &[&str]) -> Resul
 }
 
 impl Change {
+    /// [`LIVE_KEYS`]' `key` set to `value`; `key` must be one of the table's (a caller's
+    /// constant, not a user's input: that goes through [`parse_change`]).
+    pub fn set(key: &str, value: LiveValue) -> Change {
+        let i = live_key(key).unwrap_or_else(|| panic!("{key} is not in LIVE_KEYS"));
+        Change::Set(i, value)
+    }
+
     /// The settings after this change.
     pub fn apply_to(&self, s: &mut LiveSettings) {
         match *self {

@@ -13,6 +13,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use nalgebra::Vector3;
+use sim::events::Change;
 use sim::scenario::EventSpec;
 use sim::{EstimatorKind, LiveSettings};
 
@@ -51,24 +52,9 @@ pub enum Command {
     /// Run at the current speed until the shown instant ([`Snapshot::t`]) reaches the
     /// value, then pause.
     RunUntil(f64),
-    SetScaling(bool),
-    SetGains {
-        wn: f64,
-        zeta: f64,
-    },
-    SetThresholds {
-        tau_low: f64,
-        tau_stop: f64,
-    },
-    SetEstimator(EstimatorKind),
-    /// Plane displacement along its normal from the scenario's point (m, + towards the
-    /// robot); overrides the scenario's keyframes.
-    SetPlaneOffset(f64),
-    /// Back to the scenario's plane motion.
-    ClearPlaneOffset,
-    /// Displaces `[[obstacles]]` entry `index` from its pose at t = 0 (m, world),
-    /// overriding its keyframes; `None` returns it to the scenario's motion.
-    SetObstacleOffset(usize, Option<Vector3<f64>>),
+    /// Live settings changed together from the next tick on, as an `[[events]]` entry
+    /// changes them (the keys of `sim::live::LIVE_KEYS` and the offsets).
+    Live(Vec<Change>),
     /// Load a scenario file (replaces the loop; settings come from the file).
     Load(PathBuf),
     /// Apply one `FIELD=VALUE` to the scenario and rebuild the loop.

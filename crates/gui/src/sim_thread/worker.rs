@@ -181,16 +181,7 @@ impl Worker {
 
     pub(super) fn apply(&mut self, command: Command) {
         let now = Instant::now();
-        let live = matches!(
-            command,
-            Command::SetScaling(_)
-                | Command::SetGains { .. }
-                | Command::SetThresholds { .. }
-                | Command::SetEstimator(_)
-                | Command::SetPlaneOffset(_)
-                | Command::ClearPlaneOffset
-                | Command::SetObstacleOffset(..)
-        );
+        let live = matches!(command, Command::Live(_));
         let before = match (&self.sim, live) {
             (Some(sim), true) => Some(sim.live_settings()),
             _ => None,
@@ -239,45 +230,11 @@ impl Worker {
                     self.reanchor(now);
                 }
             }
-            Command::SetScaling(on) => {
+            Command::Live(changes) => {
                 if let Some(sim) = &mut self.sim {
-                    sim.set_scaling_enabled(on);
-                }
-            }
-            Command::SetGains { wn, zeta } => {
-                if let Some(sim) = &mut self.sim {
-                    if let Err(e) = sim.set_gains(wn, zeta) {
-                        self.notices
-                            .push(Notice::Error(format!("gains refused: {e}")));
+                    if let Err(e) = sim.apply_changes(&changes) {
+                        self.notices.push(Notice::Error(format!("refused: {e}")));
                     }
-                }
-            }
-            Command::SetThresholds { tau_low, tau_stop } => {
-                if let Some(sim) = &mut self.sim {
-                    if let Err(e) = sim.set_scaling_thresholds(tau_low, tau_stop) {
-                        self.notices
-                            .push(Notice::Error(format!("thresholds refused: {e}")));
-                    }
-                }
-            }
-            Command::SetEstimator(kind) => {
-                if let Some(sim) = &mut self.sim {
-                    sim.set_estimator(kind);
-                }
-            }
-            Command::SetPlaneOffset(offset) => {
-                if let Some(sim) = &mut self.sim {
-                    sim.set_plane_offset(offset);
-                }
-            }
-            Command::ClearPlaneOffset => {
-                if let Some(sim) = &mut self.sim {
-                    sim.clear_plane_offset();
-                }
-            }
-            Command::SetObstacleOffset(index, offset) => {
-                if let Some(sim) = &mut self.sim {
-                    sim.set_obstacle_offset(index, offset);
                 }
             }
             Command::Load(path) => match sim::Scenario::load(Some(&path), &[]) {

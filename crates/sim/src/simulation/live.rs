@@ -135,6 +135,21 @@ impl Simulation {
         Ok(())
     }
 
+    /// Applies `changes` from the next tick on as an event applies them: the scalar ones
+    /// together (each pair under its rule, a refused pair kept as it was), the offsets one
+    /// by one. The error names the first refused pair. What the GUI's controls send.
+    pub fn apply_changes(&mut self, changes: &[Change]) -> Result<(), SimError> {
+        let mut scalars = self.live_scalars();
+        for c in changes {
+            match *c {
+                Change::Set(i, v) => (LIVE_KEYS[i].set)(&mut scalars, v),
+                c => self.apply_change(c),
+            }
+        }
+        let [gains, thresholds] = self.apply_scalars(&scalars);
+        gains.and(thresholds)
+    }
+
     /// An offset change (a scalar one goes through [`Simulation::apply_scalars`]).
     fn apply_change(&mut self, c: Change) {
         match c {
