@@ -4,69 +4,24 @@
 //! add into their parent without a coordinate change, so the backward pass is a sequence
 //! of symmetric rank-one updates.
 
-use nalgebra::{DVector, Matrix6, Vector3, Vector6};
+use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::kinematics::{body_placements, world_inertias};
 use crate::model::{Model, NO_PARENT};
-use crate::spatial::{Inertia, Motion, Wrench};
+use crate::spatial::{Motion, Wrench};
+use crate::sym6::{dot6, Sym6, Vec6};
 
 #[inline(always)]
-fn to6_motion(m: &Motion) -> Vector6<f64> {
-    Vector6::new(m.lin.x, m.lin.y, m.lin.z, m.ang.x, m.ang.y, m.ang.z)
+fn to6_motion(m: &Motion) -> Vec6 {
+    [m.lin.x, m.lin.y, m.lin.z, m.ang.x, m.ang.y, m.ang.z]
 }
 
 #[inline(always)]
-fn to6_wrench(f: &Wrench) -> Vector6<f64> {
-    Vector6::new(
+fn to6_wrench(f: &Wrench) -> Vec6 {
+    [
         f.force.x, f.force.y, f.force.z, f.torque.x, f.torque.y, f.torque.z,
-    )
-}
-
-/// The 6×6 matrix of a rigid-body inertia acting on (lin, ang) twists.
-#[inline(always)]
-fn to6_inertia(i: &Inertia) -> Matrix6<f64> {
-    let m = i.mass;
-    let h = &i.h;
-    let io = &i.i_o;
-    Matrix6::new(
-        m,
-        0.0,
-        0.0,
-        0.0,
-        h.z,
-        -h.y, //
-        0.0,
-        m,
-        0.0,
-        -h.z,
-        0.0,
-        h.x, //
-        0.0,
-        0.0,
-        m,
-        h.y,
-        -h.x,
-        0.0, //
-        0.0,
-        -h.z,
-        h.y,
-        io[(0, 0)],
-        io[(0, 1)],
-        io[(0, 2)], //
-        h.z,
-        0.0,
-        -h.x,
-        io[(1, 0)],
-        io[(1, 1)],
-        io[(1, 2)], //
-        -h.y,
-        h.x,
-        0.0,
-        io[(2, 0)],
-        io[(2, 1)],
-        io[(2, 2)],
-    )
+    ]
 }
 
 /// Joint accelerations for torques `tau` and optional external body wrenches (world frame,
@@ -135,7 +90,7 @@ pub fn forward_dynamics_from_placements<'d>(
         if let Some(fext) = fext {
             pa = pa - fext[i];
         }
-        data.art_inertia[i] = to6_inertia(inertia);
+        data.art_inertia[i] = Sym6::from_inertia(inertia);
         data.art_bias[i] = to6_wrench(&pa);
     }
 
@@ -143,25 +98,30 @@ pub fn forward_dynamics_from_placements<'d>(
     for i in (0..n).rev() {
         let s = to6_motion(&data.joint_motion[i]);
         let ia = data.art_inertia[i];
-        let u = ia * s;
-        let d_inv = 1.0 / s.dot(&u);
-        let u_tau = tau[i] - s.dot(&data.art_bias[i]);
+        let u = ia.mul(&s);
+        let d_inv = 1.0 / dot6(&s, &u);
+        let u_tau = tau[i] - dot6(&s, &data.art_bias[i]);
         data.u_force[i] = u;
         data.d_inv[i] = d_inv;
         data.u_tau[i] = u_tau;
         let p = model.parents[i];
         if p != NO_PARENT {
-            let ia_reduced = ia - (u * d_inv) * u.transpose();
-            let c = to6_motion(&data.bias_acc[i]);
-            let pa = data.art_bias[i] + ia_reduced * c + u * (u_tau * d_inv);
-            data.art_inertia[p] += ia_reduced;
-            data.art_bias[p] += pa;
+            let w = u.map(|x| x * d_inv);
+            let ia_reduced = ia.downdate(&u, &w);
+            let ic = ia_reduced.mul(&to6_motion(&data.bias_acc[i]));
+            let gain = u_tau * d_inv;
+            let bias = &data.art_bias[i];
+            let pa: Vec6 = std::array::from_fn(|k| bias[k] + ic[k] + u[k] * gain);
+            data.art_inertia[p].add_assign(&ia_reduced);
+            for (b, x) in data.art_bias[p].iter_mut().zip(pa) {
+                *b += x;
+            }
         }
     }
 
     // Pass 3: accelerations, root to leaves. Gravity is an upward base acceleration.
     let g = model.gravity();
-    let base = Vector6::new(-g.x, -g.y, -g.z, 0.0, 0.0, 0.0);
+    let base = [-g.x, -g.y, -g.z, 0.0, 0.0, 0.0];
     for i in 0..n {
         let p = model.parents[i];
         let ap = if p == NO_PARENT {
@@ -169,8 +129,9 @@ pub fn forward_dynamics_from_placements<'d>(
         } else {
             to6_motion(&data.acceleration[p])
         };
-        let a = ap + to6_motion(&data.bias_acc[i]);
-        let qdd = (data.u_tau[i] - data.u_force[i].dot(&a)) * data.d_inv[i];
+        let c = to6_motion(&data.bias_acc[i]);
+        let a: Vec6 = std::array::from_fn(|k| ap[k] + c[k]);
+        let qdd = (data.u_tau[i] - dot6(&data.u_force[i], &a)) * data.d_inv[i];
         data.ddq[i] = qdd;
         let s = &data.joint_motion[i];
         data.acceleration[i] = Motion::new(

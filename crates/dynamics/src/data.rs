@@ -1,10 +1,11 @@
 //! The preallocated workspace every algorithm writes into (Pinocchio's `Data`, MuJoCo's
 //! `mjData`). Build one per model with [`Data::new`]; after that no algorithm allocates.
 
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector};
 
 use crate::model::Model;
 use crate::spatial::{Inertia, Motion, Pose, Wrench};
+use crate::sym6::{Sym6, Vec6};
 
 #[derive(Clone, Debug)]
 pub struct Data {
@@ -32,9 +33,9 @@ pub struct Data {
     pub coriolis_transpose_product: DVector<f64>,
 
     // ABA scratch.
-    pub(crate) art_inertia: Vec<Matrix6<f64>>,
-    pub(crate) art_bias: Vec<Vector6<f64>>,
-    pub(crate) u_force: Vec<Vector6<f64>>,
+    pub(crate) art_inertia: Vec<Sym6>,
+    pub(crate) art_bias: Vec<Vec6>,
+    pub(crate) u_force: Vec<Vec6>,
     pub(crate) d_inv: Vec<f64>,
     pub(crate) u_tau: Vec<f64>,
     pub(crate) bias_acc: Vec<Motion>,
@@ -67,9 +68,9 @@ impl Data {
             mass_matrix: DMatrix::zeros(n, n),
             coriolis_matrix: DMatrix::zeros(n, n),
             coriolis_transpose_product: DVector::zeros(n),
-            art_inertia: vec![Matrix6::zeros(); n],
-            art_bias: vec![Vector6::zeros(); n],
-            u_force: vec![Vector6::zeros(); n],
+            art_inertia: vec![Sym6::ZERO; n],
+            art_bias: vec![[0.0; 6]; n],
+            u_force: vec![[0.0; 6]; n],
             d_inv: vec![0.0; n],
             u_tau: vec![0.0; n],
             bias_acc: vec![Motion::ZERO; n],

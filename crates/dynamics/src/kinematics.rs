@@ -54,7 +54,7 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
 /// 12 multiplications instead of building the rotation and a full product.
 #[inline(always)]
 fn rotate_about(r: &Matrix3<f64>, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = libm::sincos(angle);
     let plane = if axis.x == 0.0 && axis.y == 0.0 {
         Some((0, 1, axis.z))
     } else if axis.y == 0.0 && axis.z == 0.0 {

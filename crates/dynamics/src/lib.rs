@@ -27,6 +27,7 @@ mod reflected;
 mod regular_file;
 mod rnea;
 pub mod spatial;
+mod sym6;
 mod urdf;
 mod urdf_scan;
 

@@ -84,7 +84,7 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
 /// Rotation by `angle` (rad) about the unit vector `axis` (Rodrigues).
 #[inline(always)]
 pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = libm::sincos(angle);
     let t = 1.0 - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(

@@ -1,0 +1,56 @@
+//! One of the loop's benchmarks run long enough to profile (docs/guide/commands.md,
+//! "Where the plant step's and the tick's time goes"):
+//!
+//! ```text
+//! cargo build --release -p safetrack-sim --example profile
+//! perf record -e cpu-clock -F 20000 --call-graph dwarf,16384 \
+//!     target/release/examples/profile plant_step 100
+//! ```
+//!
+//! Kinds: `plant_step`, `plant_step_all_links`, `control_tick`, `control_tick_pfl`, `seed`.
+//! The second argument is the number of passes (2000 calls each; a seed run per pass).
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let kind = args.first().map_or("plant_step", String::as_str);
+    let passes = match args.get(1).map(|p| p.parse::<usize>()) {
+        None => 100,
+        Some(Ok(p)) if p > 0 => p,
+        Some(_) => {
+            eprintln!(
+                "profile: passes must be a positive integer, got {:?}",
+                args[1]
+            );
+            return ExitCode::FAILURE;
+        }
+    };
+    let calls = 2000;
+    let result = match kind {
+        "plant_step" => sim::bench::plant_step_ns(passes, calls),
+        "plant_step_all_links" => sim::bench::plant_step_all_links_ns(passes, calls),
+        "control_tick" => sim::bench::control_tick_ns(passes, calls),
+        "control_tick_pfl" => sim::bench::control_tick_pfl_ns(passes, calls),
+        "seed" => (0..passes)
+            .map(|_| sim::bench::seed_run_s().map(|s| s * 1e9))
+            .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
+        other => {
+            eprintln!(
+                "profile: unknown kind {other:?}; one of plant_step, plant_step_all_links, \
+                 control_tick, control_tick_pfl, seed"
+            );
+            return ExitCode::FAILURE;
+        }
+    };
+    match result {
+        Ok(ns) => {
+            println!("{kind}: best {ns:.1} ns");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("profile: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
