@@ -5,7 +5,18 @@ from __future__ import annotations
 
 import os
 import pathlib
-from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Union
+from typing import (
+    Any,
+    Dict,
+    Iterator,
+    List,
+    Literal,
+    Mapping,
+    Optional,
+    Sequence,
+    Union,
+    overload,
+)
 
 import numpy as np
 import numpy.typing as npt
@@ -198,9 +209,27 @@ def sweep(
     of results.parquet (dicts, by ``case_id``). ``mcap=True`` (with ``keep_logs=True``)
     also writes each kept case's ``log.mcap``."""
 
-def sweep_cases(path: Union[str, os.PathLike[str]]) -> List[Dict[str, Any]]:
-    """The sweep file's cases in ``case_id`` order: ``{"case_id": int, "overrides":
-    {field: value}, "sets": ["FIELD=VALUE", ...]}``."""
+class SweepCases(Sequence[Dict[str, Any]]):
+    """A sweep file's cases in ``case_id`` order, each made from its id when read (a
+    sweep of 10**7 cases costs nothing until then): ``len(cases)``, ``cases[i]``
+    (negative from the end), ``cases[a:b:k]`` (a list) and iteration. A case is
+    ``{"case_id": int, "overrides": {field: value}, "sets": ["FIELD=VALUE", ...]}``."""
+
+    def __len__(self) -> int: ...
+    @overload
+    def __getitem__(self, index: int) -> Dict[str, Any]: ...
+    @overload
+    def __getitem__(self, index: slice) -> List[Dict[str, Any]]: ...
+    def __iter__(self) -> SweepCasesIter: ...
+
+class SweepCasesIter(Iterator[Dict[str, Any]]):
+    """Iteration over :class:`SweepCases`, one case made per step."""
+
+    def __next__(self) -> Dict[str, Any]: ...
+
+def sweep_cases(path: Union[str, os.PathLike[str]]) -> SweepCases:
+    """The sweep file's cases in ``case_id`` order, as a :class:`SweepCases` sequence:
+    ``{"case_id": int, "overrides": {field: value}, "sets": ["FIELD=VALUE", ...]}``."""
 
 def run_case(path: Union[str, os.PathLike[str]], case_id: int) -> Dict[str, Any]:
     """Case ``case_id`` validated and run as ``safetrack sweep`` runs it (no files): its

@@ -78,6 +78,8 @@ fn _safetrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::builtin_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_cases, m)?)?;
+    m.add_class::<sweep::SweepCases>()?;
+    m.add_class::<sweep::SweepCasesIter>()?;
     m.add_function(wrap_pyfunction!(sweep::run_case, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_columns, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 
 use ::sweep::table::{columns, read_parquet, Cell, Row};
 use ::sweep::{Options, Spec, SweepError};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PySlice};
 
 use crate::error;
 
@@ -132,25 +132,106 @@ pub fn sweep<'py>(
     Ok(d.into_any())
 }
 
-/// The cases of the sweep file `path`, in `case_id` order: `[{"case_id": 0,
-/// "overrides": {field: value}, "sets": ["FIELD=VALUE", ...]}, ...]`, the overrides in
-/// the sweep file's order (axes, then `[random]`'s draws), the values as Python values.
-#[pyfunction]
-pub fn sweep_cases<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyList>> {
-    let spec = load(py, &path)?;
-    let list = PyList::empty(py);
-    for case in spec.cases() {
-        let d = PyDict::new(py);
-        d.set_item("case_id", case.id)?;
-        let o = PyDict::new(py);
-        for (field, value) in &case.values {
-            o.set_item(field, py_value(py, value)?)?;
-        }
-        d.set_item("overrides", o)?;
-        d.set_item("sets", case.sets())?;
-        list.append(d)?;
+/// One case as a dict: `{"case_id": id, "overrides": {field: value}, "sets":
+/// ["FIELD=VALUE", ...]}`, the overrides in the sweep file's order (axes, then `[random]`'s
+/// draws), the values as Python values.
+fn case_dict<'py>(py: Python<'py>, spec: &Spec, id: u64) -> PyResult<Bound<'py, PyDict>> {
+    let case = spec.case(id);
+    let d = PyDict::new(py);
+    d.set_item("case_id", case.id)?;
+    let o = PyDict::new(py);
+    for (field, value) in &case.values {
+        o.set_item(field, py_value(py, value)?)?;
     }
-    Ok(list)
+    d.set_item("overrides", o)?;
+    d.set_item("sets", case.sets())?;
+    Ok(d)
+}
+
+/// The cases of a sweep file, a sequence made on demand: `len()` is the case count, and
+/// `cases[i]` (negative from the end), `cases[a:b:k]` and iteration make each case's dict
+/// from its id when it is read (`Spec::case`), so a sweep of 10⁷ cases takes no time or
+/// memory until its cases are read (a list of them was built whole before).
+#[pyclass(name = "SweepCases", module = "safetrack", frozen)]
+pub struct SweepCases {
+    spec: Spec,
+    count: u64,
+}
+
+#[pymethods]
+impl SweepCases {
+    fn __len__(&self) -> usize {
+        usize::try_from(self.count).unwrap_or(usize::MAX)
+    }
+
+    fn __getitem__<'py>(&self, index: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let py = index.py();
+        if let Ok(slice) = index.cast::<PySlice>() {
+            let s = slice.indices(self.__len__() as isize)?;
+            let list = PyList::empty(py);
+            let mut i = s.start;
+            for _ in 0..s.slicelength {
+                list.append(case_dict(py, &self.spec, i as u64)?)?;
+                i += s.step;
+            }
+            return Ok(list.into_any());
+        }
+        let i: i128 = index.extract().map_err(|_| {
+            PyTypeError::new_err("sweep cases are indexed by an integer case id or a slice")
+        })?;
+        let n = i128::from(self.count);
+        let id = if i < 0 { i + n } else { i };
+        if !(0..n).contains(&id) {
+            return Err(PyIndexError::new_err(format!(
+                "case {i} of a sweep of {n} cases: ids run from 0 to {}",
+                n - 1
+            )));
+        }
+        Ok(case_dict(py, &self.spec, id as u64)?.into_any())
+    }
+
+    fn __iter__(slf: Bound<'_, Self>) -> SweepCasesIter {
+        SweepCasesIter {
+            cases: slf.unbind(),
+            next: 0,
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<SweepCases: {} cases>", self.count)
+    }
+}
+
+/// Iteration over [`SweepCases`], one case made per step.
+#[pyclass(module = "safetrack")]
+pub struct SweepCasesIter {
+    cases: Py<SweepCases>,
+    next: u64,
+}
+
+#[pymethods]
+impl SweepCasesIter {
+    fn __iter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    fn __next__<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let cases = self.cases.get();
+        if self.next >= cases.count {
+            return Ok(None);
+        }
+        let d = case_dict(py, &cases.spec, self.next)?;
+        self.next += 1;
+        Ok(Some(d))
+    }
+}
+
+/// The cases of the sweep file `path`, in `case_id` order, as a [`SweepCases`] sequence.
+#[pyfunction]
+pub fn sweep_cases(py: Python<'_>, path: PathBuf) -> PyResult<SweepCases> {
+    let spec = load(py, &path)?;
+    let count = spec.case_count();
+    Ok(SweepCases { spec, count })
 }
 
 /// Case `case_id` of the sweep file `path`, validated and run as `safetrack sweep` runs

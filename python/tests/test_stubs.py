@@ -23,8 +23,10 @@ def test_stub_matches_the_extension():
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
             stubbed = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
-            runtime = public(dir(getattr(_safetrack, node.name)))
-            assert stubbed - {"__init__"} == runtime, node.name
+            cls = getattr(_safetrack, node.name)
+            # Public names exactly; a stubbed special method (`__len__`, ...) must exist.
+            assert public(stubbed) == public(dir(cls)), node.name
+            assert all(hasattr(cls, n) for n in stubbed - {"__init__"}), node.name
     assert (STUB.parent / "py.typed").is_file()
 
 

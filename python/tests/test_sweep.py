@@ -93,6 +93,29 @@ def test_cases_are_the_grid_and_the_draws(sweep_file):
     assert cases[3]["sets"][1] == "scaling.tau_stop=4.0"
 
 
+def test_cases_are_made_on_demand(tmp_path):
+    # 10**7 cases: len() and any case at once, no list of them built.
+    big = tmp_path / "big.toml"
+    big.write_text(
+        "[axes]\n"
+        '"scaling.tau_stop" = { from = 1.0, to = 1000.0, steps = 1000 }\n'
+        '"scaling.tau_low" = { from = 0.1, to = 0.9, steps = 100 }\n'
+        '"plant.payload_mass" = { from = 0.0, to = 0.5, steps = 100 }\n'
+    )
+    cases = st.sweep_cases(big)
+    assert len(cases) == 10**7
+    last = cases[-1]
+    assert last["case_id"] == 10**7 - 1 and last == cases[10**7 - 1]
+    assert last["overrides"]["scaling.tau_stop"] == pytest.approx(1000.0)
+    assert [c["case_id"] for c in cases[5:11:3]] == [5, 8]
+    first = next(iter(cases))
+    assert first == cases[0] and first["overrides"]["plant.payload_mass"] == 0.0
+    with pytest.raises(IndexError, match="ids run from 0 to 9999999"):
+        cases[10**7]
+    with pytest.raises(TypeError):
+        cases["0"]
+
+
 def test_run_case_rows_equal_the_cli_sweep(sweep_file, cli_table):
     names, want, _ = cli_table
     got = [st.run_case(sweep_file, c["case_id"]) for c in st.sweep_cases(sweep_file)]

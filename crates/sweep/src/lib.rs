@@ -18,16 +18,24 @@
 //! `false_slowdown` (fs fell below 0.95 in a run that touched nothing).
 
 pub mod cases;
+#[cfg(feature = "runner")]
 pub mod journal;
+#[cfg(feature = "runner")]
 pub mod merge;
+#[cfg(feature = "runner")]
 pub mod page;
+#[cfg(feature = "runner")]
 mod panics;
+#[cfg(feature = "runner")]
 mod plots;
+#[cfg(feature = "runner")]
 pub mod run;
 pub mod spec;
+#[cfg(feature = "runner")]
 pub mod table;
 
 pub use cases::{Case, Shard};
+#[cfg(feature = "runner")]
 pub use run::{Options, Outcome};
 pub use spec::Spec;
 
