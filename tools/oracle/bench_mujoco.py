@@ -12,8 +12,9 @@ x = 0.75 m facing the robot, stiffness 1e5 N/m and damping 1e3 N·s/m as a direc
 obstacle but its wall. Integrator RK4, h = 0.1 ms; the state is the seed's (scaling off) at
 t = 2 s, pressing on the wall, the joint torques held at gravity compensation.
 
-MuJoCo's time per step is that of `mujoco.rollout` (its C loop, no Python per step): the
-best of `--passes` rollouts of 2000 steps. Rounds alternate MuJoCo and `safetrack bench`
+MuJoCo's time per step is that of `mujoco.rollout` (its C loop, no Python per step): 2000
+one-step rollouts from the state, as `plant_step_ns` sets the state before each step, the
+best of `--passes`. Rounds alternate MuJoCo and `safetrack bench`
 so that both see the same load; it prints one JSON object: each round's MuJoCo ns per step,
 safetrack's `plant_step_ns`, and their ratio, and the median ratio.
 """
@@ -123,11 +124,15 @@ def mujoco_step_ns(model, passes):
     size = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     state = np.zeros(size)
     mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
-    control = np.tile(gravity, (STEPS, 1))[None, :, :]
+    # STEPS rollouts of one step each, all from the same state: every step presses on the
+    # wall as every `plant_step_ns` call does (one long rollout would leave the wall, and
+    # a step without a contact is cheaper).
+    initial = np.tile(state, (STEPS, 1))
+    control = np.tile(gravity, (STEPS, 1, 1))
     best = float("inf")
     for _ in range(passes):
         start = time.perf_counter()
-        rollout.rollout(model, data, state[None, :], control, nstep=STEPS)
+        rollout.rollout(model, data, initial, control, nstep=1)
         best = min(best, (time.perf_counter() - start) / STEPS * 1e9)
     return best, ncon
 
