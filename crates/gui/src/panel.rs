@@ -182,6 +182,20 @@ pub fn controls(ui: &mut egui::Ui, st: &mut AppState, scope_view: &mut ScopeView
     })
     .response
     .on_hover_text("writes log.csv, summary.json and plots, as `safetrack run` does");
+    // Its own row: beside the folder field and the button it made the row wider than the
+    // panel.
+    let mcap_hint = "Export writes log.mcap too, the run as ROS 2 messages for Foxglove, \
+                     ros2 bag and Python: recorded by replaying the run, which takes as long \
+                     as running it at max speed";
+    if snap.scenario_mcap {
+        ui.add_enabled(false, egui::Checkbox::new(&mut true, "with log.mcap"))
+            .on_disabled_hover_text(format!(
+                "{mcap_hint}; the scenario's [output] mcap = true asks for it"
+            ));
+    } else {
+        ui.checkbox(&mut st.export_mcap, "with log.mcap")
+            .on_hover_text(mcap_hint);
+    }
 
     ui.separator();
     ui.horizontal(|ui| {

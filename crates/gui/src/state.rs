@@ -102,6 +102,9 @@ pub struct AppState {
     pub scenario_path: String,
     pub set_text: String,
     pub export_path: String,
+    /// Export writes log.mcap too (a replay of the run: it takes what running it at max
+    /// speed takes); off by default. The scenario's `[output] mcap` asks for it anyway.
+    pub export_mcap: bool,
     pub notices: Vec<Notice>,
     /// The recorded run and the replay cursor on it.
     pub history: History,
@@ -138,6 +141,7 @@ impl AppState {
             scenario_path: String::new(),
             set_text: String::new(),
             export_path: "safetrack-out/gui-run".into(),
+            export_mcap: false,
             notices: Vec::new(),
             history: History::default(),
             replay: Replay::default(),
@@ -457,7 +461,10 @@ impl AppState {
                 .push(Notice::Error("type a folder to export the run to".into()));
             return;
         }
-        self.sim.send(Command::Export(PathBuf::from(path)));
+        self.sim.send(Command::Export {
+            dir: PathBuf::from(path),
+            mcap: self.export_mcap,
+        });
     }
 }
 

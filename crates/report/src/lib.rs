@@ -6,7 +6,8 @@
 //! - The CLI streams: [`stream_run`] drives a [`Simulation`] to its end writing `log.csv`
 //!   row by row, so memory stays the same whatever the duration; the plots are drawn from
 //!   a bounded min–max decimated [`Trace`] (every sample's envelope, no peak dropped).
-//! - The GUI exports the log it holds in memory with [`write_run`].
+//! - The GUI exports the log it holds in memory with [`write_run`], and with `log.mcap`
+//!   by replaying the run ([`write_run_exported`]).
 //! - With [`Outputs::mcap`], the stream also writes `log.mcap` ([`McapLog`]): every tick
 //!   as ROS 2 messages (joint states, tf, contacts, obstacles, the loop's signals).
 //!
@@ -28,6 +29,7 @@ mod decimate;
 pub mod mcap_log;
 pub mod palette;
 mod plots;
+mod replay;
 mod robot_description;
 mod ros2msg;
 mod staging;
@@ -36,6 +38,7 @@ mod table;
 pub use decimate::{Trace, MAX_BUCKETS};
 pub use mcap_log::McapLog;
 use plots::{save_plot, Plot, Run};
+pub use replay::{write_run_exported, McapExport};
 pub use staging::{write_atomically, Staging};
 pub use table::comparison_table;
 
@@ -248,13 +251,17 @@ pub fn write_run(dir: &Path, sim: &Simulation) -> Result<(), ReportError> {
 /// `[[events]]`).
 pub fn write_run_as(dir: &Path, sim: &Simulation, scenario: &Scenario) -> Result<(), ReportError> {
     write_atomically(dir, |stage| {
-        let path = stage.join("log.csv");
-        let mut csv = CsvLog::create(&path, sim.log())?;
-        csv.append(sim.log())?;
-        csv.finish()?;
+        write_held_log(stage, sim)?;
         let trace = Trace::from_log(sim.log());
         write_run_rest(stage, scenario, &sim.summary(), &trace)
     })
+}
+
+/// `log.csv` (and `log.units.json`) of the log `sim` holds, into `dir`.
+fn write_held_log(dir: &Path, sim: &Simulation) -> Result<(), ReportError> {
+    let mut csv = CsvLog::create(&dir.join("log.csv"), sim.log())?;
+    csv.append(sim.log())?;
+    csv.finish()
 }
 
 /// The optional files of a streamed run.

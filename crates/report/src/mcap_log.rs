@@ -593,6 +593,15 @@ impl McapLog {
         std::fs::rename(&self.path, &self.done)
             .map_err(|e| ReportError::moving(&self.path, &self.done, false, e))
     }
+
+    /// Closes the file without giving it its name and removes it: for a recording that
+    /// must not be kept (an export whose replay did not reproduce the run).
+    pub fn discard(self) -> Result<(), ReportError> {
+        let path = self.path.clone();
+        // The writer's drop ends the `.partial` file; it is removed whole after.
+        drop(self);
+        std::fs::remove_file(&path).map_err(|e| ReportError::io(&path, e))
+    }
 }
 
 /// One `visualization_msgs/Marker` (ADD, lasting until replaced) into `c`.

@@ -22,6 +22,7 @@ use crate::scene::{RobotScene, WorldView};
 use crate::scopes::Sample;
 use crate::timeline;
 
+mod export;
 mod mouse_push;
 mod publish;
 mod worker;
@@ -59,8 +60,13 @@ pub enum Command {
     Load(PathBuf),
     /// Apply one `FIELD=VALUE` to the scenario and rebuild the loop.
     ApplySet(String),
-    /// Write the run so far as `safetrack run` does (log.csv, summary.json, plots).
-    Export(PathBuf),
+    /// Write the run so far into `dir` as `safetrack run` does (log.csv, summary.json,
+    /// scenario.toml, plots); with `mcap` (or the scenario's `[output] mcap`) also
+    /// log.mcap, recorded by replaying the exported scenario up to the same tick.
+    Export {
+        dir: PathBuf,
+        mcap: bool,
+    },
     /// Continue the run this many seconds past its duration (at least 0.5 s).
     Extend(f64),
     /// Ctrl+drag: grab `point` of `link` (m, in the link's frame) with a spring of
@@ -143,6 +149,8 @@ pub struct Snapshot {
     pub scenario_name: String,
     /// The scenario moves the plane by keyframes.
     pub scripted_plane: bool,
+    /// The scenario's `[output] mcap`: every export writes log.mcap.
+    pub scenario_mcap: bool,
     /// The `[[obstacles]]` by name, and the slider's displacement of each (m, world) when
     /// it holds one (`None`: the scenario's motion).
     pub obstacle_names: Vec<String>,

@@ -148,6 +148,7 @@ impl Worker {
                 .collect(),
             scenario_name: self.scenario.source_name().to_owned(),
             scripted_plane: !self.scenario.obstacle.keyframes.is_empty(),
+            scenario_mcap: self.scenario.output.mcap,
             obstacle_names,
             obstacle_offsets,
             verdicts,

@@ -1,4 +1,5 @@
-//! The loop's thread: pacing, commands, guarded ticks, the replay's frames and exports.
+//! The loop's thread: pacing, commands, guarded ticks, the replay's frames (exports are in
+//! `export.rs`).
 
 use super::*;
 
@@ -146,6 +147,20 @@ impl Worker {
                 if command == Command::Shutdown {
                     return;
                 }
+                if let Command::Export { mcap, .. } = &command {
+                    if self.export_replays(*mcap) {
+                        // The replay takes what running the run at max speed takes (the
+                        // window stays responsive, the loop answers after it): say so first.
+                        self.notices.push(Notice::Info(format!(
+                            "writing log.mcap: replaying the run to t = {:.3} s…",
+                            self.shown_time()
+                        )));
+                        self.publish(&shared);
+                        if let Some(w) = &waker {
+                            w();
+                        }
+                    }
+                }
                 self.apply(command);
                 changed = true;
                 next = rx.try_recv().ok();
@@ -257,7 +272,7 @@ impl Worker {
                     Err(e) => self.notices.push(Notice::Error(format!("{e}"))),
                 }
             }
-            Command::Export(dir) => self.export(dir),
+            Command::Export { dir, mcap } => self.export(dir, mcap),
             Command::Extend(extra) => {
                 if let Some(sim) = &mut self.sim {
                     match sim.extend(extra) {
@@ -326,42 +341,6 @@ impl Worker {
             Some(last) if last.t == t => last.set.extend(set),
             _ => self.recorded.push(EventSpec { t, set }),
         }
-    }
-
-    /// The scenario that reproduces the run so far: the run's base with the recorded
-    /// changes merged into its `[[events]]` in the order the loop applied them. Both are
-    /// ordered by the tick they apply at: an event at `t` applies at the first tick whose
-    /// time is at least `t` less half a period (`Simulation`'s rule), a change at the tick
-    /// the loop was about to run. Within one tick a change made between ticks came before
-    /// the scenario's own events, except at t = 0, where the scenario's events apply when
-    /// the loop is built. A scenario event that the order puts after a change of its tick
-    /// but whose `t` is earlier gets the change's `t`: the same tick, and the list stays in
-    /// time order.
-    pub(super) fn exported_scenario(&self) -> sim::Scenario {
-        let mut sc = self.run_base.clone();
-        let dt = self.period();
-        let tick_of = |t: f64| (t / dt - 0.5).ceil().max(0.0) as u64;
-        let mut keyed: Vec<(u64, u8, EventSpec)> =
-            sc.events.drain(..).map(|e| (tick_of(e.t), 1, e)).collect();
-        keyed.extend(self.recorded.iter().map(|e| {
-            let tick = tick_of(e.t);
-            (tick, if tick == 0 { 2 } else { 0 }, e.clone())
-        }));
-        // Stable: the scenario's events of one tick keep their order.
-        keyed.sort_by_key(|(tick, rank, _)| (*tick, *rank));
-        let mut t_prev = f64::NEG_INFINITY;
-        sc.events = keyed
-            .into_iter()
-            .map(|(_, _, mut e)| {
-                e.t = e.t.max(t_prev);
-                t_prev = e.t;
-                e
-            })
-            .collect();
-        // The mouse pushes after the scenario's own entries, in the order the loop added
-        // them (the order of their push{k} columns).
-        sc.disturbances.extend(self.mouse.exported());
-        sc
     }
 
     /// A new loop from `scenario`, with its settings and geometry. Keeps the old loop (and
@@ -440,25 +419,6 @@ impl Worker {
             let world = self.world();
             self.frames.push((t, world));
             self.next_frame_t = t + timeline::FRAME_SPACING;
-        }
-    }
-
-    pub(super) fn export(&mut self, dir: PathBuf) {
-        match &self.sim {
-            Some(simulation) => {
-                match report::write_run_as(&dir, simulation, &self.exported_scenario()) {
-                    Ok(()) => self
-                        .notices
-                        .push(Notice::Info(format!("run written to {}", dir.display()))),
-                    Err(e) => self.notices.push(Notice::Error(format!(
-                        "export failed: {:#}",
-                        anyhow::Error::from(e)
-                    ))),
-                }
-            }
-            None => self.notices.push(Notice::Error(
-                "nothing to export: the loop stopped on an error; reset first".into(),
-            )),
         }
     }
 
@@ -607,11 +567,7 @@ impl Worker {
                 }
             }
             Err(payload) => {
-                let message = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "unknown panic".into());
+                let message = panic_message(payload.as_ref());
                 let t = simulation.time();
                 self.sim = None;
                 self.fail(format!(
@@ -627,6 +583,15 @@ impl Worker {
         self.status = Status::Failed(message);
         self.stop_at = None;
     }
+}
+
+/// The text a panic was raised with.
+pub(super) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
 }
 
 pub(super) fn sample_of(r: &sim::TickRecord) -> Sample {
