@@ -54,10 +54,10 @@ impl Worker {
         self.sim.is_some() && (mcap || self.run_base.output.mcap)
     }
 
-    /// Writes the run so far into `dir` (all of it or nothing); with log.mcap when asked
-    /// ([`Self::export_replays`]), recorded by replaying [`Self::exported_scenario`] in a
-    /// fresh loop up to this tick and kept only when the replay's log is this run's, bit
-    /// for bit (`report::write_run_exported`).
+    /// Writes the run so far into `dir` (all of it, or nothing on an error); with log.mcap
+    /// when asked ([`Self::export_replays`]), recorded by replaying
+    /// [`Self::exported_scenario`] in a fresh loop up to this tick and kept only when the
+    /// replay's log is this run's, bit for bit (`report::write_run_exported`).
     pub(super) fn export(&mut self, dir: PathBuf, mcap: bool) {
         let Some(simulation) = &self.sim else {
             self.notices.push(Notice::Error(
