@@ -11,7 +11,7 @@ use gui::state::AppState;
 use nalgebra::Vector3;
 
 mod common;
-use common::{wait_for, TempDir};
+use common::{wait_for, world_point, TempDir};
 
 fn run_to(state: &mut AppState, t: f64) {
     common::run_to(state, t);
@@ -155,13 +155,6 @@ fn assert_joint_states_are_the_log(dir: &Path) -> usize {
         m.position
     );
     rows.len()
-}
-
-/// The world position of `local` on frame `name` as the window shows it now.
-fn world_point(state: &AppState, name: &str, local: [f64; 3]) -> Vector3<f64> {
-    let robot = state.robot.as_ref().expect("the robot is loaded");
-    let id = robot.frame_names.iter().position(|n| n == name).unwrap();
-    state.snapshot.world.frame_poses[id].transform_point(&Vector3::from(local))
 }
 
 #[test]

@@ -10,7 +10,7 @@ use gui::state::AppState;
 use nalgebra::Vector3;
 
 mod common;
-use common::{wait_for, TempDir};
+use common::{wait_for, world_point, TempDir};
 
 fn run_to(state: &mut AppState, t: f64) {
     common::run_to(state, t);
@@ -24,13 +24,6 @@ fn column(text: &str, name: &str) -> Vec<f64> {
     lines
         .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
         .collect()
-}
-
-/// The world position of `local` on frame `name` as the window shows it now.
-fn world_point(state: &AppState, name: &str, local: [f64; 3]) -> Vector3<f64> {
-    let robot = state.robot.as_ref().expect("the robot is loaded");
-    let id = robot.frame_names.iter().position(|n| n == name).unwrap();
-    state.snapshot.world.frame_poses[id].transform_point(&Vector3::from(local))
 }
 
 #[test]

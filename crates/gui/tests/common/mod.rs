@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use gui::sim_thread::Status;
 use gui::state::AppState;
+use nalgebra::Vector3;
 
 /// Fails at once, saying how to run it, when there is no display to open a window on.
 pub fn require_display() {
@@ -46,6 +47,13 @@ pub fn run_to(state: &mut AppState, t: f64) {
             || s.snapshot.status == Status::Finished
             || (s.snapshot.status != Status::Running && s.snapshot.t + 1e-9 >= t)
     });
+}
+
+/// The world position of `local` on frame `name` as the window shows it now.
+pub fn world_point(state: &AppState, name: &str, local: [f64; 3]) -> Vector3<f64> {
+    let robot = state.robot.as_ref().expect("the robot is loaded");
+    let id = robot.frame_names.iter().position(|n| n == name).unwrap();
+    state.snapshot.world.frame_poses[id].transform_point(&Vector3::from(local))
 }
 
 /// The left panel shows all it holds or says it does not (issue 23, defects 4 and 5): no
