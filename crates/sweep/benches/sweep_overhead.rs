@@ -4,7 +4,9 @@
 //! - overhead: a whole sweep with one worker (validation, runs, journal, tables, page)
 //!   over the sum of its cases' loop times (`wall_time_s`); target ≤ 5 %;
 //! - two workers against one: target ≥ 1.8×;
-//! - the example's wall time with two workers: target < 4 s on a 2-core machine.
+//! - the example's wall time with two workers: target < 4 s on a 2-core machine;
+//! - seed runs per core-second, the cases over the wall time times the workers (issue 25:
+//!   goal >= 10).
 //!
 //! `cargo bench -p safetrack-sweep --bench sweep_overhead` prints them (best of
 //! `SWEEP_BENCH_PASSES` passes, default 3). Under `cargo test --benches` (no `--bench`
@@ -87,5 +89,10 @@ fn main() {
     println!(
         "  2 workers: {:.3} s (target < 4 s); speed-up {:.2}x over 1 worker (target >= 1.8x)",
         two.total_s, speedup
+    );
+    println!(
+        "  seed runs per core-second: {:.2} with 1 worker, {:.2} with 2 (goal >= 10)",
+        n as f64 / one.total_s,
+        n as f64 / (2.0 * two.total_s)
     );
 }
