@@ -272,6 +272,13 @@ pub struct Outputs {
     pub mcap: bool,
 }
 
+/// Whether a run of `scenario` writes `log.mcap`: when its driver asks (`--mcap`, the GUI's
+/// box, `keep_logs` with `mcap`) or its `[output] mcap` does. The one rule every writer of
+/// a run follows.
+pub fn mcap_asked(asked: bool, scenario: &Scenario) -> bool {
+    asked || scenario.output.mcap
+}
+
 /// Runs `sim` to its end, or until it diverges, writing its outputs into `dir` (a
 /// folder that exists, usually a [`Staging`] one): `log.csv` row by row as the run goes,
 /// the log drained after every chunk of ticks so it never grows; then the summary, the
@@ -295,7 +302,7 @@ pub fn stream_run_with(
     let path = dir.join("log.csv");
     let mut csv = CsvLog::create(&path, sim.log())?;
     let mut trace = Trace::like(sim.log());
-    let mut mcap = match outputs.mcap || sim.scenario().output.mcap {
+    let mut mcap = match mcap_asked(outputs.mcap, sim.scenario()) {
         true => Some(McapLog::create(&dir.join("log.mcap"), sim)?),
         false => None,
     };

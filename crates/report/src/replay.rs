@@ -41,7 +41,7 @@ pub fn write_run_exported(
     write_atomically(dir, |stage| {
         let summary = live.summary();
         write_held_log(stage, live)?;
-        if mcap || scenario.output.mcap {
+        if crate::mcap_asked(mcap, scenario) {
             outcome = replay_mcap(&stage.join("log.mcap"), live, scenario, &summary)?;
         }
         write_run_rest(stage, scenario, &summary, &Trace::from_log(live.log()))

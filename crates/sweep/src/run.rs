@@ -324,7 +324,7 @@ pub fn run_case(case: &Case, sc: &Scenario, logs: Option<KeptLogs>) -> Result<Ro
             std::fs::create_dir_all(&dir).map_err(|e| {
                 SweepError::Other(format!("{}: cannot create the folder: {e}", dir.display()))
             })?;
-            let mcap = (l.mcap || sc.output.mcap)
+            let mcap = report::mcap_asked(l.mcap, sc)
                 .then(|| report::McapLog::create(&dir.join("log.mcap"), &sim))
                 .transpose()
                 .map_err(other)?;

@@ -51,7 +51,7 @@ impl Worker {
     /// An export with `mcap` asked writes log.mcap, by a replay: so does every export of
     /// a scenario with `[output] mcap = true` (what the exported one has).
     pub(super) fn export_replays(&self, mcap: bool) -> bool {
-        self.sim.is_some() && (mcap || self.run_base.output.mcap)
+        self.sim.is_some() && report::mcap_asked(mcap, &self.run_base)
     }
 
     /// Writes the run so far into `dir` (all of it, or nothing on an error); with log.mcap

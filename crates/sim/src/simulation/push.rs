@@ -29,13 +29,7 @@ pub(super) fn resolve(
     sc: &Scenario,
     model: &dynamics::Model,
 ) -> Result<(Vec<Push>, PushFrames), ScenarioError> {
-    let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
-    sc.validate_disturbance_links(&names, |name| {
-        model
-            .frame_id(name)
-            .and_then(|f| model.frame_body(f))
-            .is_some()
-    })?;
+    check_links(sc, model)?;
     let mut pushes = Vec::new();
     let mut frames = Vec::new();
     for d in &sc.disturbances {
@@ -44,6 +38,18 @@ pub(super) fn resolve(
         frames.push(frame);
     }
     Ok((pushes, frames))
+}
+
+/// Every entry's link is a frame of `model` that a joint moves (the scenario's check,
+/// with the model's frames).
+fn check_links(sc: &Scenario, model: &dynamics::Model) -> Result<(), ScenarioError> {
+    let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+    sc.validate_disturbance_links(&names, |name| {
+        model
+            .frame_id(name)
+            .and_then(|f| model.frame_body(f))
+            .is_some()
+    })
 }
 
 /// One checked entry: its plant push (no force yet) and its link frame and local point.
@@ -72,14 +78,12 @@ impl Simulation {
             // Once per run (a reset rebuilds the record): the ticks after allocate nothing.
             self.record.pushes = vec![(Vector3::zeros(), Vector3::zeros()); n];
         }
-        for (k, d) in self.scenario.disturbances.iter().enumerate() {
+        for k in 0..n {
             let (frame, local) = self.push_frames[k];
-            let model = self.plant.model();
-            let pose = dynamics::frame_pose_at(model, &mut self.reflect, self.plant.q(), frame);
-            let at = pose.transform_point(&local);
+            let at = self.point_at(frame, &local, None);
             let force = match self.grab {
                 Some(g) if g.entry == k => g.stiffness * (g.target - at),
-                _ => Vector3::from(d.force_at(t)),
+                _ => Vector3::from(self.scenario.disturbances[k].force_at(t)),
             };
             self.plant.pushes_mut()[k].force = force;
             self.record.pushes[k] = (force, at);
@@ -102,17 +106,11 @@ impl Simulation {
             }],
         };
         let model = self.plant.model();
-        let names: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
         // The scenario's own checks, on the new entry alone.
         let mut probe = self.scenario.clone();
         probe.disturbances = vec![spec.clone()];
         probe.validate_disturbances()?;
-        probe.validate_disturbance_links(&names, |name| {
-            model
-                .frame_id(name)
-                .and_then(|f| model.frame_body(f))
-                .is_some()
-        })?;
+        check_links(&probe, model)?;
         let (push, (frame, local)) = resolve_one(&spec, model);
         let mut pushes = self.plant.pushes().to_vec();
         pushes.push(push);
