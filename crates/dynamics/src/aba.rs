@@ -8,32 +8,35 @@ use nalgebra::{DVector, Vector3};
 
 use crate::data::Data;
 use crate::kinematics::{body_placements, world_inertias};
+use crate::lane::Lane;
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::{Motion, Wrench};
 use crate::sym6::{dot6, Sym6, Vec6};
 
 #[inline(always)]
-fn to6_motion(m: &Motion) -> Vec6 {
+fn to6_motion<T: Lane>(m: &Motion<T>) -> Vec6<T> {
     [m.lin.x, m.lin.y, m.lin.z, m.ang.x, m.ang.y, m.ang.z]
 }
 
 #[inline(always)]
-fn to6_wrench(f: &Wrench) -> Vec6 {
+fn to6_wrench<T: Lane>(f: &Wrench<T>) -> Vec6<T> {
     [
         f.force.x, f.force.y, f.force.z, f.torque.x, f.torque.y, f.torque.z,
     ]
 }
 
 /// Joint accelerations for torques `tau` and optional external body wrenches (world frame,
-/// about the world origin, one per body). The result is also left in `data.ddq`.
-pub fn forward_dynamics<'d>(
+/// about the world origin, one per body). The result is also left in `data.ddq`. With
+/// `T` = [`crate::F64x4`], four states side by side, each lane's result the bits of its
+/// `f64` call.
+pub fn forward_dynamics<'d, T: Lane>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-    fext: Option<&[Wrench]>,
-) -> &'d DVector<f64> {
+    data: &'d mut Data<T>,
+    q: &[T],
+    v: &[T],
+    tau: &[T],
+    fext: Option<&[Wrench<T>]>,
+) -> &'d DVector<T> {
     body_placements(model, data, q);
     forward_dynamics_from_placements(model, data, v, tau, fext)
 }
@@ -42,13 +45,14 @@ pub fn forward_dynamics<'d>(
 /// (left by [`crate::frame_pose_at`], [`crate::forward_kinematics`] or
 /// [`crate::frame_jacobian`] with the same `q`): a simulator that evaluates a contact
 /// before the dynamics saves one kinematics pass per stage.
-pub fn forward_dynamics_from_placements<'d>(
+#[inline]
+pub fn forward_dynamics_from_placements<'d, T: Lane>(
     model: &Model,
-    data: &'d mut Data,
-    v: &[f64],
-    tau: &[f64],
-    fext: Option<&[Wrench]>,
-) -> &'d DVector<f64> {
+    data: &'d mut Data<T>,
+    v: &[T],
+    tau: &[T],
+    fext: Option<&[Wrench<T>]>,
+) -> &'d DVector<T> {
     let n = model.dof();
     assert_eq!(
         v.len(),
@@ -77,7 +81,7 @@ pub fn forward_dynamics_from_placements<'d>(
         let s = data.joint_motion[i];
         let p = model.parents[i];
         let vp = if p == NO_PARENT {
-            Motion::ZERO
+            Motion::zero()
         } else {
             data.velocity[p]
         };
@@ -99,7 +103,7 @@ pub fn forward_dynamics_from_placements<'d>(
         let s = to6_motion(&data.joint_motion[i]);
         let ia = data.art_inertia[i];
         let u = ia.mul(&s);
-        let d_inv = 1.0 / dot6(&s, &u);
+        let d_inv = T::one() / dot6(&s, &u);
         let u_tau = tau[i] - dot6(&s, &data.art_bias[i]);
         data.u_force[i] = u;
         data.d_inv[i] = d_inv;
@@ -111,7 +115,7 @@ pub fn forward_dynamics_from_placements<'d>(
             let ic = ia_reduced.mul(&to6_motion(&data.bias_acc[i]));
             let gain = u_tau * d_inv;
             let bias = &data.art_bias[i];
-            let pa: Vec6 = std::array::from_fn(|k| bias[k] + ic[k] + u[k] * gain);
+            let pa: Vec6<T> = std::array::from_fn(|k| bias[k] + ic[k] + u[k] * gain);
             data.art_inertia[p].add_assign(&ia_reduced);
             for (b, x) in data.art_bias[p].iter_mut().zip(pa) {
                 *b += x;
@@ -121,7 +125,7 @@ pub fn forward_dynamics_from_placements<'d>(
 
     // Pass 3: accelerations, root to leaves. Gravity is an upward base acceleration.
     let g = model.gravity();
-    let base = [-g.x, -g.y, -g.z, 0.0, 0.0, 0.0];
+    let base = [-g.x, -g.y, -g.z, 0.0, 0.0, 0.0].map(T::splat);
     for i in 0..n {
         let p = model.parents[i];
         let ap = if p == NO_PARENT {
@@ -130,7 +134,7 @@ pub fn forward_dynamics_from_placements<'d>(
             to6_motion(&data.acceleration[p])
         };
         let c = to6_motion(&data.bias_acc[i]);
-        let a: Vec6 = std::array::from_fn(|k| ap[k] + c[k]);
+        let a: Vec6<T> = std::array::from_fn(|k| ap[k] + c[k]);
         let qdd = (data.u_tau[i] - dot6(&data.u_force[i], &a)) * data.d_inv[i];
         data.ddq[i] = qdd;
         let s = &data.joint_motion[i];

@@ -1,15 +1,16 @@
 //! Forward kinematics: body and frame poses, world-frame joint twists and inertias.
 
 use crate::data::Data;
+use crate::lane::Lane;
 use crate::model::{FrameId, Model, NO_PARENT};
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::{axis_angle, Motion, Pose};
+use crate::spatial::{axis_angle, Inertia, Motion, Pose};
 
 /// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
-/// algorithm starts here.
+/// algorithm starts here. With `T` = [`crate::F64x4`], four configurations side by side.
 #[inline]
-pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
+pub fn body_placements<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();
     assert_eq!(
         q.len(),
@@ -18,12 +19,13 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
         q.len()
     );
     for i in 0..n {
-        let axis = &model.axes[i];
-        let placement = &model.placements[i];
+        let axis_f64 = &model.axes[i];
+        let axis = axis_f64.map(T::splat);
+        let placement = Pose::<T>::splat(&model.placements[i]);
         // Joint frame in the parent body at q, then its world pose.
         let local = if model.revolute[i] {
             Pose::new(
-                rotate_about(&placement.rotation, axis, q[i]),
+                rotate_about(&placement.rotation, axis_f64, q[i]),
                 placement.translation,
             )
         } else {
@@ -44,7 +46,7 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
             // origin moves with p × ω.
             Motion::new(pose.translation.cross(&world_axis), world_axis)
         } else {
-            Motion::new(world_axis, nalgebra::Vector3::zeros())
+            Motion::new(world_axis, Vector3::zeros())
         };
         data.body_pose[i] = pose;
     }
@@ -53,8 +55,8 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
 /// `r * Rot(axis, angle)`, with the common case of a joint about a coordinate axis done in
 /// 12 multiplications instead of building the rotation and a full product.
 #[inline(always)]
-fn rotate_about(r: &Matrix3<f64>, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = libm::sincos(angle);
+fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, angle: T) -> Matrix3<T> {
+    let (s, c) = angle.lane_sin_cos();
     let plane = if axis.x == 0.0 && axis.y == 0.0 {
         Some((0, 1, axis.z))
     } else if axis.y == 0.0 && axis.z == 0.0 {
@@ -67,20 +69,20 @@ fn rotate_about(r: &Matrix3<f64>, axis: &Vector3<f64>, angle: f64) -> Matrix3<f6
     match plane {
         Some((a, b, sign)) => {
             // A rotation by sign·angle about a coordinate axis mixes two columns of r.
-            let s = s * sign;
+            let s = s * T::splat(sign);
             let (ca, cb) = (r.column(a).into_owned(), r.column(b).into_owned());
             let mut out = *r;
             out.set_column(a, &(ca * c + cb * s));
             out.set_column(b, &(cb * c - ca * s));
             out
         }
-        None => r * axis_angle(axis, angle),
+        None => r * axis_angle(&axis.map(T::splat), angle),
     }
 }
 
 /// Body placements plus world-frame body inertias.
 #[inline]
-pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[f64]) {
+pub(crate) fn body_placements_and_inertias<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     body_placements(model, data, q);
     world_inertias(model, data);
 }
@@ -91,15 +93,15 @@ pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[
 /// [`crate::inverse_dynamics_placed`]) then run on this one placement: a control tick that
 /// needs several of them at the measured q pays for the kinematics once. Each gives the
 /// same result to the last bit as its plain form, which places the bodies itself.
-pub fn place_bodies(model: &Model, data: &mut Data, q: &[f64]) {
+pub fn place_bodies<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     body_placements_and_inertias(model, data, q);
 }
 
 /// World-frame body inertias from the body poses already in `data`.
 #[inline]
-pub(crate) fn world_inertias(model: &Model, data: &mut Data) {
+pub(crate) fn world_inertias<T: Lane>(model: &Model, data: &mut Data<T>) {
     for i in 0..model.dof() {
-        data.world_inertia[i] = model.inertias[i].transform(&data.body_pose[i]);
+        data.world_inertia[i] = Inertia::<T>::splat(&model.inertias[i]).transform(&data.body_pose[i]);
     }
 }
 

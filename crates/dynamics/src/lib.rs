@@ -21,6 +21,7 @@ mod error;
 mod jacobian;
 pub mod jsonl;
 mod kinematics;
+mod lane;
 mod mesh_path;
 mod model;
 mod reflected;
@@ -38,6 +39,7 @@ pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
+pub use lane::{Lane, F64x4};
 pub use kinematics::{
     body_placements, forward_kinematics, frame_pose_at, frame_transform, place_bodies,
     update_frames,

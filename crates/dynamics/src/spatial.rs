@@ -7,12 +7,16 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::lane::Lane;
+
 /// A rigid transform. Maps child coordinates to parent coordinates:
 /// `x_parent = rotation * x_child + translation`.
+///
+/// `T` is `f64`, or [`crate::F64x4`] for four poses side by side (see [`crate::Lane`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pose {
-    pub rotation: Matrix3<f64>,
-    pub translation: Vector3<f64>,
+pub struct Pose<T: Lane = f64> {
+    pub rotation: Matrix3<T>,
+    pub translation: Vector3<T>,
 }
 
 impl Default for Pose {
@@ -27,21 +31,45 @@ impl Pose {
         translation: Vector3::new(0.0, 0.0, 0.0),
     };
 
-    pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
+    /// URDF convention: `rpy` are fixed-axis roll, pitch, yaw, i.e. `R = Rz(y) Ry(p) Rx(r)`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        Self::new(rpy_to_matrix(rpy), Vector3::from(xyz))
+    }
+}
+
+impl<T: Lane> Pose<T> {
+    #[inline(always)]
+    pub fn new(rotation: Matrix3<T>, translation: Vector3<T>) -> Self {
         Self {
             rotation,
             translation,
         }
     }
 
-    /// URDF convention: `rpy` are fixed-axis roll, pitch, yaw, i.e. `R = Rz(y) Ry(p) Rx(r)`.
-    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
-        Self::new(rpy_to_matrix(rpy), Vector3::from(xyz))
+    /// The identity in every lane.
+    #[inline(always)]
+    pub fn identity() -> Self {
+        Self::new(Matrix3::identity(), Vector3::zeros())
+    }
+
+    /// `pose` in every lane.
+    #[inline(always)]
+    pub fn splat(pose: &Pose) -> Self {
+        Self::new(pose.rotation.map(T::splat), pose.translation.map(T::splat))
+    }
+
+    /// Lane `k`'s pose.
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> Pose {
+        Pose::new(
+            self.rotation.map(|x| x.lane(k)),
+            self.translation.map(|x| x.lane(k)),
+        )
     }
 
     /// `self * other`: first `other` (grandchild -> child), then `self` (child -> parent).
     #[inline(always)]
-    pub fn compose(&self, other: &Pose) -> Pose {
+    pub fn compose(&self, other: &Pose<T>) -> Pose<T> {
         Pose {
             rotation: self.rotation * other.rotation,
             translation: self.rotation * other.translation + self.translation,
@@ -49,7 +77,7 @@ impl Pose {
     }
 
     #[inline(always)]
-    pub fn inverse(&self) -> Pose {
+    pub fn inverse(&self) -> Pose<T> {
         let rt = self.rotation.transpose();
         Pose {
             rotation: rt,
@@ -58,7 +86,7 @@ impl Pose {
     }
 
     #[inline(always)]
-    pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+    pub fn transform_point(&self, p: &Vector3<T>) -> Vector3<T> {
         self.rotation * p + self.translation
     }
 }
@@ -83,9 +111,9 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
 
 /// Rotation by `angle` (rad) about the unit vector `axis` (Rodrigues).
 #[inline(always)]
-pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = libm::sincos(angle);
-    let t = 1.0 - c;
+pub fn axis_angle<T: Lane>(axis: &Vector3<T>, angle: T) -> Matrix3<T> {
+    let (s, c) = angle.lane_sin_cos();
+    let t = T::one() - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(
         t * x * x + c,
@@ -102,15 +130,16 @@ pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// Skew-symmetric matrix: `skew(a) * b = a × b`.
 #[inline(always)]
-pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+pub fn skew<T: Lane>(a: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
 }
 
 /// A spatial motion vector (twist or spatial acceleration).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Motion {
-    pub lin: Vector3<f64>,
-    pub ang: Vector3<f64>,
+pub struct Motion<T: Lane = f64> {
+    pub lin: Vector3<T>,
+    pub ang: Vector3<T>,
 }
 
 impl Motion {
@@ -118,15 +147,29 @@ impl Motion {
         lin: Vector3::new(0.0, 0.0, 0.0),
         ang: Vector3::new(0.0, 0.0, 0.0),
     };
+}
+
+impl<T: Lane> Motion<T> {
+    /// Zero in every lane.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self::new(Vector3::zeros(), Vector3::zeros())
+    }
+
+    /// Lane `k`'s motion.
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> Motion {
+        Motion::new(self.lin.map(|x| x.lane(k)), self.ang.map(|x| x.lane(k)))
+    }
 
     #[inline(always)]
-    pub fn new(lin: Vector3<f64>, ang: Vector3<f64>) -> Self {
+    pub fn new(lin: Vector3<T>, ang: Vector3<T>) -> Self {
         Self { lin, ang }
     }
 
     /// Motion cross product `self × m` (derivative of `m` moving with velocity `self`).
     #[inline(always)]
-    pub fn cross(&self, m: &Motion) -> Motion {
+    pub fn cross(&self, m: &Motion<T>) -> Motion<T> {
         Motion {
             lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
             ang: self.ang.cross(&m.ang),
@@ -135,7 +178,7 @@ impl Motion {
 
     /// Force cross product `self ×* f`.
     #[inline(always)]
-    pub fn cross_force(&self, f: &Wrench) -> Wrench {
+    pub fn cross_force(&self, f: &Wrench<T>) -> Wrench<T> {
         Wrench {
             force: self.ang.cross(&f.force),
             torque: self.ang.cross(&f.torque) + self.lin.cross(&f.force),
@@ -144,18 +187,18 @@ impl Motion {
 
     /// Power pairing `self · f`.
     #[inline(always)]
-    pub fn dot(&self, f: &Wrench) -> f64 {
+    pub fn dot(&self, f: &Wrench<T>) -> T {
         self.lin.dot(&f.force) + self.ang.dot(&f.torque)
     }
 
     /// Velocity of the body point `p` (world coordinates) for this world-origin twist.
     #[inline(always)]
-    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+    pub fn point_velocity(&self, p: &Vector3<T>) -> Vector3<T> {
         self.lin + self.ang.cross(p)
     }
 
     #[inline(always)]
-    pub fn scale(&self, s: f64) -> Motion {
+    pub fn scale(&self, s: T) -> Motion<T> {
         Motion {
             lin: self.lin * s,
             ang: self.ang * s,
@@ -163,10 +206,10 @@ impl Motion {
     }
 }
 
-impl std::ops::Add for Motion {
-    type Output = Motion;
+impl<T: Lane> std::ops::Add for Motion<T> {
+    type Output = Motion<T>;
     #[inline(always)]
-    fn add(self, o: Motion) -> Motion {
+    fn add(self, o: Motion<T>) -> Motion<T> {
         Motion {
             lin: self.lin + o.lin,
             ang: self.ang + o.ang,
@@ -174,9 +217,9 @@ impl std::ops::Add for Motion {
     }
 }
 
-impl std::ops::AddAssign for Motion {
+impl<T: Lane> std::ops::AddAssign for Motion<T> {
     #[inline(always)]
-    fn add_assign(&mut self, o: Motion) {
+    fn add_assign(&mut self, o: Motion<T>) {
         self.lin += o.lin;
         self.ang += o.ang;
     }
@@ -185,9 +228,9 @@ impl std::ops::AddAssign for Motion {
 /// A spatial force: `force` (N) and `torque` (N·m) about the reference point (by default the
 /// world origin).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Wrench {
-    pub force: Vector3<f64>,
-    pub torque: Vector3<f64>,
+pub struct Wrench<T: Lane = f64> {
+    pub force: Vector3<T>,
+    pub torque: Vector3<T>,
 }
 
 impl Wrench {
@@ -195,13 +238,21 @@ impl Wrench {
         force: Vector3::new(0.0, 0.0, 0.0),
         torque: Vector3::new(0.0, 0.0, 0.0),
     };
+}
 
-    pub fn new(force: Vector3<f64>, torque: Vector3<f64>) -> Self {
+impl<T: Lane> Wrench<T> {
+    pub fn new(force: Vector3<T>, torque: Vector3<T>) -> Self {
         Self { force, torque }
     }
 
+    /// Zero in every lane.
     #[inline(always)]
-    pub fn scale(&self, s: f64) -> Wrench {
+    pub fn zero() -> Self {
+        Self::new(Vector3::zeros(), Vector3::zeros())
+    }
+
+    #[inline(always)]
+    pub fn scale(&self, s: T) -> Wrench<T> {
         Wrench {
             force: self.force * s,
             torque: self.torque * s,
@@ -211,7 +262,7 @@ impl Wrench {
     /// A pure force `force` (world frame, N) applied at the world point `point` (m), as a
     /// wrench about the world origin.
     #[inline(always)]
-    pub fn at_point(force: Vector3<f64>, point: Vector3<f64>) -> Self {
+    pub fn at_point(force: Vector3<T>, point: Vector3<T>) -> Self {
         Self {
             force,
             torque: point.cross(&force),
@@ -219,10 +270,10 @@ impl Wrench {
     }
 }
 
-impl std::ops::Add for Wrench {
-    type Output = Wrench;
+impl<T: Lane> std::ops::Add for Wrench<T> {
+    type Output = Wrench<T>;
     #[inline(always)]
-    fn add(self, o: Wrench) -> Wrench {
+    fn add(self, o: Wrench<T>) -> Wrench<T> {
         Wrench {
             force: self.force + o.force,
             torque: self.torque + o.torque,
@@ -230,10 +281,10 @@ impl std::ops::Add for Wrench {
     }
 }
 
-impl std::ops::Sub for Wrench {
-    type Output = Wrench;
+impl<T: Lane> std::ops::Sub for Wrench<T> {
+    type Output = Wrench<T>;
     #[inline(always)]
-    fn sub(self, o: Wrench) -> Wrench {
+    fn sub(self, o: Wrench<T>) -> Wrench<T> {
         Wrench {
             force: self.force - o.force,
             torque: self.torque - o.torque,
@@ -241,9 +292,9 @@ impl std::ops::Sub for Wrench {
     }
 }
 
-impl std::ops::AddAssign for Wrench {
+impl<T: Lane> std::ops::AddAssign for Wrench<T> {
     #[inline(always)]
-    fn add_assign(&mut self, o: Wrench) {
+    fn add_assign(&mut self, o: Wrench<T>) {
         self.force += o.force;
         self.torque += o.torque;
     }
@@ -254,10 +305,10 @@ impl std::ops::AddAssign for Wrench {
 /// point (not about the centre of mass). With this form `I * (v, w) = (m v - h × w,
 /// i_o w + h × v)`, and adding two inertias at the same reference point is a plain sum.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Inertia {
-    pub mass: f64,
-    pub h: Vector3<f64>,
-    pub i_o: Matrix3<f64>,
+pub struct Inertia<T: Lane = f64> {
+    pub mass: T,
+    pub h: Vector3<T>,
+    pub i_o: Matrix3<T>,
 }
 
 impl Inertia {
@@ -293,9 +344,31 @@ impl Inertia {
         let sc = skew(&c);
         self.i_o + sc * sc * self.mass
     }
+}
+
+impl<T: Lane> Inertia<T> {
+    /// Zero in every lane.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            h: Vector3::zeros(),
+            i_o: Matrix3::zeros(),
+        }
+    }
+
+    /// `inertia` in every lane.
+    #[inline(always)]
+    pub fn splat(inertia: &Inertia) -> Self {
+        Self {
+            mass: T::splat(inertia.mass),
+            h: inertia.h.map(T::splat),
+            i_o: inertia.i_o.map(T::splat),
+        }
+    }
 
     #[inline(always)]
-    pub fn mul(&self, m: &Motion) -> Wrench {
+    pub fn mul(&self, m: &Motion<T>) -> Wrench<T> {
         Wrench {
             force: m.lin * self.mass - self.h.cross(&m.ang),
             torque: self.i_o * m.ang + self.h.cross(&m.lin),
@@ -308,7 +381,7 @@ impl Inertia {
     /// are symmetric, so only six entries of each are computed. This runs once per body in
     /// every dynamics call.
     #[inline(always)]
-    pub fn transform(&self, pose: &Pose) -> Inertia {
+    pub fn transform(&self, pose: &Pose<T>) -> Inertia<T> {
         let r = &pose.rotation;
         let p = &pose.translation;
         let m = self.mass;
@@ -319,7 +392,7 @@ impl Inertia {
         };
         // i_p = R i_o Rᵀ − [h][p] − [p][h] − m [p][p], with [a][b] = b aᵀ − (a·b) 1:
         // entry (a, b) = rot(a, b) − p_a h_b − h_a p_b − m p_a p_b + δ_ab (2 h·p + m p·p).
-        let diag = 2.0 * h.dot(p) + m * p.dot(p);
+        let diag = T::splat(2.0) * h.dot(p) + m * p.dot(p);
         let shift = |a: usize, b: usize| -p[a] * h[b] - h[a] * p[b] - m * p[a] * p[b];
         let xx = rot(0, 0) + shift(0, 0) + diag;
         let yy = rot(1, 1) + shift(1, 1) + diag;
@@ -336,15 +409,15 @@ impl Inertia {
 
     /// Kinetic energy `½ vᵀ I v` for a twist about the same reference point.
     #[inline(always)]
-    pub fn kinetic_energy(&self, v: &Motion) -> f64 {
-        0.5 * v.dot(&self.mul(v))
+    pub fn kinetic_energy(&self, v: &Motion<T>) -> T {
+        T::splat(0.5) * v.dot(&self.mul(v))
     }
 }
 
-impl std::ops::Add for Inertia {
-    type Output = Inertia;
+impl<T: Lane> std::ops::Add for Inertia<T> {
+    type Output = Inertia<T>;
     #[inline(always)]
-    fn add(self, o: Inertia) -> Inertia {
+    fn add(self, o: Inertia<T>) -> Inertia<T> {
         Inertia {
             mass: self.mass + o.mass,
             h: self.h + o.h,
@@ -353,9 +426,9 @@ impl std::ops::Add for Inertia {
     }
 }
 
-impl std::ops::AddAssign for Inertia {
+impl<T: Lane> std::ops::AddAssign for Inertia<T> {
     #[inline(always)]
-    fn add_assign(&mut self, o: Inertia) {
+    fn add_assign(&mut self, o: Inertia<T>) {
         self.mass += o.mass;
         self.h += o.h;
         self.i_o += o.i_o;

@@ -5,10 +5,11 @@
 //! and the matrix stays exactly symmetric (the full form's two triangles drifted apart by
 //! rounding, `(uᵣ/d)u꜀` against `(u꜀/d)uᵣ`).
 
+use crate::lane::Lane;
 use crate::spatial::Inertia;
 
 /// Six entries (lin x, y, z, ang x, y, z) of a twist, or (force, torque) of a wrench.
-pub(crate) type Vec6 = [f64; 6];
+pub(crate) type Vec6<T = f64> = [T; 6];
 
 /// Position of entry (r, c), r ≤ c, in the packed upper triangle; (c, r) is the same.
 const IDX: [[usize; 6]; 6] = {
@@ -28,33 +29,36 @@ const IDX: [[usize; 6]; 6] = {
     idx
 };
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Sym6(pub(crate) [f64; 21]);
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Sym6<T = f64>(pub(crate) [T; 21]);
 
-impl Sym6 {
-    pub(crate) const ZERO: Sym6 = Sym6([0.0; 21]);
+impl<T: Lane> Sym6<T> {
+    pub(crate) fn zero() -> Sym6<T> {
+        Sym6([T::zero(); 21])
+    }
 
     /// The 6×6 form of a rigid-body inertia: `[[m 1, -[h]×], [[h]×, I_o]]`, so that
     /// `I (v, ω) = (m v − h × ω, I_o ω + h × v)`.
     #[inline(always)]
-    pub(crate) fn from_inertia(i: &Inertia) -> Sym6 {
+    pub(crate) fn from_inertia(i: &Inertia<T>) -> Sym6<T> {
         let (m, h, io) = (i.mass, &i.h, &i.i_o);
+        let z = T::zero();
         Sym6([
             m,
-            0.0,
-            0.0,
-            0.0,
+            z,
+            z,
+            z,
             h.z,
             -h.y, // row 0
             m,
-            0.0,
+            z,
             -h.z,
-            0.0,
+            z,
             h.x, // row 1
             m,
             h.y,
             -h.x,
-            0.0, // row 2
+            z, // row 2
             io[(0, 0)],
             io[(0, 1)],
             io[(0, 2)], // row 3
@@ -65,14 +69,14 @@ impl Sym6 {
     }
 
     #[inline(always)]
-    pub(crate) fn at(&self, r: usize, c: usize) -> f64 {
+    pub(crate) fn at(&self, r: usize, c: usize) -> T {
         self.0[IDX[r][c]]
     }
 
     /// `self · s`, each row summed as a tree of pairs: ABA's backward pass is one chain
     /// from the leaves to the root, so the depth of these sums is its latency.
     #[inline(always)]
-    pub(crate) fn mul(&self, s: &Vec6) -> Vec6 {
+    pub(crate) fn mul(&self, s: &Vec6<T>) -> Vec6<T> {
         std::array::from_fn(|r| {
             let t = |c: usize| self.at(r, c) * s[c];
             (t(0) + t(1)) + (t(2) + t(3)) + (t(4) + t(5))
@@ -81,7 +85,7 @@ impl Sym6 {
 
     /// `self − w uᵀ` for `w = u d⁻¹` (a symmetric rank-one downdate).
     #[inline(always)]
-    pub(crate) fn downdate(&self, u: &Vec6, w: &Vec6) -> Sym6 {
+    pub(crate) fn downdate(&self, u: &Vec6<T>, w: &Vec6<T>) -> Sym6<T> {
         let mut out = *self;
         for r in 0..6 {
             for c in r..6 {
@@ -92,16 +96,16 @@ impl Sym6 {
     }
 
     #[inline(always)]
-    pub(crate) fn add_assign(&mut self, o: &Sym6) {
+    pub(crate) fn add_assign(&mut self, o: &Sym6<T>) {
         for (a, b) in self.0.iter_mut().zip(&o.0) {
-            *a += b;
+            *a += *b;
         }
     }
 }
 
 /// `a · b`, summed as a tree of pairs (see [`Sym6::mul`]).
 #[inline(always)]
-pub(crate) fn dot6(a: &Vec6, b: &Vec6) -> f64 {
+pub(crate) fn dot6<T: Lane>(a: &Vec6<T>, b: &Vec6<T>) -> T {
     (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]) + (a[4] * b[4] + a[5] * b[5])
 }
 
