@@ -53,6 +53,18 @@ pub fn forward_dynamics_from_placements<'d, T: Lane>(
     tau: &[T],
     fext: Option<&[Wrench<T>]>,
 ) -> &'d DVector<T> {
+    aba_placed(model, data, v, tau, fext)
+}
+
+/// [`forward_dynamics_from_placements`], always inlined (see [`crate::kinematics::place`]).
+#[inline(always)]
+pub(crate) fn aba_placed<'d, T: Lane>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    v: &[T],
+    tau: &[T],
+    fext: Option<&[Wrench<T>]>,
+) -> &'d DVector<T> {
     let n = model.dof();
     assert_eq!(
         v.len(),

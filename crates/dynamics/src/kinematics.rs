@@ -11,6 +11,13 @@ use crate::spatial::{axis_angle, Inertia, Motion, Pose};
 /// algorithm starts here. With `T` = [`crate::F64x4`], four configurations side by side.
 #[inline]
 pub fn body_placements<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
+    place(model, data, q)
+}
+
+/// [`body_placements`], always inlined: the batched kernels ([`crate::batch`]) are this
+/// code compiled inside a function with AVX enabled.
+#[inline(always)]
+pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();
     assert_eq!(
         q.len(),
@@ -98,10 +105,11 @@ pub fn place_bodies<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
 }
 
 /// World-frame body inertias from the body poses already in `data`.
-#[inline]
+#[inline(always)]
 pub(crate) fn world_inertias<T: Lane>(model: &Model, data: &mut Data<T>) {
     for i in 0..model.dof() {
-        data.world_inertia[i] = Inertia::<T>::splat(&model.inertias[i]).transform(&data.body_pose[i]);
+        data.world_inertia[i] =
+            Inertia::<T>::splat(&model.inertias[i]).transform(&data.body_pose[i]);
     }
 }
 

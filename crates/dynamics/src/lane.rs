@@ -159,8 +159,10 @@ mod tests {
             assert_eq!((-a).0[k].to_bits(), (-x).to_bits());
             let (s, c) = a.lane_sin_cos();
             let (s1, c1) = x.lane_sin_cos();
-            assert_eq!((s.0[k].to_bits(), c.0[k].to_bits()), (s1.to_bits(), c1.to_bits()));
+            assert_eq!(
+                (s.0[k].to_bits(), c.0[k].to_bits()),
+                (s1.to_bits(), c1.to_bits())
+            );
         }
     }
-
 }

@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod aba;
+pub mod batch;
 mod coriolis;
 mod crba;
 mod data;
@@ -39,11 +40,11 @@ pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{ErrorKind, ModelError};
 pub use jacobian::{frame_jacobian, frame_jacobian_from_placements};
-pub use lane::{Lane, F64x4};
 pub use kinematics::{
     body_placements, forward_kinematics, frame_pose_at, frame_transform, place_bodies,
     update_frames,
 };
+pub use lane::{F64x4, Lane};
 pub use mesh_path::{resolve_mesh_path, PackageSearch};
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,

@@ -403,6 +403,18 @@ impl Model {
         self.parents.len()
     }
 
+    /// Whether `other` has the same dynamics to the bit: tree, joint placements and axes,
+    /// body inertias and gravity (names, frames and shapes aside). States of such models
+    /// can share one batched kernel call ([`crate::batch`]).
+    pub fn same_dynamics(&self, other: &Model) -> bool {
+        self.gravity == other.gravity
+            && self.parents == other.parents
+            && self.placements == other.placements
+            && self.axes == other.axes
+            && self.revolute == other.revolute
+            && self.inertias == other.inertias
+    }
+
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }

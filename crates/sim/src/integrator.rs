@@ -56,28 +56,63 @@ impl Stepper {
     where
         F: FnMut(f64, &[f64], &[f64], &mut [f64]),
     {
+        for s in 0..self.stages() {
+            let c = self.prepare_stage(s, h, q, v);
+            let (qs, vs, a) = self.stage(s);
+            accel(t + c * h, qs, vs, a);
+        }
+        self.finish(h, q, v);
+    }
+
+    /// Acceleration evaluations per step (RK4 4, Euler 1). [`Stepper::step`] is, for each
+    /// stage, [`Stepper::prepare_stage`], the acceleration at [`Stepper::stage`]'s state
+    /// into its third slice, then [`Stepper::finish`]: a batched loop runs these in
+    /// lockstep for several states, with the same arithmetic.
+    pub fn stages(&self) -> usize {
+        match self.kind {
+            Integrator::Rk4 => 4,
+            Integrator::SemiImplicitEuler => 1,
+        }
+    }
+
+    /// Stage `s`'s state from the step's start `(q, v)` and the earlier stages' rates;
+    /// returns the stage's time within the step as a fraction `c` of `h` (its time is
+    /// `t + c h`).
+    pub fn prepare_stage(&mut self, s: usize, h: f64, q: &[f64], v: &[f64]) -> f64 {
+        const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+        if s == 0 {
+            self.q_stage.copy_from_slice(q);
+            self.v_stage.copy_from_slice(v);
+        } else {
+            let c = C[s];
+            for i in 0..q.len() {
+                self.q_stage[i] = q[i] + c * h * self.vk[s - 1][i];
+                self.v_stage[i] = v[i] + c * h * self.ak[s - 1][i];
+            }
+        }
+        if self.kind == Integrator::Rk4 {
+            self.vk[s].copy_from_slice(&self.v_stage);
+        }
+        C[s]
+    }
+
+    /// Stage `s`'s state `(q, v)` (after [`Stepper::prepare_stage`]) and the slice its
+    /// accelerations go into.
+    pub fn stage(&mut self, s: usize) -> (&[f64], &[f64], &mut [f64]) {
+        (&self.q_stage, &self.v_stage, &mut self.ak[s])
+    }
+
+    /// The step's end state from its start `(q, v)` (overwritten) and every stage's rates.
+    pub fn finish(&mut self, h: f64, q: &mut [f64], v: &mut [f64]) {
         let n = q.len();
         match self.kind {
             Integrator::SemiImplicitEuler => {
-                accel(t, q, v, &mut self.ak[0]);
                 for i in 0..n {
                     v[i] += h * self.ak[0][i];
                     q[i] += h * v[i];
                 }
             }
             Integrator::Rk4 => {
-                // Stage 1 at (q, v).
-                self.vk[0].copy_from_slice(v);
-                accel(t, q, v, &mut self.ak[0]);
-                // Stages 2 and 3 at the midpoint, stage 4 at the end.
-                for (s, c) in [(1usize, 0.5), (2, 0.5), (3, 1.0)] {
-                    for i in 0..n {
-                        self.q_stage[i] = q[i] + c * h * self.vk[s - 1][i];
-                        self.v_stage[i] = v[i] + c * h * self.ak[s - 1][i];
-                    }
-                    self.vk[s].copy_from_slice(&self.v_stage);
-                    accel(t + c * h, &self.q_stage, &self.v_stage, &mut self.ak[s]);
-                }
                 let w = h / 6.0;
                 for i in 0..n {
                     q[i] += w

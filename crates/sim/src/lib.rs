@@ -75,7 +75,9 @@ pub use plant::{JointFriction, Plant};
 pub use record::TickRecord;
 pub use scenario::{Scenario, ScenarioError, MAX_SCENARIO_BYTES};
 pub use scene::Scene;
-pub use simulation::{body_name, load_model, Diverged, Grab, RunState, SimError, Simulation};
+pub use simulation::{
+    body_name, load_model, run_lockstep, Diverged, Grab, Lockstep, RunState, SimError, Simulation,
+};
 pub use stats::Summary;
 
 #[cfg(test)]

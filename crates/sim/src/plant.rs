@@ -12,6 +12,9 @@ use crate::integrator::{Integrator, Stepper};
 use crate::scenario;
 use crate::scene::Scene;
 
+mod batch;
+pub use batch::{PlantBatch, PlantLane, LANES};
+
 /// Joint friction: viscous `b v` plus regularised Coulomb `fc tanh(v / v_c)` (N·m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointFriction {
@@ -241,12 +244,23 @@ impl Plant {
     /// as `scene` says, evaluated at every stage time.
     pub fn advance(&mut self, u: &[f64], dt: f64, scene: &Scene) {
         let h = dt / f64::from(self.substeps);
-        let t0 = self.t;
-        self.tau_contact_mean.fill(0.0);
-        self.force_mean = Vector3::zeros();
+        let t0 = self.begin_advance();
         for k in 0..self.substeps {
             self.step_from(t0 + f64::from(k) * h, u, h, scene);
         }
+        self.end_advance(t0, dt);
+    }
+
+    /// The start of an [`Plant::advance`]: the period's means cleared; returns its start time.
+    fn begin_advance(&mut self) -> f64 {
+        self.tau_contact_mean.fill(0.0);
+        self.force_mean = Vector3::zeros();
+        self.t
+    }
+
+    /// The end of an [`Plant::advance`] of `dt` from `t0`: the sums of the period's
+    /// substeps become means.
+    fn end_advance(&mut self, t0: f64, dt: f64) {
         let scale = 1.0 / f64::from(self.substeps);
         for t in &mut self.tau_contact_mean {
             *t *= scale;
@@ -258,19 +272,41 @@ impl Plant {
     /// One integrator step of `h` seconds with torque `u` (what `plant_step_ns` times);
     /// [`Plant::mean_external_torque`] then holds that step's average.
     pub fn step(&mut self, u: &[f64], h: f64, scene: &Scene) {
-        let t = self.t;
-        self.tau_contact_mean.fill(0.0);
-        self.force_mean = Vector3::zeros();
+        let t = self.begin_advance();
         self.step_from(t, u, h, scene);
         self.t = t + h;
     }
 
     fn step_from(&mut self, t: f64, u: &[f64], h: f64, scene: &Scene) {
+        let n = self.dof;
+        for s in 0..self.stepper.stages() {
+            let c = self.stepper.prepare_stage(s, h, &self.q, &self.v);
+            let (qs, _, _) = self.stepper.stage(s);
+            dynamics::body_placements(&self.model, &mut self.data, &qs[..n]);
+            self.stage_forces(t + c * h, s, u, scene);
+            let Self {
+                model,
+                data,
+                stepper,
+                tau,
+                ..
+            } = self;
+            let (_, vs, acc) = stepper.stage(s);
+            // The bodies are placed at the stage's q (above).
+            let a = dynamics::forward_dynamics_from_placements(model, data, &vs[..n], tau, None);
+            acc[..n].copy_from_slice(a.as_slice());
+        }
+        self.stepper.finish(h, &mut self.q, &mut self.v);
+    }
+
+    /// Everything of stage `s` (at time `ts`, s) but the robot's dynamics, with the bodies
+    /// placed at the stage's q in `data`: the joint torque (`u` less friction plus every
+    /// contact's and push's `Jᵀ F`) into `tau`, the free obstacles' accelerations into the
+    /// stage's, and the stage's share of the period's means.
+    fn stage_forces(&mut self, ts: f64, s: usize, u: &[f64], scene: &Scene) {
         let Self {
             model,
             data,
-            q,
-            v,
             dof,
             friction,
             has_friction,
@@ -283,46 +319,38 @@ impl Plant {
             pushes,
             ..
         } = self;
-        let weights = stepper.stage_weights();
-        let mut stage = 0;
+        let w = stepper.stage_weights()[s];
         let n = *dof;
-        stepper.step(t, h, q, v, |ts, qs_all, vs_all, acc_all| {
-            // The robot's joints first; then the free obstacles' offsets (m), rates (m/s)
-            // and accelerations (m/s²).
-            let (qs, xs) = qs_all.split_at(n);
-            let (vs, xds) = vs_all.split_at(n);
-            let (acc, xdds) = acc_all.split_at_mut(n);
-            tau.copy_from_slice(u);
-            if *has_friction {
-                for j in 0..tau.len() {
-                    tau[j] -= friction.viscous[j] * vs[j]
-                        + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
-                }
-            }
-            tau_stage.fill(0.0);
-            dynamics::body_placements(model, data, qs);
-            world.set_free_states(xs, xds);
-            world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
-            // The pushes at the body placements and joint twists placed above.
-            for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
-                let at = data.body_pose[p.body].transform_point(&p.point);
-                crate::collision::add_jt_force(model, data, Some(p.body), &at, &p.force, tau_stage);
-            }
-            let w = weights[stage % weights.len()];
-            *force_mean += world.hand_force() * w;
-            for f in world.obstacle_forces() {
-                *force_mean += f * w;
-            }
-            world.free_accelerations(xdds);
-            stage += 1;
+        let (qs_all, vs_all, acc_all) = stepper.stage(s);
+        // The robot's joints first; then the free obstacles' offsets (m), rates (m/s) and
+        // accelerations (m/s²).
+        let xs = &qs_all[n..];
+        let (vs, xds) = vs_all.split_at(n);
+        let xdds = &mut acc_all[n..];
+        tau.copy_from_slice(u);
+        if *has_friction {
             for j in 0..tau.len() {
-                tau[j] += tau_stage[j];
-                tau_contact_mean[j] += w * tau_stage[j];
+                tau[j] -= friction.viscous[j] * vs[j]
+                    + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
             }
-            // The bodies are placed at qs (above).
-            let a = dynamics::forward_dynamics_from_placements(model, data, vs, tau, None);
-            acc.copy_from_slice(a.as_slice());
-        });
+        }
+        tau_stage.fill(0.0);
+        world.set_free_states(xs, xds);
+        world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
+        // The pushes at the body placements and joint twists placed before.
+        for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
+            let at = data.body_pose[p.body].transform_point(&p.point);
+            crate::collision::add_jt_force(model, data, Some(p.body), &at, &p.force, tau_stage);
+        }
+        *force_mean += world.hand_force() * w;
+        for f in world.obstacle_forces() {
+            *force_mean += f * w;
+        }
+        world.free_accelerations(xdds);
+        for j in 0..tau.len() {
+            tau[j] += tau_stage[j];
+            tau_contact_mean[j] += w * tau_stage[j];
+        }
     }
 
     /// Kinetic plus potential energy (J) at the current state: the robot's.

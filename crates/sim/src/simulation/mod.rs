@@ -30,9 +30,11 @@ use crate::sensing::Sensing;
 use crate::stability;
 
 mod live;
+mod lockstep;
 mod push;
 
 use crate::stats::{Stats, Summary};
+pub use lockstep::{run_lockstep, Lockstep};
 pub use push::Grab;
 
 /// Errors of building or steering a simulation.
@@ -354,8 +356,20 @@ impl Simulation {
     /// One control period at t_i = i Δt. Returns the record of this tick. Does nothing once
     /// the run has finished or diverged ([`Simulation::state`]).
     pub fn tick(&mut self) -> &TickRecord {
+        if self.begin_tick() {
+            self.plant.advance(&self.signals.u, self.dt, &self.scene);
+            self.end_tick();
+        }
+        &self.record
+    }
+
+    /// Tick i up to the plant's advance (sensing, control, the record): false, and nothing
+    /// done, once the run has finished or diverged. [`Simulation::tick`] is this, the
+    /// plant's advance over the period with `signals.u`, and [`Simulation::end_tick`]; a
+    /// batched loop ([`run_lockstep`]) advances several simulations' plants in between.
+    fn begin_tick(&mut self) -> bool {
         if self.state != RunState::Running {
-            return &self.record;
+            return false;
         }
         let (dt, t) = (self.dt, self.tick as f64 * self.dt);
         self.apply_due_events(t);
@@ -368,10 +382,14 @@ impl Simulation {
         let isolated = (self.estimator).identify(self.sensing.last().q, &self.scene, plane_on, t); // links, F̂
         self.snapshot(t, &ts, &plane, &contact, isolated);
         self.apply_pushes(t);
-        self.plant.advance(&self.signals.u, dt, &self.scene);
+        true
+    }
+
+    /// The rest of tick i once the plant has advanced: the delayed signals, statistics,
+    /// the log, and the run's state.
+    fn end_tick(&mut self) {
         self.delay.store(&self.signals.u, &self.signals.tau_hat); // z⁻¹: the backward arrow
         self.close_tick();
-        &self.record
     }
 
     /// The record of tick i: every signal of the tick, the state before the plant moved.

@@ -1,0 +1,134 @@
+//! Up to four plants of one robot advanced in lockstep (a sweep's cases, see
+//! [`crate::simulation::run_lockstep`]): each integrator stage places the bodies and runs
+//! ABA for every lane in one batched kernel call ([`dynamics::batch`]), while the contacts,
+//! pushes, friction and the free obstacles stay each plant's own scalar code. The stage
+//! arithmetic is [`Plant::advance`]'s, lane by lane, so each plant ends where it would have
+//! alone, to the bit.
+
+use dynamics::{Data, F64x4, Lane, Model};
+
+use super::Plant;
+use crate::scene::Scene;
+
+/// States per batched kernel call.
+pub const LANES: usize = 4;
+
+/// One plant of a batch, with what acts on it over the period.
+pub struct PlantLane<'a> {
+    pub plant: &'a mut Plant,
+    pub scene: &'a Scene,
+    /// The command held over the period (N·m).
+    pub u: &'a [f64],
+}
+
+/// The batched kernels' workspace for one robot: its model and the lanes' packed state.
+#[derive(Clone, Debug)]
+pub struct PlantBatch {
+    model: Model,
+    data: Data<F64x4>,
+    q: Vec<F64x4>,
+    v: Vec<F64x4>,
+    tau: Vec<F64x4>,
+}
+
+impl PlantBatch {
+    /// A batch for plants of `plant`'s robot.
+    pub fn new(plant: &Plant) -> Self {
+        let model = plant.model.clone();
+        let n = model.dof();
+        Self {
+            data: Data::new(&model),
+            q: vec![F64x4::default(); n],
+            v: vec![F64x4::default(); n],
+            tau: vec![F64x4::default(); n],
+            model,
+        }
+    }
+
+    /// Whether `plant` can be a lane of this batch: the same robot dynamics, integrator
+    /// and steps per period.
+    pub fn fits(&self, plant: &Plant, first: &Plant) -> bool {
+        self.model.same_dynamics(&plant.model)
+            && plant.stepper.kind() == first.stepper.kind()
+            && plant.substeps == first.substeps
+    }
+
+    /// [`Plant::advance`] for each lane (the `Some` entries, a prefix of 1 to [`LANES`],
+    /// each one that [`PlantBatch::fits`] the first), over the same period `dt` (s).
+    /// Allocates nothing.
+    pub fn advance(&mut self, lanes: &mut [Option<PlantLane<'_>>; LANES], dt: f64) {
+        let m = lanes.iter().take_while(|l| l.is_some()).count();
+        assert!(
+            m > 0 && lanes[m..].iter().all(Option::is_none),
+            "the lanes are a prefix of 1 to {LANES} plants"
+        );
+        let n = self.model.dof();
+        let (substeps, stages) = {
+            let p = &lanes[0].as_ref().expect("checked").plant;
+            (p.substeps, p.stepper.stages())
+        };
+        let h = dt / f64::from(substeps);
+        let mut t0 = [0.0; LANES];
+        for (k, l) in lanes.iter_mut().flatten().enumerate() {
+            t0[k] = l.plant.begin_advance();
+        }
+        for step in 0..substeps {
+            for s in 0..stages {
+                let mut c = 0.0;
+                for l in lanes.iter_mut().flatten() {
+                    let p = &mut *l.plant;
+                    c = p.stepper.prepare_stage(s, h, &p.q, &p.v);
+                }
+                pack(&mut self.q, lanes, |p| p.stepper.stage(s).0);
+                dynamics::batch::body_placements_x4(&self.model, &mut self.data, &self.q);
+                for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                    let p = &mut *l.plant;
+                    for i in 0..n {
+                        p.data.body_pose[i] = self.data.body_pose[i].lane(k);
+                        p.data.joint_motion[i] = self.data.joint_motion[i].lane(k);
+                    }
+                    let t = t0[k] + f64::from(step) * h;
+                    p.stage_forces(t + c * h, s, l.u, l.scene);
+                }
+                pack(&mut self.v, lanes, |p| p.stepper.stage(s).1);
+                pack(&mut self.tau, lanes, |p| &p.tau);
+                let a = dynamics::batch::forward_dynamics_from_placements_x4(
+                    &self.model,
+                    &mut self.data,
+                    &self.v,
+                    &self.tau,
+                );
+                for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                    let acc = l.plant.stepper.stage(s).2;
+                    for i in 0..n {
+                        acc[i] = a[i].lane(k);
+                    }
+                }
+            }
+            for l in lanes.iter_mut().flatten() {
+                let p = &mut *l.plant;
+                p.stepper.finish(h, &mut p.q, &mut p.v);
+            }
+        }
+        for (k, l) in lanes.iter_mut().flatten().enumerate() {
+            l.plant.end_advance(t0[k], dt);
+        }
+    }
+}
+
+/// Joint i of lane k into `out[i]`'s lane k, from `get`'s slice of each plant (its first
+/// `out.len()` entries: the robot's joints); a lane with no plant repeats lane 0 (its result
+/// is not read).
+fn pack(
+    out: &mut [F64x4],
+    lanes: &mut [Option<PlantLane<'_>>; LANES],
+    get: impl Fn(&mut Plant) -> &[f64],
+) {
+    for k in 0..LANES {
+        let from = if lanes[k].is_some() { k } else { 0 };
+        let plant = &mut *lanes[from].as_mut().expect("lane 0 is a plant").plant;
+        for (o, x) in out.iter_mut().zip(get(plant)) {
+            o.set_lane(k, *x);
+        }
+    }
+}
