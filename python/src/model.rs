@@ -8,6 +8,7 @@
 use dynamics::{Data, FrameId, Model, Wrench};
 use nalgebra::{Matrix6xX, Vector3};
 use pyo3::exceptions::PyValueError;
+use numpy::{PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
@@ -375,15 +376,28 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let (reads_v, x_name, reads_fext) = reads(algo);
+        let one = algo.shape(n);
+        let per = one.iter().product::<usize>();
+        // The result's room first, then copies of the inputs (the GIL is released while
+        // they are read); each allocation is checked: a batch too large for memory is a
+        // MemoryError, not an abort. An array's row count is known before it is read: a
+        // strided view of 1e8 states would otherwise be gathered (gigabytes, a minute)
+        // before its result is found not to fit.
+        let hinted = match q.cast::<PyUntypedArray>() {
+            Ok(a) if a.ndim() == 2 => Some(a.shape()[0]),
+            _ => None,
+        };
+        let early = match hinted {
+            Some(r) => Some(alloc_floats(py, r.saturating_mul(per), "the result")?),
+            None => None,
+        };
         let qf = floats(q, "Q", &[Dim::Any("N"), Dim::Is(n)])?;
         let rows = qf.rows();
         let dims = [Dim::Is(rows), Dim::Is(n)];
-        // The result's room first, then copies of the inputs (the GIL is released while
-        // they are read); each allocation is checked: a batch too large for memory is a
-        // MemoryError, not an abort.
-        let one = algo.shape(n);
-        let per = one.iter().product::<usize>();
-        let mut out = alloc_floats(py, rows.saturating_mul(per), "the result")?;
+        let mut out = match early {
+            Some(out) if hinted == Some(rows) => out,
+            _ => alloc_floats(py, rows.saturating_mul(per), "the result")?,
+        };
         let qs = copy_floats(py, qf.as_slice(), "Q")?;
         self.check_finite(py, "Q", &qs, Some(rows))?;
         let vs = match (reads_v, v) {

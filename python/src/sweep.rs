@@ -103,6 +103,7 @@ pub fn sweep<'py>(
         keep_logs,
         mcap,
         shard: None,
+        no_batch: false,
     };
     let outcome = py
         .detach(|| ::sweep::run::run(&spec, &out, &opts, |_, _| {}, |_, _| {}))

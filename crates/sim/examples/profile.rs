@@ -7,7 +7,8 @@
 //!     target/release/examples/profile plant_step 100
 //! ```
 //!
-//! Kinds: `plant_step`, `plant_step_all_links`, `control_tick`, `control_tick_pfl`, `seed`.
+//! Kinds: `plant_step`, `plant_step_batched`, `plant_step_all_links`, `control_tick`,
+//! `control_tick_pfl`, `seed`.
 //! The second argument is the number of passes (2000 calls each; a seed run per pass).
 
 use std::process::ExitCode;
@@ -29,6 +30,7 @@ fn main() -> ExitCode {
     let calls = 2000;
     let result = match kind {
         "plant_step" => sim::bench::plant_step_ns(passes, calls),
+        "plant_step_batched" => sim::bench::plant_step_batched_ns(passes, calls),
         "plant_step_all_links" => sim::bench::plant_step_all_links_ns(passes, calls),
         "control_tick" => sim::bench::control_tick_ns(passes, calls),
         "control_tick_pfl" => sim::bench::control_tick_pfl_ns(passes, calls),
@@ -37,7 +39,7 @@ fn main() -> ExitCode {
             .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
         other => {
             eprintln!(
-                "profile: unknown kind {other:?}; one of plant_step, plant_step_all_links, \
+                "profile: unknown kind {other:?}; one of plant_step, plant_step_batched, plant_step_all_links, \
                  control_tick, control_tick_pfl, seed"
             );
             return ExitCode::FAILURE;

@@ -6,6 +6,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use crate::plant::{PlantBatch, PlantLane, LANES};
 use crate::scenario::Scenario;
 use crate::simulation::{SimError, Simulation};
 
@@ -194,6 +195,68 @@ pub fn control_tick_by_reaction_ns(
         ));
     }
     Ok(out)
+}
+
+/// One plant step as [`plant_step_ns`] for four plants in lockstep ([`PlantBatch`]: the
+/// placements and ABA of the four in one batched call per stage), per plant, in ns. Each
+/// call advances one control period (its substeps), from the same states every time.
+pub fn plant_step_batched_ns(passes: usize, calls: usize) -> Result<f64, SimError> {
+    let mut sims = Vec::with_capacity(LANES);
+    for law in ["second_order", "linear", "second_order", "linear"] {
+        sims.push(pressing_with(&[
+            "scaling.enabled=false",
+            &format!("scaling.law={law}"),
+        ])?);
+    }
+    let dt = sims[0].period();
+    let substeps = sims[0].scenario().simulation.substeps;
+    let us: Vec<Vec<f64>> = sims.iter().map(|s| s.record().u.clone()).collect();
+    let states: Vec<_> = (sims.iter_mut())
+        .map(|s| {
+            let p = s.plant_and_scene().0;
+            (p.q().to_vec(), p.v().to_vec(), p.time())
+        })
+        .collect();
+    let mut batch = PlantBatch::new(sims[0].plant_and_scene().0);
+    let mut parts: Vec<(&mut crate::plant::Plant, &crate::scene::Scene)> =
+        sims.iter_mut().map(|s| s.plant_and_scene()).collect();
+    let ns = best_of(passes, calls.div_ceil(substeps as usize), || {
+        let mut it = parts
+            .iter_mut()
+            .zip(&us)
+            .zip(&states)
+            .map(|(((p, scene), u), st)| {
+                p.set_state(&st.0, &st.1, st.2);
+                PlantLane {
+                    plant: &mut **p,
+                    scene: *scene,
+                    u: black_box(u.as_slice()),
+                }
+            });
+        let mut lanes: [Option<PlantLane<'_>>; LANES] = std::array::from_fn(|_| it.next());
+        batch.advance(&mut lanes, dt);
+    });
+    Ok(ns / (LANES as f64 * f64::from(substeps)))
+}
+
+/// Seed runs (5 s, scaling on, no logging) per second of one core: four runs one after
+/// the other, and four in lockstep ([`crate::run_lockstep`]); `(alone, lockstep)`.
+pub fn seed_runs_per_core_s() -> Result<(f64, f64), SimError> {
+    let make = || -> Result<Simulation, SimError> {
+        let mut sim = Simulation::new(&Scenario::seed())?;
+        sim.set_logging(false);
+        Ok(sim)
+    };
+    let start = Instant::now();
+    for _ in 0..LANES {
+        make()?.run_to_end(|_, _| {})?;
+    }
+    let alone = LANES as f64 / start.elapsed().as_secs_f64();
+    let mut sims = (0..LANES).map(|_| make()).collect::<Result<Vec<_>, _>>()?;
+    let start = Instant::now();
+    crate::run_lockstep(&mut sims, |_, _| {});
+    let lockstep = LANES as f64 / start.elapsed().as_secs_f64();
+    Ok((alone, lockstep))
 }
 
 /// The whole seed run (5 s, scaling on) without logging: `wall_time_s` of the loop.

@@ -6,7 +6,8 @@
 //! - two workers against one: target ≥ 1.8×;
 //! - the example's wall time with two workers: target < 4 s on a 2-core machine;
 //! - seed runs per core-second, the cases over the wall time times the workers (issue 25:
-//!   goal >= 10).
+//!   goal >= 10), with the batched loop (the default: four cases in lockstep) and without
+//!   (`--no-batch`).
 //!
 //! `cargo bench -p safetrack-sweep --bench sweep_overhead` prints them (best of
 //! `SWEEP_BENCH_PASSES` passes, default 3). Under `cargo test --benches` (no `--bench`
@@ -24,10 +25,11 @@ struct Pass {
     loop_s: f64,
 }
 
-fn sweep_once(spec: &Spec, jobs: usize) -> Pass {
+fn sweep_once(spec: &Spec, jobs: usize, no_batch: bool) -> Pass {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let opts = Options {
         jobs: Some(jobs),
+        no_batch,
         ..Options::default()
     };
     let start = Instant::now();
@@ -41,9 +43,9 @@ fn sweep_once(spec: &Spec, jobs: usize) -> Pass {
     }
 }
 
-fn best(spec: &Spec, jobs: usize, passes: usize) -> Pass {
+fn best(spec: &Spec, jobs: usize, passes: usize, no_batch: bool) -> Pass {
     (0..passes)
-        .map(|_| sweep_once(spec, jobs))
+        .map(|_| sweep_once(spec, jobs, no_batch))
         .min_by(|a, b| a.total_s.total_cmp(&b.total_s))
         .expect("at least one pass")
 }
@@ -65,8 +67,9 @@ fn main() {
         }
         spec.base.apply_set("simulation.duration=0.2").unwrap();
         spec.report.tune.clear();
-        sweep_once(&spec, 1);
-        sweep_once(&spec, 2);
+        sweep_once(&spec, 1, false);
+        sweep_once(&spec, 2, false);
+        sweep_once(&spec, 2, true);
         println!("sweep_overhead: smoke run done (cargo bench for the figures)");
         return;
     }
@@ -75,8 +78,10 @@ fn main() {
         .and_then(|p| p.parse().ok())
         .unwrap_or(3);
     let n = spec.case_count();
-    let one = best(&spec, 1, passes);
-    let two = best(&spec, 2, passes);
+    let one = best(&spec, 1, passes, false);
+    let two = best(&spec, 2, passes, false);
+    let one_alone = best(&spec, 1, passes, true);
+    let two_alone = best(&spec, 2, passes, true);
     let overhead = one.total_s / one.loop_s - 1.0;
     let speedup = one.total_s / two.total_s;
     println!("sweeps/seed_grid.toml: {n} cases, best of {passes} passes");
@@ -94,5 +99,11 @@ fn main() {
         "  seed runs per core-second: {:.2} with 1 worker, {:.2} with 2 (goal >= 10)",
         n as f64 / one.total_s,
         n as f64 / (2.0 * two.total_s)
+    );
+    println!(
+        "  --no-batch: {:.2} with 1 worker, {:.2} with 2; the batched loop {:.2}x faster",
+        n as f64 / one_alone.total_s,
+        n as f64 / (2.0 * two_alone.total_s),
+        one_alone.total_s / one.total_s
     );
 }

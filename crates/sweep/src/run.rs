@@ -32,6 +32,9 @@ pub struct Options {
     /// mcap` asks too).
     pub mcap: bool,
     pub shard: Option<Shard>,
+    /// Run every case alone: no batched loop (`--no-batch`, to compare; each case's row
+    /// is the same either way, `wall_time_s` aside).
+    pub no_batch: bool,
 }
 
 /// Where a case's log goes, when kept: `DIR/ID/`, and whether with its `log.mcap`.
@@ -158,23 +161,37 @@ fn run_in_pool(
     let checker = crate::cases::Checker::new(spec);
     let start = Instant::now();
     let finished = AtomicU64::new(0);
-    let new_rows: Vec<Result<Row, SweepError>> = (0..total)
-        .into_par_iter()
+    // Cases that share a robot run LANES at a time in lockstep (sim::run_lockstep): the
+    // pending ids in groups of consecutive ids, one group per task.
+    let group = if opts.no_batch || opts.keep_logs {
+        1
+    } else {
+        sim::plant::LANES
+    };
+    let pending: Vec<u64> = (0..total)
         .filter(|id| in_shard(*id) && !done.contains_key(id))
-        .map(|id| {
+        .collect();
+    let new_rows: Vec<Result<Row, SweepError>> = pending
+        .par_chunks(group)
+        .flat_map_iter(|ids| {
             let logs = opts.keep_logs.then(|| KeptLogs {
                 dir: out.join("cases"),
                 mcap: opts.mcap,
             });
-            let case = spec.case(id);
-            let checked = match prepared.get(&id) {
+            let checked = |id: u64| match prepared.get(&id) {
                 Some(p) => p.clone(),
                 None => checker.check(id),
             };
-            let row = prepared_row(spec, &case, &checked, logs)?;
-            journal.append(&row)?;
-            progress(finished.fetch_add(1, Ordering::Relaxed) + 1, n_pending);
-            Ok(row)
+            let rows = match ids {
+                [id] => vec![prepared_row(spec, &spec.case(*id), &checked(*id), logs)],
+                _ => group_rows(spec, ids, checked),
+            };
+            rows.into_iter().map(|row| {
+                let row = row?;
+                journal.append(&row)?;
+                progress(finished.fetch_add(1, Ordering::Relaxed) + 1, n_pending);
+                Ok(row)
+            })
         })
         .collect();
     let wall_s = start.elapsed().as_secs_f64();
@@ -235,6 +252,68 @@ fn prepared_row(
         Ok(Err(e)) => Ok(case_row(case, "invalid", &e.to_string())),
         Err(message) => Ok(case_row(case, "invalid", message)),
     }
+}
+
+/// The rows of the cases `ids` (checked by `checked`), those valid run in lockstep
+/// ([`sim::run_lockstep`]; those whose robot or step differs from the first run alone
+/// inside it), no logs kept. Each row is the one [`prepared_row`] gives (its `wall_time_s`
+/// the case's share of the group's loop). Should the group's run panic (a bug), each case
+/// is run again alone, so that the panic is the one case's `error` row.
+fn group_rows(
+    spec: &Spec,
+    ids: &[u64],
+    checked: impl Fn(u64) -> Result<(), String>,
+) -> Vec<Result<Row, SweepError>> {
+    let cases: Vec<Case> = ids.iter().map(|id| spec.case(*id)).collect();
+    let checks: Vec<Result<(), String>> = ids.iter().map(|id| checked(*id)).collect();
+    let mut rows: Vec<Option<Result<Row, SweepError>>> = (0..ids.len()).map(|_| None).collect();
+    // (index in `ids`, its simulation)
+    let mut runs: Vec<(usize, Simulation)> = Vec::with_capacity(ids.len());
+    for (k, case) in cases.iter().enumerate() {
+        let sc = match checks[k].as_ref().map(|()| case.scenario(&spec.base)) {
+            Ok(Ok(sc)) => sc,
+            Ok(Err(e)) => {
+                rows[k] = Some(Ok(case_row(case, "invalid", &e.to_string())));
+                continue;
+            }
+            Err(message) => {
+                rows[k] = Some(Ok(case_row(case, "invalid", message)));
+                continue;
+            }
+        };
+        #[cfg(test)]
+        if sc.sensors.seed == tests::PANIC_SEED {
+            // The test hook of run_case: let the case run alone below and panic there.
+            rows[k] = Some(prepared_row(spec, case, &checks[k], None));
+            continue;
+        }
+        match Simulation::new(&sc) {
+            Ok(mut sim) => {
+                sim.set_logging(false);
+                runs.push((k, sim));
+            }
+            Err(e) => rows[k] = Some(Ok(case_row(case, "invalid", &e.to_string()))),
+        }
+    }
+    let mut sims: Vec<Simulation> = Vec::with_capacity(runs.len());
+    let index: Vec<usize> = runs.iter().map(|(k, _)| *k).collect();
+    sims.extend(runs.into_iter().map(|(_, sim)| sim));
+    // fs starts at 1 (full speed); each tick's record has the fs it ran with.
+    let mut min_fs = vec![1.0f64; sims.len()];
+    let ran = crate::panics::catch(std::panic::AssertUnwindSafe(|| {
+        sim::run_lockstep(&mut sims, |j, sim| {
+            min_fs[j] = min_fs[j].min(sim.record().fs);
+        });
+    }));
+    for (j, k) in index.into_iter().enumerate() {
+        rows[k] = Some(match &ran {
+            Ok(()) => Ok(summary_row(&cases[k], &sims[j], min_fs[j])),
+            Err(_) => prepared_row(spec, &cases[k], &checks[k], None),
+        });
+    }
+    rows.into_iter()
+        .map(|r| r.expect("every case has its row"))
+        .collect()
 }
 
 /// Case `id` alone, validated and run as [`run`] does it, with no journal or table: the

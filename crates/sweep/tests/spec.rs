@@ -291,3 +291,44 @@ fn a_bad_value_beyond_the_sample_is_its_case_invalid() {
         "{e}"
     );
 }
+
+/// The batched loop (the default) gives every case the row it has with `--no-batch`, to
+/// the bit (`wall_time_s` aside): groups of four with an invalid case among them, a case
+/// on another integrator step (it runs alone inside its group) and runs of two lengths.
+#[test]
+fn batched_and_unbatched_sweeps_give_the_same_rows() {
+    let spec = parse(
+        "[axes]\n\"simulation.duration\" = [0.3, 0.2]\n\"scaling.tau_low\" = [2.0, 7.0]\n\"scaling.law\" = [\"linear\", \"second_order\"]\n\"simulation.substeps\" = [10, 8]\n",
+    )
+    .unwrap();
+    let run_with = |no_batch: bool| {
+        let dir = tempfile::tempdir().unwrap();
+        let opts = sweep::Options {
+            jobs: Some(2),
+            no_batch,
+            ..Default::default()
+        };
+        let outcome = sweep::run::run(&spec, dir.path(), &opts, |_, _| {}, |_, _| {}).unwrap();
+        let (rows, _) = sweep::table::read_parquet(&outcome.table).unwrap();
+        (outcome, rows)
+    };
+    let (batched, a) = run_with(false);
+    let (alone, b) = run_with(true);
+    assert_eq!((batched.ok, batched.invalid), (alone.ok, alone.invalid));
+    assert!(batched.ok > 0 && batched.invalid > 0, "{batched:?}");
+    assert_eq!(a.len(), b.len());
+    for (ra, rb) in a.iter().zip(&b) {
+        let keys: Vec<_> = ra.keys().filter(|k| *k != "wall_time_s").collect();
+        assert_eq!(
+            keys,
+            rb.keys()
+                .filter(|k| *k != "wall_time_s")
+                .collect::<Vec<_>>()
+        );
+        for k in keys {
+            // Debug form: NaN cells compare equal, floats to the last digit.
+            let (x, y) = (format!("{:?}", ra[k]), format!("{:?}", rb[k]));
+            assert_eq!(x, y, "case {:?}, {k}", ra.get("case_id"));
+        }
+    }
+}

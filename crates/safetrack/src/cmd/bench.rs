@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use anyhow::Result;
-use dynamics::{Data, Model};
+use dynamics::{Data, F64x4, Model};
 use nalgebra::{Matrix6xX, Vector3};
 use rand::{Rng, SeedableRng};
 use serde_json::{Map, Value};
@@ -80,6 +80,32 @@ pub fn run(args: Args) -> Result<i32> {
             black_box(dynamics::forward_dynamics(&model, &mut data, q, v, a, None));
         }),
     );
+    // ABA for four states at once (SIMD lanes, the batched loop's kernel), per state.
+    let mut data4 = Data::<F64x4>::new(&model);
+    let lanes = |x: &[Vec<f64>], k: usize| -> Vec<F64x4> {
+        (0..n)
+            .map(|i| F64x4(std::array::from_fn(|l| x[(4 * k + l) % count][i])))
+            .collect()
+    };
+    let groups = count.div_ceil(4);
+    let packed: Vec<_> = (0..groups)
+        .map(|k| {
+            (
+                lanes(&states.q, k),
+                lanes(&states.v, k),
+                lanes(&states.a, k),
+            )
+        })
+        .collect();
+    let mut g = 0;
+    let ns = sim::bench::best_of(passes, groups, || {
+        let (q, v, a) = &packed[g];
+        black_box(dynamics::batch::forward_dynamics_x4(
+            &model, &mut data4, q, v, a,
+        ));
+        g = if g + 1 == groups { 0 } else { g + 1 };
+    });
+    put("aba_batched_per_state_ns", (ns / 4.0 * 10.0).round() / 10.0);
     put(
         "gravity_ns",
         time_per_call(&states, passes, |q, _, _| {
@@ -123,6 +149,11 @@ pub fn run(args: Args) -> Result<i32> {
         "plant_step_ns",
         round(sim::bench::plant_step_ns(passes, 2000)?),
     );
+    // Four seed plants in lockstep (the batched loop of a sweep), per plant and step.
+    put(
+        "plant_step_batched_ns",
+        round(sim::bench::plant_step_batched_ns(passes, 2000)?),
+    );
     // Whole-arm contact: every link's shapes against three obstacles, one pressed on.
     put(
         "plant_step_all_links_ns",
@@ -140,6 +171,13 @@ pub fn run(args: Args) -> Result<i32> {
     for (reaction, ns) in sim::bench::control_tick_by_reaction_ns(passes, 2000)? {
         put(&format!("control_tick_{reaction}_ns"), round(ns));
     }
+    // Whole seed runs per second of one core, one after the other and four in lockstep.
+    let (alone, lockstep) = sim::bench::seed_runs_per_core_s()?;
+    put("seed_runs_per_core_s", (alone * 100.0).round() / 100.0);
+    put(
+        "seed_runs_per_core_s_batched",
+        (lockstep * 100.0).round() / 100.0,
+    );
     println!("{}", Value::Object(out));
     Ok(0)
 }

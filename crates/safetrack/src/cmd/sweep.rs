@@ -33,6 +33,12 @@ pub struct Args {
     /// docs/guide/mcap.md), as a base scenario's `[output] mcap = true` asks too.
     #[arg(long)]
     pub mcap: bool,
+    /// Run every case alone. By default cases that share a robot and its integrator step
+    /// run four at a time in lockstep (one SIMD kernel call per integrator stage for the
+    /// four), each with the results it has alone to the bit; this flag is to compare the
+    /// time. Cases with --keep-logs always run alone.
+    #[arg(long)]
+    pub no_batch: bool,
     /// Run only shard K of N (K from 1 to N) into DIR/shards/K-of-N.parquet; `auto`: from a
     /// Slurm job array (SLURM_ARRAY_TASK_ID, _MIN, _COUNT) or a Kubernetes indexed job
     /// (JOB_COMPLETION_INDEX, with --shards N).
@@ -121,6 +127,7 @@ pub fn run(args: Args) -> Result<i32> {
         keep_logs: args.keep_logs,
         mcap: args.mcap,
         shard,
+        no_batch: args.no_batch,
     };
     let show_bar = !args.quiet && std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::hidden();
