@@ -78,6 +78,8 @@ pub struct GuiApp {
     pub(crate) push_press: Option<egui::Pos2>,
     /// The force labels of the last frame (points), for the window tests.
     pub(crate) force_label_rects: Vec<egui::Rect>,
+    /// The scopes' panel of the last frame (points: min x, min y, max x, max y).
+    pub(crate) scopes_rect: [f32; 4],
 }
 
 impl GuiApp {
@@ -132,6 +134,14 @@ impl GuiApp {
             drag_plane: None,
             push_press: None,
             force_label_rects: Vec::new(),
+            scopes_rect: [0.0; 4],
+        }
+    }
+
+    /// What the scope slots show (at most [`scopes::MAX_SLOTS`]; none: the default).
+    pub fn set_scope_kinds(&mut self, kinds: Vec<scopes::ScopeKind>) {
+        if !kinds.is_empty() {
+            self.scope_view.slots = kinds.into_iter().take(scopes::MAX_SLOTS).collect();
         }
     }
 
@@ -239,6 +249,51 @@ impl GuiApp {
                 button: egui::PointerButton::Primary,
                 pressed: true,
                 modifiers: ctrl,
+            });
+        }
+    }
+
+    /// Screenshot mode's scripted cursor clicks on the first scope: at each asked time
+    /// (s) the pointer moves there, presses, and releases a frame later; the second with
+    /// Shift held (cursor B).
+    fn scripted_clicks(&mut self, raw_input: &mut egui::RawInput) {
+        let Some(job) = &self.shot else { return };
+        let ShotStage::Settling(n) = job.stage else {
+            return;
+        };
+        let drawn = &self.scope_view.drawn;
+        let (Some(r), Some(x)) = (drawn.plot_rects.first(), drawn.x_ranges.first()) else {
+            return;
+        };
+        let Some(n) = n.checked_sub(crate::shot::CLICK_FIRST_FRAME) else {
+            return;
+        };
+        let (k, phase) = (
+            (n / crate::shot::CLICK_FRAMES) as usize,
+            n % crate::shot::CLICK_FRAMES,
+        );
+        let Some(&t) = job.cursor_clicks.get(k) else {
+            return;
+        };
+        let at = egui::pos2(
+            r[0] + ((t - x[0]) / (x[1] - x[0])) as f32 * (r[2] - r[0]),
+            0.5 * (r[1] + r[3]),
+        );
+        let modifiers = if k == 1 {
+            egui::Modifiers::SHIFT
+        } else {
+            egui::Modifiers::NONE
+        };
+        raw_input
+            .events
+            .push(egui::Event::ModifiersChanged(modifiers));
+        raw_input.events.push(egui::Event::PointerMoved(at));
+        if phase < 2 {
+            raw_input.events.push(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed: phase == 0,
+                modifiers,
             });
         }
     }
@@ -591,6 +646,7 @@ impl eframe::App for GuiApp {
     /// reached its time (for the window tests of the scopes' zoom).
     fn raw_input_hook(&mut self, _ctx: &egui::Context, raw_input: &mut egui::RawInput) {
         self.scripted_push(raw_input);
+        self.scripted_clicks(raw_input);
         let Some(job) = &mut self.shot else { return };
         let Some((amount, shift)) = job.scope_wheel else {
             return;
@@ -680,7 +736,11 @@ impl eframe::App for GuiApp {
                     tau_stop: snap.settings.tau_stop,
                     cursor: self.state.replay.cursor,
                     force_limits: scopes::force_limits(&snap.verdicts),
+                    regions: &snap.approach_names,
+                    overlay: self.state.overlay.as_ref(),
                 };
+                let r = ui.max_rect();
+                self.scopes_rect = [r.min.x, r.min.y, r.max.x, r.max.y];
                 scopes::show(ui, &self.state.scopes, &mut self.scope_view, &cx);
             });
         egui::Panel::bottom("timeline")

@@ -77,6 +77,14 @@ pub struct Options {
     pub scope_wheel: Option<(f32, bool)>,
     /// Screenshot mode, for the window tests: a scripted Ctrl+drag at `after`.
     pub push: Option<shot::ScriptedPush>,
+    /// A run folder (its `log.csv`) drawn faintly beside the live run in the scopes.
+    pub overlay: Option<PathBuf>,
+    /// What the scope slots show at the start (default: the seed's three).
+    pub scope_kinds: Option<Vec<scopes::ScopeKind>>,
+    /// Screenshot mode, for the window tests: before the capture, a click on the first
+    /// scope at each time (s): cursor A at the first, a Shift+click (cursor B) at the
+    /// second.
+    pub cursor_clicks: Vec<f64>,
 }
 
 /// Multisampling is off unless asked for (`--msaa 4`): under Xvfb with Mesa's llvmpipe at
@@ -90,6 +98,15 @@ fn scenario_of(opts: &Options) -> anyhow::Result<sim::Scenario> {
     let mut sc = sim::Scenario::load(opts.scenario.as_deref(), &opts.sets)?;
     sc.add_package_dirs(&opts.package_dirs);
     Ok(sc)
+}
+
+/// The `--overlay` run, read and checked; its error names the file and the problem.
+fn overlay_of(opts: &Options) -> anyhow::Result<Option<Arc<scopes::OverlayRun>>> {
+    let Some(path) = &opts.overlay else {
+        return Ok(None);
+    };
+    let run = scopes::OverlayRun::load(path).map_err(|e| anyhow::anyhow!("--overlay: {e}"))?;
+    Ok(Some(Arc::new(run)))
 }
 
 /// Opens the window (or, with `opts.screenshot`, renders one frame to a PNG and returns).
@@ -153,6 +170,7 @@ pub fn capture(opts: &Options) -> anyhow::Result<Capture> {
         result.clone(),
     )
     .with_scope_wheel(opts.scope_wheel);
+    job.cursor_clicks = opts.cursor_clicks.clone();
     job.replay_at = opts.replay_at;
     job.push = opts.push.clone();
     open_window(opts.clone(), Some(job), None)?;
@@ -190,6 +208,8 @@ fn open_window(
     shot: Option<shot::ShotJob>,
     record: Option<record_video::RecordJob>,
 ) -> anyhow::Result<()> {
+    // Read before anything else: a bad folder is one line, with or without a display.
+    let overlay = overlay_of(&opts)?;
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         anyhow::bail!(
             "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Run on a desktop, or \
@@ -198,6 +218,7 @@ fn open_window(
         );
     }
     let scenario = scenario_of(&opts)?;
+    let scope_kinds = opts.scope_kinds.clone();
     let size = opts.size.unwrap_or([1280.0, 800.0]);
     let title = match &opts.scenario {
         Some(p) => format!("safetrack · {}", p.display()),
@@ -224,6 +245,7 @@ fn open_window(
     let fit_to_screen = opts.size.is_none() && shot.is_none() && record.is_none();
     let (preset, overlays) = (opts.camera, opts.overlays.unwrap_or_default());
     let mut record = record;
+    let (mut overlay, mut scope_kinds) = (overlay, scope_kinds);
     let setup_error: Arc<Mutex<Option<anyhow::Error>>> = Arc::new(Mutex::new(None));
     let setup_slot = setup_error.clone();
     let result = eframe::run_native(
@@ -237,11 +259,15 @@ fn open_window(
             match state::AppState::new(scenario, Some(waker)) {
                 Ok(mut state) => {
                     state.collision_shapes = collision_shapes;
+                    state.overlay = overlay.take();
                     let mut app = app::GuiApp::new(cc, state, shot, speed);
                     app.fit_to_screen = fit_to_screen;
                     app.view.initial_preset = preset;
                     app.view.overlays = overlays;
                     app.record = record.take();
+                    if let Some(kinds) = scope_kinds.take() {
+                        app.set_scope_kinds(kinds);
+                    }
                     Ok(Box::new(app))
                 }
                 Err(e) => {
@@ -321,6 +347,34 @@ mod tests {
             !none.contains('-') && none.contains("not measured"),
             "{none}"
         );
+    }
+
+    #[test]
+    fn a_bad_overlay_folder_is_one_line_naming_the_file() {
+        let dir = std::env::temp_dir().join(format!("safetrack-gui-ov-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let opts = Options {
+            overlay: Some(dir.clone()),
+            ..Options::default()
+        };
+        // No log.csv in the folder: refused before a window (or a display) is needed.
+        let e = format!("{:#}", capture(&opts).err().unwrap());
+        let csv = dir.join("log.csv");
+        assert!(
+            e.starts_with(&format!("--overlay: cannot read {}", csv.display())),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "one line: {e}");
+        std::fs::write(&csv, "t,normal_force\n0,1\n0.001,x\n").unwrap();
+        let e = format!("{:#}", capture(&opts).err().unwrap());
+        assert_eq!(
+            e,
+            format!(
+                "--overlay: {}: line 3, column normal_force: \"x\" is not a number",
+                csv.display()
+            )
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -217,6 +217,7 @@ pub fn controls(ui: &mut egui::Ui, st: &mut AppState, scope_view: &mut ScopeView
             ui.selectable_value(&mut scope_view.window, w, label);
         }
     });
+    overlay_controls(ui, st);
     if let Some(latest) = st.notices.last() {
         ui.separator();
         // The newest message stays in view; older ones fold away below.
@@ -241,6 +242,52 @@ pub fn controls(ui: &mut egui::Ui, st: &mut AppState, scope_view: &mut ScopeView
                     st.notices.clear();
                 }
             });
+    }
+}
+
+/// The run drawn faintly in the scopes: a run folder by path (egui has no file dialog),
+/// or the live run kept as it is now, and which one is drawn.
+fn overlay_controls(ui: &mut egui::Ui, st: &mut AppState) {
+    ui.horizontal(|ui| {
+        let edit = ui.add(
+            egui::TextEdit::singleline(&mut st.overlay_path)
+                .hint_text("run folder (log.csv)")
+                .desired_width(170.0),
+        );
+        if ui
+            .button("Overlay")
+            .on_hover_text(
+                "draws that run (a folder `safetrack run` or Export wrote) faintly beside \
+                 the live one in the scopes, its columns matched by name",
+            )
+            .clicked()
+            || entered(ui, &edit)
+        {
+            st.load_overlay();
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .button("keep as overlay")
+            .on_hover_text(
+                "keeps the live run so far as the overlay: change a setting, Reset, and \
+                 compare the new run with it",
+            )
+            .clicked()
+        {
+            st.keep_overlay();
+        }
+        if st.overlay.is_some() && ui.button("no overlay").clicked() {
+            st.overlay = None;
+        }
+    });
+    if let Some(run) = &st.overlay {
+        ui.label(RichText::new(format!("overlay: {}", run.name)).weak())
+            .on_hover_text(format!(
+                "{} rows to t = {:.3} s",
+                run.len(),
+                run.t.last().copied().unwrap_or(0.0)
+            ));
     }
 }
 

@@ -89,6 +89,19 @@ pub struct Capture {
     pub force_label_rects: Vec<[f32; 4]>,
     /// The limit lines drawn on each scope (label, value).
     pub scope_limits: Vec<Vec<(String, f64)>>,
+    /// The overlaid run's points drawn on each scope (see [`crate::scopes::Drawn`]).
+    pub scope_overlay_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    /// The cursors (s) and each scope's readout of them and of its peaks.
+    pub scope_cursors: [Option<f64>; 2],
+    pub scope_readouts: Vec<crate::scopes::CursorReadout>,
+    /// The readout under the scopes in pixels, its lines, and whether one was cut.
+    pub readout_rect: [f32; 4],
+    pub readout_lines: Vec<String>,
+    pub readout_elided: bool,
+    /// The scopes' panel and the window in pixels, and the 3D view's "rec" button.
+    pub scopes_panel_rect: [f32; 4],
+    pub window_rect: [f32; 4],
+    pub rec_rect: Option<[f32; 4]>,
 }
 
 pub(crate) enum ShotStage {
@@ -117,6 +130,9 @@ pub struct ShotJob {
     pub(crate) scope_wheel: Option<(f32, bool)>,
     /// A Ctrl+drag to script once at `after` (see [`ScriptedPush`]).
     pub push: Option<ScriptedPush>,
+    /// Clicks on the first scope before the capture, at these times (s): the first a
+    /// plain click (cursor A), the second a Shift+click (cursor B).
+    pub cursor_clicks: Vec<f64>,
 }
 
 /// Screenshot mode, for the window tests of the mouse push: at `after`, press with Ctrl at
@@ -128,6 +144,11 @@ pub struct ScriptedPush {
     pub drag: [f32; 2],
     pub hold: f64,
 }
+
+/// The settling frame of the first scripted cursor click's press, and the frames each
+/// click takes (press, release, one more).
+pub(crate) const CLICK_FIRST_FRAME: u32 = 2;
+pub(crate) const CLICK_FRAMES: u32 = 3;
 
 /// Frames of the scripted drag after the press.
 pub(crate) const PUSH_DRAG_FRAMES: u32 = 6;
@@ -145,6 +166,7 @@ impl ShotJob {
             timeout: Duration::from_secs(600),
             scope_wheel: None,
             push: None,
+            cursor_clicks: Vec::new(),
         }
     }
 
@@ -206,7 +228,15 @@ impl GuiApp {
             ShotStage::Settling(n) => {
                 // A few frames so the plots' auto bounds and the layout settle (more when
                 // a scripted wheel turn's smoothed scroll has to play out).
-                let frames = if job.scope_wheel.is_some() { 30 } else { 3 };
+                let frames = if job.scope_wheel.is_some() {
+                    30
+                } else if !job.cursor_clicks.is_empty() {
+                    // Press and release of each click on frames of their own, then two
+                    // more for the readout to show them.
+                    CLICK_FIRST_FRAME + CLICK_FRAMES * job.cursor_clicks.len() as u32 + 2
+                } else {
+                    3
+                };
                 if n >= frames {
                     let slot = job.image.clone();
                     ctx.request_screenshot(move |image| {
@@ -339,6 +369,21 @@ impl GuiApp {
                         scope_traces: drawn.traces.clone(),
                         scope_fs_ticks: drawn.fs_ticks.clone(),
                         scope_limits: drawn.limits.clone(),
+                        scope_overlay_traces: drawn.overlay_traces.clone(),
+                        scope_cursors: self.scope_view.cursors,
+                        scope_readouts: drawn.readouts.clone(),
+                        readout_rect: px4(&drawn.readout_rect),
+                        readout_lines: drawn.readout_lines.clone(),
+                        readout_elided: drawn.readout_elided,
+                        scopes_panel_rect: px4(&self.scopes_rect),
+                        window_rect: {
+                            let s = ctx.content_rect();
+                            [s.min.x, s.min.y, s.max.x, s.max.y].map(|v| v * ppp)
+                        },
+                        rec_rect: self
+                            .view
+                            .rec_rect
+                            .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v * ppp)),
                         panel_fit: self.panel_fit.map(|v| v * ppp),
                         push: world.push,
                         push_pixel: world.push.and_then(|p| project(p.point)),

@@ -113,6 +113,10 @@ pub struct AppState {
     pub push_stiffness: f64,
     /// A Ctrl+drag is holding a point (the loop was sent a grab).
     pub grabbing: bool,
+    /// The run drawn faintly in the scopes (`--overlay`, a loaded folder or the live run
+    /// kept), and the panel's folder field.
+    pub overlay: Option<Arc<crate::scopes::OverlayRun>>,
+    pub overlay_path: String,
     generation: u64,
 }
 
@@ -147,6 +151,8 @@ impl AppState {
             replay: Replay::default(),
             push_stiffness: PUSH_STIFFNESS,
             grabbing: false,
+            overlay: None,
+            overlay_path: String::new(),
         };
         state.refresh_fields();
         state.sync();
@@ -163,27 +169,35 @@ impl AppState {
                 shared.robot.take(),
                 std::mem::take(&mut shared.notices),
                 std::mem::take(&mut shared.frames),
+                shared.overlay.take(),
             )
         });
-        let Some((snapshot, samples, robot, notices, frames)) = taken else {
+        let Some((snapshot, samples, robot, notices, frames, overlay)) = taken else {
             return false;
         };
         self.take(snapshot, samples, robot, notices, frames);
+        if overlay.is_some() {
+            self.overlay = overlay;
+        }
         true
     }
 
     /// Like [`Self::sync`] but waits for the lock.
     pub fn sync_blocking(&mut self) {
-        let (snapshot, samples, robot, notices, frames) = self.sim.with(|shared| {
+        let (snapshot, samples, robot, notices, frames, overlay) = self.sim.with(|shared| {
             (
                 shared.snapshot.clone(),
                 std::mem::take(&mut shared.samples),
                 shared.robot.take(),
                 std::mem::take(&mut shared.notices),
                 std::mem::take(&mut shared.frames),
+                shared.overlay.take(),
             )
         });
         self.take(snapshot, samples, robot, notices, frames);
+        if overlay.is_some() {
+            self.overlay = overlay;
+        }
     }
 
     fn take(
@@ -452,6 +466,35 @@ impl AppState {
         if std::mem::take(&mut self.grabbing) {
             self.sim.send(Command::Release);
         }
+    }
+
+    /// Loads the run folder typed in the panel (its `log.csv`) as the scopes' overlay; a
+    /// bad folder or file says which and why in one line, and the overlay stays as it was.
+    pub fn load_overlay(&mut self) {
+        let path = self.overlay_path.trim();
+        if path.is_empty() {
+            self.notices.push(Notice::Error(
+                "type the folder of a run (with its log.csv) first".into(),
+            ));
+            return;
+        }
+        match crate::scopes::OverlayRun::load(std::path::Path::new(path)) {
+            Ok(run) => {
+                self.notices.push(Notice::Info(format!(
+                    "overlay: {} ({} rows, to t = {:.3} s)",
+                    run.name,
+                    run.len(),
+                    run.t.last().copied().unwrap_or(0.0)
+                )));
+                self.overlay = Some(Arc::new(run));
+            }
+            Err(e) => self.notices.push(Notice::Error(format!("overlay: {e}"))),
+        }
+    }
+
+    /// Keeps the live run so far as the overlay (the loop sends its log back).
+    pub fn keep_overlay(&self) {
+        self.sim.send(Command::KeepOverlay);
     }
 
     pub fn export(&mut self) {

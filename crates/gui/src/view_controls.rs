@@ -28,6 +28,8 @@ pub struct ViewControls {
     follow_offset: Vector3<f32>,
     /// The target this module last set, to tell a user's pan from the follow.
     last_target: Option<Vector3<f32>>,
+    /// The "rec" button of the last frame (points), for the window tests.
+    pub rec_rect: Option<egui::Rect>,
 }
 
 impl ViewControls {
@@ -43,14 +45,16 @@ impl ViewControls {
         if let Some(p) = self.initial_preset.take() {
             camera.apply(p);
         }
+        // Room for two rows: at 1024×640 the buttons are wider than the view and wrap
+        // (in one row "rec" was cut at the right edge, issue 23, defect 5).
         let row = egui::Rect::from_min_size(
             rect.left_top() + egui::vec2(8.0, 28.0),
-            egui::vec2(rect.width() - 16.0, 24.0),
+            egui::vec2(rect.width() - 16.0, 52.0),
         );
         ui.scope_builder(
-            egui::UiBuilder::new()
-                .max_rect(row)
-                .layout(egui::Layout::left_to_right(egui::Align::Center)),
+            egui::UiBuilder::new().max_rect(row).layout(
+                egui::Layout::left_to_right(egui::Align::Center).with_main_wrap(true),
+            ),
             |ui| {
                 ui.label("view");
                 for (i, p) in Preset::ALL.iter().enumerate() {
@@ -128,8 +132,9 @@ impl ViewControls {
     fn record_controls(&mut self, ui: &mut egui::Ui, t: f64) {
         match &self.recorder {
             None => {
-                if ui
-                    .button("rec")
+                let button = ui.button("rec");
+                self.rec_rect = Some(button.rect);
+                if button
                     .on_hover_text(format!(
                         "record the 3D view: {DEFAULT_FPS} frames per simulated second as \
                          PNG into a new folder safetrack-out/video…, then out.mp4 if \

@@ -7,7 +7,9 @@ use std::cell::{Cell, RefCell};
 use eframe::egui::{self, Color32, RichText, Vec2};
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
 
-use super::kinds::{self, ScopeKind, Series};
+use super::kinds::{self, ScopeKind, Series, Source};
+use super::readout;
+use super::overlay_run::{self, OverlayRun};
 use super::reduce::{self, ALTERNATION_WINDOW};
 use super::{ScopeData, ScopeView, MAX_SLOTS};
 
@@ -16,8 +18,9 @@ pub const CURSOR_COLOR: Color32 = Color32::from_rgb(240, 200, 90);
 
 /// Height of a slot's header: its chooser and warning (points).
 const HEADER_HEIGHT: f32 = 22.0;
-/// Height kept under the plots for the hover readout (points).
-const READOUT_HEIGHT: f32 = 18.0;
+/// Height kept under the plots for the readout (points): three lines of 12 pt text; it
+/// wraps and scrolls when it holds more (a 18 point single line was cut at 1024×640).
+pub(super) const READOUT_HEIGHT: f32 = 50.0;
 /// Labelled ticks at least this far apart (points): time labels are wider than values.
 const X_TICK_SPACING: f64 = 50.0;
 const Y_TICK_SPACING: f64 = 22.0;
@@ -36,6 +39,10 @@ pub struct Context<'a> {
     /// on the force scope: fn is the largest normal force of the obstacles the verdicts
     /// judge, so it is read against them.
     pub force_limits: Vec<ForceLimit>,
+    /// The body regions `[pfl]` follows (the approach scope's series), in order.
+    pub regions: &'a [String],
+    /// The run drawn faintly beside the live one, if any.
+    pub overlay: Option<&'a std::sync::Arc<OverlayRun>>,
 }
 
 /// One limit line of the force scope: its label and value (N), transient or quasi-static.
@@ -149,10 +156,19 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     let mut reset = false;
     let mut panned = false;
     let mut hovered = None;
+    let mut clicked = None;
+    // Each slot's peaks in view (t, value) of its live series and of the overlaid ones.
+    let mut slot_peaks = Vec::with_capacity(n);
+    let mut caches = std::mem::take(&mut view.overlay_cache);
+    caches.resize_with(n, Default::default);
+    let cursors = view.cursors;
     ui.horizontal_top(|ui| {
         for slot in 0..n {
             let kind = view.slots[slot];
-            let series = kinds::series(kind, data, cx.joint_names);
+            let series = kinds::series(kind, data, cx.joint_names, cx.regions);
+            let overlaid = cx
+                .overlay
+                .map_or_else(Vec::new, |run| overlay_run::matched(run, &series));
             // s (s) grows with the run while fs stays in 0..1: fs is drawn times a 1–2–5
             // factor reaching s's largest value, and read on its own axis at the right.
             let fs_scale = if kind == ScopeKind::TimeStamp {
@@ -200,7 +216,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                             .selected_text(kind.title())
                             .width((each * 0.45).min(170.0))
                             .show_ui(ui, |ui| {
-                                for k in ScopeKind::ALL {
+                                for k in ScopeKind::offered(cx.regions.len()) {
                                     ui.selectable_value(&mut chosen, k, k.title());
                                 }
                             });
@@ -252,6 +268,27 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 s.reference,
                             );
                         }
+                        if let (Some(run), false) = (cx.overlay, overlaid.is_empty()) {
+                            if joint_kind {
+                                // One entry for the joints' faint lines, not seven more.
+                                legend_entry(
+                                    ui,
+                                    &format!("joints (overlay: {})", run.name),
+                                    overlay_run::faint(Color32::from_gray(220)),
+                                    false,
+                                );
+                            } else {
+                                for &(j, _) in &overlaid {
+                                    let s = &series[j];
+                                    legend_entry(
+                                        ui,
+                                        &overlay_name(kind, j, s, &short, &run.name),
+                                        overlay_run::faint(s.color),
+                                        s.reference,
+                                    );
+                                }
+                            }
+                        }
                     })
                     .response
                     .rect;
@@ -268,6 +305,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let x_major = Cell::new(0.0);
                 let y_major = Cell::new(0.0);
                 let held = view.held;
+                let cache = &mut caches[slot];
                 let response = Plot::new(("scope", slot))
                     .width(each)
                     .height(plot_height)
@@ -347,10 +385,45 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 );
                             }
                         }
+                        let mut overlay_traces = Vec::new();
+                        let mut overlay_peaks = Vec::new();
+                        if let (Some(run), false) = (cx.overlay, overlaid.is_empty()) {
+                            let key = overlay_run::CacheKey {
+                                run: std::sync::Arc::as_ptr(run) as usize,
+                                kind,
+                                span: [a, b],
+                                columns,
+                                grid,
+                                fs_scale,
+                            };
+                            let sources: Vec<(Source<'_>, f64)> = (overlaid.iter())
+                                .map(|&(j, src)| {
+                                    let fs = series[j].name == "fs";
+                                    (src, if fs { fs_scale } else { 1.0 })
+                                })
+                                .collect();
+                            let (rows, reduced) = cache.traces(run, key, &sources);
+                            for (&(j, src), (points, width)) in overlaid.iter().zip(reduced) {
+                                overlay_peaks.push(readout::peak_from_trace(
+                                    points,
+                                    *width,
+                                    &run.t,
+                                    &src,
+                                    rows.clone(),
+                                ));
+                                let s = &series[j];
+                                let name = overlay_name(kind, j, s, &short, &run.name);
+                                draw_points(p, &name, points.clone(), overlay_run::faint(s.color), s.reference);
+                                if !joint_kind {
+                                    overlay_traces.push((name, points.clone()));
+                                }
+                            }
+                        }
                         let mut traces = Vec::new();
+                        let mut peaks = Vec::with_capacity(series.len());
                         for s in &series {
                             let scale = if s.name == "fs" { fs_scale } else { 1.0 };
-                            let points = draw_series(
+                            let (points, width) = draw_series(
                                 p,
                                 data,
                                 s,
@@ -359,6 +432,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 (columns, grid),
                                 scale,
                             );
+                            peaks.push(readout::peak_from_trace(
+                                &points,
+                                width,
+                                &data.t,
+                                &s.source,
+                                visible.clone(),
+                            ));
                             // Kept for the window tests; the joint scopes' are not (seven
                             // series of thousands of points copied every frame).
                             if !joint_kind {
@@ -373,20 +453,25 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                     .allow_hover(false),
                             );
                         }
+                        super::readout_ui::draw_cursors(p, cursors);
                         let r = p.response();
+                        let pointer = p.pointer_coordinate().map(|c| c.x);
                         (
-                            traces,
+                            (traces, overlay_traces, (peaks, overlay_peaks)),
                             (b - a) / columns as f64,
-                            r.hovered()
-                                .then(|| p.pointer_coordinate().map(|c| c.x))
-                                .flatten(),
+                            r.hovered().then_some(pointer).flatten(),
                             r.double_clicked(),
                             r.dragged(),
+                            r.clicked().then_some(pointer).flatten(),
                         )
                     });
                 let _ = range;
-                let (traces, width, hover, double, drag) = response.inner;
+                let ((traces, overlay_traces, peaks), width, hover, double, drag, click) =
+                    response.inner;
+                slot_peaks.push(peaks);
                 drawn.traces.push(traces);
+                drawn.overlay_traces.push(overlay_traces);
+                clicked = clicked.or(click);
                 drawn.limits.push(match kind {
                     ScopeKind::NormalForce => (cx.force_limits.iter())
                         .map(|l| (l.label.clone(), l.newtons))
@@ -413,39 +498,34 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
             });
         }
     });
+    view.overlay_cache = caches;
     if panned {
         view.held = true;
+    }
+    let now = ui.input(|i| i.time);
+    if let Some(t) = clicked {
+        // A click sets cursor A, a Shift+click cursor B. The cursors before a click are
+        // kept unless it is the second of a double-click, which gives them back.
+        if now - view.before_click.1 > super::readout_ui::DOUBLE_CLICK_S {
+            view.before_click.0 = view.cursors;
+        }
+        view.before_click.1 = now;
+        view.cursors[usize::from(shift)] = Some(t);
     }
     if reset {
         view.held = false;
         view.y_zoomed.iter_mut().for_each(|y| *y = false);
+        view.cursors = view.before_click.0;
     }
+    drawn.readouts = super::readout_ui::readouts(data, view, cx, &slot_peaks);
     view.drawn = drawn;
 
-    // Hover readout: every shown signal at the time under the pointer (cursors are linked).
-    let readout = hovered
-        .and_then(|t| data.index_at(t))
-        .map(|i| {
-            let mut parts = vec![format!("t = {:.3} s", data.t[i])];
-            for &kind in &view.slots {
-                let values: Vec<String> = kinds::series(kind, data, cx.joint_names)
-                    .iter()
-                    .filter(|s| !(s.reference && kind == ScopeKind::Positions))
-                    .map(|s| format!("{:.3}", s.source.at(i)))
-                    .collect();
-                parts.push(format!("{} [{}]", kind.short(), values.join(" ")));
-            }
-            parts.join("   ")
-        })
-        .unwrap_or_else(|| {
-            let state = if view.held {
-                "held where you zoomed: double-click to follow the newest tick again"
-            } else {
-                "double-click: reset"
-            };
-            format!("wheel: zoom time   Shift+wheel: zoom values   drag: pan   {state}")
-        });
-    ui.add(egui::Label::new(RichText::new(readout).monospace().size(12.0)).truncate());
+    super::readout_ui::readout_area(ui, data, view, cx, hovered);
+}
+
+/// The legend's name of the overlaid run's series `j`: "fn (overlay: scaling_off)".
+pub(super) fn overlay_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String], run: &str) -> String {
+    format!("{} (overlay: {run})", legend_name(kind, j, s, short))
 }
 
 fn threshold_color(stop: bool) -> Color32 {
@@ -457,7 +537,7 @@ fn threshold_color(stop: bool) -> Color32 {
 }
 
 /// Scopes whose series are the joints (named by the model's joint names).
-fn is_joint_kind(kind: ScopeKind) -> bool {
+pub(super) fn is_joint_kind(kind: ScopeKind) -> bool {
     !matches!(
         kind,
         ScopeKind::TimeStamp | ScopeKind::NormalForce | ScopeKind::TauExtNorm
@@ -465,7 +545,7 @@ fn is_joint_kind(kind: ScopeKind) -> bool {
 }
 
 /// The legend's name of series `j`: joints by their short names, others as they are.
-fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String]) -> String {
+pub(super) fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String]) -> String {
     match short.get(j) {
         Some(name) if is_joint_kind(kind) => name.clone(),
         _ => s.name.clone(),
@@ -473,27 +553,37 @@ fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String]) -> S
 }
 
 /// A legend entry: a short stroke in the series' colour (broken for a reference or
-/// threshold line), then its name; one unit, so a wrap never parts them.
+/// threshold line), then its name. One widget of its full size, so the legend's wrapping
+/// row knows its width before placing it: as a child row of its own it was placed
+/// first and measured after, so an entry at the scope's right edge ran on into the next
+/// scope's legend (issue 23, defect 5, the torques at 1024×640).
 fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
-    ui.horizontal(|ui| {
-        ui.spacing_mut().item_spacing.x = 3.0;
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 12.0), egui::Sense::hover());
-        let y = rect.center().y;
-        let stroke = egui::Stroke::new(2.0, color);
-        if dashed {
-            for k in 0..3 {
-                let x = rect.min.x + k as f32 * 5.0;
-                ui.painter()
-                    .line_segment([egui::pos2(x, y), egui::pos2(x + 3.0, y)], stroke);
-            }
-        } else {
-            ui.painter().line_segment(
-                [egui::pos2(rect.min.x, y), egui::pos2(rect.max.x, y)],
-                stroke,
-            );
+    const STROKE: f32 = 14.0;
+    const GAP: f32 = 3.0;
+    let galley = ui
+        .painter()
+        .layout_no_wrap(name.to_owned(), egui::FontId::proportional(12.0), color);
+    let text = galley.size();
+    let (rect, _) = ui.allocate_exact_size(
+        egui::vec2(STROKE + GAP + text.x, text.y.max(12.0)),
+        egui::Sense::hover(),
+    );
+    let y = rect.center().y;
+    let stroke = egui::Stroke::new(2.0, color);
+    if dashed {
+        for k in 0..3 {
+            let x = rect.min.x + k as f32 * 5.0;
+            ui.painter()
+                .line_segment([egui::pos2(x, y), egui::pos2(x + 3.0, y)], stroke);
         }
-        ui.label(RichText::new(name).color(color).size(12.0));
-    });
+    } else {
+        ui.painter().line_segment(
+            [egui::pos2(rect.min.x, y), egui::pos2(rect.min.x + STROKE, y)],
+            stroke,
+        );
+    }
+    let at = egui::pos2(rect.min.x + STROKE + GAP, y - 0.5 * text.y);
+    ui.painter().galley(at, galley, color);
 }
 
 /// One series: the raw ticks where there is at most one per pixel column, otherwise a
@@ -516,25 +606,37 @@ fn draw_series(
     (a, b): (f64, f64),
     (columns, grid): (usize, Option<reduce::PixelGrid>),
     scale: f64,
-) -> Vec<[f64; 2]> {
+) -> (Vec<[f64; 2]>, Option<f64>) {
     let mut e = reduce::envelope(&data.t, |i| scale * s.source.at(i), visible, a, b, columns);
     if let Some(grid) = &grid {
         reduce::place_on_pixels(&mut e, grid);
     }
     let points = reduce::trace(&e);
+    draw_points(p, &s.name, points.clone(), s.color, s.reference);
+    (points, e.width)
+}
+
+/// A trace as a stroked polyline (see [`draw_series`] for why never a band): dashed and
+/// thinner for a reference line.
+fn draw_points(
+    p: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    points: Vec<[f64; 2]>,
+    color: Color32,
+    reference: bool,
+) {
     if points.is_empty() {
-        return points;
+        return;
     }
-    let mut line = Line::new(s.name.clone(), PlotPoints::from(points.clone()))
-        .color(s.color)
+    let mut line = Line::new(name.to_owned(), PlotPoints::from(points))
+        .color(color)
         .allow_band(false);
-    if s.reference {
+    if reference {
         line = line.style(LineStyle::dashed_dense()).width(1.0);
     } else {
         line = line.width(1.5);
     }
     p.line(line);
-    points
 }
 
 /// The factor fs is drawn times in the time-stamp scope: the 1–2–5 value at or above the
@@ -603,7 +705,7 @@ fn distinct(mut v: Vec<String>) -> Vec<String> {
     v
 }
 
-fn rect4(r: egui::Rect) -> [f32; 4] {
+pub(super) fn rect4(r: egui::Rect) -> [f32; 4] {
     [r.min.x, r.min.y, r.max.x, r.max.y]
 }
 

@@ -23,10 +23,12 @@ pub enum ScopeKind {
     TimeStamp,
     /// Normal contact force fn and its estimate n·F̂ from τ̂ext (N).
     NormalForce,
+    /// `[pfl]`: each body region's approach speed against its permissible speed (m/s).
+    Approach,
 }
 
 impl ScopeKind {
-    pub const ALL: [ScopeKind; 8] = [
+    pub const ALL: [ScopeKind; 9] = [
         ScopeKind::Torques,
         ScopeKind::NormalForce,
         ScopeKind::TimeStamp,
@@ -35,7 +37,16 @@ impl ScopeKind {
         ScopeKind::Positions,
         ScopeKind::TrackingError,
         ScopeKind::Velocities,
+        ScopeKind::Approach,
     ];
+
+    /// The kinds a run can show: the approach scope only when the scenario follows body
+    /// regions (`[pfl]` with a body-region obstacle, `regions` not empty).
+    pub fn offered(regions: usize) -> impl Iterator<Item = ScopeKind> {
+        Self::ALL
+            .into_iter()
+            .filter(move |k| *k != ScopeKind::Approach || regions > 0)
+    }
 
     /// The slot's title: what and in which unit.
     pub fn title(self) -> &'static str {
@@ -48,6 +59,7 @@ impl ScopeKind {
             ScopeKind::Velocities => "velocities (rad/s)",
             ScopeKind::TimeStamp => "s (s), fs at right",
             ScopeKind::NormalForce => "normal force (N)",
+            ScopeKind::Approach => "approach vs permissible (m/s)",
         }
     }
 
@@ -62,6 +74,7 @@ impl ScopeKind {
             ScopeKind::Velocities => "qdot",
             ScopeKind::TimeStamp => "s, fs",
             ScopeKind::NormalForce => "fn, est.",
+            ScopeKind::Approach => "approach",
         }
     }
 }
@@ -75,6 +88,8 @@ pub enum Source<'a> {
     Difference(&'a [f32], &'a [f32]),
     /// Euclidean norm over the joints at tick i.
     Norm(&'a [Vec<f32>]),
+    /// `a[i] − b[i]` of two `f64` columns (an overlaid log's).
+    Differences(&'a [f64], &'a [f64]),
 }
 
 impl Source<'_> {
@@ -83,6 +98,7 @@ impl Source<'_> {
             Source::Scalar(v) => v[i],
             Source::Joint(v) => v[i] as f64,
             Source::Difference(a, b) => a[i] as f64 - b[i] as f64,
+            Source::Differences(a, b) => a[i] - b[i],
             Source::Norm(columns) => columns
                 .iter()
                 .map(|c| (c[i] as f64).powi(2))
@@ -92,6 +108,14 @@ impl Source<'_> {
     }
 }
 
+/// Where a series is in a `log.csv` (the overlaid run's): one column, or the difference
+/// of two (`a − b`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum LogColumn {
+    Name(String),
+    Difference(String, String),
+}
+
 /// One line of a scope.
 pub struct Series<'a> {
     pub name: String,
@@ -99,6 +123,26 @@ pub struct Series<'a> {
     /// A reference (desired) line: dashed, and not tested for the two-tick cycle.
     pub reference: bool,
     pub source: Source<'a>,
+    /// Its column in the log, for the overlaid run (`None`: the log does not have it,
+    /// as the measured velocities).
+    pub column: Option<LogColumn>,
+}
+
+/// A series of one `f64` column, in the log as `column`.
+fn scalar<'a>(
+    name: &str,
+    color: Color32,
+    reference: bool,
+    source: &'a [f64],
+    column: &str,
+) -> Series<'a> {
+    Series {
+        name: name.into(),
+        color,
+        reference,
+        source: Source::Scalar(source),
+        column: Some(LogColumn::Name(column.into())),
+    }
 }
 
 /// Colour of series `k` in the palette the exported plots use.
@@ -141,15 +185,26 @@ pub fn short_names(names: &[String]) -> (String, Vec<String>) {
     )
 }
 
-/// The series slot `kind` draws from `data`, with joints named `names`.
-pub fn series<'a>(kind: ScopeKind, data: &'a ScopeData, names: &[String]) -> Vec<Series<'a>> {
+/// The series slot `kind` draws from `data`, with joints named `names` and the body
+/// regions `[pfl]` follows named `regions` (the log's column names end in them).
+pub fn series<'a>(
+    kind: ScopeKind,
+    data: &'a ScopeData,
+    names: &[String],
+    regions: &[String],
+) -> Vec<Series<'a>> {
     let joint = |j: usize| {
         names
             .get(j)
             .cloned()
             .unwrap_or_else(|| format!("joint {j}"))
     };
-    let per_joint = |columns: &'a [Vec<f32>]| -> Vec<Series<'a>> {
+    let column = |group: &str, j: usize| {
+        names
+            .get(j)
+            .map(|n| LogColumn::Name(format!("{group}_{n}")))
+    };
+    let per_joint = |columns: &'a [Vec<f32>], group: Option<&str>| -> Vec<Series<'a>> {
         columns
             .iter()
             .enumerate()
@@ -158,26 +213,30 @@ pub fn series<'a>(kind: ScopeKind, data: &'a ScopeData, names: &[String]) -> Vec
                 color: palette(j),
                 reference: false,
                 source: Source::Joint(c),
+                column: group.and_then(|g| column(g, j)),
             })
             .collect()
     };
     match kind {
-        ScopeKind::Torques => per_joint(&data.u),
-        ScopeKind::TauExt => per_joint(&data.tau_ext),
-        ScopeKind::Velocities => per_joint(&data.qdot),
+        ScopeKind::Torques => per_joint(&data.u, Some("u")),
+        ScopeKind::TauExt => per_joint(&data.tau_ext, Some("tau_ext")),
+        // The log has the desired velocities only, not the measured ones.
+        ScopeKind::Velocities => per_joint(&data.qdot, None),
         ScopeKind::TauExtNorm => vec![Series {
             name: "|τext|".into(),
             color: palette(3),
             reference: false,
             source: Source::Norm(&data.tau_ext),
+            column: Some(LogColumn::Name("tau_ext_norm".into())),
         }],
         ScopeKind::Positions => {
-            let mut out = per_joint(&data.q);
+            let mut out = per_joint(&data.q, Some("q"));
             out.extend(data.qd.iter().enumerate().map(|(j, c)| Series {
                 name: format!("{} desired", joint(j)),
                 color: palette(j),
                 reference: true,
                 source: Source::Joint(c),
+                column: column("q_des", j),
             }));
             out
         }
@@ -191,36 +250,50 @@ pub fn series<'a>(kind: ScopeKind, data: &'a ScopeData, names: &[String]) -> Vec
                 color: palette(j),
                 reference: false,
                 source: Source::Difference(qd, q),
+                column: names
+                    .get(j)
+                    .map(|n| LogColumn::Difference(format!("q_des_{n}"), format!("q_{n}"))),
             })
             .collect(),
         ScopeKind::TimeStamp => vec![
-            Series {
-                name: "s".into(),
-                color: palette(3),
-                reference: false,
-                source: Source::Scalar(&data.s),
-            },
-            Series {
-                name: "fs".into(),
-                color: palette(2),
-                reference: false,
-                source: Source::Scalar(&data.fs),
-            },
+            scalar("s", palette(3), false, &data.s, "s"),
+            scalar("fs", palette(2), false, &data.fs, "fs"),
         ],
         ScopeKind::NormalForce => vec![
-            Series {
-                name: "fn".into(),
-                color: normal_force_color(),
-                reference: false,
-                source: Source::Scalar(&data.normal_force),
-            },
-            Series {
-                name: "fn estimate".into(),
-                color: palette(5),
-                reference: true,
-                source: Source::Scalar(&data.normal_force_estimate),
-            },
+            scalar("fn", normal_force_color(), false, &data.normal_force, "normal_force"),
+            scalar(
+                "fn estimate",
+                palette(5),
+                true,
+                &data.normal_force_estimate,
+                "normal_force_estimate",
+            ),
         ],
+        // Each region's approach speed solid, its permissible speed dashed in the same
+        // colour: the approach should be under the dashed line when contact comes.
+        ScopeKind::Approach => (data.pfl_speed.iter().zip(&data.pfl_permissible))
+            .enumerate()
+            .flat_map(|(k, (speed, permissible))| {
+                let region = regions.get(k).cloned().unwrap_or_else(|| format!("region {k}"));
+                let color = palette(k);
+                [
+                    scalar(
+                        &format!("{region} approach"),
+                        color,
+                        false,
+                        speed,
+                        &format!("pfl_speed_{region}"),
+                    ),
+                    scalar(
+                        &format!("{region} permissible"),
+                        color,
+                        true,
+                        permissible,
+                        &format!("pfl_permissible_{region}"),
+                    ),
+                ]
+            })
+            .collect(),
     }
 }
 

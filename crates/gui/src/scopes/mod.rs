@@ -3,10 +3,15 @@
 
 mod draw;
 mod kinds;
+pub mod overlay_run;
+mod readout;
+mod readout_ui;
 pub mod reduce;
 
 pub use draw::{force_limits, limit_color, show, Context, ForceLimit, CURSOR_COLOR};
 pub use kinds::{normal_force_color, ScopeKind};
+pub use overlay_run::OverlayRun;
+pub use readout::{CursorReadout, SeriesReadout, CURSOR_COLORS};
 
 /// What one control tick contributes to the scopes (from `sim::TickRecord`).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -25,6 +30,10 @@ pub struct Sample {
     /// Normal contact force fn and the estimate n·F̂ from τ̂ext (N).
     pub normal_force: f64,
     pub normal_force_estimate: f64,
+    /// `[pfl]`: per body region followed, the approach speed of its nearest robot point
+    /// and the permissible speed at contact (m/s; NaN while no link is within reach).
+    pub pfl_speed: Vec<f64>,
+    pub pfl_permissible: Vec<f64>,
 }
 
 /// Column store of the run so far (up to `capacity` ticks; older ones are dropped). Joint
@@ -43,7 +52,25 @@ pub struct ScopeData {
     pub q: Vec<Vec<f32>>,
     pub qd: Vec<Vec<f32>>,
     pub qdot: Vec<Vec<f32>>,
+    /// `[region][tick]`: [`Sample::pfl_speed`] and [`Sample::pfl_permissible`] (m/s).
+    pub pfl_speed: Vec<Vec<f64>>,
+    pub pfl_permissible: Vec<Vec<f64>>,
     capacity: usize,
+}
+
+/// Index of the value of the sorted `t` nearest to `at`, if `t` holds any.
+pub(crate) fn nearest(t: &[f64], at: f64) -> Option<usize> {
+    if t.is_empty() || !at.is_finite() {
+        return None;
+    }
+    let i = t.partition_point(|&x| x < at);
+    if i == 0 {
+        return Some(0);
+    }
+    if i >= t.len() {
+        return Some(t.len() - 1);
+    }
+    Some(if at - t[i - 1] <= t[i] - at { i - 1 } else { i })
 }
 
 impl ScopeData {
@@ -59,6 +86,8 @@ impl ScopeData {
             q: Vec::new(),
             qd: Vec::new(),
             qdot: Vec::new(),
+            pfl_speed: Vec::new(),
+            pfl_permissible: Vec::new(),
             capacity: capacity.max(2),
         }
     }
@@ -103,6 +132,8 @@ impl ScopeData {
         for g in self.groups_mut() {
             g.iter_mut().for_each(Vec::clear);
         }
+        self.pfl_speed.clear();
+        self.pfl_permissible.clear();
     }
 
     pub fn push(&mut self, sample: &Sample) {
@@ -137,6 +168,20 @@ impl ScopeData {
                 column.push(src.get(k).map_or(f32::NAN, |&v| v as f32));
             }
         }
+        let held = self.t.len() - 1;
+        for (g, src) in [
+            (&mut self.pfl_speed, &sample.pfl_speed),
+            (&mut self.pfl_permissible, &sample.pfl_permissible),
+        ] {
+            // Regions are those of the run: a new scenario starts over (above), so a
+            // region first seen now is NaN for the ticks already held.
+            while g.len() < src.len() {
+                g.push(vec![f64::NAN; held]);
+            }
+            for (k, column) in g.iter_mut().enumerate() {
+                column.push(src.get(k).copied().unwrap_or(f64::NAN));
+            }
+        }
         if self.t.len() > self.capacity {
             // Drop a quarter at once so the cost of shifting is amortized.
             let drop = (self.t.len() - self.capacity + self.capacity / 4).min(self.t.len());
@@ -148,26 +193,15 @@ impl ScopeData {
                     c.drain(..drop);
                 }
             }
+            for c in self.pfl_speed.iter_mut().chain(&mut self.pfl_permissible) {
+                c.drain(..drop);
+            }
         }
     }
 
     /// Index of the tick nearest to time `t`, if any tick is held.
     pub fn index_at(&self, t: f64) -> Option<usize> {
-        if self.t.is_empty() || !t.is_finite() {
-            return None;
-        }
-        let i = self.t.partition_point(|&x| x < t);
-        if i == 0 {
-            return Some(0);
-        }
-        if i >= self.t.len() {
-            return Some(self.t.len() - 1);
-        }
-        Some(if t - self.t[i - 1] <= self.t[i] - t {
-            i - 1
-        } else {
-            i
-        })
+        nearest(&self.t, t)
     }
 
     /// Ticks with time in `[t0, t1]`.
@@ -194,6 +228,13 @@ pub struct ScopeView {
     pub held: bool,
     /// The value axis was zoomed (Shift+wheel): it no longer fits the data.
     pub y_zoomed: Vec<bool>,
+    /// The two time cursors A and B (s): a click on a scope sets A, a Shift+click B.
+    pub cursors: [Option<f64>; 2],
+    /// The cursors before the last click and when it came (egui's clock, s): a
+    /// double-click (back to following) gives back what its first click moved.
+    pub(crate) before_click: ([Option<f64>; 2], f64),
+    /// Each slot's overlaid traces, kept while its view holds still.
+    pub(crate) overlay_cache: Vec<overlay_run::OverlayCache>,
     pub drawn: Drawn,
 }
 
@@ -221,6 +262,16 @@ pub struct Drawn {
     pub traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
     /// The limit lines drawn on each scope (label, value).
     pub limits: Vec<Vec<(String, f64)>>,
+    /// The overlaid run's points drawn on each scope (legend name, (s, value)), for the
+    /// scopes that are not per joint.
+    pub overlay_traces: Vec<Vec<(String, Vec<[f64; 2]>)>>,
+    /// The cursors' and peaks' readout of each scope.
+    pub readouts: Vec<CursorReadout>,
+    /// The readout area under the scopes (points) and the text lines it held, whether
+    /// a line was cut short anywhere (it must not be: it wraps).
+    pub readout_rect: [f32; 4],
+    pub readout_lines: Vec<String>,
+    pub readout_elided: bool,
 }
 
 /// Most scope slots the panel holds.
@@ -238,6 +289,9 @@ impl Default for ScopeView {
             ],
             held: false,
             y_zoomed: vec![false; MAX_SLOTS],
+            cursors: [None; 2],
+            before_click: ([None; 2], f64::NEG_INFINITY),
+            overlay_cache: Vec::new(),
             drawn: Drawn::default(),
         }
     }
@@ -274,6 +328,8 @@ mod tests {
             qdot: vec![0.0, 0.0],
             normal_force: f,
             normal_force_estimate: f,
+            pfl_speed: vec![0.5 * t],
+            pfl_permissible: vec![0.3],
         }
     }
 
@@ -305,6 +361,8 @@ mod tests {
         }
         assert_eq!(data.normal_force_estimate.len(), data.len());
         assert_eq!(data.u[0].last().copied(), Some(4999.0));
+        assert_eq!(data.pfl_speed[0].len(), data.len());
+        assert_eq!(data.pfl_speed[0].last().copied(), Some(0.5 * 4999.0));
     }
 
     #[test]

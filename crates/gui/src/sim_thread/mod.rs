@@ -67,6 +67,9 @@ pub enum Command {
         dir: PathBuf,
         mcap: bool,
     },
+    /// Keep the run so far as the scopes' overlay (its log, published in
+    /// [`Shared::overlay`]).
+    KeepOverlay,
     /// Continue the run this many seconds past its duration (at least 0.5 s).
     Extend(f64),
     /// Ctrl+drag: grab `point` of `link` (m, in the link's frame) with a spring of
@@ -161,6 +164,9 @@ pub struct Snapshot {
     /// The link in contact now, and the one the estimator isolates (names).
     pub contact_link: Option<String>,
     pub contact_link_estimate: Option<String>,
+    /// The body regions `[pfl]` follows (`sim::Simulation::approach_names`), in the order
+    /// of the samples' `pfl_*` values.
+    pub approach_names: Vec<String>,
 }
 
 /// A reply to a command that can fail or produce something (load, set, export).
@@ -181,6 +187,8 @@ pub struct Shared {
     /// The drawn world at instants since the UI last took them, one every
     /// [`timeline::FRAME_SPACING`] of simulated time, for the replay.
     pub frames: Vec<(f64, WorldView)>,
+    /// The run "keep as overlay" asked for, once made.
+    pub overlay: Option<Arc<crate::scopes::OverlayRun>>,
 }
 
 /// The UI's handle on the simulation thread.
@@ -216,6 +224,7 @@ impl SimHandle {
             robot: Some(worker.robot.clone()),
             notices: std::mem::take(&mut worker.notices),
             frames: std::mem::take(&mut worker.frames),
+            overlay: None,
         }));
         worker.new_robot = false;
         let (tx, rx) = mpsc::channel();

@@ -155,6 +155,9 @@ impl Worker {
             iso_verdict,
             contact_link,
             contact_link_estimate,
+            approach_names: self.sim.as_ref().map_or_else(Vec::new, |s| {
+                s.approach_names().into_iter().map(String::from).collect()
+            }),
         }
     }
 
@@ -176,5 +179,8 @@ impl Worker {
         }
         guard.notices.append(&mut self.notices);
         guard.frames.append(&mut self.frames);
+        if let Some(run) = self.kept.take() {
+            guard.overlay = Some(run);
+        }
     }
 }

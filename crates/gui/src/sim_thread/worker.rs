@@ -44,6 +44,8 @@ pub(super) struct Worker {
     pub(super) refused_seen: usize,
     /// The mouse pushes of this run (Ctrl+drag), as Export writes them.
     pub(super) mouse: super::mouse_push::MousePushes,
+    /// The run kept as the scopes' overlay ("keep as overlay"), not published yet.
+    pub(super) kept: Option<Arc<crate::scopes::OverlayRun>>,
 }
 
 impl Worker {
@@ -83,6 +85,7 @@ impl Worker {
             next_frame_t: 0.0,
             refused_seen: 0,
             mouse: Default::default(),
+            kept: None,
         };
         worker.take_model_geometry();
         worker.record_frame();
@@ -273,6 +276,7 @@ impl Worker {
                 }
             }
             Command::Export { dir, mcap } => self.export(dir, mcap),
+            Command::KeepOverlay => self.keep_overlay(),
             Command::Extend(extra) => {
                 if let Some(sim) = &mut self.sim {
                     match sim.extend(extra) {
@@ -437,6 +441,28 @@ impl Worker {
     }
 
     /// The instant the window shows (s): the last tick's t_i (see [`Snapshot::t`]).
+    /// "keep as overlay": the run's log so far (every column the scopes can draw, at full
+    /// precision), named after the instant it was kept at.
+    fn keep_overlay(&mut self) {
+        let Some(sim) = &self.sim else {
+            self.notices
+                .push(Notice::Error("no run to keep: the loop stopped".into()));
+            return;
+        };
+        let name = format!("kept at {:.2} s", self.shown_time());
+        match crate::scopes::OverlayRun::from_log(&name, sim.log()) {
+            Ok(run) => {
+                self.notices.push(Notice::Info(format!(
+                    "overlay: the run to {:.3} s ({} rows) is drawn faintly in the scopes",
+                    self.shown_time(),
+                    run.len()
+                )));
+                self.kept = Some(Arc::new(run));
+            }
+            Err(e) => self.notices.push(Notice::Error(format!("keep as overlay: {e}"))),
+        }
+    }
+
     pub(super) fn shown_time(&self) -> f64 {
         match &self.sim {
             Some(sim) if sim.ticks_done() > 0 => sim.record().t,
@@ -606,6 +632,8 @@ pub(super) fn sample_of(r: &sim::TickRecord) -> Sample {
         qdot: r.qdot.clone(),
         normal_force: r.normal_force,
         normal_force_estimate: r.normal_force_estimate,
+        pfl_speed: r.pfl.iter().map(|p| p.approach_speed).collect(),
+        pfl_permissible: r.pfl.iter().map(|p| p.permissible_speed).collect(),
     }
 }
 

@@ -117,7 +117,6 @@ pub fn assert_force_scope_draws_the_log(
     scenario: &sim::Scenario,
     k: usize,
 ) {
-    use std::collections::BTreeMap;
     let (name, drawn) = &capture.scope_traces[k][0];
     assert_eq!(name, "fn");
     let [x0, x1] = capture.scope_x_ranges[k];
@@ -138,32 +137,7 @@ pub fn assert_force_scope_draws_the_log(
         let r = simulation.record();
         log.push((r.t, r.normal_force));
     }
-    let column = |t: f64| (t / width).floor() as i64;
-    let mut expected = BTreeMap::<i64, (f64, f64)>::new();
-    for &(t, f) in log.iter().filter(|(t, _)| (x0..=x1).contains(t)) {
-        let m = expected
-            .entry(column(t))
-            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
-        *m = (m.0.min(f), m.1.max(f));
-    }
-    let mut shown = BTreeMap::<i64, (f64, f64)>::new();
-    for p in drawn {
-        let m = shown
-            .entry(column(p[0]))
-            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
-        *m = (m.0.min(p[1]), m.1.max(p[1]));
-    }
-    assert!(expected.len() > 100, "{} columns", expected.len());
-    let mismatched: Vec<_> = expected
-        .iter()
-        .filter(|(c, m)| shown.get(c) != Some(m))
-        .take(5)
-        .map(|(c, m)| (c, m, shown.get(c)))
-        .collect();
-    assert!(
-        mismatched.is_empty(),
-        "columns whose drawn extent is not the log's min..max: {mismatched:?}"
-    );
+    assert_trace_is_the_log(drawn, &log, [x0, x1], width, "fn", 100);
     let peak = log.iter().map(|p| p.1).fold(0.0, f64::max);
     assert!(peak > 150.0, "the seed's impact peak ({peak} N)");
 
@@ -189,6 +163,99 @@ pub fn assert_force_scope_draws_the_log(
         top_value >= peak - 3.0 * per_pixel,
         "the {peak:.1} N peak is drawn at {top_value:.1} N"
     );
+}
+
+/// A drawn trace (s, value) holds, in every envelope column `[k width, (k + 1) width)`
+/// of the time span `[x0, x1]` (s), exactly the min and max of the `log`'s (t, value)
+/// there (NaN values left out, as the scopes leave them out), over at least
+/// `min_columns` columns.
+pub fn assert_trace_is_the_log(
+    drawn: &[[f64; 2]],
+    log: &[(f64, f64)],
+    [x0, x1]: [f64; 2],
+    width: f64,
+    what: &str,
+    min_columns: usize,
+) {
+    use std::collections::BTreeMap;
+    let column = |t: f64| (t / width).floor() as i64;
+    let mut expected = BTreeMap::<i64, (f64, f64)>::new();
+    for &(t, f) in log
+        .iter()
+        .filter(|(t, v)| (x0..=x1).contains(t) && v.is_finite())
+    {
+        let m = expected
+            .entry(column(t))
+            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        *m = (m.0.min(f), m.1.max(f));
+    }
+    let mut shown = BTreeMap::<i64, (f64, f64)>::new();
+    for p in drawn {
+        let m = shown
+            .entry(column(p[0]))
+            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        *m = (m.0.min(p[1]), m.1.max(p[1]));
+    }
+    assert!(
+        expected.len() >= min_columns,
+        "{what}: {} columns",
+        expected.len()
+    );
+    let mismatched: Vec<_> = expected
+        .iter()
+        .filter(|(c, m)| shown.get(c) != Some(m))
+        .take(5)
+        .map(|(c, m)| (c, m, shown.get(c)))
+        .collect();
+    assert!(
+        mismatched.is_empty(),
+        "{what}: columns whose drawn extent is not the log's min..max: {mismatched:?}"
+    );
+    assert_eq!(
+        shown.len(),
+        expected.len(),
+        "{what}: drawn columns the log has no value in"
+    );
+}
+
+/// The 3D view's "rec" button and the readout under the scopes are whole in the window
+/// (issue 23, defect 5: at 1024×640 both were cut): the button inside the window and the
+/// 3D view, the readout inside the scopes' panel with no line cut short, and each scope's
+/// legend left of the next scope's data (the torques legend ran into the force one's).
+pub fn assert_nothing_cut(capture: &gui::Capture, what: &str) {
+    let inside = |a: &[f32; 4], b: &[f32; 4]| {
+        a[0] >= b[0] - 0.5 && a[1] >= b[1] - 0.5 && a[2] <= b[2] + 0.5 && a[3] <= b[3] + 0.5
+    };
+    let rec = capture.rec_rect.expect("the rec button is drawn");
+    eprintln!(
+        "{what}: rec {rec:?}, view {:?}, window {:?}",
+        capture.view_rect, capture.window_rect
+    );
+    assert!(inside(&rec, &capture.window_rect), "{what}: rec {rec:?} is cut");
+    assert!(inside(&rec, &capture.view_rect), "{what}: rec {rec:?} leaves the view");
+    let readout = capture.readout_rect;
+    eprintln!(
+        "{what}: readout {readout:?} in the scopes' panel {:?}: {:?}",
+        capture.scopes_panel_rect, capture.readout_lines
+    );
+    assert!(
+        inside(&readout, &capture.scopes_panel_rect) && inside(&readout, &capture.window_rect),
+        "{what}: the readout {readout:?} leaves its panel {:?}",
+        capture.scopes_panel_rect
+    );
+    assert!(readout[2] - readout[0] > 100.0 && readout[3] - readout[1] > 20.0);
+    assert!(!capture.readout_elided, "{what}: a readout line is cut");
+    let plots = &capture.scope_plot_rects;
+    for (k, legend) in capture.scope_legend_rects.iter().enumerate() {
+        if let Some(next) = plots.get(k + 1) {
+            assert!(
+                legend[2] <= next[0] + 0.5,
+                "{what}: scope {k}'s legend {legend:?} runs into scope {}'s {next:?}",
+                k + 1
+            );
+        }
+        assert!(legend[2] <= capture.window_rect[2] + 0.5, "{what}: legend {k} cut");
+    }
 }
 
 /// A folder of its own under the system's temporary folder, removed when dropped.

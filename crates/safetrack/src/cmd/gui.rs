@@ -73,6 +73,11 @@ pub struct Args {
     /// (seconds), as the timeline's cursor does.
     #[arg(long, value_name = "SECONDS", requires = "screenshot")]
     pub replay_at: Option<f64>,
+    /// A run folder (with the log.csv `safetrack run` or the window's Export wrote, e.g.
+    /// safetrack-out/scaling_off) drawn faintly beside the live run in the scopes, its
+    /// columns matched by name; the panel loads another or keeps the live run.
+    #[arg(long, value_name = "RUN_DIR")]
+    pub overlay: Option<PathBuf>,
 }
 
 fn parse_speed(text: &str) -> Result<gui::sim_thread::Speed, String> {
@@ -156,6 +161,9 @@ pub fn run(args: Args) -> Result<i32> {
         scope_wheel: None,
         // The scripted Ctrl+drag is the window tests' (the mouse pushes in a window).
         push: None,
+        overlay: args.overlay,
+        scope_kinds: None,
+        cursor_clicks: Vec::new(),
     })?;
     Ok(0)
 }
