@@ -52,9 +52,9 @@ impl ViewControls {
             egui::vec2(rect.width() - 16.0, 52.0),
         );
         ui.scope_builder(
-            egui::UiBuilder::new().max_rect(row).layout(
-                egui::Layout::left_to_right(egui::Align::Center).with_main_wrap(true),
-            ),
+            egui::UiBuilder::new()
+                .max_rect(row)
+                .layout(egui::Layout::left_to_right(egui::Align::Center).with_main_wrap(true)),
             |ui| {
                 ui.label("view");
                 for (i, p) in Preset::ALL.iter().enumerate() {

@@ -34,7 +34,13 @@ fn keep_as_overlay_holds_the_live_log_and_a_bad_folder_says_why() {
         simulation.tick();
     }
     let log = simulation.log();
-    for column in ["t", "normal_force", "pfl_speed_chest", "pfl_permissible_chest", "fs"] {
+    for column in [
+        "t",
+        "normal_force",
+        "pfl_speed_chest",
+        "pfl_permissible_chest",
+        "fs",
+    ] {
         let kept = if column == "t" {
             run.t.clone()
         } else {

@@ -53,7 +53,8 @@ fn the_approach_scope_draws_the_logs_pfl_columns() {
             capture.scope_x_ranges[0],
             capture.scope_column_widths[0],
             name,
-            100,
+            // 1 s of the 5 s window on ~470 pixels.
+            60,
         );
     }
     // The permissible speed is in m/s, a fraction of a metre per second for the chest.

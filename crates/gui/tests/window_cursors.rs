@@ -64,7 +64,10 @@ fn cursor_readouts_are_the_logs_values_and_nothing_is_cut_at_1024x640() {
     assert_eq!(force.series[0].name, "fn");
     assert_eq!(
         force.series[0].at,
-        [Some(value("normal_force", ia)), Some(value("normal_force", ib))]
+        [
+            Some(value("normal_force", ia)),
+            Some(value("normal_force", ib))
+        ]
     );
     assert_eq!(
         force.series[1].at,
@@ -74,8 +77,14 @@ fn cursor_readouts_are_the_logs_values_and_nothing_is_cut_at_1024x640() {
         ]
     );
     let stamp = &capture.scope_readouts[2];
-    assert_eq!(stamp.series[0].at, [Some(value("s", ia)), Some(value("s", ib))]);
-    assert_eq!(stamp.series[1].at, [Some(value("fs", ia)), Some(value("fs", ib))]);
+    assert_eq!(
+        stamp.series[0].at,
+        [Some(value("s", ia)), Some(value("s", ib))]
+    );
+    assert_eq!(
+        stamp.series[1].at,
+        [Some(value("fs", ia)), Some(value("fs", ib))]
+    );
 
     // The peak of fn in the window: the log's largest over the shown span, at its time.
     let fn_log = log.series("normal_force");
@@ -89,7 +98,10 @@ fn cursor_readouts_are_the_logs_values_and_nothing_is_cut_at_1024x640() {
     assert!(peak > 150.0, "the impact ({peak} N)");
     assert_eq!(force.series[0].peak, Some((peak_t, peak)));
     assert!(
-        capture.readout_lines.iter().any(|l| l.contains("Δt = B − A")),
+        capture
+            .readout_lines
+            .iter()
+            .any(|l| l.contains("Δt = B − A")),
         "{:?}",
         capture.readout_lines
     );

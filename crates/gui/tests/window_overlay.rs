@@ -41,7 +41,10 @@ fn the_overlay_draws_every_column_of_its_log() {
     let names: Vec<&str> = traces.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["fn (overlay: scaling_off)", "fn estimate (overlay: scaling_off)"]
+        [
+            "fn (overlay: scaling_off)",
+            "fn estimate (overlay: scaling_off)"
+        ]
     );
     let [x0, x1] = capture.scope_x_ranges[1];
     assert!(x1 >= 4.9, "the 5 s window reaches past the live run: {x1}");
@@ -63,6 +66,9 @@ fn the_overlay_draws_every_column_of_its_log() {
         .iter()
         .map(|(n, _)| n.as_str())
         .collect();
-    assert_eq!(ts, ["s (overlay: scaling_off)", "fs (overlay: scaling_off)"]);
+    assert_eq!(
+        ts,
+        ["s (overlay: scaling_off)", "fs (overlay: scaling_off)"]
+    );
     common::assert_nothing_cut(&capture, "1280x800");
 }

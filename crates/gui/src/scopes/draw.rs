@@ -8,8 +8,8 @@ use eframe::egui::{self, Color32, RichText, Vec2};
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
 
 use super::kinds::{self, ScopeKind, Series, Source};
-use super::readout;
 use super::overlay_run::{self, OverlayRun};
+use super::readout;
 use super::reduce::{self, ALTERNATION_WINDOW};
 use super::{ScopeData, ScopeView, MAX_SLOTS};
 
@@ -18,9 +18,22 @@ pub const CURSOR_COLOR: Color32 = Color32::from_rgb(240, 200, 90);
 
 /// Height of a slot's header: its chooser and warning (points).
 const HEADER_HEIGHT: f32 = 22.0;
-/// Height kept under the plots for the readout (points): three lines of 12 pt text; it
-/// wraps and scrolls when it holds more (a 18 point single line was cut at 1024×640).
-pub(super) const READOUT_HEIGHT: f32 = 50.0;
+/// Height kept under the plots for the readout (points): two lines of `ui`'s monospace
+/// text (the hover line and the first scope's peaks), three once a cursor is set (their
+/// times and Δt, on the row of the "clear cursors" button). It wraps and scrolls when it
+/// holds more: a single 18 point line was cut at 1024×640.
+pub(super) fn readout_height(ui: &egui::Ui, cursors: [Option<f64>; 2]) -> f32 {
+    let row = ui.text_style_height(&egui::TextStyle::Monospace) + READOUT_SPACING;
+    if cursors.iter().any(Option::is_some) {
+        let button = ui.spacing().interact_size.y + READOUT_SPACING;
+        2.0 * row + button.max(row) + 1.0
+    } else {
+        2.0 * row + 1.0
+    }
+}
+
+/// Space between the readout's lines (points).
+pub(super) const READOUT_SPACING: f32 = 1.0;
 /// Labelled ticks at least this far apart (points): time labels are wider than values.
 const X_TICK_SPACING: f64 = 50.0;
 const Y_TICK_SPACING: f64 = 22.0;
@@ -163,7 +176,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     caches.resize_with(n, Default::default);
     let cursors = view.cursors;
     ui.horizontal_top(|ui| {
-        for slot in 0..n {
+        for (slot, cache) in caches.iter_mut().enumerate() {
             let kind = view.slots[slot];
             let series = kinds::series(kind, data, cx.joint_names, cx.regions);
             let overlaid = cx
@@ -297,7 +310,8 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 // What the header and legend left of the panel, less the axis labels'
                 // and the readout's room.
                 let used = ui.min_rect().height();
-                let plot_height = (panel_height - used - READOUT_HEIGHT - 8.0).max(60.0);
+                let plot_height =
+                    (panel_height - used - readout_height(ui, cursors) - 8.0).max(60.0);
                 let y_zoomed = view.y_zoomed.get(slot).copied().unwrap_or(false);
                 let x_ticks = RefCell::new(Vec::new());
                 let y_ticks = RefCell::new(Vec::new());
@@ -305,7 +319,6 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                 let x_major = Cell::new(0.0);
                 let y_major = Cell::new(0.0);
                 let held = view.held;
-                let cache = &mut caches[slot];
                 let response = Plot::new(("scope", slot))
                     .width(each)
                     .height(plot_height)
@@ -413,7 +426,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                                 ));
                                 let s = &series[j];
                                 let name = overlay_name(kind, j, s, &short, &run.name);
-                                draw_points(p, &name, points.clone(), overlay_run::faint(s.color), s.reference);
+                                draw_points(
+                                    p,
+                                    &name,
+                                    points.clone(),
+                                    overlay_run::faint(s.color),
+                                    s.reference,
+                                );
                                 if !joint_kind {
                                     overlay_traces.push((name, points.clone()));
                                 }
@@ -524,7 +543,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
 }
 
 /// The legend's name of the overlaid run's series `j`: "fn (overlay: scaling_off)".
-pub(super) fn overlay_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[String], run: &str) -> String {
+pub(super) fn overlay_name(
+    kind: ScopeKind,
+    j: usize,
+    s: &Series<'_>,
+    short: &[String],
+    run: &str,
+) -> String {
     format!("{} (overlay: {run})", legend_name(kind, j, s, short))
 }
 
@@ -540,7 +565,7 @@ fn threshold_color(stop: bool) -> Color32 {
 pub(super) fn is_joint_kind(kind: ScopeKind) -> bool {
     !matches!(
         kind,
-        ScopeKind::TimeStamp | ScopeKind::NormalForce | ScopeKind::TauExtNorm
+        ScopeKind::TimeStamp | ScopeKind::NormalForce | ScopeKind::TauExtNorm | ScopeKind::Approach
     )
 }
 
@@ -560,9 +585,9 @@ pub(super) fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[St
 fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
     const STROKE: f32 = 14.0;
     const GAP: f32 = 3.0;
-    let galley = ui
-        .painter()
-        .layout_no_wrap(name.to_owned(), egui::FontId::proportional(12.0), color);
+    let galley =
+        ui.painter()
+            .layout_no_wrap(name.to_owned(), egui::FontId::proportional(12.0), color);
     let text = galley.size();
     let (rect, _) = ui.allocate_exact_size(
         egui::vec2(STROKE + GAP + text.x, text.y.max(12.0)),
@@ -578,7 +603,10 @@ fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
         }
     } else {
         ui.painter().line_segment(
-            [egui::pos2(rect.min.x, y), egui::pos2(rect.min.x + STROKE, y)],
+            [
+                egui::pos2(rect.min.x, y),
+                egui::pos2(rect.min.x + STROKE, y),
+            ],
             stroke,
         );
     }

@@ -260,7 +260,13 @@ pub fn series<'a>(
             scalar("fs", palette(2), false, &data.fs, "fs"),
         ],
         ScopeKind::NormalForce => vec![
-            scalar("fn", normal_force_color(), false, &data.normal_force, "normal_force"),
+            scalar(
+                "fn",
+                normal_force_color(),
+                false,
+                &data.normal_force,
+                "normal_force",
+            ),
             scalar(
                 "fn estimate",
                 palette(5),
@@ -274,7 +280,10 @@ pub fn series<'a>(
         ScopeKind::Approach => (data.pfl_speed.iter().zip(&data.pfl_permissible))
             .enumerate()
             .flat_map(|(k, (speed, permissible))| {
-                let region = regions.get(k).cloned().unwrap_or_else(|| format!("region {k}"));
+                let region = regions
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| format!("region {k}"));
                 let color = palette(k);
                 [
                     scalar(

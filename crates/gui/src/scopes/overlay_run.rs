@@ -12,8 +12,22 @@ use super::reduce;
 
 /// The log columns the scopes can draw, by name or prefix (`u_` for `u_JOINT`); the
 /// others are not kept (a 5 s seed log has ~130 columns, the scopes read ~40).
-const DRAWN: [&str; 6] = ["t", "s", "fs", "normal_force", "normal_force_estimate", "tau_ext_norm"];
-const DRAWN_PREFIXES: [&str; 6] = ["q_", "q_des_", "u_", "tau_ext_", "pfl_speed_", "pfl_permissible_"];
+const DRAWN: [&str; 6] = [
+    "t",
+    "s",
+    "fs",
+    "normal_force",
+    "normal_force_estimate",
+    "tau_ext_norm",
+];
+const DRAWN_PREFIXES: [&str; 6] = [
+    "q_",
+    "q_des_",
+    "u_",
+    "tau_ext_",
+    "pfl_speed_",
+    "pfl_permissible_",
+];
 
 fn drawn(name: &str) -> bool {
     DRAWN.contains(&name) || DRAWN_PREFIXES.iter().any(|p| name.starts_with(p))
@@ -91,18 +105,25 @@ impl OverlayRun {
         } else {
             file.parent()
         };
-        let name = folder
-            .and_then(|d| d.file_name())
-            .map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into());
+        let name = folder.and_then(|d| d.file_name()).map_or_else(
+            || file.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        );
         Self::parse(&name, &text).map_err(|e| format!("{}: {e}", file.display()))
     }
 
     /// A `log.csv`'s text: a header of column names, then rows of numbers (`NaN` where a
     /// value was not defined, as the log writes it).
     pub fn parse(name: &str, text: &str) -> Result<Self, String> {
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or("the file is empty (no header)")?;
-        let header: Vec<&str> = header.split(',').map(|h| h.trim().trim_matches('"')).collect();
+        let header: Vec<&str> = header
+            .split(',')
+            .map(|h| h.trim().trim_matches('"'))
+            .collect();
         let t_index = header
             .iter()
             .position(|&h| h == "t")
@@ -196,6 +217,10 @@ pub struct CacheKey {
     pub fs_scale: f64,
 }
 
+/// A reduced trace: the points drawn (s, value) and the width of the columns they were
+/// reduced to (s; `None`: the rows themselves).
+pub type Trace = (Vec<[f64; 2]>, Option<f64>);
+
 /// One scope's overlaid traces (points drawn, (s, value), and the width of the columns
 /// they were reduced to, s, `None` for the rows themselves), the rows of the run they
 /// cover, and what they were made for.
@@ -203,7 +228,7 @@ pub struct CacheKey {
 pub struct OverlayCache {
     pub key: Option<CacheKey>,
     pub rows: std::ops::Range<usize>,
-    pub traces: Vec<(Vec<[f64; 2]>, Option<f64>)>,
+    pub traces: Vec<Trace>,
 }
 
 impl OverlayCache {
@@ -215,7 +240,7 @@ impl OverlayCache {
         run: &OverlayRun,
         key: CacheKey,
         sources: &[(Source<'_>, f64)],
-    ) -> (std::ops::Range<usize>, &[(Vec<[f64; 2]>, Option<f64>)]) {
+    ) -> (std::ops::Range<usize>, &[Trace]) {
         if self.key != Some(key) || self.traces.len() != sources.len() {
             let [a, b] = key.span;
             let start = run.t.partition_point(|&t| t < a);
@@ -223,8 +248,14 @@ impl OverlayCache {
             self.rows = start..end;
             self.traces = (sources.iter())
                 .map(|(src, scale)| {
-                    let mut e =
-                        reduce::envelope(&run.t, |i| scale * src.at(i), start..end, a, b, key.columns);
+                    let mut e = reduce::envelope(
+                        &run.t,
+                        |i| scale * src.at(i),
+                        start..end,
+                        a,
+                        b,
+                        key.columns,
+                    );
                     if let Some(grid) = &key.grid {
                         reduce::place_on_pixels(&mut e, grid);
                     }

@@ -56,11 +56,7 @@ pub fn series_readout(
 }
 
 /// The first tick of `rows` with the value of largest magnitude (NaN left out): (t, value).
-pub fn peak_of(
-    t: &[f64],
-    value: &Source<'_>,
-    rows: std::ops::Range<usize>,
-) -> Option<(f64, f64)> {
+pub fn peak_of(t: &[f64], value: &Source<'_>, rows: std::ops::Range<usize>) -> Option<(f64, f64)> {
     let mut peak: Option<(f64, f64)> = None;
     for i in rows {
         let v = value.at(i);
@@ -186,8 +182,14 @@ mod tests {
         };
         assert_eq!(scope.delta_t(), Some(0.25));
         let text = lines(&[scope], [Some(1.0), Some(1.25)]);
-        assert_eq!(text[0], "A t = 1.000 s   B t = 1.250 s   Δt = B − A = 0.250 s");
-        assert_eq!(text[1], "fn: A [–]   B [0.300]   peak in view: x 0.990 at 0.099 s");
+        assert_eq!(
+            text[0],
+            "A t = 1.000 s   B t = 1.250 s   Δt = B − A = 0.250 s"
+        );
+        assert_eq!(
+            text[1],
+            "fn: A [–]   B [0.300]   peak in view: x 0.990 at 0.099 s"
+        );
         assert_eq!(number(Some(215.84)), "215.8");
     }
 

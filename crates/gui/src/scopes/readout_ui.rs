@@ -3,7 +3,9 @@
 
 use eframe::egui::{self, Color32, RichText};
 
-use super::draw::{is_joint_kind, legend_name, overlay_name, rect4, Context, READOUT_HEIGHT};
+use super::draw::{
+    is_joint_kind, legend_name, overlay_name, readout_height, rect4, Context, READOUT_SPACING,
+};
 use super::kinds::{self, ScopeKind};
 use super::overlay_run;
 use super::readout::{self, CursorReadout, CURSOR_COLORS};
@@ -98,32 +100,54 @@ pub(super) fn readout_area(
     let mut clear = false;
     let mut rects = Vec::new();
     let width = ui.available_width();
+    // A solid bar whenever it holds more than shows (egui's floating one appears only on
+    // hover), as the controls panel has.
+    ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
+    let height = readout_height(ui, view.cursors);
+    // The hover line in a smaller font where it is wider than the scopes (not below
+    // 9 pt), so it stays one line at 1024×640; past that it wraps.
+    let first_size = {
+        let galley = ui.painter().layout_no_wrap(
+            lines[0].clone(),
+            egui::FontId::monospace(12.0),
+            Color32::WHITE,
+        );
+        // Less the solid scroll bar's room.
+        let room = (width - 2.0 * ui.spacing().scroll.allocated_width()).max(1.0);
+        (12.0 * room / galley.size().x.max(1.0)).clamp(9.0, 12.0)
+    };
     let area = egui::ScrollArea::vertical()
         .id_salt("scope-readout")
-        .max_height(READOUT_HEIGHT)
-        .min_scrolled_height(READOUT_HEIGHT)
+        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded)
+        .max_height(height)
+        .min_scrolled_height(height)
         .auto_shrink([false, true])
         .show(ui, |ui| {
-            ui.set_max_width(width);
-            ui.spacing_mut().item_spacing.y = 1.0;
+            ui.spacing_mut().item_spacing.y = READOUT_SPACING;
+            let cursors = view.cursors.iter().any(Option::is_some);
             for (k, line) in lines.iter().enumerate() {
-                ui.horizontal_wrapped(|ui| {
-                    if k == 1 && view.cursors.iter().any(Option::is_some) {
+                let colour = match k {
+                    0 => ui.visuals().text_color(),
+                    _ => Color32::from_gray(200),
+                };
+                let size = if k == 0 { first_size } else { 12.0 };
+                let label =
+                    egui::Label::new(RichText::new(line).monospace().size(size).color(colour))
+                        .wrap();
+                if k == 1 && cursors {
+                    ui.horizontal_wrapped(|ui| {
                         clear = ui
                             .small_button("clear cursors")
                             .on_hover_text("removes cursors A and B")
                             .clicked();
-                    }
-                    let colour = match k {
-                        0 => ui.visuals().text_color(),
-                        _ => Color32::from_gray(200),
-                    };
-                    let label = egui::Label::new(
-                        RichText::new(line).monospace().size(12.0).color(colour),
-                    )
-                    .wrap();
-                    rects.push(ui.add(label).rect);
-                });
+                        let rect = ui.add(label).rect;
+                        rects.push((rect, full_width(ui, line, size)));
+                    });
+                } else {
+                    // A plain label: a wrapping row would be a button's height tall.
+                    let rect = ui.add(label).rect;
+                    rects.push((rect, full_width(ui, line, size)));
+                }
             }
         });
     if clear {
@@ -131,8 +155,23 @@ pub(super) fn readout_area(
     }
     let inner = area.inner_rect;
     view.drawn.readout_rect = rect4(inner);
-    view.drawn.readout_elided = rects.iter().any(|r| r.max.x > inner.max.x + 0.5);
+    // Cut: past the strip's right edge, or on one row narrower than the line's own width
+    // (a truncated line; a wrapped one is taller than a row).
+    let row = ui.text_style_height(&egui::TextStyle::Monospace);
+    view.drawn.readout_elided = rects.iter().any(|(r, full)| {
+        r.max.x > inner.max.x + 0.5 || (r.height() < 1.5 * row && *full > r.width() + 0.5)
+    });
     view.drawn.readout_lines = lines;
+}
+
+/// The width of `line` on one row in monospace of `size` points.
+fn full_width(ui: &egui::Ui, line: &str, size: f32) -> f32 {
+    let galley = ui.painter().layout_no_wrap(
+        line.to_owned(),
+        egui::FontId::monospace(size),
+        Color32::WHITE,
+    );
+    galley.size().x
 }
 
 /// Cursor A and B as vertical lines labelled at their top.
@@ -158,4 +197,3 @@ pub(super) fn draw_cursors(p: &mut egui_plot::PlotUi<'_>, cursors: [Option<f64>;
         );
     }
 }
-

@@ -459,7 +459,9 @@ impl Worker {
                 )));
                 self.kept = Some(Arc::new(run));
             }
-            Err(e) => self.notices.push(Notice::Error(format!("keep as overlay: {e}"))),
+            Err(e) => self
+                .notices
+                .push(Notice::Error(format!("keep as overlay: {e}"))),
         }
     }
 

@@ -231,8 +231,14 @@ pub fn assert_nothing_cut(capture: &gui::Capture, what: &str) {
         "{what}: rec {rec:?}, view {:?}, window {:?}",
         capture.view_rect, capture.window_rect
     );
-    assert!(inside(&rec, &capture.window_rect), "{what}: rec {rec:?} is cut");
-    assert!(inside(&rec, &capture.view_rect), "{what}: rec {rec:?} leaves the view");
+    assert!(
+        inside(&rec, &capture.window_rect),
+        "{what}: rec {rec:?} is cut"
+    );
+    assert!(
+        inside(&rec, &capture.view_rect),
+        "{what}: rec {rec:?} leaves the view"
+    );
     let readout = capture.readout_rect;
     eprintln!(
         "{what}: readout {readout:?} in the scopes' panel {:?}: {:?}",
@@ -254,7 +260,10 @@ pub fn assert_nothing_cut(capture: &gui::Capture, what: &str) {
                 k + 1
             );
         }
-        assert!(legend[2] <= capture.window_rect[2] + 0.5, "{what}: legend {k} cut");
+        assert!(
+            legend[2] <= capture.window_rect[2] + 0.5,
+            "{what}: legend {k} cut"
+        );
     }
 }
 
