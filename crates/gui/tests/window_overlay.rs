@@ -39,13 +39,8 @@ fn the_overlay_draws_every_column_of_its_log() {
     common::assert_force_scope_draws_the_log(&capture, &sim::Scenario::seed(), 1);
     let traces = &capture.scope_overlay_traces[1];
     let names: Vec<&str> = traces.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(
-        names,
-        [
-            "fn (overlay: scaling_off)",
-            "fn estimate (overlay: scaling_off)"
-        ]
-    );
+    // The measured fn, not the dashed estimate (references are the live run's only).
+    assert_eq!(names, ["fn (overlay: scaling_off)"]);
     let [x0, x1] = capture.scope_x_ranges[1];
     assert!(x1 >= 4.9, "the 5 s window reaches past the live run: {x1}");
     let log: Vec<(f64, f64)> = t.iter().copied().zip(fn_off.iter().copied()).collect();

@@ -8,6 +8,7 @@ use eframe::egui::{self, Color32, RichText, Vec2};
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints};
 
 use super::kinds::{self, ScopeKind, Series, Source};
+use super::limits::{limit_color, threshold_color, ForceLimit};
 use super::overlay_run::{self, OverlayRun};
 use super::readout;
 use super::reduce::{self, ALTERNATION_WINDOW};
@@ -56,42 +57,6 @@ pub struct Context<'a> {
     pub regions: &'a [String],
     /// The run drawn faintly beside the live one, if any.
     pub overlay: Option<&'a std::sync::Arc<OverlayRun>>,
-}
-
-/// One limit line of the force scope: its label and value (N), transient or quasi-static.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ForceLimit {
-    pub label: String,
-    pub newtons: f64,
-    pub transient: bool,
-}
-
-/// The limit lines of every obstacle whose region has limits: its transient limit (a
-/// peak must stay under it) and its quasi-static one (the largest 0.5 s mean must),
-/// labelled "NAME transient" and "NAME quasi-static". Objects (no limit) draw none.
-pub fn force_limits(verdicts: &[sim::iso::Verdict]) -> Vec<ForceLimit> {
-    let mut out = Vec::new();
-    for v in verdicts {
-        for (limit, transient, kind) in [
-            (v.transient_limit, true, "transient"),
-            (v.quasi_static_limit, false, "quasi-static"),
-        ] {
-            if let Some(newtons) = limit.filter(|l| l.is_finite()) {
-                out.push(ForceLimit {
-                    label: format!("{} {kind} {newtons:.0} N", v.name),
-                    newtons,
-                    transient,
-                });
-            }
-        }
-    }
-    out
-}
-
-/// The colour of a limit line: the transient one red as tau_stop, the quasi-static one
-/// orange as tau_low (the stronger bound the stronger colour).
-pub fn limit_color(transient: bool) -> Color32 {
-    threshold_color(transient)
 }
 
 /// The zoom a wheel turn asks for: plain wheel zooms time, Shift+wheel the value axis
@@ -156,6 +121,13 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
         }
     }
 
+    // A scenario without body regions has no approach to show (one was loaded after the
+    // slot was chosen): the slot goes back to the torques.
+    if cx.regions.is_empty() {
+        for k in view.slots.iter_mut().filter(|k| **k == ScopeKind::Approach) {
+            *k = ScopeKind::Torques;
+        }
+    }
     let n = view.slots.len().clamp(1, MAX_SLOTS);
     let spacing = ui.spacing().item_spacing.x;
     let width = ui.available_width();
@@ -553,14 +525,6 @@ pub(super) fn overlay_name(
     format!("{} (overlay: {run})", legend_name(kind, j, s, short))
 }
 
-fn threshold_color(stop: bool) -> Color32 {
-    if stop {
-        Color32::from_rgb(255, 90, 80)
-    } else {
-        Color32::from_rgb(240, 190, 80)
-    }
-}
-
 /// Scopes whose series are the joints (named by the model's joint names).
 pub(super) fn is_joint_kind(kind: ScopeKind) -> bool {
     !matches!(
@@ -740,34 +704,6 @@ pub(super) fn rect4(r: egui::Rect) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn each_body_region_draws_its_two_limits_and_an_object_none() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-        let sc = sim::Scenario::from_file(root.join("scenarios/chest.toml")).unwrap();
-        let mut simulation = sim::Simulation::new(&sc).unwrap();
-        simulation.tick();
-        let (verdicts, _) = simulation.verdicts();
-        let chest = verdicts.iter().find(|v| v.name == "chest").unwrap();
-        let lines = force_limits(&verdicts);
-        let transient = chest.transient_limit.unwrap();
-        let quasi = chest.quasi_static_limit.unwrap();
-        assert!(lines.contains(&ForceLimit {
-            label: format!("chest transient {transient:.0} N"),
-            newtons: transient,
-            transient: true,
-        }));
-        assert!(lines.contains(&ForceLimit {
-            label: format!("chest quasi-static {quasi:.0} N"),
-            newtons: quasi,
-            transient: false,
-        }));
-        // The box of box_on_table is an object: no limit to draw.
-        let sc = sim::Scenario::from_file(root.join("scenarios/box_on_table.toml")).unwrap();
-        let mut simulation = sim::Simulation::new(&sc).unwrap();
-        simulation.tick();
-        assert_eq!(force_limits(&simulation.verdicts().0), vec![]);
-    }
 
     #[test]
     fn wheel_zooms_time_shift_wheel_zooms_values() {

@@ -3,13 +3,15 @@
 
 mod draw;
 mod kinds;
+mod limits;
 pub mod overlay_run;
 mod readout;
 mod readout_ui;
 pub mod reduce;
 
-pub use draw::{force_limits, limit_color, show, Context, ForceLimit, CURSOR_COLOR};
+pub use draw::{show, Context, CURSOR_COLOR};
 pub use kinds::{normal_force_color, ScopeKind};
+pub use limits::{force_limits, limit_color, ForceLimit};
 pub use overlay_run::OverlayRun;
 pub use readout::{CursorReadout, SeriesReadout, CURSOR_COLORS};
 

@@ -197,9 +197,12 @@ pub fn faint(color: Color32) -> Color32 {
 }
 
 /// The overlaid series of one scope (index into the live series, and its values), in the
-/// live series' order.
+/// live series' order: the measured ones, not the dashed references (the fn estimate, the
+/// desired q, the permissible speed), whose faint copies and legend entries made the
+/// force scope's legend three rows deep at 1024×640.
 pub fn matched<'a>(run: &'a OverlayRun, series: &[Series<'_>]) -> Vec<(usize, Source<'a>)> {
     (series.iter().enumerate())
+        .filter(|(_, s)| !s.reference)
         .filter_map(|(k, s)| Some((k, source(run, s.column.as_ref())?)))
         .collect()
 }
