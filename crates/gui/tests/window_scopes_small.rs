@@ -1,6 +1,7 @@
 //! The scopes at the smallest supported size, 1024x640, before contact (t = 1.0 s): the
 //! seed's torques, force and time stamp are smooth there, so no scope flags a cycle, and
-//! the axes still carry several labels with the legends above the data. One window per
+//! the axes still carry several labels with the legends above the data, and nothing is
+//! cut (the "rec" button, the readout with the scopes' key, the legends). One window per
 //! process (winit), so one test.
 
 mod common;
@@ -53,4 +54,5 @@ fn small_window_scopes_are_labelled_and_a_smooth_run_is_not_flagged() {
             capture.scope_y_ticks[k]
         );
     }
+    common::assert_nothing_cut(&capture, "1024x640 at 1.0 s");
 }

@@ -309,6 +309,52 @@ mod tests {
     }
 
     #[test]
+    fn the_cache_keeps_the_reduction_while_the_view_holds() {
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 1e-3).collect();
+        let v: Vec<f64> = (0..5000).map(|i| ((i * 7919) % 1000) as f64).collect();
+        let run = OverlayRun {
+            name: "r".into(),
+            t: t.clone(),
+            columns: vec![("normal_force".into(), v.clone())],
+        };
+        let src = [(Source::Scalar(run.column("normal_force").unwrap()), 1.0)];
+        let key = CacheKey {
+            run: 1,
+            kind: ScopeKind::NormalForce,
+            span: [0.0, 5.0],
+            columns: 300,
+            grid: None,
+            fs_scale: 1.0,
+        };
+        let mut cache = OverlayCache::default();
+        let (rows, first) = cache.traces(&run, key, &src);
+        assert_eq!(rows, 0..5000);
+        let first = first.to_vec();
+        let e = reduce::envelope(&t, |i| v[i], 0..5000, 0.0, 5.0, 300);
+        assert_eq!(
+            first,
+            vec![(reduce::trace(&e), e.width)],
+            "reduced as the live ones"
+        );
+        // The same view: the traces kept, not reduced again (a changed run under the same
+        // key would show otherwise).
+        let other = OverlayRun {
+            columns: vec![("normal_force".into(), vec![0.0; 5000])],
+            ..run.clone()
+        };
+        let zeros = [(Source::Scalar(other.column("normal_force").unwrap()), 1.0)];
+        assert_eq!(cache.traces(&other, key, &zeros).1, &first[..]);
+        // A new span is reduced anew.
+        let moved = CacheKey {
+            span: [1.0, 6.0],
+            ..key
+        };
+        let (rows, again) = cache.traces(&other, moved, &zeros);
+        assert_eq!(rows, 1000..5000);
+        assert!(again[0].0.iter().all(|p| p[1] == 0.0));
+    }
+
+    #[test]
     fn a_folder_gives_its_name_and_the_live_log_converts() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         let sc = sim::Scenario::from_file(root.join("scenarios/chest.toml")).unwrap();
