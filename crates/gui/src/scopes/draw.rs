@@ -374,7 +374,7 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
                         let mut overlay_peaks = Vec::new();
                         if let (Some(run), false) = (cx.overlay, overlaid.is_empty()) {
                             let key = overlay_run::CacheKey {
-                                run: std::sync::Arc::as_ptr(run) as usize,
+                                run: run.id,
                                 kind,
                                 span: [a, b],
                                 columns,
@@ -544,8 +544,9 @@ pub(super) fn legend_name(kind: ScopeKind, j: usize, s: &Series<'_>, short: &[St
 /// A legend entry: a short stroke in the series' colour (broken for a reference or
 /// threshold line), then its name. One widget of its full size, so the legend's wrapping
 /// row knows its width before placing it: as a child row of its own it was placed
-/// first and measured after, so an entry at the scope's right edge ran on into the next
-/// scope's legend (issue 23, defect 5, the torques at 1024×640).
+/// first and measured after, so an entry at the scope's right edge ran on past it
+/// (issue 23, defect 5: the torques' into the next scope's legend at 1024×640; with the
+/// overlay's longer entries it widened the scopes past the window at 1280×800).
 fn legend_entry(ui: &mut egui::Ui, name: &str, color: Color32, dashed: bool) {
     const STROKE: f32 = 14.0;
     const GAP: f32 = 3.0;

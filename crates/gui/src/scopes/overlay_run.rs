@@ -29,6 +29,12 @@ const DRAWN_PREFIXES: [&str; 6] = [
     "pfl_permissible_",
 ];
 
+/// A new [`OverlayRun::id`].
+fn next_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 fn drawn(name: &str) -> bool {
     DRAWN.contains(&name) || DRAWN_PREFIXES.iter().any(|p| name.starts_with(p))
 }
@@ -37,6 +43,9 @@ fn drawn(name: &str) -> bool {
 /// non-decreasing) and the columns the scopes can draw, each as long as `t`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OverlayRun {
+    /// Unique to each run read or kept in this process: what the scopes' caches key on
+    /// (an address could be reused by the next run loaded after the last was dropped).
+    pub id: u64,
     pub name: String,
     pub t: Vec<f64>,
     columns: Vec<(String, Vec<f64>)>,
@@ -79,6 +88,7 @@ impl OverlayRun {
             .map(|(i, n)| (n.clone(), log.column(i).collect()))
             .collect();
         let run = Self {
+            id: next_id(),
             name: name.to_owned(),
             t: log.column(t_index).collect(),
             columns,
@@ -174,6 +184,7 @@ impl OverlayRun {
             .zip(values)
             .collect();
         Ok(Self {
+            id: next_id(),
             name: name.to_owned(),
             t,
             columns,
@@ -212,7 +223,8 @@ pub fn matched<'a>(run: &'a OverlayRun, series: &[Series<'_>]) -> Vec<(usize, So
 /// paused window does not reduce the overlaid run again every frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CacheKey {
-    pub run: usize,
+    /// [`OverlayRun::id`].
+    pub run: u64,
     pub kind: ScopeKind,
     pub span: [f64; 2],
     pub columns: usize,
@@ -313,6 +325,7 @@ mod tests {
         let t: Vec<f64> = (0..5000).map(|i| i as f64 * 1e-3).collect();
         let v: Vec<f64> = (0..5000).map(|i| ((i * 7919) % 1000) as f64).collect();
         let run = OverlayRun {
+            id: 7,
             name: "r".into(),
             t: t.clone(),
             columns: vec![("normal_force".into(), v.clone())],
