@@ -512,6 +512,11 @@ pub fn show(ui: &mut egui::Ui, data: &ScopeData, view: &mut ScopeView, cx: &Cont
     view.drawn = drawn;
 
     super::readout_ui::readout_area(ui, data, view, cx, hovered);
+    // The scopes fill the panel to its bottom: the panel takes its content's height as
+    // its size, so content a few points short of it shrank the panel by as much every
+    // frame (2 points a frame down to its minimum), and the plots moved under a capture.
+    // Not by allocating: that adds the item spacing, and the panel grew as much instead.
+    ui.expand_to_include_y(ui.max_rect().bottom());
 }
 
 /// The legend's name of the overlaid run's series `j`: "fn (overlay: scaling_off)".

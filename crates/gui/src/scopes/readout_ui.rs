@@ -121,7 +121,9 @@ pub(super) fn readout_area(
         .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded)
         .max_height(height)
         .min_scrolled_height(height)
-        .auto_shrink([false, true])
+        // Always its full height, from the first frame on: shrunk to its content it was
+        // shorter on the first frames, and the scopes above moved as it grew.
+        .auto_shrink([false, false])
         .show(ui, |ui| {
             ui.spacing_mut().item_spacing.y = READOUT_SPACING;
             let cursors = view.cursors.iter().any(Option::is_some);
