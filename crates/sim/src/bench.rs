@@ -228,8 +228,8 @@ pub fn plant_step_batched_ns(passes: usize, calls: usize) -> Result<f64, SimErro
             .map(|(((p, scene), u), st)| {
                 p.set_state(&st.0, &st.1, st.2);
                 PlantLane {
-                    plant: &mut **p,
-                    scene: *scene,
+                    plant: p,
+                    scene,
                     u: black_box(u.as_slice()),
                 }
             });
