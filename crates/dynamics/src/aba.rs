@@ -26,17 +26,16 @@ fn to6_wrench<T: Lane>(f: &Wrench<T>) -> Vec6<T> {
 }
 
 /// Joint accelerations for torques `tau` and optional external body wrenches (world frame,
-/// about the world origin, one per body). The result is also left in `data.ddq`. With
-/// `T` = [`crate::F64x4`], four states side by side, each lane's result the bits of its
-/// `f64` call.
-pub fn forward_dynamics<'d, T: Lane>(
+/// about the world origin, one per body). The result is also left in `data.ddq`. For four
+/// states at once, [`crate::batch::forward_dynamics_x4`].
+pub fn forward_dynamics<'d>(
     model: &Model,
-    data: &'d mut Data<T>,
-    q: &[T],
-    v: &[T],
-    tau: &[T],
-    fext: Option<&[Wrench<T>]>,
-) -> &'d DVector<T> {
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Wrench]>,
+) -> &'d DVector<f64> {
     body_placements(model, data, q);
     forward_dynamics_from_placements(model, data, v, tau, fext)
 }
@@ -45,18 +44,18 @@ pub fn forward_dynamics<'d, T: Lane>(
 /// (left by [`crate::frame_pose_at`], [`crate::forward_kinematics`] or
 /// [`crate::frame_jacobian`] with the same `q`): a simulator that evaluates a contact
 /// before the dynamics saves one kinematics pass per stage.
-#[inline]
-pub fn forward_dynamics_from_placements<'d, T: Lane>(
+pub fn forward_dynamics_from_placements<'d>(
     model: &Model,
-    data: &'d mut Data<T>,
-    v: &[T],
-    tau: &[T],
-    fext: Option<&[Wrench<T>]>,
-) -> &'d DVector<T> {
+    data: &'d mut Data,
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Wrench]>,
+) -> &'d DVector<f64> {
     aba_placed(model, data, v, tau, fext)
 }
 
-/// [`forward_dynamics_from_placements`], always inlined (see [`crate::kinematics::place`]).
+/// [`forward_dynamics_from_placements`] for `f64` or [`crate::F64x4`] lanes, always inlined
+/// (see [`crate::kinematics::place`]).
 #[inline(always)]
 pub(crate) fn aba_placed<'d, T: Lane>(
     model: &Model,

@@ -8,14 +8,16 @@ use nalgebra::{Matrix3, Vector3};
 use crate::spatial::{axis_angle, Inertia, Motion, Pose};
 
 /// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
-/// algorithm starts here. With `T` = [`crate::F64x4`], four configurations side by side.
+/// algorithm starts here.
 #[inline]
-pub fn body_placements<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
+pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
     place(model, data, q)
 }
 
-/// [`body_placements`], always inlined: the batched kernels ([`crate::batch`]) are this
-/// code compiled inside a function with AVX enabled.
+/// [`body_placements`] for `f64` or four configurations side by side ([`crate::F64x4`]),
+/// always inlined: the batched kernels ([`crate::batch`]) are this code compiled inside a
+/// function with AVX enabled. (The scalar entry points stay plain `f64` functions, so that
+/// their code and inlining are what they were before the lanes.)
 #[inline(always)]
 pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();
@@ -27,7 +29,7 @@ pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     );
     for i in 0..n {
         let axis_f64 = &model.axes[i];
-        let axis = axis_f64.map(T::splat);
+        let axis = T::splat_vector(axis_f64);
         let placement = Pose::<T>::splat(&model.placements[i]);
         // Joint frame in the parent body at q, then its world pose.
         let local = if model.revolute[i] {
@@ -83,13 +85,13 @@ fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, angle: T) -> Matri
             out.set_column(b, &(cb * c - ca * s));
             out
         }
-        None => r * axis_angle(&axis.map(T::splat), angle),
+        None => r * axis_angle(&T::splat_vector(axis), angle),
     }
 }
 
 /// Body placements plus world-frame body inertias.
 #[inline]
-pub(crate) fn body_placements_and_inertias<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
+pub(crate) fn body_placements_and_inertias(model: &Model, data: &mut Data, q: &[f64]) {
     body_placements(model, data, q);
     world_inertias(model, data);
 }
@@ -100,12 +102,12 @@ pub(crate) fn body_placements_and_inertias<T: Lane>(model: &Model, data: &mut Da
 /// [`crate::inverse_dynamics_placed`]) then run on this one placement: a control tick that
 /// needs several of them at the measured q pays for the kinematics once. Each gives the
 /// same result to the last bit as its plain form, which places the bodies itself.
-pub fn place_bodies<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
+pub fn place_bodies(model: &Model, data: &mut Data, q: &[f64]) {
     body_placements_and_inertias(model, data, q);
 }
 
 /// World-frame body inertias from the body poses already in `data`.
-#[inline(always)]
+#[inline]
 pub(crate) fn world_inertias<T: Lane>(model: &Model, data: &mut Data<T>) {
     for i in 0..model.dof() {
         data.world_inertia[i] =

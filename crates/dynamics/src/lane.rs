@@ -9,7 +9,9 @@
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use nalgebra::{ClosedAddAssign, ClosedDivAssign, ClosedMulAssign, ClosedSubAssign, Scalar};
+use nalgebra::{
+    ClosedAddAssign, ClosedDivAssign, ClosedMulAssign, ClosedSubAssign, Matrix3, Scalar, Vector3,
+};
 use num_traits::{One, Zero};
 
 /// A real number, or several side by side (see the module's doc).
@@ -35,6 +37,16 @@ pub trait Lane:
     fn set_lane(&mut self, k: usize, x: f64);
     /// `(sin x, cos x)` of each lane (musl's algorithms through the `libm` crate).
     fn lane_sin_cos(self) -> (Self, Self);
+    /// A model's `f64` constant in every lane: for `f64` the value itself (a plain copy, no
+    /// per-entry map in the scalar kernels).
+    #[inline(always)]
+    fn splat_vector(v: &Vector3<f64>) -> Vector3<Self> {
+        v.map(Self::splat)
+    }
+    #[inline(always)]
+    fn splat_matrix(m: &Matrix3<f64>) -> Matrix3<Self> {
+        m.map(Self::splat)
+    }
 }
 
 impl Lane for f64 {
@@ -54,6 +66,14 @@ impl Lane for f64 {
     #[inline(always)]
     fn lane_sin_cos(self) -> (f64, f64) {
         libm::sincos(self)
+    }
+    #[inline(always)]
+    fn splat_vector(v: &Vector3<f64>) -> Vector3<f64> {
+        *v
+    }
+    #[inline(always)]
+    fn splat_matrix(m: &Matrix3<f64>) -> Matrix3<f64> {
+        *m
     }
 }
 

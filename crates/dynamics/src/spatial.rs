@@ -55,7 +55,10 @@ impl<T: Lane> Pose<T> {
     /// `pose` in every lane.
     #[inline(always)]
     pub fn splat(pose: &Pose) -> Self {
-        Self::new(pose.rotation.map(T::splat), pose.translation.map(T::splat))
+        Self::new(
+            T::splat_matrix(&pose.rotation),
+            T::splat_vector(&pose.translation),
+        )
     }
 
     /// Lane `k`'s pose.
@@ -362,8 +365,8 @@ impl<T: Lane> Inertia<T> {
     pub fn splat(inertia: &Inertia) -> Self {
         Self {
             mass: T::splat(inertia.mass),
-            h: inertia.h.map(T::splat),
-            i_o: inertia.i_o.map(T::splat),
+            h: T::splat_vector(&inertia.h),
+            i_o: T::splat_matrix(&inertia.i_o),
         }
     }
 
