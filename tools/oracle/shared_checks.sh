@@ -20,16 +20,31 @@ ref="$(realpath "$ref")"
 cd "$(dirname "$0")/../.."
 
 source "scripts/steps.sh"
-ensure_venv
 
+# On a cold machine the venv's install (downloads, mostly waiting) and the build (the CPU)
+# take minutes each: they run side by side. The install's output is shown once it is done.
+target="$(target_dir)"
+bin="$target/debug/safetrack"
+mkdir -p "$target"
+venv_log="$target/shared-checks-venv.log"
+(ensure_venv) >"$venv_log" 2>&1 &
+venv_pid=$!
+built=true
+step "build safetrack (the venv's install beside it)" cargo build -q -p safetrack
+[ ${#failed[@]} -eq 0 ] || built=false
+venv_status=0
+wait "$venv_pid" || venv_status=$?
+cat "$venv_log"
+if [ "$venv_status" -ne 0 ]; then
+  echo "the tests' Python tools could not be installed (above)"
+  exit 1
+fi
+ensure_venv # installed by now: sets PY
 
 step "fixtures regenerated from $ref equal the committed ones" \
   "$PY" tools/oracle/make_fixtures.py --reference "$ref" --check
 
-target="$(target_dir)"
-bin="$target/debug/safetrack"
-echo "== build safetrack"
-if cargo build -q -p safetrack; then
+if $built; then
   step "cross-check of the reference Sawyer" \
     "$PY" tools/oracle/crosscheck.py --bin "$bin" --urdf "$ref" --remove-body head
   step "cross-check of builtin:sawyer against Pinocchio on the reference" \
