@@ -279,14 +279,7 @@ impl GuiApp {
             r[0] + ((t - x[0]) / (x[1] - x[0])) as f32 * (r[2] - r[0]),
             0.5 * (r[1] + r[3]),
         );
-        let modifiers = if k == 1 {
-            egui::Modifiers::SHIFT
-        } else {
-            egui::Modifiers::NONE
-        };
-        raw_input
-            .events
-            .push(egui::Event::ModifiersChanged(modifiers));
+        let modifiers = push_shift(raw_input, k == 1);
         raw_input.events.push(egui::Event::PointerMoved(at));
         if phase < 2 {
             raw_input.events.push(egui::Event::PointerButton {
@@ -655,14 +648,7 @@ impl eframe::App for GuiApp {
             return;
         };
         if let ShotStage::Settling(n @ 1..=3) = job.stage {
-            let modifiers = if shift {
-                egui::Modifiers::SHIFT
-            } else {
-                egui::Modifiers::NONE
-            };
-            raw_input
-                .events
-                .push(egui::Event::ModifiersChanged(modifiers));
+            let modifiers = push_shift(raw_input, shift);
             let centre = egui::pos2((r[0] + r[2]) / 2.0, (r[1] + r[3]) / 2.0);
             raw_input.events.push(egui::Event::PointerMoved(centre));
             if n == 2 {
@@ -781,4 +767,18 @@ fn software_gl(gl: &eframe::glow::Context) -> bool {
     ["llvmpipe", "softpipe", "software"]
         .iter()
         .any(|s| renderer.contains(s))
+}
+
+/// A scripted input's modifier state: Shift held or not (the window tests' clicks); the
+/// state, for the button events that follow.
+fn push_shift(raw_input: &mut egui::RawInput, shift: bool) -> egui::Modifiers {
+    let modifiers = if shift {
+        egui::Modifiers::SHIFT
+    } else {
+        egui::Modifiers::NONE
+    };
+    raw_input
+        .events
+        .push(egui::Event::ModifiersChanged(modifiers));
+    modifiers
 }

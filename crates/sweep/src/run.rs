@@ -171,8 +171,19 @@ fn run_in_pool(
     let pending: Vec<u64> = (0..total)
         .filter(|id| in_shard(*id) && !done.contains_key(id))
         .collect();
-    let new_rows: Vec<Result<Row, SweepError>> = pending
-        .par_chunks(group)
+    // Groups of `group` or one fewer, their count a multiple of the workers: 36 cases on 2
+    // workers in 9 groups of 4 left one worker 5 groups to the other's 4 (1.7x, not 2x).
+    let workers = rayon::current_num_threads().max(1);
+    let n_groups = pending
+        .len()
+        .div_ceil(group)
+        .next_multiple_of(workers)
+        .min(pending.len());
+    let groups: Vec<&[u64]> = (0..n_groups)
+        .map(|g| &pending[g * pending.len() / n_groups..(g + 1) * pending.len() / n_groups])
+        .collect();
+    let new_rows: Vec<Result<Row, SweepError>> = groups
+        .into_par_iter()
         .flat_map_iter(|ids| {
             let logs = opts.keep_logs.then(|| KeptLogs {
                 dir: out.join("cases"),
