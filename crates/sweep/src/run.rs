@@ -255,13 +255,21 @@ fn prepared_row(
     prepared: &Result<(), String>,
     logs: Option<KeptLogs>,
 ) -> Result<Row, SweepError> {
-    match prepared.as_ref().map(|()| case.scenario(&spec.base)) {
-        Ok(Ok(sc)) => match crate::panics::catch(|| run_case(case, &sc, logs)) {
+    match case_scenario(spec, case, prepared) {
+        Ok(sc) => match crate::panics::catch(|| run_case(case, &sc, logs)) {
             Ok(row) => row,
             Err(panic) => Ok(case_row(case, "error", &panic)),
         },
-        Ok(Err(e)) => Ok(case_row(case, "invalid", &e.to_string())),
-        Err(message) => Ok(case_row(case, "invalid", message)),
+        Err(invalid) => Ok(invalid),
+    }
+}
+
+/// The scenario of a case [`Spec::prepare`] has checked, or its `invalid` row.
+fn case_scenario(spec: &Spec, case: &Case, prepared: &Result<(), String>) -> Result<Scenario, Row> {
+    match prepared.as_ref().map(|()| case.scenario(&spec.base)) {
+        Ok(Ok(sc)) => Ok(sc),
+        Ok(Err(e)) => Err(case_row(case, "invalid", &e.to_string())),
+        Err(message) => Err(case_row(case, "invalid", message)),
     }
 }
 
@@ -278,17 +286,13 @@ fn group_rows(
     let cases: Vec<Case> = ids.iter().map(|id| spec.case(*id)).collect();
     let checks: Vec<Result<(), String>> = ids.iter().map(|id| checked(*id)).collect();
     let mut rows: Vec<Option<Result<Row, SweepError>>> = (0..ids.len()).map(|_| None).collect();
-    // (index in `ids`, its simulation)
-    let mut runs: Vec<(usize, Simulation)> = Vec::with_capacity(ids.len());
+    // The simulations that run, and each one's index in `ids`.
+    let (mut sims, mut index) = (Vec::with_capacity(ids.len()), Vec::with_capacity(ids.len()));
     for (k, case) in cases.iter().enumerate() {
-        let sc = match checks[k].as_ref().map(|()| case.scenario(&spec.base)) {
-            Ok(Ok(sc)) => sc,
-            Ok(Err(e)) => {
-                rows[k] = Some(Ok(case_row(case, "invalid", &e.to_string())));
-                continue;
-            }
-            Err(message) => {
-                rows[k] = Some(Ok(case_row(case, "invalid", message)));
+        let sc = match case_scenario(spec, case, &checks[k]) {
+            Ok(sc) => sc,
+            Err(invalid) => {
+                rows[k] = Some(Ok(invalid));
                 continue;
             }
         };
@@ -301,14 +305,12 @@ fn group_rows(
         match Simulation::new(&sc) {
             Ok(mut sim) => {
                 sim.set_logging(false);
-                runs.push((k, sim));
+                sims.push(sim);
+                index.push(k);
             }
             Err(e) => rows[k] = Some(Ok(case_row(case, "invalid", &e.to_string()))),
         }
     }
-    let mut sims: Vec<Simulation> = Vec::with_capacity(runs.len());
-    let index: Vec<usize> = runs.iter().map(|(k, _)| *k).collect();
-    sims.extend(runs.into_iter().map(|(_, sim)| sim));
     // fs starts at 1 (full speed); each tick's record has the fs it ran with.
     let mut min_fs = vec![1.0f64; sims.len()];
     let ran = crate::panics::catch(std::panic::AssertUnwindSafe(|| {
