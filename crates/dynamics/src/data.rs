@@ -43,6 +43,9 @@ pub struct Data<T: Lane = f64> {
     pub(crate) d_inv: Vec<T>,
     pub(crate) u_tau: Vec<T>,
     pub(crate) bias_acc: Vec<Motion<T>>,
+    // Sine and cosine of each joint angle (revolute joints), computed before the placements
+    // walk the tree: the calls then overlap instead of each waiting on the parent's pose.
+    pub(crate) sin_cos: Vec<(T, T)>,
     // Composite inertias for CRBA.
     pub(crate) composite: Vec<Inertia<T>>,
     // Reflected mass: a Cholesky factor of M, Jᵀu and M⁻¹ Jᵀu.
@@ -79,6 +82,7 @@ impl<T: Lane> Data<T> {
             d_inv: vec![z; n],
             u_tau: vec![z; n],
             bias_acc: vec![Motion::zero(); n],
+            sin_cos: vec![(z, z); n],
             composite: vec![Inertia::zero(); n],
             chol: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),

@@ -5,7 +5,7 @@ use crate::lane::Lane;
 use crate::model::{FrameId, Model, NO_PARENT};
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::{axis_angle, Inertia, Motion, Pose};
+use crate::spatial::{axis_angle_sin_cos, Inertia, Motion, Pose};
 
 /// Body poses and world-frame joint motion subspaces for configuration `q`. Every dynamics
 /// algorithm starts here.
@@ -28,13 +28,18 @@ pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
         q.len()
     );
     for i in 0..n {
+        if model.revolute[i] {
+            data.sin_cos[i] = q[i].lane_sin_cos();
+        }
+    }
+    for i in 0..n {
         let axis_f64 = &model.axes[i];
         let axis = T::splat_vector(axis_f64);
         let placement = Pose::<T>::splat(&model.placements[i]);
         // Joint frame in the parent body at q, then its world pose.
         let local = if model.revolute[i] {
             Pose::new(
-                rotate_about(&placement.rotation, axis_f64, q[i]),
+                rotate_about(&placement.rotation, axis_f64, data.sin_cos[i]),
                 placement.translation,
             )
         } else {
@@ -61,31 +66,30 @@ pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     }
 }
 
-/// `r * Rot(axis, angle)`, with the common case of a joint about a coordinate axis done in
+/// `r * Rot(axis, angle)` from the angle's sine and cosine, with the common case of a joint about a coordinate axis done in
 /// 12 multiplications instead of building the rotation and a full product.
 #[inline(always)]
-fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, angle: T) -> Matrix3<T> {
-    let (s, c) = angle.lane_sin_cos();
-    let plane = if axis.x == 0.0 && axis.y == 0.0 {
-        Some((0, 1, axis.z))
-    } else if axis.y == 0.0 && axis.z == 0.0 {
-        Some((1, 2, axis.x))
-    } else if axis.z == 0.0 && axis.x == 0.0 {
-        Some((2, 0, axis.y))
-    } else {
-        None
+fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, (s, c): (T, T)) -> Matrix3<T> {
+    // A rotation by sign·angle about a coordinate axis mixes two columns of r. Each case
+    // builds its matrix from columns at fixed indices: writing columns picked at run time
+    // into a copy of r went through memory, and reading it back stalled on store forwarding
+    // (a third of the placements' time).
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    let mix = |ca: Vector3<T>, cb: Vector3<T>, sign: f64| {
+        let s = s * T::splat(sign);
+        (ca * c + cb * s, cb * c - ca * s)
     };
-    match plane {
-        Some((a, b, sign)) => {
-            // A rotation by sign·angle about a coordinate axis mixes two columns of r.
-            let s = s * T::splat(sign);
-            let (ca, cb) = (r.column(a).into_owned(), r.column(b).into_owned());
-            let mut out = *r;
-            out.set_column(a, &(ca * c + cb * s));
-            out.set_column(b, &(cb * c - ca * s));
-            out
-        }
-        None => r * axis_angle(&T::splat_vector(axis), angle),
+    if axis.x == 0.0 && axis.y == 0.0 {
+        let (a, b) = mix(c0.into_owned(), c1.into_owned(), axis.z);
+        Matrix3::from_columns(&[a, b, c2.into_owned()])
+    } else if axis.y == 0.0 && axis.z == 0.0 {
+        let (a, b) = mix(c1.into_owned(), c2.into_owned(), axis.x);
+        Matrix3::from_columns(&[c0.into_owned(), a, b])
+    } else if axis.z == 0.0 && axis.x == 0.0 {
+        let (a, b) = mix(c2.into_owned(), c0.into_owned(), axis.y);
+        Matrix3::from_columns(&[b, c1.into_owned(), a])
+    } else {
+        r * axis_angle_sin_cos(&T::splat_vector(axis), s, c)
     }
 }
 

@@ -116,6 +116,12 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
 #[inline(always)]
 pub fn axis_angle<T: Lane>(axis: &Vector3<T>, angle: T) -> Matrix3<T> {
     let (s, c) = angle.lane_sin_cos();
+    axis_angle_sin_cos(axis, s, c)
+}
+
+/// [`axis_angle`] from the angle's sine and cosine.
+#[inline(always)]
+pub(crate) fn axis_angle_sin_cos<T: Lane>(axis: &Vector3<T>, s: T, c: T) -> Matrix3<T> {
     let t = T::one() - c;
     let (x, y, z) = (axis.x, axis.y, axis.z);
     Matrix3::new(

@@ -8,7 +8,8 @@
 //! ```
 //!
 //! Kinds: `plant_step`, `plant_step_batched`, `plant_step_all_links`, `control_tick`,
-//! `control_tick_pfl`, `seed`.
+//! `control_tick_pfl`, `seed`, and the kernels alone on the seed's arm over 1000 fixed
+//! configurations: `crba`, `rnea`, `aba`, `place` (placements and world inertias).
 //! The second argument is the number of passes (2000 calls each; a seed run per pass).
 
 use std::process::ExitCode;
@@ -37,10 +38,11 @@ fn main() -> ExitCode {
         "seed" => (0..passes)
             .map(|_| sim::bench::seed_run_s().map(|s| s * 1e9))
             .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
+        "crba" | "rnea" | "aba" | "place" => Ok(kernel(kind, passes, calls)),
         other => {
             eprintln!(
                 "profile: unknown kind {other:?}; one of plant_step, plant_step_batched, plant_step_all_links, \
-                 control_tick, control_tick_pfl, seed"
+                 control_tick, control_tick_pfl, seed, crba, rnea, aba, place"
             );
             return ExitCode::FAILURE;
         }
@@ -55,4 +57,41 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// ns per call of one dynamics kernel on the seed's arm (the built-in Sawyer without its
+/// head), cycling through 1000 configurations spread over ±3 rad.
+fn kernel(kind: &str, passes: usize, calls: usize) -> f64 {
+    let mut model = dynamics::Model::load("builtin:sawyer").expect("built-in Sawyer");
+    model.remove_body("head").expect("the Sawyer has a head");
+    let n = model.dof();
+    // A fixed low-discrepancy spread: no random crate in this example.
+    let states: Vec<Vec<f64>> = (0..1000)
+        .map(|k| {
+            (0..n)
+                .map(|i| 3.0 * (((k * (2 * i + 3) + 7 * i) as f64 * 0.618_034).fract() * 2.0 - 1.0))
+                .collect()
+        })
+        .collect();
+    let mut data = dynamics::Data::new(&model);
+    let mut k = 0;
+    sim::bench::best_of(passes, calls, || {
+        let (q, v) = (&states[k], &states[(k + 1) % states.len()]);
+        match kind {
+            "crba" => {
+                std::hint::black_box(dynamics::mass_matrix(&model, &mut data, q));
+            }
+            "rnea" => {
+                std::hint::black_box(dynamics::inverse_dynamics(&model, &mut data, q, v, v, None));
+            }
+            "aba" => {
+                std::hint::black_box(dynamics::forward_dynamics(&model, &mut data, q, v, v, None));
+            }
+            _ => {
+                dynamics::place_bodies(&model, &mut data, q);
+                std::hint::black_box(&data);
+            }
+        }
+        k = (k + 1) % states.len();
+    })
 }
