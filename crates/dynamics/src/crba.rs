@@ -7,6 +7,7 @@ use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::kinematics::body_placements_and_inertias;
+use crate::lane::Lane;
 use crate::model::{Model, NO_PARENT};
 
 /// The symmetric positive-definite mass matrix M(q) (both triangles filled).
@@ -23,6 +24,12 @@ pub fn mass_matrix_placed<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<
 }
 
 pub(crate) fn composite_mass_matrix(model: &Model, data: &mut Data) {
+    composite(model, data)
+}
+
+/// [`composite_mass_matrix`] for `f64` or four states side by side ([`crate::F64x4`]).
+#[inline(always)]
+pub(crate) fn composite<T: Lane>(model: &Model, data: &mut Data<T>) {
     let n = model.dof();
     data.composite.copy_from_slice(&data.world_inertia);
     // Column-major: entry (j, i) is m[j + i n].

@@ -43,8 +43,7 @@ pub struct Data<T: Lane = f64> {
     pub(crate) d_inv: Vec<T>,
     pub(crate) u_tau: Vec<T>,
     pub(crate) bias_acc: Vec<Motion<T>>,
-    // Sine and cosine of each joint angle (revolute joints), computed before the placements
-    // walk the tree: the calls then overlap instead of each waiting on the parent's pose.
+    // Sine and cosine of each joint angle (revolute joints), for the placements.
     pub(crate) sin_cos: Vec<(T, T)>,
     // Composite inertias for CRBA.
     pub(crate) composite: Vec<Inertia<T>>,

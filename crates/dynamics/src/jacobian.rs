@@ -4,6 +4,7 @@ use nalgebra::{Matrix6xX, Vector3};
 
 use crate::data::Data;
 use crate::kinematics::body_placements;
+use crate::lane::Lane;
 use crate::model::{FrameId, Model, NO_PARENT};
 
 /// Jacobian of the point `point` (given in frame `frame`'s coordinates) of the body the frame
@@ -30,10 +31,24 @@ pub fn frame_jacobian_from_placements(
     point: &Vector3<f64>,
     jac: &mut Matrix6xX<f64>,
 ) {
-    jac.fill(0.0);
+    jacobian_columns(model, data, frame, point, jac)
+}
+
+/// [`frame_jacobian_from_placements`] for `f64` or four states side by side
+/// ([`crate::F64x4`]).
+#[inline(always)]
+pub(crate) fn jacobian_columns<T: Lane>(
+    model: &Model,
+    data: &Data<T>,
+    frame: FrameId,
+    point: &Vector3<f64>,
+    jac: &mut Matrix6xX<T>,
+) {
+    jac.fill(T::zero());
     let f = &model.frames()[frame];
     let Some(body) = f.body else { return };
-    let x = data.body_pose[body].transform_point(&f.placement.transform_point(point));
+    let x =
+        data.body_pose[body].transform_point(&T::splat_vector(&f.placement.transform_point(point)));
     let mut j = body;
     while j != NO_PARENT {
         let s = &data.joint_motion[j];

@@ -83,6 +83,12 @@ impl Lane for f64 {
 pub struct F64x4(pub [f64; 4]);
 
 impl F64x4 {
+    /// Lane `k` is `f(k)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl FnMut(usize) -> f64) -> F64x4 {
+        F64x4(std::array::from_fn(f))
+    }
+
     #[inline(always)]
     fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
         let (a, b) = (self.0, o.0);

@@ -8,6 +8,7 @@ use nalgebra::DVector;
 
 use crate::data::Data;
 use crate::kinematics::{body_placements, body_placements_and_inertias};
+use crate::lane::Lane;
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::{Motion, Wrench};
 
@@ -86,6 +87,21 @@ pub(crate) fn rnea_passes(
     with_gravity: bool,
     fext: Option<&[Wrench]>,
 ) {
+    rnea(model, data, v, a, with_gravity, fext)
+}
+
+/// [`rnea_passes`] for `f64` or four states side by side ([`crate::F64x4`]), always
+/// inlined: the scalar entry point above stays a plain `f64` function, and
+/// [`crate::batch`] compiles this inside its AVX functions.
+#[inline(always)]
+pub(crate) fn rnea<T: Lane>(
+    model: &Model,
+    data: &mut Data<T>,
+    v: &[T],
+    a: Option<&[T]>,
+    with_gravity: bool,
+    fext: Option<&[Wrench<T>]>,
+) {
     let n = model.dof();
     assert_eq!(
         v.len(),
@@ -111,15 +127,18 @@ pub(crate) fn rnea_passes(
     }
     // Gravity enters as an upward acceleration of the base.
     let base_acc = if with_gravity {
-        Motion::new(-model.gravity(), nalgebra::Vector3::zeros())
+        Motion::new(
+            -T::splat_vector(&model.gravity()),
+            nalgebra::Vector3::zeros(),
+        )
     } else {
-        Motion::ZERO
+        Motion::zero()
     };
     for i in 0..n {
         let s = data.joint_motion[i];
         let p = model.parents[i];
         let (vp, ap) = if p == NO_PARENT {
-            (Motion::ZERO, base_acc)
+            (Motion::zero(), base_acc)
         } else {
             (data.velocity[p], data.acceleration[p])
         };
@@ -139,12 +158,17 @@ pub(crate) fn rnea_passes(
         data.acceleration[i] = ai;
         data.force[i] = f;
     }
-    backward_pass(model, data);
+    backward(model, data);
 }
 
 /// τᵢ = Sᵢ · fᵢ with fᵢ the wrench of body i's whole subtree.
 #[inline]
 fn backward_pass(model: &Model, data: &mut Data) {
+    backward(model, data)
+}
+
+#[inline(always)]
+fn backward<T: Lane>(model: &Model, data: &mut Data<T>) {
     for i in (0..model.dof()).rev() {
         let f = data.force[i];
         data.tau[i] = data.joint_motion[i].dot(&f);

@@ -9,7 +9,8 @@
 //!
 //! Kinds: `plant_step`, `plant_step_batched`, `plant_step_all_links`, `control_tick`,
 //! `control_tick_pfl`, `seed`, and the kernels alone on the seed's arm over 1000 fixed
-//! configurations: `crba`, `rnea`, `aba`, `place` (placements and world inertias).
+//! configurations: `crba`, `rnea`, `aba`, `place` (placements and world inertias), and
+//! four configurations at once on SIMD lanes: `place_x4`, `crba_x4` (ns per call of four).
 //! The second argument is the number of passes (2000 calls each; a seed run per pass).
 
 use std::process::ExitCode;
@@ -38,7 +39,9 @@ fn main() -> ExitCode {
         "seed" => (0..passes)
             .map(|_| sim::bench::seed_run_s().map(|s| s * 1e9))
             .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
-        "crba" | "rnea" | "aba" | "place" => Ok(kernel(kind, passes, calls)),
+        "crba" | "rnea" | "aba" | "place" | "place_x4" | "crba_x4" => {
+            Ok(kernel(kind, passes, calls))
+        }
         other => {
             eprintln!(
                 "profile: unknown kind {other:?}; one of plant_step, plant_step_batched, plant_step_all_links, \
@@ -74,6 +77,14 @@ fn kernel(kind: &str, passes: usize, calls: usize) -> f64 {
         })
         .collect();
     let mut data = dynamics::Data::new(&model);
+    let mut data4 = dynamics::Data::<dynamics::F64x4>::new(&model);
+    let lanes: Vec<Vec<dynamics::F64x4>> = (0..states.len())
+        .map(|k| {
+            (0..n)
+                .map(|i| dynamics::F64x4::from_fn(|l| states[(k + 97 * l) % states.len()][i]))
+                .collect()
+        })
+        .collect();
     let mut k = 0;
     sim::bench::best_of(passes, calls, || {
         let (q, v) = (&states[k], &states[(k + 1) % states.len()]);
@@ -86,6 +97,15 @@ fn kernel(kind: &str, passes: usize, calls: usize) -> f64 {
             }
             "aba" => {
                 std::hint::black_box(dynamics::forward_dynamics(&model, &mut data, q, v, v, None));
+            }
+            "place_x4" => {
+                dynamics::batch::place_bodies_x4(&model, &mut data4, &lanes[k]);
+                std::hint::black_box(&data4);
+            }
+            "crba_x4" => {
+                std::hint::black_box(dynamics::batch::mass_matrix_x4(
+                    &model, &mut data4, &lanes[k],
+                ));
             }
             _ => {
                 dynamics::place_bodies(&model, &mut data, q);

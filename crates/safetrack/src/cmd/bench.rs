@@ -26,6 +26,9 @@ pub struct Args {
     pub passes: usize,
 }
 
+/// A kernel on four states' lanes: (data, q, v, a).
+type LaneKernel<'a> = dyn FnMut(&mut Data<F64x4>, &[F64x4], &[F64x4], &[F64x4]) + 'a;
+
 struct States {
     q: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
@@ -80,8 +83,9 @@ pub fn run(args: Args) -> Result<i32> {
             black_box(dynamics::forward_dynamics(&model, &mut data, q, v, a, None));
         }),
     );
-    // ABA for four states at once (SIMD lanes, the batched loop's kernel), per state.
+    // The kernels for four states at once (SIMD lanes, the batched loop's), per state.
     let mut data4 = Data::<F64x4>::new(&model);
+    let mut jac4 = Matrix6xX::from_element(n, F64x4::default());
     let lanes = |x: &[Vec<f64>], k: usize| -> Vec<F64x4> {
         (0..n)
             .map(|i| F64x4(std::array::from_fn(|l| x[(4 * k + l) % count][i])))
@@ -97,15 +101,35 @@ pub fn run(args: Args) -> Result<i32> {
             )
         })
         .collect();
-    let mut g = 0;
-    let ns = sim::bench::best_of(passes, groups, || {
-        let (q, v, a) = &packed[g];
-        black_box(dynamics::batch::forward_dynamics_x4(
-            &model, &mut data4, q, v, a,
-        ));
-        g = if g + 1 == groups { 0 } else { g + 1 };
+    let mut per_state = |key: &str, f: &mut LaneKernel| {
+        let mut g = 0;
+        let ns = sim::bench::best_of(passes, groups, || {
+            let (q, v, a) = &packed[g];
+            f(&mut data4, q, v, a);
+            g = if g + 1 == groups { 0 } else { g + 1 };
+        });
+        put(key, (ns / 4.0 * 10.0).round() / 10.0);
+    };
+    per_state("aba_batched_per_state_ns", &mut |d, q, v, a| {
+        black_box(dynamics::batch::forward_dynamics_x4(&model, d, q, v, a));
     });
-    put("aba_batched_per_state_ns", (ns / 4.0 * 10.0).round() / 10.0);
+    per_state("rnea_batched_per_state_ns", &mut |d, q, v, a| {
+        black_box(dynamics::batch::inverse_dynamics_x4(&model, d, q, v, a));
+    });
+    per_state("crba_batched_per_state_ns", &mut |d, q, _, _| {
+        black_box(dynamics::batch::mass_matrix_x4(&model, d, q));
+    });
+    per_state("jacobian_batched_per_state_ns", &mut |d, q, _, _| {
+        dynamics::batch::body_placements_x4(&model, d, q);
+        dynamics::batch::frame_jacobian_from_placements_x4(
+            &model,
+            d,
+            tip,
+            &Vector3::zeros(),
+            &mut jac4,
+        );
+        black_box(&jac4);
+    });
     put(
         "gravity_ns",
         time_per_call(&states, passes, |q, _, _| {
