@@ -89,6 +89,7 @@ impl F64x4 {
         F64x4(std::array::from_fn(f))
     }
 
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
     #[inline(always)]
     fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
         let (a, b) = (self.0, o.0);
@@ -96,6 +97,45 @@ impl F64x4 {
     }
 }
 
+// Built for AVX (as the workspace is, with target-cpu=native), each operation is one AVX
+// instruction on a __m256d: through the arrays, LLVM kept the kernels' lanes in memory
+// (four lanes of placements took 1550 ns, with the intrinsics 770). Either way each lane
+// is the f64 operation, so the bits are the same.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt, $avx:ident) => {
+        impl $tr for F64x4 {
+            type Output = F64x4;
+            #[inline(always)]
+            fn $f(self, o: F64x4) -> F64x4 {
+                // SAFETY: built with AVX enabled (the cfg above); [f64; 4] and __m256d are
+                // both 32 bytes, any bits a valid value of either.
+                unsafe {
+                    let a: __m256d = std::mem::transmute(self.0);
+                    let b: __m256d = std::mem::transmute(o.0);
+                    F64x4(std::mem::transmute($avx(a, b)))
+                }
+            }
+        }
+        impl $tra for F64x4 {
+            #[inline(always)]
+            fn $fa(&mut self, o: F64x4) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+mod ops_avx {
+    use super::*;
+    use std::arch::x86_64::{__m256d, _mm256_add_pd, _mm256_div_pd, _mm256_mul_pd, _mm256_sub_pd};
+    lane_op!(Add, add, AddAssign, add_assign, +, _mm256_add_pd);
+    lane_op!(Sub, sub, SubAssign, sub_assign, -, _mm256_sub_pd);
+    lane_op!(Mul, mul, MulAssign, mul_assign, *, _mm256_mul_pd);
+    lane_op!(Div, div, DivAssign, div_assign, /, _mm256_div_pd);
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
         impl $tr for F64x4 {
@@ -113,10 +153,14 @@ macro_rules! lane_op {
         }
     };
 }
-lane_op!(Add, add, AddAssign, add_assign, +);
-lane_op!(Sub, sub, SubAssign, sub_assign, -);
-lane_op!(Mul, mul, MulAssign, mul_assign, *);
-lane_op!(Div, div, DivAssign, div_assign, /);
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+mod ops_base {
+    use super::*;
+    lane_op!(Add, add, AddAssign, add_assign, +);
+    lane_op!(Sub, sub, SubAssign, sub_assign, -);
+    lane_op!(Mul, mul, MulAssign, mul_assign, *);
+    lane_op!(Div, div, DivAssign, div_assign, /);
+}
 
 impl Neg for F64x4 {
     type Output = F64x4;
