@@ -27,13 +27,9 @@ pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
         "q has {} entries, the model has {n} joints",
         q.len()
     );
-    // The joints' sin/cos first: the calls then overlap instead of each waiting on the
-    // parent's pose, and they no longer spill the chain's registers (placements -20 %).
-    for i in 0..n {
-        if model.revolute[i] {
-            data.sin_cos[i] = q[i].lane_sin_cos();
-        }
-    }
+    // The joints' sin/cos first (four at a time, prismatic joints' unused): computed in
+    // the chain, each call waited on the parent's pose and spilled the chain's registers.
+    T::sin_cos_all(q, &mut data.sin_cos);
     for i in 0..n {
         let axis_f64 = &model.axes[i];
         let axis = T::splat_vector(axis_f64);

@@ -1,11 +1,13 @@
-//! The number type the placement and ABA kernels run on: `f64` (one state), or [`F64x4`]
-//! (four states of one robot side by side, structure of arrays, for a batched loop).
+//! The number type the dynamics kernels run on: `f64` (one state), or [`F64x4`] (four
+//! states of one robot side by side, structure of arrays, for a batched loop).
 //!
 //! Every operation of [`F64x4`] is the `f64` operation on each lane, in the same order, and
 //! nothing is fused (no FMA, no reassociation): a kernel written once over [`Lane`] gives, in
-//! each lane of `F64x4`, the bits that the `f64` instance gives for that state. The lanes
-//! are plain arrays: LLVM turns the per-lane loops into SSE2 pairs, or AVX quadruples inside
-//! the kernels compiled for AVX ([`crate::batch`] picks them at run time).
+//! each lane of `F64x4`, the bits that the `f64` instance gives for that state. Built for
+//! AVX (the workspace is, with target-cpu=native) each operation is one AVX instruction;
+//! otherwise the lanes are plain arrays, which LLVM packs into SSE2 pairs, or AVX
+//! quadruples inside the kernels [`crate::batch`] compiles for AVX and picks at run time.
+//! sin and cos are [`sin_cos4`] for both types.
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -35,8 +37,11 @@ pub trait Lane:
     fn lane(self, k: usize) -> f64;
     /// Sets lane `k`.
     fn set_lane(&mut self, k: usize, x: f64);
-    /// `(sin x, cos x)` of each lane (musl's algorithms through the `libm` crate).
+    /// `(sin x, cos x)` of each lane ([`sin_cos4`]).
     fn lane_sin_cos(self) -> (Self, Self);
+    /// `out[i] = (sin x[i], cos x[i])` for every entry ([`sin_cos4`], on four values per
+    /// call however they are laid out: a lane's bits do not depend on its neighbours).
+    fn sin_cos_all(x: &[Self], out: &mut [(Self, Self)]);
     /// A model's `f64` constant in every lane: for `f64` the value itself (a plain copy, no
     /// per-entry map in the scalar kernels).
     #[inline(always)]
@@ -47,6 +52,18 @@ pub trait Lane:
     fn splat_matrix(m: &Matrix3<f64>) -> Matrix3<Self> {
         m.map(Self::splat)
     }
+}
+
+/// `(sin x, cos x)` of four values at once: `wide`'s vector algorithm (Agner Fog's, a
+/// three-part reduction by π/2 and two degree-11/12 polynomials; within 2 ulp of glibc's
+/// over ±60 rad), every operation lane by lane. One state's joints go through it four at a
+/// time and four states' joint one lane each: the same operations on each value either way,
+/// so a batched lane keeps its scalar bits (the scalar `sincos` of libm, one value per
+/// call, cost four lanes' worth of these: 20 % of placing the bodies).
+#[inline(always)]
+pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    let (s, c) = wide::f64x4::from(x).sin_cos();
+    (s.to_array(), c.to_array())
 }
 
 impl Lane for f64 {
@@ -65,7 +82,18 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn lane_sin_cos(self) -> (f64, f64) {
-        libm::sincos(self)
+        let (s, c) = sin_cos4([self; 4]);
+        (s[0], c[0])
+    }
+    #[inline(always)]
+    fn sin_cos_all(x: &[f64], out: &mut [(f64, f64)]) {
+        assert_eq!(x.len(), out.len(), "one (sin, cos) per value");
+        for (x, out) in x.chunks(4).zip(out.chunks_mut(4)) {
+            let (s, c) = sin_cos4(std::array::from_fn(|k| x.get(k).copied().unwrap_or(0.0)));
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = (s[k], c[k]);
+            }
+        }
     }
     #[inline(always)]
     fn splat_vector(v: &Vector3<f64>) -> Vector3<f64> {
@@ -203,12 +231,15 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn lane_sin_cos(self) -> (Self, Self) {
-        let mut s = F64x4::default();
-        let mut c = F64x4::default();
-        for k in 0..4 {
-            (s.0[k], c.0[k]) = libm::sincos(self.0[k]);
+        let (s, c) = sin_cos4(self.0);
+        (F64x4(s), F64x4(c))
+    }
+    #[inline(always)]
+    fn sin_cos_all(x: &[F64x4], out: &mut [(F64x4, F64x4)]) {
+        assert_eq!(x.len(), out.len(), "one (sin, cos) per value");
+        for (x, o) in x.iter().zip(out.iter_mut()) {
+            *o = x.lane_sin_cos();
         }
-        (s, c)
     }
 }
 
@@ -233,6 +264,65 @@ mod tests {
                 (s.0[k].to_bits(), c.0[k].to_bits()),
                 (s1.to_bits(), c1.to_bits())
             );
+        }
+    }
+
+    /// Distance in units in the last place between two finite doubles of the same sign
+    /// (or zeros).
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    /// Against the platform's libm (glibc: correctly rounded in practice) on a fine grid over
+    /// ±60 rad and on the joint angles' usual range: within 2 ulp, or 2.3e-16 absolute
+    /// where the value crosses zero (a few ulp of a tiny number).
+    #[test]
+    fn sin_cos4_is_within_two_ulp_of_the_platform() {
+        let n = 200_000;
+        for i in 0..n {
+            let x = -60.0 + 120.0 * (i as f64 + 0.37) / n as f64;
+            let xs = [x, x * 0.05, -x * 1e-3, x * 1e-7];
+            let (s, c) = sin_cos4(xs);
+            for k in 0..4 {
+                let (rs, rc) = xs[k].sin_cos();
+                for (got, want, what) in [(s[k], rs, "sin"), (c[k], rc, "cos")] {
+                    let ok = ulps(got, want) <= 2 || (got - want).abs() <= 2.3e-16;
+                    assert!(ok, "{what}({}) = {got:e}, the platform's {want:e}", xs[k]);
+                }
+            }
+        }
+        let (s, c) = sin_cos4([f64::NAN, f64::INFINITY, 0.0, -0.0]);
+        assert!(s[0].is_nan() && c[0].is_nan() && s[1].is_nan() && c[1].is_nan());
+        assert_eq!((s[2].to_bits(), c[2]), (0.0f64.to_bits(), 1.0));
+        assert_eq!((s[3].to_bits(), c[3]), ((-0.0f64).to_bits(), 1.0));
+    }
+
+    /// A value's sin and cos do not depend on the lane it is in or on its neighbours: one
+    /// state's joints four at a time (`f64::sin_cos_all`, the last group padded) and four
+    /// states' joints one lane each give the same bits.
+    #[test]
+    fn sin_cos_all_is_lane_by_lane() {
+        let x: Vec<f64> = (0..7).map(|i| 0.9 * i as f64 - 2.8).collect();
+        let mut one = vec![(0.0, 0.0); 7];
+        f64::sin_cos_all(&x, &mut one);
+        let lanes: Vec<F64x4> = x
+            .iter()
+            .map(|&v| F64x4([v * 3.0, v, -v, 1e3 + v]))
+            .collect();
+        let mut four = vec![(F64x4::zero(), F64x4::zero()); 7];
+        F64x4::sin_cos_all(&lanes, &mut four);
+        for i in 0..7 {
+            assert_eq!(
+                four[i].0 .0[1].to_bits(),
+                one[i].0.to_bits(),
+                "sin, joint {i}"
+            );
+            assert_eq!(
+                four[i].1 .0[1].to_bits(),
+                one[i].1.to_bits(),
+                "cos, joint {i}"
+            );
+            assert_eq!(x[i].lane_sin_cos(), one[i]);
         }
     }
 }

@@ -64,9 +64,11 @@ impl<T: Lane> Pose<T> {
     /// Lane `k`'s pose.
     #[inline(always)]
     pub fn lane(&self, k: usize) -> Pose {
+        // Entry by entry from the lanes in place: `map` copied the whole four-lane matrix
+        // through the stack for each lane taken out.
         Pose::new(
-            self.rotation.map(|x| x.lane(k)),
-            self.translation.map(|x| x.lane(k)),
+            Matrix3::from_fn(|r, c| self.rotation[(r, c)].lane(k)),
+            Vector3::from_fn(|r, _| self.translation[r].lane(k)),
         )
     }
 
@@ -168,7 +170,10 @@ impl<T: Lane> Motion<T> {
     /// Lane `k`'s motion.
     #[inline(always)]
     pub fn lane(&self, k: usize) -> Motion {
-        Motion::new(self.lin.map(|x| x.lane(k)), self.ang.map(|x| x.lane(k)))
+        Motion::new(
+            Vector3::from_fn(|r, _| self.lin[r].lane(k)),
+            Vector3::from_fn(|r, _| self.ang[r].lane(k)),
+        )
     }
 
     #[inline(always)]
