@@ -3,11 +3,9 @@
 //!
 //! Every operation of [`F64x4`] is the `f64` operation on each lane, in the same order, and
 //! nothing is fused (no FMA, no reassociation): a kernel written once over [`Lane`] gives, in
-//! each lane of `F64x4`, the bits that the `f64` instance gives for that state. Built for
-//! AVX (the workspace is, with target-cpu=native) each operation is one AVX instruction;
-//! otherwise the lanes are plain arrays, which LLVM packs into SSE2 pairs, or AVX
-//! quadruples inside the kernels [`crate::batch`] compiles for AVX and picks at run time.
-//! sin and cos are [`sin_cos4`] for both types.
+//! each lane of `F64x4`, the bits that the `f64` instance gives for that state. Each
+//! operation is one of `wide`'s: an AVX instruction when built for AVX (the workspace is,
+//! with target-cpu=native), else two SSE2 ones. sin and cos are [`sin_cos4`] for both types.
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -116,33 +114,19 @@ impl F64x4 {
     pub fn from_fn(f: impl FnMut(usize) -> f64) -> F64x4 {
         F64x4(std::array::from_fn(f))
     }
-
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-    #[inline(always)]
-    fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-        let (a, b) = (self.0, o.0);
-        F64x4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
-    }
 }
 
-// Built for AVX (as the workspace is, with target-cpu=native), each operation is one AVX
-// instruction on a __m256d: through the arrays, LLVM kept the kernels' lanes in memory
-// (four lanes of placements took 1550 ns, with the intrinsics 770). Either way each lane
-// is the f64 operation, so the bits are the same.
-#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+// Each operation is `wide`'s on an f64x4: one AVX instruction when built for AVX (as the
+// workspace is, with target-cpu=native), two SSE2 ones otherwise. Through per-lane loops on
+// the arrays, LLVM kept the kernels' lanes in memory (four lanes of placements took 1550 ns,
+// through wide 770). Either way each lane is the f64 operation, so the bits are the same.
 macro_rules! lane_op {
-    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt, $avx:ident) => {
+    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
         impl $tr for F64x4 {
             type Output = F64x4;
             #[inline(always)]
             fn $f(self, o: F64x4) -> F64x4 {
-                // SAFETY: built with AVX enabled (the cfg above); [f64; 4] and __m256d are
-                // both 32 bytes, any bits a valid value of either.
-                unsafe {
-                    let a: __m256d = std::mem::transmute(self.0);
-                    let b: __m256d = std::mem::transmute(o.0);
-                    F64x4(std::mem::transmute($avx(a, b)))
-                }
+                F64x4((wide::f64x4::from(self.0) $op wide::f64x4::from(o.0)).to_array())
             }
         }
         impl $tra for F64x4 {
@@ -153,42 +137,10 @@ macro_rules! lane_op {
         }
     };
 }
-#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-mod ops_avx {
-    use super::*;
-    use std::arch::x86_64::{__m256d, _mm256_add_pd, _mm256_div_pd, _mm256_mul_pd, _mm256_sub_pd};
-    lane_op!(Add, add, AddAssign, add_assign, +, _mm256_add_pd);
-    lane_op!(Sub, sub, SubAssign, sub_assign, -, _mm256_sub_pd);
-    lane_op!(Mul, mul, MulAssign, mul_assign, *, _mm256_mul_pd);
-    lane_op!(Div, div, DivAssign, div_assign, /, _mm256_div_pd);
-}
-
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-macro_rules! lane_op {
-    ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
-        impl $tr for F64x4 {
-            type Output = F64x4;
-            #[inline(always)]
-            fn $f(self, o: F64x4) -> F64x4 {
-                self.zip(o, |a, b| a $op b)
-            }
-        }
-        impl $tra for F64x4 {
-            #[inline(always)]
-            fn $fa(&mut self, o: F64x4) {
-                *self = self.zip(o, |a, b| a $op b);
-            }
-        }
-    };
-}
-#[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-mod ops_base {
-    use super::*;
-    lane_op!(Add, add, AddAssign, add_assign, +);
-    lane_op!(Sub, sub, SubAssign, sub_assign, -);
-    lane_op!(Mul, mul, MulAssign, mul_assign, *);
-    lane_op!(Div, div, DivAssign, div_assign, /);
-}
+lane_op!(Add, add, AddAssign, add_assign, +);
+lane_op!(Sub, sub, SubAssign, sub_assign, -);
+lane_op!(Mul, mul, MulAssign, mul_assign, *);
+lane_op!(Div, div, DivAssign, div_assign, /);
 
 impl Neg for F64x4 {
     type Output = F64x4;
