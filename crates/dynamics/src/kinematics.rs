@@ -1,7 +1,7 @@
 //! Forward kinematics: body and frame poses, world-frame joint twists and inertias.
 
 use crate::data::Data;
-use crate::lane::Lane;
+use crate::lane::{F64x4, Lane};
 use crate::model::{FrameId, Model, NO_PARENT};
 use nalgebra::{Matrix3, Vector3};
 
@@ -111,9 +111,83 @@ pub fn place_bodies(model: &Model, data: &mut Data, q: &[f64]) {
 /// World-frame body inertias from the body poses already in `data`.
 #[inline]
 pub(crate) fn world_inertias<T: Lane>(model: &Model, data: &mut Data<T>) {
+    // One state: four bodies at a time on lanes (the type test is resolved at compile time).
+    if let Some(one) = (data as &mut dyn std::any::Any).downcast_mut::<Data<f64>>() {
+        return world_inertias_by_four(model, one);
+    }
     for i in 0..model.dof() {
         data.world_inertia[i] =
             Inertia::<T>::splat(&model.inertias[i]).transform(&data.body_pose[i]);
+    }
+}
+
+/// [`world_inertias`] of one state, four bodies at a time on the lanes of [`F64x4`]: the
+/// bodies' transforms are independent, and one alone left most of the vector unit idle
+/// and spilled (it needs more registers than there are). When the count is not a multiple
+/// of four the last group overlaps the one before (its shared bodies computed twice, to
+/// the same bits). Each lane does the scalar transform's operations in its order, so every
+/// inertia is the scalar one to the bit.
+fn world_inertias_by_four(model: &Model, data: &mut Data) {
+    let n = model.dof();
+    if n < 4 {
+        for i in 0..n {
+            data.world_inertia[i] = model.inertias[i].transform(&data.body_pose[i]);
+        }
+        return;
+    }
+    let mut first = 0;
+    loop {
+        let first_body = first.min(n - 4);
+        let b = |k: usize| first_body + k;
+        let [p0, p1, p2, p3] = [0, 1, 2, 3].map(|k| &data.body_pose[b(k)]);
+        let [i0, i1, i2, i3] = [0, 1, 2, 3].map(|k| &model.inertias[b(k)]);
+        let pose = Pose::<F64x4>::new(
+            Matrix3::from_fn(|r, c| {
+                F64x4([
+                    p0.rotation[(r, c)],
+                    p1.rotation[(r, c)],
+                    p2.rotation[(r, c)],
+                    p3.rotation[(r, c)],
+                ])
+            }),
+            Vector3::from_fn(|r, _| {
+                F64x4([
+                    p0.translation[r],
+                    p1.translation[r],
+                    p2.translation[r],
+                    p3.translation[r],
+                ])
+            }),
+        );
+        let local = Inertia::<F64x4> {
+            mass: F64x4([i0.mass, i1.mass, i2.mass, i3.mass]),
+            h: Vector3::from_fn(|r, _| F64x4([i0.h[r], i1.h[r], i2.h[r], i3.h[r]])),
+            i_o: Matrix3::from_fn(|r, c| {
+                F64x4([
+                    i0.i_o[(r, c)],
+                    i1.i_o[(r, c)],
+                    i2.i_o[(r, c)],
+                    i3.i_o[(r, c)],
+                ])
+            }),
+        };
+        let world = local.transform(&pose);
+        // Each lane vector out once, then its four values to their bodies (taking lane k
+        // of every vector in turn wrote each vector out four times).
+        let mass = world.mass.0;
+        let h: [[f64; 4]; 3] = std::array::from_fn(|r| world.h[r].0);
+        let i_o: [[f64; 4]; 9] = std::array::from_fn(|e| world.i_o[e].0);
+        for k in 0..4 {
+            data.world_inertia[b(k)] = Inertia {
+                mass: mass[k],
+                h: Vector3::new(h[0][k], h[1][k], h[2][k]),
+                i_o: Matrix3::from_column_slice(&std::array::from_fn::<f64, 9, _>(|e| i_o[e][k])),
+            };
+        }
+        first = first_body + 4;
+        if first >= n {
+            break;
+        }
     }
 }
 
@@ -149,5 +223,32 @@ pub fn frame_pose_at(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) 
     match f.body {
         Some(b) => data.body_pose[b].compose(&f.placement),
         None => f.placement,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-at-a-time world inertias are each body's own transform to the bit: eight
+    /// joints (two groups), seven (the last group overlapping), and three (too few for a
+    /// group).
+    #[test]
+    fn world_inertias_by_four_are_each_bodys_transform() {
+        let urdf = crate::builtin_urdf("sawyer").unwrap();
+        for remove in [&[][..], &["head"], &["head", "right_l3"]] {
+            let mut model = Model::from_urdf_str(urdf, "builtin:sawyer", None).unwrap();
+            for body in remove {
+                model.remove_body(body).unwrap();
+            }
+            let n = model.dof();
+            let q: Vec<f64> = (0..n).map(|i| 0.7 * i as f64 - 1.9).collect();
+            let mut data = Data::new(&model);
+            place_bodies(&model, &mut data, &q);
+            for i in 0..n {
+                let alone = model.inertias[i].transform(&data.body_pose[i]);
+                assert_eq!(data.world_inertia[i], alone, "{n} joints, body {i}");
+            }
+        }
     }
 }
