@@ -16,6 +16,7 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
 
 mod arrays;
+mod engine;
 mod model;
 mod simulation;
 mod sweep;
