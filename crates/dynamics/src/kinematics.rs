@@ -64,14 +64,15 @@ pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     }
 }
 
-/// `r * Rot(axis, angle)` from the angle's sine and cosine, with the common case of a joint about a coordinate axis done in
-/// 12 multiplications instead of building the rotation and a full product.
+/// `r * Rot(axis, angle)` from the angle's sine and cosine, with the common case of a joint
+/// about a coordinate axis done in 12 multiplications instead of building the rotation and
+/// a full product.
 #[inline(always)]
 fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, (s, c): (T, T)) -> Matrix3<T> {
     // A rotation by sign·angle about a coordinate axis mixes two columns of r. Each case
     // builds its matrix from columns at fixed indices: writing columns picked at run time
     // into a copy of r went through memory, and reading it back stalled on store forwarding
-    // (a third of the placements' time).
+    // (perf's hottest instructions in the placements).
     let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
     let mix = |ca: Vector3<T>, cb: Vector3<T>, sign: f64| {
         let s = s * T::splat(sign);
