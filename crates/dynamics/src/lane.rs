@@ -52,16 +52,75 @@ pub trait Lane:
     }
 }
 
-/// `(sin x, cos x)` of four values at once: `wide`'s vector algorithm (Agner Fog's, a
-/// three-part reduction by π/2 and two degree-11/12 polynomials; within 2 ulp of glibc's
-/// over ±60 rad), every operation lane by lane. One state's joints go through it four at a
-/// time and four states' joint one lane each: the same operations on each value either way,
-/// so a batched lane keeps its scalar bits (the scalar `sincos` of libm, one value per
-/// call, cost four lanes' worth of these: 20 % of placing the bodies).
+/// `(sin x, cos x)` of four values at once, lane by lane, in [`F64x4`]'s arithmetic (no FMA):
+/// x reduced by the nearest multiple k of π/2 in three parts (Cody and Waite; the parts'
+/// products with k exact for |x| below 4e8 rad), then Cephes' minimax polynomials of
+/// degree 11 (sin) and 12 (cos) on |r| ≤ π/4, swapped and signed by k's quadrant. Within
+/// 2 ulp of glibc over ±60 rad (tests below); NaN for ±∞ and NaN.
+///
+/// One state's joints go through it four at a time and four states' joint one lane each:
+/// the same operations on each value either way, so a batched lane keeps its scalar bits.
+/// And no fused multiply-add anywhere, so the bits are the same on every x86-64 and
+/// aarch64 machine (wide's own sin_cos fuses where the CPU has FMA). libm's one-value
+/// `sincos` it replaces was a fifth of placing the bodies.
 #[inline(always)]
 pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let (s, c) = wide::f64x4::from(x).sin_cos();
-    (s.to_array(), c.to_array())
+    // π/2 = P1 + P2 + P3: P1 and P2 with 25 and 24 significant bits, P3 the rest.
+    const P1: f64 = 1.570_796_310_901_641_8;
+    const P2: f64 = 1.589_325_471_229_585_7e-8;
+    const P3: f64 = 6.123_233_995_736_766e-17;
+    const S: [f64; 6] = [
+        -0.166_666_666_666_666_3,
+        0.008_333_333_333_322_118,
+        -0.000_198_412_698_295_895_4,
+        2.755_731_362_138_572_2e-6,
+        -2.505_074_776_285_780_7e-8,
+        1.589_623_015_765_465_6e-10,
+    ];
+    const C: [f64; 6] = [
+        0.041_666_666_666_666_595,
+        -0.001_388_888_888_887_305_6,
+        2.480_158_728_885_170_4e-5,
+        -2.755_731_417_929_674e-7,
+        2.087_570_084_197_473e-9,
+        -1.135_853_652_138_768_2e-11,
+    ];
+    let xa = F64x4(x.map(f64::abs));
+    let k = F64x4(
+        (xa * F64x4::splat(std::f64::consts::FRAC_2_PI))
+            .0
+            .map(f64::round_ties_even),
+    );
+    let r = ((xa - k * F64x4::splat(P1)) - k * F64x4::splat(P2)) - k * F64x4::splat(P3);
+    let r2 = r * r;
+    let horner = |p: &[f64; 6]| {
+        p.iter()
+            .rev()
+            .skip(1)
+            .fold(F64x4::splat(p[5]), |acc, &c| acc * r2 + F64x4::splat(c))
+    };
+    let sin_r = r + (r * r2) * horner(&S);
+    let cos_r = (F64x4::one() - F64x4::splat(0.5) * r2) + (r2 * r2) * horner(&C);
+    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+    for l in 0..4 {
+        // k is a non-negative whole number (below 2^53 where the reduction holds); its
+        // low two bits are the quadrant: sin(r + qπ/2) is ±sin r or ±cos r. Signs are
+        // set on the bits (sin is odd, cos even).
+        let q = k.0[l] as u64;
+        let (a, b) = if q & 1 == 1 {
+            (cos_r.0[l], sin_r.0[l])
+        } else {
+            (sin_r.0[l], cos_r.0[l])
+        };
+        let sin_sign = ((q >> 1) & 1) ^ (x[l].to_bits() >> 63);
+        let cos_sign = (q.wrapping_add(1) >> 1) & 1;
+        s[l] = f64::from_bits(a.to_bits() ^ (sin_sign << 63));
+        c[l] = f64::from_bits(b.to_bits() ^ (cos_sign << 63));
+        if !x[l].is_finite() {
+            (s[l], c[l]) = (f64::NAN, f64::NAN);
+        }
+    }
+    (s, c)
 }
 
 impl Lane for f64 {
@@ -227,7 +286,8 @@ mod tests {
 
     /// Against the platform's libm (glibc: correctly rounded in practice) on a fine grid over
     /// ±60 rad and on the joint angles' usual range: within 2 ulp, or 2.3e-16 absolute
-    /// where the value crosses zero (a few ulp of a tiny number).
+    /// where the value crosses zero (a few ulp of a tiny number); far out to 3e8 rad within
+    /// 3e-16.
     #[test]
     fn sin_cos4_is_within_two_ulp_of_the_platform() {
         let n = 200_000;
@@ -242,6 +302,24 @@ mod tests {
                     assert!(ok, "{what}({}) = {got:e}, the platform's {want:e}", xs[k]);
                 }
             }
+        }
+        // Far from zero (a wound-up joint, a diverging run) the reduction stays exact.
+        let far = [1e3, -12_345.678, 1e5, 3e8];
+        let (s, c) = sin_cos4(far);
+        for k in 0..4 {
+            let (rs, rc) = far[k].sin_cos();
+            assert!(
+                (s[k] - rs).abs() <= 3e-16,
+                "sin({}) = {:e}, {rs:e}",
+                far[k],
+                s[k]
+            );
+            assert!(
+                (c[k] - rc).abs() <= 3e-16,
+                "cos({}) = {:e}, {rc:e}",
+                far[k],
+                c[k]
+            );
         }
         let (s, c) = sin_cos4([f64::NAN, f64::INFINITY, 0.0, -0.0]);
         assert!(s[0].is_nan() && c[0].is_nan() && s[1].is_nan() && c[1].is_nan());

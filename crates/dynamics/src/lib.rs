@@ -44,7 +44,7 @@ pub use kinematics::{
     body_placements, forward_kinematics, frame_pose_at, frame_transform, place_bodies,
     update_frames,
 };
-pub use lane::{F64x4, Lane};
+pub use lane::{sin_cos4, F64x4, Lane};
 pub use mesh_path::{resolve_mesh_path, PackageSearch};
 pub use model::{
     Frame, FrameId, Geometry, Inertial, JointInfo, JointKind, LinkInfo, Model, Shape, MAX_DOF,
