@@ -60,9 +60,9 @@ pub trait Lane:
 ///
 /// One state's joints go through it four at a time and four states' joint one lane each:
 /// the same operations on each value either way, so a batched lane keeps its scalar bits.
-/// And no fused multiply-add anywhere, so the bits are the same on every x86-64 and
-/// aarch64 machine (wide's own sin_cos fuses where the CPU has FMA). libm's one-value
-/// `sincos` it replaces was a fifth of placing the bodies.
+/// And no fused multiply-add anywhere (IEEE add, sub, mul and rounding only), so the bits
+/// do not depend on whether the CPU has FMA (wide's own sin_cos fuses where it does).
+/// libm's one-value `sincos` it replaces was a fifth of placing the bodies.
 #[inline(always)]
 pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     // π/2 = P1 + P2 + P3: P1 and P2 with 25 and 24 significant bits, P3 the rest.
