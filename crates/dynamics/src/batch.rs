@@ -1,9 +1,9 @@
 //! Four states of one robot at once: the placement, ABA, RNEA, CRBA and Jacobian kernels on
-//! [`F64x4`] lanes, for a loop that advances several runs in lockstep (a sweep's cases). Each lane's result is
-//! the bits of the `f64` call for that state (see [`crate::Lane`]); what the lanes buy is
-//! throughput: four independent chains through the backward pass instead of one, and
-//! packed arithmetic. On x86-64 with AVX (checked at run time) the kernels are compiled
-//! for 256-bit registers, else for SSE2's 128-bit ones; both give the same bits (no FMA).
+//! [`F64x4`] lanes, for a loop that advances several runs in lockstep (a sweep's cases).
+//! Each lane's result is the bits of the `f64` call for that state (see [`crate::Lane`]);
+//! what the lanes buy is throughput: four independent chains through the backward pass
+//! instead of one, and packed arithmetic (AVX when built for it, SSE2 pairs otherwise:
+//! `F64x4`'s operations are `wide`'s, chosen when the crate is compiled).
 
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 
@@ -16,30 +16,9 @@ use crate::lane::F64x4;
 use crate::model::{FrameId, Model};
 use crate::rnea::rnea;
 
-/// Runs `$avx` (the kernel compiled for AVX) when the CPU has AVX, else `$base` (the same
-/// kernel for the baseline's SSE2): the same bits either way.
-macro_rules! on_avx_or_base {
-    ($avx:expr, $base:expr) => {{
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above).
-            #[allow(unused_unsafe)]
-            unsafe {
-                $avx
-            }
-        } else {
-            $base
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            $base
-        }
-    }};
-}
-
 /// [`crate::body_placements`] for four configurations (`q[i]` holds joint i of each).
 pub fn body_placements_x4(model: &Model, data: &mut Data<F64x4>, q: &[F64x4]) {
-    on_avx_or_base!(avx::placements(model, data, q), place(model, data, q))
+    place(model, data, q)
 }
 
 /// [`crate::forward_dynamics_from_placements`] for four states whose bodies
@@ -51,10 +30,7 @@ pub fn forward_dynamics_from_placements_x4<'d>(
     v: &[F64x4],
     tau: &[F64x4],
 ) -> &'d DVector<F64x4> {
-    on_avx_or_base!(avx::aba(model, data, v, tau), {
-        aba_placed(model, data, v, tau, None);
-    });
-    &data.ddq
+    aba_placed(model, data, v, tau, None)
 }
 
 /// [`crate::forward_dynamics`] for four states: placements, then ABA.
@@ -72,10 +48,8 @@ pub fn forward_dynamics_x4<'d>(
 /// [`crate::place_bodies`] for four configurations: placements and world inertias, what
 /// the `*_placed_x4` kernels start from.
 pub fn place_bodies_x4(model: &Model, data: &mut Data<F64x4>, q: &[F64x4]) {
-    on_avx_or_base!(avx::place_bodies(model, data, q), {
-        place(model, data, q);
-        world_inertias(model, data);
-    })
+    place(model, data, q);
+    world_inertias(model, data);
 }
 
 /// [`crate::inverse_dynamics`] for four states (no external wrenches): the joint torques
@@ -98,10 +72,7 @@ pub fn inverse_dynamics_placed_x4<'d>(
     v: &[F64x4],
     a: &[F64x4],
 ) -> &'d DVector<F64x4> {
-    on_avx_or_base!(
-        avx::rnea(model, data, v, a),
-        rnea(model, data, v, Some(a), true, None)
-    );
+    rnea(model, data, v, Some(a), true, None);
     &data.tau
 }
 
@@ -117,7 +88,7 @@ pub fn mass_matrix_x4<'d>(
 
 /// [`crate::mass_matrix_placed`] for four configurations [`place_bodies_x4`] placed.
 pub fn mass_matrix_placed_x4<'d>(model: &Model, data: &'d mut Data<F64x4>) -> &'d DMatrix<F64x4> {
-    on_avx_or_base!(avx::crba(model, data), composite(model, data));
+    composite(model, data);
     &data.mass_matrix
 }
 
@@ -131,52 +102,7 @@ pub fn frame_jacobian_from_placements_x4(
     point: &Vector3<f64>,
     jac: &mut Matrix6xX<F64x4>,
 ) {
-    on_avx_or_base!(
-        avx::jacobian(model, data, frame, point, jac),
-        jacobian_columns(model, data, frame, point, jac)
-    )
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx {
-    use super::*;
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn placements(model: &Model, data: &mut Data<F64x4>, q: &[F64x4]) {
-        place(model, data, q)
-    }
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn aba(model: &Model, data: &mut Data<F64x4>, v: &[F64x4], tau: &[F64x4]) {
-        aba_placed(model, data, v, tau, None);
-    }
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn place_bodies(model: &Model, data: &mut Data<F64x4>, q: &[F64x4]) {
-        place(model, data, q);
-        world_inertias(model, data);
-    }
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn rnea(model: &Model, data: &mut Data<F64x4>, v: &[F64x4], a: &[F64x4]) {
-        super::rnea(model, data, v, Some(a), true, None);
-    }
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn crba(model: &Model, data: &mut Data<F64x4>) {
-        composite(model, data);
-    }
-
-    #[target_feature(enable = "avx")]
-    pub(super) unsafe fn jacobian(
-        model: &Model,
-        data: &Data<F64x4>,
-        frame: FrameId,
-        point: &Vector3<f64>,
-        jac: &mut Matrix6xX<F64x4>,
-    ) {
-        jacobian_columns(model, data, frame, point, jac);
-    }
+    jacobian_columns(model, data, frame, point, jac)
 }
 
 #[cfg(test)]
@@ -214,7 +140,7 @@ mod tests {
         let n = model.dof();
         let mut d4 = Data::<F64x4>::new(&model);
         let a4 = forward_dynamics_x4(&model, &mut d4, &q, &v, &tau).clone();
-        // The kernels compiled for the baseline (SSE2) give the AVX ones' bits.
+        // The entry point is the generic kernel run step by step.
         let mut base = Data::<F64x4>::new(&model);
         place(&model, &mut base, &q);
         let a_base = aba_placed(&model, &mut base, &v, &tau, None);
@@ -243,7 +169,7 @@ mod tests {
     }
 
     /// RNEA, CRBA and the frame Jacobian in lanes: each lane the scalar call's bits, and
-    /// the AVX kernels the baseline's.
+    /// the entry points the generic kernels run step by step.
     #[test]
     fn rnea_crba_and_jacobian_lanes_are_their_scalar_calls_to_the_bit() {
         let (model, [q, v, a]) = sawyer_lanes();

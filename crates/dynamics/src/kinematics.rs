@@ -15,9 +15,9 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
 }
 
 /// [`body_placements`] for `f64` or four configurations side by side ([`crate::F64x4`]),
-/// always inlined: the batched kernels ([`crate::batch`]) are this code compiled inside a
-/// function with AVX enabled. (The scalar entry points stay plain `f64` functions, so that
-/// their code and inlining are what they were before the lanes.)
+/// always inlined into its callers: the batched kernels ([`crate::batch`]) and the scalar
+/// entry points, which stay plain `f64` functions so that their code and inlining are what
+/// they were before the lanes.
 #[inline(always)]
 pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();

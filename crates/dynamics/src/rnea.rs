@@ -92,7 +92,7 @@ pub(crate) fn rnea_passes(
 
 /// [`rnea_passes`] for `f64` or four states side by side ([`crate::F64x4`]), always
 /// inlined: the scalar entry point above stays a plain `f64` function, and
-/// [`crate::batch`] compiles this inside its AVX functions.
+/// [`crate::batch`] runs it on lanes.
 #[inline(always)]
 pub(crate) fn rnea<T: Lane>(
     model: &Model,

@@ -381,16 +381,6 @@ impl<T: Lane> Inertia<T> {
         }
     }
 
-    /// Lane `k`'s inertia.
-    #[inline(always)]
-    pub fn lane(&self, k: usize) -> Inertia {
-        Inertia {
-            mass: self.mass.lane(k),
-            h: Vector3::from_fn(|r, _| self.h[r].lane(k)),
-            i_o: Matrix3::from_fn(|r, c| self.i_o[(r, c)].lane(k)),
-        }
-    }
-
     #[inline(always)]
     pub fn mul(&self, m: &Motion<T>) -> Wrench<T> {
         Wrench {
