@@ -31,8 +31,9 @@ pub trait Lane:
     const LANES: usize;
     /// `x` in every lane.
     fn splat(x: f64) -> Self;
-    /// Lane `k`'s value.
-    fn lane(self, k: usize) -> f64;
+    /// Lane `k`'s value, read in place (by value, a run-time `k` sent the whole vector
+    /// through the stack for every lane taken out).
+    fn lane(&self, k: usize) -> f64;
     /// Sets lane `k`.
     fn set_lane(&mut self, k: usize, x: f64);
     /// `(sin x, cos x)` of each lane ([`sin_cos4`]).
@@ -130,8 +131,8 @@ impl Lane for f64 {
         x
     }
     #[inline(always)]
-    fn lane(self, _k: usize) -> f64 {
-        self
+    fn lane(&self, _k: usize) -> f64 {
+        *self
     }
     #[inline(always)]
     fn set_lane(&mut self, _k: usize, x: f64) {
@@ -233,7 +234,7 @@ impl Lane for F64x4 {
         F64x4([x; 4])
     }
     #[inline(always)]
-    fn lane(self, k: usize) -> f64 {
+    fn lane(&self, k: usize) -> f64 {
         self.0[k]
     }
     #[inline(always)]

@@ -8,7 +8,7 @@
 //! ```
 //!
 //! Kinds: `plant_step`, `plant_step_batched`, `plant_step_all_links`, `control_tick`,
-//! `control_tick_pfl`, `seed`, and the kernels alone on the seed's arm over 1000 fixed
+//! `control_tick_pfl`, `seed`, `seed_lockstep` (four seed runs in lockstep, per run), and the kernels alone on the seed's arm over 1000 fixed
 //! configurations: `crba`, `rnea`, `aba`, `place` (placements and world inertias), and
 //! four configurations at once on SIMD lanes: `place_x4`, `crba_x4` (ns per call of four).
 //! The second argument is the number of passes (2000 calls each; a seed run per pass).
@@ -39,13 +39,16 @@ fn main() -> ExitCode {
         "seed" => (0..passes)
             .map(|_| sim::bench::seed_run_s().map(|s| s * 1e9))
             .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
+        "seed_lockstep" => (0..passes)
+            .map(|_| sim::bench::seed_lockstep_run_s().map(|s| s * 1e9))
+            .try_fold(f64::INFINITY, |best, s| s.map(|s| best.min(s))),
         "crba" | "rnea" | "aba" | "place" | "place_x4" | "crba_x4" => {
             Ok(kernel(kind, passes, calls))
         }
         other => {
             eprintln!(
                 "profile: unknown kind {other:?}; one of plant_step, plant_step_batched, plant_step_all_links, \
-                 control_tick, control_tick_pfl, seed, crba, rnea, aba, place"
+                 control_tick, control_tick_pfl, seed, seed_lockstep, crba, rnea, aba, place"
             );
             return ExitCode::FAILURE;
         }

@@ -259,6 +259,21 @@ pub fn seed_runs_per_core_s() -> Result<(f64, f64), SimError> {
     Ok((alone, lockstep))
 }
 
+/// Four seed runs (5 s, scaling on, no logging) in lockstep ([`crate::run_lockstep`]):
+/// seconds per run.
+pub fn seed_lockstep_run_s() -> Result<f64, SimError> {
+    let mut sims = (0..LANES)
+        .map(|_| {
+            let mut sim = Simulation::new(&Scenario::seed())?;
+            sim.set_logging(false);
+            Ok(sim)
+        })
+        .collect::<Result<Vec<_>, SimError>>()?;
+    let start = Instant::now();
+    crate::run_lockstep(&mut sims, |_, _| {});
+    Ok(start.elapsed().as_secs_f64() / LANES as f64)
+}
+
 /// The whole seed run (5 s, scaling on) without logging: `wall_time_s` of the loop.
 pub fn seed_run_s() -> Result<f64, SimError> {
     let mut sim = Simulation::new(&Scenario::seed())?;

@@ -6,7 +6,7 @@
 use dynamics::{Data, Model};
 use nalgebra::Vector3;
 
-use crate::collision::{CollisionWorld, HandWall};
+use crate::collision::{CollisionWorld, HandWall, LaneOf, Placed};
 use crate::contact::ContactState;
 use crate::integrator::{Integrator, Stepper};
 use crate::scenario;
@@ -283,7 +283,7 @@ impl Plant {
             let c = self.stepper.prepare_stage(s, h, &self.q, &self.v);
             let (qs, _, _) = self.stepper.stage(s);
             dynamics::body_placements(&self.model, &mut self.data, &qs[..n]);
-            self.stage_forces(t + c * h, s, u, scene);
+            self.stage_forces(t + c * h, s, u, scene, None);
             let Self {
                 model,
                 data,
@@ -300,10 +300,18 @@ impl Plant {
     }
 
     /// Everything of stage `s` (at time `ts`, s) but the robot's dynamics, with the bodies
-    /// placed at the stage's q in `data`: the joint torque (`u` less friction plus every
-    /// contact's and push's `Jᵀ F`) into `tau`, the free obstacles' accelerations into the
-    /// stage's, and the stage's share of the period's means.
-    fn stage_forces(&mut self, ts: f64, s: usize, u: &[f64], scene: &Scene) {
+    /// placed at the stage's q in `data` (or in `lane`, a batch's): the joint torque (`u`
+    /// less friction plus every contact's and push's `Jᵀ F`) into `tau`, the free
+    /// obstacles' accelerations into the stage's, and the stage's share of the period's
+    /// means.
+    fn stage_forces(
+        &mut self,
+        ts: f64,
+        s: usize,
+        u: &[f64],
+        scene: &Scene,
+        lane: Option<LaneOf<'_>>,
+    ) {
         let Self {
             model,
             data,
@@ -336,11 +344,9 @@ impl Plant {
         }
         tau_stage.fill(0.0);
         world.set_free_states(xs, xds);
-        world.evaluate(model, data, vs, scene, ts, Some(tau_stage));
-        // The pushes at the body placements and joint twists placed before.
-        for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
-            let at = data.body_pose[p.body].transform_point(&p.point);
-            crate::collision::add_jt_force(model, data, Some(p.body), &at, &p.force, tau_stage);
+        match lane {
+            Some(lane) => contact_torque(model, &lane, world, pushes, vs, scene, ts, tau_stage),
+            None => contact_torque(model, &*data, world, pushes, vs, scene, ts, tau_stage),
         }
         *force_mean += world.hand_force() * w;
         for f in world.obstacle_forces() {
@@ -358,5 +364,25 @@ impl Plant {
         let (q, v) = (&self.q[..self.dof], &self.v[..self.dof]);
         dynamics::kinetic_energy(&self.model, &mut self.data, q, v)
             + dynamics::potential_energy(&self.model, &mut self.data, q)
+    }
+}
+
+/// Every contact's and push's `Jᵀ F` (N·m) into `tau` at the bodies `placed` (at joint
+/// velocities `v`, rad/s, obstacles where `scene` has them at `t`, s).
+#[allow(clippy::too_many_arguments)]
+fn contact_torque<P: Placed + ?Sized>(
+    model: &Model,
+    placed: &P,
+    world: &mut CollisionWorld,
+    pushes: &[Push],
+    v: &[f64],
+    scene: &Scene,
+    t: f64,
+    tau: &mut [f64],
+) {
+    world.evaluate(model, placed, v, scene, t, Some(tau));
+    for p in pushes.iter().filter(|p| p.force != Vector3::zeros()) {
+        let at = placed.body_pose(p.body).transform_point(&p.point);
+        crate::collision::add_jt_force(model, placed, Some(p.body), &at, &p.force, tau);
     }
 }

@@ -9,10 +9,11 @@
 //! (the plane's normal as given, not turned into a quaternion and back), which is what
 //! keeps every still-wall run bit-identical to the seed's earlier single-pair code.
 
-use dynamics::{Data, Model, Pose};
+use dynamics::{Model, Pose};
 use nalgebra::Vector3;
 
 use super::press::{press, Touch};
+use super::Placed;
 use crate::contact::{ContactLaw, ContactState, Plane, Sphere};
 
 #[derive(Clone, Debug)]
@@ -58,16 +59,16 @@ impl HandWall {
     /// The sphere against `plane` at the bodies placed in `data` (with their world joint
     /// twists) and joint velocities `v` (rad/s); adds `J(pc)ᵀ F` (N·m) into `tau` when
     /// in contact and given. Returns the force on the hand (N, world).
-    pub(super) fn evaluate(
+    pub(super) fn evaluate<P: Placed + ?Sized>(
         &mut self,
         model: &Model,
-        data: &Data,
+        data: &P,
         v: &[f64],
         plane: &Plane,
         tau: Option<&mut [f64]>,
     ) -> Vector3<f64> {
         let pose = match self.body {
-            Some(b) => data.body_pose[b].compose(&self.placement),
+            Some(b) => data.body_pose(b).compose(&self.placement),
             None => self.placement,
         };
         let centre = pose.transform_point(&self.sphere.offset);

@@ -18,6 +18,7 @@
 mod hand;
 mod model;
 pub mod motion;
+mod placed;
 mod press;
 mod queries;
 mod self_pairs;
@@ -28,7 +29,7 @@ mod tests;
 use std::ops::Deref;
 use std::sync::Arc;
 
-use dynamics::{Data, Model};
+use dynamics::Model;
 use nalgebra::Vector3;
 
 use crate::contact::ContactLaw;
@@ -41,6 +42,7 @@ pub use model::{
 };
 pub use motion::Motion;
 use parry3d_f64::math::Pose as PPose;
+pub use placed::{LaneOf, Placed};
 pub(crate) use press::add_jt_force;
 pub use press::patch_normal_force;
 use press::{deepest_and_total, press, Touch};
@@ -339,10 +341,10 @@ impl CollisionWorld {
 
     /// Poses the link shapes at the body placements in `data` (after
     /// `dynamics::body_placements` or any algorithm that places the bodies).
-    pub fn place_links(&mut self, data: &Data) {
+    pub fn place_links<P: Placed + ?Sized>(&mut self, data: &P) {
         for (l, pose) in self.model.links.iter().zip(&mut self.link_poses) {
             *pose = match l.body {
-                Some(b) => data.body_pose[b].compose(&l.local),
+                Some(b) => data.body_pose(b).compose(&l.local),
                 None => l.local,
             };
         }
@@ -353,10 +355,10 @@ impl CollisionWorld {
     /// them at time `t` (s): the hand sphere against the wall first, then every link
     /// shape against the obstacles and each other. Adds each point's `Jᵀ F` (N·m) into
     /// `tau` when given. Allocation-free.
-    pub fn evaluate(
+    pub fn evaluate<P: Placed + ?Sized>(
         &mut self,
         model: &Model,
-        data: &Data,
+        data: &P,
         v: &[f64],
         scene: &Scene,
         t: f64,
@@ -460,10 +462,10 @@ struct Pair<'a> {
 /// Forces of one pair's points `pts` on its link shape (and their opposite on the other
 /// body, for self-collision), each point's recorded in `contacts`; returns the pair's total
 /// force on the link (N).
-fn apply(
+fn apply<P: Placed + ?Sized>(
     contacts: &mut Vec<ContactPoint>,
     model: &Model,
-    data: &Data,
+    data: &P,
     v: &[f64],
     pair: &Pair,
     pts: &[PairPoint],

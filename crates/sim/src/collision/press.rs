@@ -2,10 +2,10 @@
 //! shapes' against the obstacles and each other, the hand sphere's against the wall): the
 //! law on the relative velocity there, `Jᵀ F` by a walk along the joint twists.
 
-use dynamics::{Data, Model};
+use dynamics::Model;
 use nalgebra::Vector3;
 
-use super::PairPoint;
+use super::{PairPoint, Placed};
 use crate::contact::ContactLaw;
 
 /// One point of a contact patch, ready for the law: body `bodies.0` (the robot's body it
@@ -27,9 +27,9 @@ pub(crate) struct Touch {
 /// (m/s, world; an obstacle's). Adds `Jᵀ f` (N·m) on the first body, and its opposite on
 /// the second, into `tau` when given. Returns the normal force (N), the force on the first
 /// body (N, world) and the velocity of the point relative to the other side (m/s).
-pub(crate) fn press(
+pub(crate) fn press<P: Placed + ?Sized>(
     model: &Model,
-    data: &Data,
+    data: &P,
     v: &[f64],
     touch: &Touch,
     law: &ContactLaw,
@@ -79,9 +79,9 @@ pub fn patch_normal_force(law: &ContactLaw, pts: &[PairPoint]) -> f64 {
 /// the root of S_j × v_j; zero for the fixed base. The linear Jacobian at p has column
 /// j = S_j.lin + S_j.ang × p for those joints (S_j the world-frame joint twist in
 /// `data.joint_motion`), zero elsewhere: walking the path gives J v without forming J.
-pub(crate) fn point_velocity(
+pub(crate) fn point_velocity<P: Placed + ?Sized>(
     model: &Model,
-    data: &Data,
+    data: &P,
     v: &[f64],
     body: Option<usize>,
     p: &Vector3<f64>,
@@ -89,16 +89,16 @@ pub(crate) fn point_velocity(
     let mut out = Vector3::zeros();
     let mut j = body;
     while let Some(b) = j {
-        out += data.joint_motion[b].point_velocity(p) * v[b];
+        out += data.joint_motion(b).point_velocity(p) * v[b];
         j = model.parent(b);
     }
     out
 }
 
 /// `tau += J(p)ᵀ f` for a force `f` (N) on body `body` at `p` (m, world).
-pub(crate) fn add_jt_force(
+pub(crate) fn add_jt_force<P: Placed + ?Sized>(
     model: &Model,
-    data: &Data,
+    data: &P,
     body: Option<usize>,
     p: &Vector3<f64>,
     f: &Vector3<f64>,
@@ -106,7 +106,7 @@ pub(crate) fn add_jt_force(
 ) {
     let mut j = body;
     while let Some(b) = j {
-        tau[b] += data.joint_motion[b].point_velocity(p).dot(f);
+        tau[b] += data.joint_motion(b).point_velocity(p).dot(f);
         j = model.parent(b);
     }
 }

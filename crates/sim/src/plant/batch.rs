@@ -1,13 +1,15 @@
 //! Up to four plants of one robot advanced in lockstep (a sweep's cases, see
 //! [`crate::simulation::run_lockstep`]): each integrator stage places the bodies and runs
 //! ABA for every lane in one batched kernel call ([`dynamics::batch`]), while the contacts,
-//! pushes, friction and the free obstacles stay each plant's own scalar code. The stage
+//! pushes, friction and the free obstacles stay each plant's own scalar code (reading its
+//! lane of the placements in place). The stage
 //! arithmetic is [`Plant::advance`]'s, lane by lane, so each plant ends where it would have
 //! alone, to the bit.
 
 use dynamics::{Data, F64x4, Lane, Model};
 
 use super::Plant;
+use crate::collision::LaneOf;
 use crate::scene::Scene;
 
 /// States per batched kernel call.
@@ -82,13 +84,13 @@ impl PlantBatch {
                 pack(&mut self.q, lanes, |p| p.stepper.stage(s).0);
                 dynamics::batch::body_placements_x4(&self.model, &mut self.data, &self.q);
                 for (k, l) in lanes.iter_mut().flatten().enumerate() {
-                    let p = &mut *l.plant;
-                    for i in 0..n {
-                        p.data.body_pose[i] = self.data.body_pose[i].lane(k);
-                        p.data.joint_motion[i] = self.data.joint_motion[i].lane(k);
-                    }
                     let t = t0[k] + f64::from(step) * h;
-                    p.stage_forces(t + c * h, s, l.u, l.scene);
+                    // The contacts read the lane in place (see `collision::Placed`).
+                    let lane = LaneOf {
+                        data: &self.data,
+                        k,
+                    };
+                    (l.plant).stage_forces(t + c * h, s, l.u, l.scene, Some(lane));
                 }
                 pack(&mut self.v, lanes, |p| p.stepper.stage(s).1);
                 pack(&mut self.tau, lanes, |p| &p.tau);
