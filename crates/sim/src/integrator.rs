@@ -80,18 +80,31 @@ impl Stepper {
     /// `t + c h`).
     pub fn prepare_stage(&mut self, s: usize, h: f64, q: &[f64], v: &[f64]) -> f64 {
         const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+        // One loop writing every stage vector: separate copies became a libc memmove call
+        // each, a few percent of a batched step on seven joints.
+        let n = q.len();
+        let (qs, vs) = (&mut self.q_stage[..n], &mut self.v_stage[..n]);
+        let rk4 = self.kind == Integrator::Rk4;
+        let (before, rest) = self.vk.split_at_mut(s);
+        let vk = &mut rest[0][..n];
         if s == 0 {
-            self.q_stage.copy_from_slice(q);
-            self.v_stage.copy_from_slice(v);
+            for i in 0..n {
+                qs[i] = q[i];
+                vs[i] = v[i];
+                if rk4 {
+                    vk[i] = v[i];
+                }
+            }
         } else {
             let c = C[s];
-            for i in 0..q.len() {
-                self.q_stage[i] = q[i] + c * h * self.vk[s - 1][i];
-                self.v_stage[i] = v[i] + c * h * self.ak[s - 1][i];
+            let (vk_prev, ak_prev) = (&before[s - 1][..n], &self.ak[s - 1][..n]);
+            for i in 0..n {
+                qs[i] = q[i] + c * h * vk_prev[i];
+                vs[i] = v[i] + c * h * ak_prev[i];
+                if rk4 {
+                    vk[i] = vs[i];
+                }
             }
-        }
-        if self.kind == Integrator::Rk4 {
-            self.vk[s].copy_from_slice(&self.v_stage);
         }
         C[s]
     }

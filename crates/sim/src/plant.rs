@@ -335,13 +335,6 @@ impl Plant {
         let xs = &qs_all[n..];
         let (vs, xds) = vs_all.split_at(n);
         let xdds = &mut acc_all[n..];
-        tau.copy_from_slice(u);
-        if *has_friction {
-            for j in 0..tau.len() {
-                tau[j] -= friction.viscous[j] * vs[j]
-                    + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
-            }
-        }
         tau_stage.fill(0.0);
         world.set_free_states(xs, xds);
         match lane {
@@ -353,8 +346,15 @@ impl Plant {
             *force_mean += f * w;
         }
         world.free_accelerations(xdds);
+        // u less friction, then the contacts: one loop (a copy of u first was a memmove
+        // call per stage).
         for j in 0..tau.len() {
-            tau[j] += tau_stage[j];
+            let mut t = u[j];
+            if *has_friction {
+                t -= friction.viscous[j] * vs[j]
+                    + friction.coulomb[j] * (vs[j] / friction.coulomb_velocity).tanh();
+            }
+            tau[j] = t + tau_stage[j];
             tau_contact_mean[j] += w * tau_stage[j];
         }
     }
