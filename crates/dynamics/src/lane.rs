@@ -41,6 +41,12 @@ pub trait Lane:
     /// `out[i] = (sin x[i], cos x[i])` for every entry ([`sin_cos4`], on four values per
     /// call however they are laid out: a lane's bits do not depend on its neighbours).
     fn sin_cos_all(x: &[Self], out: &mut [(Self, Self)]);
+    /// `f64::min`, `f64::max` and `f64::sqrt` of each lane (lane by lane with `f64`'s own
+    /// operations, signed zeros and NaN included: a contact law in lanes keeps its scalar
+    /// bits).
+    fn lane_min(self, other: Self) -> Self;
+    fn lane_max(self, other: Self) -> Self;
+    fn lane_sqrt(self) -> Self;
     /// A model's `f64` constant in every lane: for `f64` the value itself (a plain copy, no
     /// per-entry map in the scalar kernels).
     #[inline(always)]
@@ -154,6 +160,18 @@ impl Lane for f64 {
         }
     }
     #[inline(always)]
+    fn lane_min(self, other: f64) -> f64 {
+        self.min(other)
+    }
+    #[inline(always)]
+    fn lane_max(self, other: f64) -> f64 {
+        self.max(other)
+    }
+    #[inline(always)]
+    fn lane_sqrt(self) -> f64 {
+        self.sqrt()
+    }
+    #[inline(always)]
     fn splat_vector(v: &Vector3<f64>) -> Vector3<f64> {
         *v
     }
@@ -253,6 +271,18 @@ impl Lane for F64x4 {
             *o = x.lane_sin_cos();
         }
     }
+    #[inline(always)]
+    fn lane_min(self, other: F64x4) -> F64x4 {
+        F64x4::from_fn(|k| self.0[k].min(other.0[k]))
+    }
+    #[inline(always)]
+    fn lane_max(self, other: F64x4) -> F64x4 {
+        F64x4::from_fn(|k| self.0[k].max(other.0[k]))
+    }
+    #[inline(always)]
+    fn lane_sqrt(self) -> F64x4 {
+        F64x4::from_fn(|k| self.0[k].sqrt())
+    }
 }
 
 #[cfg(test)]
@@ -270,6 +300,9 @@ mod tests {
             assert_eq!((a * b).0[k].to_bits(), (x * y).to_bits());
             assert_eq!((a / b).0[k].to_bits(), (x / y).to_bits());
             assert_eq!((-a).0[k].to_bits(), (-x).to_bits());
+            assert_eq!(a.lane_min(b).0[k].to_bits(), x.lane_min(y).to_bits());
+            assert_eq!(a.lane_max(b).0[k].to_bits(), x.lane_max(y).to_bits());
+            assert_eq!(a.lane_sqrt().0[k].to_bits(), x.lane_sqrt().to_bits());
             let (s, c) = a.lane_sin_cos();
             let (s1, c1) = x.lane_sin_cos();
             assert_eq!(

@@ -3,7 +3,7 @@
 //! Coulomb friction; the hand sphere and the plane it was written for. The collision world
 //! applies it (the hand sphere against the plane in [`crate::collision::HandWall`]).
 
-use dynamics::FrameId;
+use dynamics::{FrameId, Lane};
 use nalgebra::Vector3;
 
 use crate::scenario;
@@ -42,17 +42,17 @@ impl Sphere {
 
 /// Parameters of the contact law (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactLaw {
+pub struct ContactLaw<T: Lane = f64> {
     /// Spring constant k (N/m).
-    pub stiffness: f64,
+    pub stiffness: T,
     /// Damping c_d (N·s/m).
-    pub damping: f64,
+    pub damping: T,
     /// Penetration over which the damping ramps in (m).
-    pub ramp: f64,
+    pub ramp: T,
     /// Coulomb coefficient μ.
-    pub friction: f64,
+    pub friction: T,
     /// Slip velocity v_slip (m/s).
-    pub slip_velocity: f64,
+    pub slip_velocity: T,
 }
 
 /// The contact at one state: all vectors world frame, SI units.
@@ -108,11 +108,28 @@ impl ContactLaw {
         if delta <= 0.0 {
             return (0.0, Vector3::zeros());
         }
+        self.force_touching(delta, n, vc)
+    }
+}
+
+impl<T: Lane> ContactLaw<T> {
+    /// [`ContactLaw::force`] for `delta > 0`, for one contact or four side by side (lanes
+    /// where `delta ≤ 0` get a value the caller drops): the same operations either way, so
+    /// a lane is its scalar contact to the bit.
+    #[inline(always)]
+    pub(crate) fn force_touching(
+        &self,
+        delta: T,
+        n: &Vector3<T>,
+        vc: &Vector3<T>,
+    ) -> (T, Vector3<T>) {
         let vn = n.dot(vc);
-        let ramp = (delta / self.ramp).min(1.0);
-        let f_n = (self.stiffness * delta + ramp * self.damping * (-vn)).max(0.0);
+        let ramp = (delta / self.ramp).lane_min(T::one());
+        let f_n = (self.stiffness * delta + ramp * self.damping * (-vn)).lane_max(T::zero());
         let vt = vc - n * vn;
-        let ft = vt * (-self.friction * f_n / vt.norm().max(self.slip_velocity));
+        // |vt| as nalgebra's norm computes it (its square summed from zero, then the root).
+        let speed = (T::zero() + vt.dot(&vt)).lane_sqrt();
+        let ft = vt * (-self.friction * f_n / speed.lane_max(self.slip_velocity));
         (f_n, n * f_n + ft)
     }
 }

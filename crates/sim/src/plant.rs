@@ -6,7 +6,7 @@
 use dynamics::{Data, Model};
 use nalgebra::Vector3;
 
-use crate::collision::{CollisionWorld, HandWall, LaneOf, Placed};
+use crate::collision::{CollisionWorld, HandLane, HandWall, LaneOf, Placed};
 use crate::contact::ContactState;
 use crate::integrator::{Integrator, Stepper};
 use crate::scenario;
@@ -312,9 +312,38 @@ impl Plant {
         scene: &Scene,
         lane: Option<LaneOf<'_>>,
     ) {
+        self.begin_stage_forces(s);
         let Self {
             model,
             data,
+            dof,
+            stepper,
+            tau_stage,
+            world,
+            pushes,
+            ..
+        } = self;
+        let vs = &stepper.stage(s).1[..*dof];
+        match lane {
+            Some(lane) => contact_torque(model, &lane, world, pushes, vs, scene, ts, tau_stage),
+            None => contact_torque(model, &*data, world, pushes, vs, scene, ts, tau_stage),
+        }
+        self.end_stage_forces(s, u);
+    }
+
+    /// The start of [`Plant::stage_forces`]: no contact torque yet, the free obstacles at
+    /// the stage's state.
+    fn begin_stage_forces(&mut self, s: usize) {
+        self.tau_stage.fill(0.0);
+        let n = self.dof;
+        let (qs_all, vs_all, _) = self.stepper.stage(s);
+        self.world.set_free_states(&qs_all[n..], &vs_all[n..]);
+    }
+
+    /// The end of [`Plant::stage_forces`], after the contacts' `Jᵀ F` into `tau_stage`
+    /// and their forces into the world.
+    fn end_stage_forces(&mut self, s: usize, u: &[f64]) {
+        let Self {
             dof,
             friction,
             has_friction,
@@ -324,23 +353,14 @@ impl Plant {
             tau_contact_mean,
             force_mean,
             world,
-            pushes,
             ..
         } = self;
         let w = stepper.stage_weights()[s];
         let n = *dof;
-        let (qs_all, vs_all, acc_all) = stepper.stage(s);
-        // The robot's joints first; then the free obstacles' offsets (m), rates (m/s) and
-        // accelerations (m/s²).
-        let xs = &qs_all[n..];
-        let (vs, xds) = vs_all.split_at(n);
+        let (_, vs_all, acc_all) = stepper.stage(s);
+        // The robot's joints first; then the free obstacles' accelerations (m/s²).
+        let vs = &vs_all[..n];
         let xdds = &mut acc_all[n..];
-        tau_stage.fill(0.0);
-        world.set_free_states(xs, xds);
-        match lane {
-            Some(lane) => contact_torque(model, &lane, world, pushes, vs, scene, ts, tau_stage),
-            None => contact_torque(model, &*data, world, pushes, vs, scene, ts, tau_stage),
-        }
         *force_mean += world.hand_force() * w;
         for f in world.obstacle_forces() {
             *force_mean += f * w;
@@ -356,6 +376,26 @@ impl Plant {
             }
             tau[j] = t + tau_stage[j];
             tau_contact_mean[j] += w * tau_stage[j];
+        }
+    }
+
+    /// Whether this plant's stage forces are its hand sphere's contact alone (no link
+    /// shapes or obstacles, no push, no free obstacle): what a batch evaluates in lanes.
+    fn hand_only(&self) -> Option<usize> {
+        let alone = self.world.hand_only()
+            && self.q.len() == self.dof
+            && self.pushes.iter().all(|p| p.force == Vector3::zeros());
+        alone.then(|| self.hand().body()).flatten()
+    }
+
+    /// Stage `s`'s hand, for the batch: begins the stage's forces and lends the hand with
+    /// its wall at `ts` (s) and the contact torque it adds into.
+    fn hand_lane(&mut self, s: usize, ts: f64, scene: &Scene) -> HandLane<'_> {
+        self.begin_stage_forces(s);
+        HandLane {
+            hand: self.world.hand_mut().expect("checked at construction"),
+            plane: scene.plane_at(ts),
+            tau: &mut self.tau_stage,
         }
     }
 

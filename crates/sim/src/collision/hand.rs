@@ -9,12 +9,13 @@
 //! (the plane's normal as given, not turned into a quaternion and back), which is what
 //! keeps every still-wall run bit-identical to the seed's earlier single-pair code.
 
-use dynamics::{Model, Pose};
+use dynamics::{Data, F64x4, Lane, Model, Pose};
 use nalgebra::Vector3;
 
 use super::press::{press, Touch};
 use super::Placed;
 use crate::contact::{ContactLaw, ContactState, Plane, Sphere};
+use crate::plant::LANES;
 
 #[derive(Clone, Debug)]
 pub struct HandWall {
@@ -109,6 +110,135 @@ impl HandWall {
     }
 }
 
+/// One lane of [`HandWall::evaluate_lanes`]: a plant's hand, its wall now, and the joint
+/// torque (N·m) its `Jᵀ F` adds into.
+pub(crate) struct HandLane<'a> {
+    pub hand: &'a mut HandWall,
+    pub plane: Plane,
+    pub tau: &'a mut [f64],
+}
+
+impl HandWall {
+    /// The moving body the sphere rides on.
+    pub(crate) fn body(&self) -> Option<usize> {
+        self.body
+    }
+
+    /// [`HandWall::evaluate`] of up to four hands at once (the `Some` lanes, lane 0 among
+    /// them, every one's sphere on the same moving body), at the four states placed side
+    /// by side in `placed` with joint velocities `v`: the pose, the depth, the point's
+    /// velocity, the law and `Jᵀ F` computed in lanes with [`HandWall::evaluate`]'s and
+    /// [`super::press`]'s operations, so each lane's state, force and torque are its
+    /// scalar evaluation's to the bit. Returns each lane's force on the hand (N, world).
+    pub(crate) fn evaluate_lanes(
+        model: &Model,
+        placed: &Data<F64x4>,
+        v: &[F64x4],
+        lanes: &mut [Option<HandLane<'_>>; LANES],
+    ) -> [Vector3<f64>; LANES] {
+        let first = lanes[0].as_ref().expect("lane 0 is a hand");
+        let b = first
+            .hand
+            .body
+            .expect("the caller checks the hands ride a body");
+        // Each lane's sphere, law and wall (a missing lane repeats lane 0), entry by entry.
+        let mut placement = Pose::<F64x4>::identity();
+        let (mut offset, mut radius) = (Vector3::<F64x4>::zeros(), F64x4::default());
+        let (mut normal, mut on_plane) = (Vector3::<F64x4>::zeros(), Vector3::<F64x4>::zeros());
+        let mut wall_velocity = Vector3::<F64x4>::zeros();
+        let mut law = ContactLaw::<F64x4> {
+            stiffness: F64x4::default(),
+            damping: F64x4::default(),
+            ramp: F64x4::default(),
+            friction: F64x4::default(),
+            slip_velocity: F64x4::default(),
+        };
+        for k in 0..LANES {
+            let l = lanes[k].as_ref().unwrap_or(first);
+            let (h, wall) = (&*l.hand, &l.plane);
+            for e in 0..9 {
+                placement.rotation[e].set_lane(k, h.placement.rotation[e]);
+            }
+            for r in 0..3 {
+                placement.translation[r].set_lane(k, h.placement.translation[r]);
+                offset[r].set_lane(k, h.sphere.offset[r]);
+                normal[r].set_lane(k, wall.normal[r]);
+                on_plane[r].set_lane(k, wall.point[r]);
+                wall_velocity[r].set_lane(k, wall.velocity[r]);
+            }
+            radius.set_lane(k, h.sphere.radius);
+            law.stiffness.set_lane(k, h.law.stiffness);
+            law.damping.set_lane(k, h.law.damping);
+            law.ramp.set_lane(k, h.law.ramp);
+            law.friction.set_lane(k, h.law.friction);
+            law.slip_velocity.set_lane(k, h.law.slip_velocity);
+        }
+
+        let pose = placed.body_pose[b].compose(&placement);
+        let centre = pose.transform_point(&offset);
+        let point = centre - normal * radius;
+        let penetration = radius - normal.dot(&(centre - on_plane));
+        let mut pv = Vector3::<F64x4>::zeros();
+        let mut j = Some(b);
+        while let Some(i) = j {
+            pv += placed.joint_motion[i].point_velocity(&point) * v[i];
+            j = model.parent(i);
+        }
+        // The other side of the touch is the wall (no second body: zero velocity).
+        let rel = pv - Vector3::zeros() - wall_velocity;
+        let (normal_force, force) = law.force_touching(penetration, &normal, &rel);
+        // A patch of one point: its share is 1.
+        let one = F64x4::splat(1.0);
+        let (normal_force, force) = (normal_force * one, force * one);
+        let approach = -normal.dot(&rel);
+
+        let lane_vec = |x: &Vector3<F64x4>, k: usize| Vector3::from_fn(|r, _| x[r].lane(k));
+        let mut forces = [Vector3::zeros(); LANES];
+        let mut pressed = [false; LANES];
+        for (k, l) in lanes.iter_mut().enumerate() {
+            let Some(l) = l else { continue };
+            let h = &mut *l.hand;
+            let centre = lane_vec(&centre, k);
+            if !h.on {
+                h.state = ContactState {
+                    centre,
+                    ..ContactState::NONE
+                };
+                continue;
+            }
+            let depth = penetration.lane(k);
+            h.state = ContactState {
+                in_contact: depth > 0.0,
+                penetration: depth,
+                centre,
+                point: lane_vec(&point, k),
+                ..ContactState::NONE
+            };
+            if depth <= 0.0 {
+                continue;
+            }
+            h.state.approach_speed = approach.lane(k);
+            h.state.normal_force = normal_force.lane(k);
+            h.state.force = lane_vec(&force, k);
+            forces[k] = h.state.force;
+            pressed[k] = true;
+        }
+        if pressed.contains(&true) {
+            let mut j = Some(b);
+            while let Some(i) = j {
+                let t = placed.joint_motion[i].point_velocity(&point).dot(&force);
+                for (k, l) in lanes.iter_mut().enumerate() {
+                    if let (Some(l), true) = (l, pressed[k]) {
+                        l.tau[i] += t.lane(k);
+                    }
+                }
+                j = model.parent(i);
+            }
+        }
+        forces
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,6 +294,95 @@ mod tests {
         // The law itself, on that relative velocity (one damping rule with the world's).
         let (fn_, f) = law().force(1e-3, &n, &rel);
         assert!((s.normal_force - fn_).abs() < 1e-3 && (s.force - f).norm() < 1e-3);
+    }
+
+    /// Four hands in lanes, each as it would be alone, to the bit: pressing into a moving
+    /// wall, apart, the wall off, and pressing with another law and sphere.
+    #[test]
+    fn hands_in_lanes_are_each_hand_alone() {
+        let model = crate::test_support::sawyer();
+        let hand = model.frame_id("right_hand").unwrap();
+        let q0 = crate::test_support::SEED_Q0;
+        let qs: [Vec<f64>; 4] =
+            std::array::from_fn(|k| q0.iter().map(|x| x + 0.05 * k as f64).collect());
+        let vs: [Vec<f64>; 4] = std::array::from_fn(|k| {
+            (0..7)
+                .map(|j| 0.1 * (j as f64 - 3.0) + 0.2 * k as f64)
+                .collect()
+        });
+        let mut other = law();
+        other.stiffness *= 3.0;
+        other.friction = 0.9;
+        let n = Vector3::new(-1.0, 0.0, 0.0);
+        let mut data = Data::new(&model);
+        // (law, radius, wall on, how deep the wall reaches into the sphere, m).
+        let cases = [
+            (law(), 0.03, true, 1e-3),
+            (law(), 0.03, true, -1e-2),
+            (law(), 0.03, false, 1e-3),
+            (other, 0.05, true, 2e-3),
+        ];
+        let mut alone = Vec::new();
+        let mut hands = Vec::new();
+        for (k, (law, radius, on, depth)) in cases.into_iter().enumerate() {
+            let sphere = Sphere {
+                frame: hand,
+                offset: Vector3::new(0.0, 0.01, 0.02),
+                radius,
+            };
+            let centre = dynamics::frame_pose_at(&model, &mut data, &qs[k], hand)
+                .transform_point(&sphere.offset);
+            let plane = Plane {
+                point: centre - n * (radius - depth),
+                normal: n,
+                velocity: n * (0.05 * k as f64),
+            };
+            let mut h = HandWall::new(&model, sphere, law, on);
+            let mut tau = [0.1; 7];
+            let f = h.evaluate(&model, &data, &vs[k], &plane, Some(&mut tau));
+            alone.push((*h.state(), f, tau));
+            hands.push((HandWall::new(&model, sphere, law, on), plane, [0.1; 7]));
+        }
+        let mut placed = Data::<F64x4>::new(&model);
+        let lanes_of = |x: &[Vec<f64>; 4]| -> Vec<F64x4> {
+            (0..7).map(|j| F64x4::from_fn(|k| x[k][j])).collect()
+        };
+        dynamics::batch::body_placements_x4(&model, &mut placed, &lanes_of(&qs));
+        let mut it = hands.iter_mut();
+        let mut lanes: [Option<HandLane<'_>>; LANES] = std::array::from_fn(|_| {
+            it.next().map(|(hand, plane, tau)| HandLane {
+                hand,
+                plane: *plane,
+                tau,
+            })
+        });
+        let forces = HandWall::evaluate_lanes(&model, &placed, &lanes_of(&vs), &mut lanes);
+        let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
+        for (k, ((h, _, tau), (state, f, tau_alone))) in hands.iter().zip(&alone).enumerate() {
+            let (a, b) = (h.state(), state);
+            assert_eq!(bits(&forces[k]), bits(f), "lane {k}: force");
+            assert_eq!(
+                tau.map(f64::to_bits),
+                tau_alone.map(f64::to_bits),
+                "lane {k}"
+            );
+            assert_eq!(a.in_contact, b.in_contact, "lane {k}");
+            for (x, y) in [
+                (a.penetration, b.penetration),
+                (a.approach_speed, b.approach_speed),
+                (a.normal_force, b.normal_force),
+            ] {
+                assert_eq!(x.to_bits(), y.to_bits(), "lane {k}: {a:?} vs {b:?}");
+            }
+            for (x, y) in [(a.centre, b.centre), (a.point, b.point), (a.force, b.force)] {
+                assert_eq!(bits(&x), bits(&y), "lane {k}: {a:?} vs {b:?}");
+            }
+        }
+        // The cases are what they say: two press, one is apart, one has no wall.
+        let pressing: Vec<bool> = alone.iter().map(|(s, _, _)| s.in_contact).collect();
+        assert_eq!(pressing, [true, false, false, true]);
+        assert!(alone[0].1.norm() > 1.0 && alone[3].1.norm() > alone[0].1.norm());
+        assert!(alone[2].0.penetration.is_nan());
     }
 
     #[test]

@@ -35,6 +35,7 @@ use nalgebra::Vector3;
 use crate::contact::ContactLaw;
 use crate::scenario::{ObstacleBodySpec, Scenario, ScenarioError, ShapeKind};
 use crate::scene::Scene;
+pub(crate) use hand::HandLane;
 pub use hand::HandWall;
 use model::Placement;
 pub use model::{
@@ -229,6 +230,25 @@ impl CollisionWorld {
     /// The hand sphere and its wall, with their last contact.
     pub fn hand(&self) -> Option<&HandWall> {
         self.hand.as_ref()
+    }
+
+    /// Whether the hand sphere's wall is all this world evaluates (no link shape, no
+    /// obstacle): its evaluation is then [`HandWall::evaluate`]'s alone.
+    pub(crate) fn hand_only(&self) -> bool {
+        self.model.links.is_empty()
+            && self.model.obstacles.is_empty()
+            && self.model.self_pairs.is_empty()
+    }
+
+    /// The hand and where its force goes, for an evaluation of the hand made outside
+    /// ([`HandWall::evaluate_lanes`]) in a world that is [`CollisionWorld::hand_only`].
+    pub(crate) fn hand_mut(&mut self) -> Option<&mut HandWall> {
+        self.hand.as_mut()
+    }
+
+    /// Sets the wall's force on the hand of an evaluation made outside (N, world).
+    pub(crate) fn set_hand_force(&mut self, force: Vector3<f64>) {
+        self.hand_force = force;
     }
 
     /// The wall's force on the hand in the last evaluation (N, world; zero apart).

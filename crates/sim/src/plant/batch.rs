@@ -9,7 +9,7 @@
 use dynamics::{Data, F64x4, Lane, Model};
 
 use super::Plant;
-use crate::collision::LaneOf;
+use crate::collision::{HandLane, HandWall, LaneOf};
 use crate::scene::Scene;
 
 /// States per batched kernel call.
@@ -70,6 +70,10 @@ impl PlantBatch {
             (p.substeps, p.stepper.stages())
         };
         let h = dt / f64::from(substeps);
+        // Whether every lane's stage forces are its hand sphere's alone, on one body.
+        let body = lanes[0].as_ref().and_then(|l| l.plant.hand_only());
+        let hand_only =
+            body.is_some() && (lanes.iter().flatten()).all(|l| l.plant.hand_only() == body);
         let mut t0 = [0.0; LANES];
         for (k, l) in lanes.iter_mut().flatten().enumerate() {
             t0[k] = l.plant.begin_advance();
@@ -83,16 +87,30 @@ impl PlantBatch {
                 }
                 pack(&mut self.q, lanes, |p| p.stepper.stage(s).0);
                 dynamics::batch::body_placements_x4(&self.model, &mut self.data, &self.q);
-                for (k, l) in lanes.iter_mut().flatten().enumerate() {
-                    let t = t0[k] + f64::from(step) * h;
-                    // The contacts read the lane in place (see `collision::Placed`).
-                    let lane = LaneOf {
-                        data: &self.data,
-                        k,
-                    };
-                    (l.plant).stage_forces(t + c * h, s, l.u, l.scene, Some(lane));
-                }
                 pack(&mut self.v, lanes, |p| p.stepper.stage(s).1);
+                let ts = |k: usize| t0[k] + f64::from(step) * h + c * h;
+                if hand_only {
+                    // Every lane's contact is its hand sphere's: all four in lanes.
+                    let mut it = lanes.iter_mut().flatten().enumerate();
+                    let mut hands: [Option<HandLane<'_>>; LANES] = std::array::from_fn(|_| {
+                        it.next().map(|(k, l)| l.plant.hand_lane(s, ts(k), l.scene))
+                    });
+                    let forces =
+                        HandWall::evaluate_lanes(&self.model, &self.data, &self.v, &mut hands);
+                    for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                        l.plant.world.set_hand_force(forces[k]);
+                        l.plant.end_stage_forces(s, l.u);
+                    }
+                } else {
+                    for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                        // The contacts read the lane in place (see `collision::Placed`).
+                        let lane = LaneOf {
+                            data: &self.data,
+                            k,
+                        };
+                        (l.plant).stage_forces(ts(k), s, l.u, l.scene, Some(lane));
+                    }
+                }
                 pack(&mut self.tau, lanes, |p| &p.tau);
                 let a = dynamics::batch::forward_dynamics_from_placements_x4(
                     &self.model,
