@@ -115,6 +115,12 @@ impl Stepper {
         (&self.q_stage, &self.v_stage, &mut self.ak[s])
     }
 
+    /// The state `(q, v)` of the stage last prepared ([`Stepper::prepare_stage`]), read
+    /// only.
+    pub fn stage_state(&self) -> (&[f64], &[f64]) {
+        (&self.q_stage, &self.v_stage)
+    }
+
     /// The step's end state from its start `(q, v)` (overwritten) and every stage's rates.
     pub fn finish(&mut self, h: f64, q: &mut [f64], v: &mut [f64]) {
         let n = q.len();

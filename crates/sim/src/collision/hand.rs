@@ -10,7 +10,7 @@
 //! keeps every still-wall run bit-identical to the seed's earlier single-pair code.
 
 use dynamics::{Data, F64x4, Lane, Model, Pose};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::press::{press, Touch};
 use super::Placed;
@@ -141,38 +141,25 @@ impl HandWall {
             .hand
             .body
             .expect("the caller checks the hands ride a body");
-        // Each lane's sphere, law and wall (a missing lane repeats lane 0), entry by entry.
-        let mut placement = Pose::<F64x4>::identity();
-        let (mut offset, mut radius) = (Vector3::<F64x4>::zeros(), F64x4::default());
-        let (mut normal, mut on_plane) = (Vector3::<F64x4>::zeros(), Vector3::<F64x4>::zeros());
-        let mut wall_velocity = Vector3::<F64x4>::zeros();
-        let mut law = ContactLaw::<F64x4> {
-            stiffness: F64x4::default(),
-            damping: F64x4::default(),
-            ramp: F64x4::default(),
-            friction: F64x4::default(),
-            slip_velocity: F64x4::default(),
+        // Each lane's sphere, law and wall (a missing lane repeats lane 0), each lane
+        // vector built whole (four scalar stores read back as one stalled on forwarding).
+        let hs: [&HandLane; LANES] = std::array::from_fn(|k| lanes[k].as_ref().unwrap_or(first));
+        let placement = Pose::new(
+            Matrix3::from_fn(|r, c| gather(&hs, |l| l.hand.placement.rotation[(r, c)])),
+            Vector3::from_fn(|r, _| gather(&hs, |l| l.hand.placement.translation[r])),
+        );
+        let offset = Vector3::from_fn(|r, _| gather(&hs, |l| l.hand.sphere.offset[r]));
+        let radius = gather(&hs, |l| l.hand.sphere.radius);
+        let normal = Vector3::from_fn(|r, _| gather(&hs, |l| l.plane.normal[r]));
+        let on_plane = Vector3::from_fn(|r, _| gather(&hs, |l| l.plane.point[r]));
+        let wall_velocity = Vector3::from_fn(|r, _| gather(&hs, |l| l.plane.velocity[r]));
+        let law = ContactLaw {
+            stiffness: gather(&hs, |l| l.hand.law.stiffness),
+            damping: gather(&hs, |l| l.hand.law.damping),
+            ramp: gather(&hs, |l| l.hand.law.ramp),
+            friction: gather(&hs, |l| l.hand.law.friction),
+            slip_velocity: gather(&hs, |l| l.hand.law.slip_velocity),
         };
-        for k in 0..LANES {
-            let l = lanes[k].as_ref().unwrap_or(first);
-            let (h, wall) = (&*l.hand, &l.plane);
-            for e in 0..9 {
-                placement.rotation[e].set_lane(k, h.placement.rotation[e]);
-            }
-            for r in 0..3 {
-                placement.translation[r].set_lane(k, h.placement.translation[r]);
-                offset[r].set_lane(k, h.sphere.offset[r]);
-                normal[r].set_lane(k, wall.normal[r]);
-                on_plane[r].set_lane(k, wall.point[r]);
-                wall_velocity[r].set_lane(k, wall.velocity[r]);
-            }
-            radius.set_lane(k, h.sphere.radius);
-            law.stiffness.set_lane(k, h.law.stiffness);
-            law.damping.set_lane(k, h.law.damping);
-            law.ramp.set_lane(k, h.law.ramp);
-            law.friction.set_lane(k, h.law.friction);
-            law.slip_velocity.set_lane(k, h.law.slip_velocity);
-        }
 
         let pose = placed.body_pose[b].compose(&placement);
         let centre = pose.transform_point(&offset);
@@ -237,6 +224,12 @@ impl HandWall {
         }
         forces
     }
+}
+
+/// One value of each lane's hand into a lane vector.
+#[inline(always)]
+fn gather(hs: &[&HandLane; LANES], f: impl Fn(&HandLane) -> f64) -> F64x4 {
+    F64x4([f(hs[0]), f(hs[1]), f(hs[2]), f(hs[3])])
 }
 
 #[cfg(test)]

@@ -85,9 +85,9 @@ impl PlantBatch {
                     let p = &mut *l.plant;
                     c = p.stepper.prepare_stage(s, h, &p.q, &p.v);
                 }
-                pack(&mut self.q, lanes, |p| p.stepper.stage(s).0);
+                pack(&mut self.q, lanes, |p| p.stepper.stage_state().0);
                 dynamics::batch::body_placements_x4(&self.model, &mut self.data, &self.q);
-                pack(&mut self.v, lanes, |p| p.stepper.stage(s).1);
+                pack(&mut self.v, lanes, |p| p.stepper.stage_state().1);
                 let ts = |k: usize| t0[k] + f64::from(step) * h + c * h;
                 if hand_only {
                     // Every lane's contact is its hand sphere's: all four in lanes.
@@ -138,17 +138,13 @@ impl PlantBatch {
 
 /// Joint i of lane k into `out[i]`'s lane k, from `get`'s slice of each plant (its first
 /// `out.len()` entries: the robot's joints); a lane with no plant repeats lane 0 (its result
-/// is not read).
-fn pack(
-    out: &mut [F64x4],
-    lanes: &mut [Option<PlantLane<'_>>; LANES],
-    get: impl Fn(&mut Plant) -> &[f64],
-) {
-    for k in 0..LANES {
-        let from = if lanes[k].is_some() { k } else { 0 };
-        let plant = &mut *lanes[from].as_mut().expect("lane 0 is a plant").plant;
-        for (o, x) in out.iter_mut().zip(get(plant)) {
-            o.set_lane(k, *x);
-        }
+/// is not read). Each lane vector is built whole and stored once: four scalar stores into
+/// it, read back as one vector, stalled on store forwarding.
+fn pack(out: &mut [F64x4], lanes: &[Option<PlantLane<'_>>; LANES], get: impl Fn(&Plant) -> &[f64]) {
+    let first = &*lanes[0].as_ref().expect("lane 0 is a plant").plant;
+    let from: [&[f64]; LANES] =
+        std::array::from_fn(|k| get(lanes[k].as_ref().map_or(first, |l| &*l.plant)));
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = F64x4([from[0][i], from[1][i], from[2][i], from[3][i]]);
     }
 }
