@@ -6,7 +6,7 @@
 //! exactly `M a + C q̇ + G` in O(n) and without forming `M`. The controller owns its model
 //! (which may differ from the plant's) and workspace.
 
-use dynamics::{Data, Model};
+use dynamics::{Data, F64x4, Model};
 
 use crate::params::{check_gains, ParamError};
 use crate::trajectory::Desired;
@@ -25,6 +25,10 @@ pub struct ComputedTorque {
     a_ref: Vec<f64>,
     /// Zero joint velocities, for torques at rest.
     zeros: Vec<f64>,
+    /// [`ComputedTorque::torque_and_desired`]'s workspace: two states on the lanes of one
+    /// batched call, and their (q, v, a) packed.
+    lanes: Data<F64x4>,
+    packed: [Vec<F64x4>; 3],
 }
 
 impl ComputedTorque {
@@ -36,7 +40,7 @@ impl ComputedTorque {
         damping_ratio: f64,
     ) -> Result<Self, ParamError> {
         check_gains(natural_frequency, damping_ratio)?;
-        let data = Data::new(&model);
+        let (data, lanes) = (Data::new(&model), Data::new(&model));
         let n = model.dof();
         Ok(Self {
             model,
@@ -48,6 +52,8 @@ impl ComputedTorque {
             limits: None,
             a_ref: vec![0.0; n],
             zeros: vec![0.0; n],
+            lanes,
+            packed: std::array::from_fn(|_| vec![F64x4::default(); n]),
         })
     }
 
@@ -140,6 +146,60 @@ impl ComputedTorque {
         );
     }
 
+    /// [`ComputedTorque::torque`] into `u` and [`ComputedTorque::desired_torque`] into
+    /// `tau_hat` at once: the two inverse dynamics (at the measured state and at the
+    /// desired one) on two lanes of one batched call ([`dynamics::batch`]), each lane its
+    /// scalar call to the bit. A tick that needs no placement at the measured q before the
+    /// command (no momentum observer, no speed limit) saves a third of its time this way.
+    pub fn torque_and_desired(
+        &mut self,
+        q: &[f64],
+        qdot: &[f64],
+        desired: &Desired,
+        u: &mut [f64],
+        tau_hat: &mut [f64],
+    ) {
+        Self::reference(self.kp_kd(), &mut self.a_ref, q, qdot, desired);
+        let [q4, v4, a4] = &mut self.packed;
+        // Lane 0 the measured state, lane 1 the desired; lanes 2 and 3 repeat them (their
+        // results are not read).
+        let two = |a: f64, b: f64| F64x4([a, b, a, b]);
+        for j in 0..q.len() {
+            q4[j] = two(q[j], desired.q[j]);
+            v4[j] = two(qdot[j], desired.qd[j]);
+            a4[j] = two(self.a_ref[j], desired.qdd[j]);
+        }
+        let tau = dynamics::batch::inverse_dynamics_x4(&self.model, &mut self.lanes, q4, v4, a4);
+        for j in 0..u.len() {
+            u[j] = tau[j].0[0];
+            tau_hat[j] = tau[j].0[1];
+        }
+        Self::saturate(&self.limits, u);
+    }
+
+    /// The reference acceleration `a_ref = q̈d − Kd ė − Kp e` (rad/s²).
+    fn reference(
+        (kp, kd): (f64, f64),
+        a_ref: &mut [f64],
+        q: &[f64],
+        qdot: &[f64],
+        desired: &Desired,
+    ) {
+        for j in 0..a_ref.len() {
+            let e = q[j] - desired.q[j];
+            let ed = qdot[j] - desired.qd[j];
+            a_ref[j] = desired.qdd[j] - kd * ed - kp * e;
+        }
+    }
+
+    fn saturate(limits: &Option<Vec<f64>>, u: &mut [f64]) {
+        if let Some(limits) = limits {
+            for (u, l) in u.iter_mut().zip(limits) {
+                *u = u.clamp(-l, *l);
+            }
+        }
+    }
+
     /// u = ID(q, q̇, a_ref) on `data` placed at q, saturated at `limits`.
     #[allow(clippy::too_many_arguments)]
     fn command(
@@ -153,18 +213,10 @@ impl ComputedTorque {
         desired: &Desired,
         u: &mut [f64],
     ) {
-        for j in 0..a_ref.len() {
-            let e = q[j] - desired.q[j];
-            let ed = qdot[j] - desired.qd[j];
-            a_ref[j] = desired.qdd[j] - kd * ed - kp * e;
-        }
+        Self::reference((kp, kd), a_ref, q, qdot, desired);
         let tau = dynamics::inverse_dynamics_placed(model, data, qdot, a_ref, None);
         u.copy_from_slice(tau.as_slice());
-        if let Some(limits) = limits {
-            for (u, l) in u.iter_mut().zip(limits) {
-                *u = u.clamp(-l, *l);
-            }
-        }
+        Self::saturate(limits, u);
     }
 
     /// Gravity compensation with damping, `u = G(q) − M(q) D q̇` (N·m), D in 1/s: the arm
@@ -246,6 +298,41 @@ mod tests {
                 u[j],
                 expect[j]
             );
+        }
+    }
+
+    /// The command and τ̂ on two lanes of one call are the two scalar calls to the bit,
+    /// saturated or not.
+    #[test]
+    fn torque_and_desired_on_lanes_are_the_scalar_calls() {
+        for limited in [false, true] {
+            let mut ct = ComputedTorque::new(sawyer(), 40.0, 0.9).unwrap();
+            ct.set_torque_limits(limited);
+            let q = [0.1, -1.0, 0.2, 2.0, -0.1, -1.0, 3.0];
+            let qdot = [0.3, -0.2, 0.1, 0.5, 0.0, 0.2, -0.4];
+            let mut d = Desired::zeros(7);
+            for j in 0..7 {
+                d.q[j] = q[j] + 0.3 * (j as f64 - 3.0);
+                d.qd[j] = qdot[j] - 0.2;
+                d.qdd[j] = 5.0 - j as f64;
+            }
+            let (mut u, mut tau_hat) = ([0.0; 7], [0.0; 7]);
+            ct.torque(&q, &qdot, &d, &mut u);
+            ct.desired_torque(&d, &mut tau_hat);
+            let (mut u2, mut tau_hat2) = ([0.0; 7], [0.0; 7]);
+            ct.torque_and_desired(&q, &qdot, &d, &mut u2, &mut tau_hat2);
+            assert_eq!(
+                u.map(f64::to_bits),
+                u2.map(f64::to_bits),
+                "limited {limited}"
+            );
+            assert_eq!(tau_hat.map(f64::to_bits), tau_hat2.map(f64::to_bits));
+            // The two states differ, and with limits some joint saturates.
+            assert!(u.iter().zip(&tau_hat).all(|(a, b)| a != b));
+            if limited {
+                let l = ct.torque_limits().unwrap();
+                assert!(u.iter().zip(l).any(|(u, l)| u.abs() == *l), "{u:?}");
+            }
         }
     }
 

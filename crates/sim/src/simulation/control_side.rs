@@ -15,9 +15,12 @@ impl Simulation {
         // One placement of the bodies at the measured q serves the speed limiter, the
         // momentum observer and the controller (all on the controller's model), and one
         // M(q) the limiter and the observer: each computed the same itself before.
+        // Without them the command is the only user, and it places its own bodies (with
+        // τ̂'s, on two lanes of one call).
         let model = self.controller.model();
-        dynamics::place_bodies(model, &mut self.placed, self.sensing.last().q);
-        if self.estimator.isolates() || self.pfl.is_some() {
+        let early = self.estimator.isolates() || self.pfl.is_some();
+        if early {
+            dynamics::place_bodies(model, &mut self.placed, self.sensing.last().q);
             dynamics::mass_matrix_placed(model, &mut self.placed);
         }
         let cap = self.pfl_cap();
@@ -55,6 +58,13 @@ impl Simulation {
                 damping,
                 &mut sig.tau_hat,
                 &mut sig.u,
+            ),
+            _ if !early => (self.controller).torque_and_desired(
+                meas.q,
+                meas.qdot,
+                desired,
+                &mut sig.u,
+                &mut sig.tau_hat,
             ),
             _ => {
                 self.controller.desired_torque(desired, &mut sig.tau_hat);
