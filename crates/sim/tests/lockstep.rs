@@ -86,7 +86,10 @@ fn sets(duration: f64) -> [Vec<String>; 4] {
 fn four_seed_variants_in_lockstep_equal_their_runs_alone() {
     let mut base = Scenario::seed();
     base.apply_set("simulation.duration=2").unwrap();
-    let s = sets(2.0);
+    let mut s = sets(2.0);
+    // One lane with joint friction (read per plant from the batch's stage velocities).
+    s[1].push("plant.viscous_friction=[0.4, 0.4, 0.3, 0.3, 0.1, 0.1, 0.1]".into());
+    s[1].push("plant.coulomb_friction=[0.8, 0.8, 0.5, 0.5, 0.2, 0.2, 0.2]".into());
     let refs: Vec<&[String]> = s.iter().map(|v| v.as_slice()).collect();
     let done = check("seed", &variants(&base, &refs));
     // 1.2 s with four lanes, 0.8 s more with three: 2000 ticks each, 4 × 1200 + 3 × 800.

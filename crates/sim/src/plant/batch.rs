@@ -10,6 +10,7 @@ use dynamics::{Data, F64x4, Lane, Model};
 
 use super::Plant;
 use crate::collision::{HandLane, HandWall, LaneOf};
+use crate::integrator::Stepper;
 use crate::scene::Scene;
 
 /// States per batched kernel call.
@@ -28,9 +29,13 @@ pub struct PlantLane<'a> {
 pub struct PlantBatch {
     model: Model,
     data: Data<F64x4>,
+    /// The lanes' joint state: each step's start in the hand-only path
+    /// ([`PlantBatch::advance_hands`]), each stage's otherwise.
     q: Vec<F64x4>,
     v: Vec<F64x4>,
     tau: Vec<F64x4>,
+    /// The integrator in lanes (the hand-only path).
+    stepper: Stepper<F64x4>,
 }
 
 impl PlantBatch {
@@ -43,6 +48,7 @@ impl PlantBatch {
             q: vec![F64x4::default(); n],
             v: vec![F64x4::default(); n],
             tau: vec![F64x4::default(); n],
+            stepper: Stepper::new(plant.stepper.kind(), n),
             model,
         }
     }
@@ -57,18 +63,14 @@ impl PlantBatch {
 
     /// [`Plant::advance`] for each lane (the `Some` entries, a prefix of 1 to [`LANES`],
     /// each one that [`PlantBatch::fits`] the first), over the same period `dt` (s).
-    /// Allocates nothing.
+    /// Allocates nothing (but once for an integrator other than the last one's).
     pub fn advance(&mut self, lanes: &mut [Option<PlantLane<'_>>; LANES], dt: f64) {
         let m = lanes.iter().take_while(|l| l.is_some()).count();
         assert!(
             m > 0 && lanes[m..].iter().all(Option::is_none),
             "the lanes are a prefix of 1 to {LANES} plants"
         );
-        let n = self.model.dof();
-        let (substeps, stages) = {
-            let p = &lanes[0].as_ref().expect("checked").plant;
-            (p.substeps, p.stepper.stages())
-        };
+        let substeps = lanes[0].as_ref().expect("checked").plant.substeps;
         let h = dt / f64::from(substeps);
         // Whether every lane's stage forces are its hand sphere's alone, on one body.
         let body = lanes[0].as_ref().and_then(|l| l.plant.hand_only());
@@ -78,6 +80,89 @@ impl PlantBatch {
         for (k, l) in lanes.iter_mut().flatten().enumerate() {
             t0[k] = l.plant.begin_advance();
         }
+        if hand_only {
+            self.advance_hands(lanes, substeps, h, &t0);
+        } else {
+            self.advance_each(lanes, substeps, h, &t0);
+        }
+        for (k, l) in lanes.iter_mut().flatten().enumerate() {
+            l.plant.end_advance(t0[k], dt);
+        }
+    }
+
+    /// The substeps of [`PlantBatch::advance`] when every lane's only contact is its hand
+    /// sphere's (no free obstacle either): the integrator, the hands' contacts and the
+    /// dynamics all in lanes, each plant's joint state packed once per period; per plant
+    /// only the friction and the period's means.
+    fn advance_hands(
+        &mut self,
+        lanes: &mut [Option<PlantLane<'_>>; LANES],
+        substeps: u32,
+        h: f64,
+        t0: &[f64; LANES],
+    ) {
+        let kind = lanes[0].as_ref().expect("checked").plant.stepper.kind();
+        if self.stepper.kind() != kind {
+            self.stepper = Stepper::new(kind, self.model.dof());
+        }
+        let Self {
+            model,
+            data,
+            q,
+            v,
+            tau,
+            stepper,
+        } = self;
+        pack(q, lanes, |p| &p.q);
+        pack(v, lanes, |p| &p.v);
+        for step in 0..substeps {
+            for s in 0..stepper.stages() {
+                let c = stepper.prepare_stage(s, h, q, v);
+                let (qs, vs, _) = stepper.stage(s);
+                dynamics::batch::body_placements_x4(model, data, qs);
+                let ts = |k: usize| t0[k] + f64::from(step) * h + c * h;
+                let mut it = lanes.iter_mut().flatten().enumerate();
+                let mut hands: [Option<HandLane<'_>>; LANES] = std::array::from_fn(|_| {
+                    it.next().map(|(k, l)| {
+                        // The friction reads the stage velocity from the plant's stepper.
+                        if l.plant.has_friction {
+                            l.plant.stepper.set_stage_velocity(vs, k);
+                        }
+                        l.plant.hand_lane(s, ts(k), l.scene)
+                    })
+                });
+                let forces = HandWall::evaluate_lanes(model, data, vs, &mut hands);
+                for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                    l.plant.world.set_hand_force(forces[k]);
+                    l.plant.end_stage_forces(s, l.u);
+                }
+                pack(tau, lanes, |p| &p.tau);
+                let (_, vs, acc) = stepper.stage(s);
+                let a = dynamics::batch::forward_dynamics_from_placements_x4(model, data, vs, tau);
+                acc.copy_from_slice(a.as_slice());
+            }
+            stepper.finish(h, q, v);
+        }
+        for (k, l) in lanes.iter_mut().flatten().enumerate() {
+            let p = &mut *l.plant;
+            for i in 0..q.len() {
+                p.q[i] = q[i].lane(k);
+                p.v[i] = v[i].lane(k);
+            }
+        }
+    }
+
+    /// The substeps of [`PlantBatch::advance`] in general: each plant's integrator, its
+    /// contacts (reading its lane of the placements) and the dynamics in lanes.
+    fn advance_each(
+        &mut self,
+        lanes: &mut [Option<PlantLane<'_>>; LANES],
+        substeps: u32,
+        h: f64,
+        t0: &[f64; LANES],
+    ) {
+        let n = self.model.dof();
+        let stages = lanes[0].as_ref().expect("checked").plant.stepper.stages();
         for step in 0..substeps {
             for s in 0..stages {
                 let mut c = 0.0;
@@ -89,27 +174,13 @@ impl PlantBatch {
                 dynamics::batch::body_placements_x4(&self.model, &mut self.data, &self.q);
                 pack(&mut self.v, lanes, |p| p.stepper.stage_state().1);
                 let ts = |k: usize| t0[k] + f64::from(step) * h + c * h;
-                if hand_only {
-                    // Every lane's contact is its hand sphere's: all four in lanes.
-                    let mut it = lanes.iter_mut().flatten().enumerate();
-                    let mut hands: [Option<HandLane<'_>>; LANES] = std::array::from_fn(|_| {
-                        it.next().map(|(k, l)| l.plant.hand_lane(s, ts(k), l.scene))
-                    });
-                    let forces =
-                        HandWall::evaluate_lanes(&self.model, &self.data, &self.v, &mut hands);
-                    for (k, l) in lanes.iter_mut().flatten().enumerate() {
-                        l.plant.world.set_hand_force(forces[k]);
-                        l.plant.end_stage_forces(s, l.u);
-                    }
-                } else {
-                    for (k, l) in lanes.iter_mut().flatten().enumerate() {
-                        // The contacts read the lane in place (see `collision::Placed`).
-                        let lane = LaneOf {
-                            data: &self.data,
-                            k,
-                        };
-                        (l.plant).stage_forces(ts(k), s, l.u, l.scene, Some(lane));
-                    }
+                for (k, l) in lanes.iter_mut().flatten().enumerate() {
+                    // The contacts read the lane in place (see `collision::Placed`).
+                    let lane = LaneOf {
+                        data: &self.data,
+                        k,
+                    };
+                    (l.plant).stage_forces(ts(k), s, l.u, l.scene, Some(lane));
                 }
                 pack(&mut self.tau, lanes, |p| &p.tau);
                 let a = dynamics::batch::forward_dynamics_from_placements_x4(
@@ -129,9 +200,6 @@ impl PlantBatch {
                 let p = &mut *l.plant;
                 p.stepper.finish(h, &mut p.q, &mut p.v);
             }
-        }
-        for (k, l) in lanes.iter_mut().flatten().enumerate() {
-            l.plant.end_advance(t0[k], dt);
         }
     }
 }
