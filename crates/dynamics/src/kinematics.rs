@@ -141,7 +141,6 @@ fn world_inertias_by_four(model: &Model, data: &mut Data) {
         let first_body = first.min(n - 4);
         let b = |k: usize| first_body + k;
         let [p0, p1, p2, p3] = [0, 1, 2, 3].map(|k| &data.body_pose[b(k)]);
-        let [i0, i1, i2, i3] = [0, 1, 2, 3].map(|k| &model.inertias[b(k)]);
         let pose = Pose::<F64x4>::new(
             Matrix3::from_fn(|r, c| {
                 F64x4([
@@ -160,19 +159,7 @@ fn world_inertias_by_four(model: &Model, data: &mut Data) {
                 ])
             }),
         );
-        let local = Inertia::<F64x4> {
-            mass: F64x4([i0.mass, i1.mass, i2.mass, i3.mass]),
-            h: Vector3::from_fn(|r, _| F64x4([i0.h[r], i1.h[r], i2.h[r], i3.h[r]])),
-            i_o: Matrix3::from_fn(|r, c| {
-                F64x4([
-                    i0.i_o[(r, c)],
-                    i1.i_o[(r, c)],
-                    i2.i_o[(r, c)],
-                    i3.i_o[(r, c)],
-                ])
-            }),
-        };
-        let world = local.transform(&pose);
+        let world = model.inertia_groups[first / 4].transform(&pose);
         // Each lane vector out once, then its four values to their bodies (taking lane k
         // of every vector in turn wrote each vector out four times).
         let mass = world.mass.0;
@@ -190,6 +177,34 @@ fn world_inertias_by_four(model: &Model, data: &mut Data) {
             break;
         }
     }
+}
+
+/// The body inertias `inertias`, four bodies to a lane vector in
+/// [`world_inertias_by_four`]'s groups (kept in the model: gathering them into lanes at
+/// every call was a sixth of it).
+pub(crate) fn inertia_groups(inertias: &[Inertia]) -> Vec<Inertia<F64x4>> {
+    let n = inertias.len();
+    if n < 4 {
+        return Vec::new();
+    }
+    (0..n.div_ceil(4))
+        .map(|g| {
+            let i = |k: usize| &inertias[(4 * g).min(n - 4) + k];
+            let (i0, i1, i2, i3) = (i(0), i(1), i(2), i(3));
+            Inertia {
+                mass: F64x4([i0.mass, i1.mass, i2.mass, i3.mass]),
+                h: Vector3::from_fn(|r, _| F64x4([i0.h[r], i1.h[r], i2.h[r], i3.h[r]])),
+                i_o: Matrix3::from_fn(|r, c| {
+                    F64x4([
+                        i0.i_o[(r, c)],
+                        i1.i_o[(r, c)],
+                        i2.i_o[(r, c)],
+                        i3.i_o[(r, c)],
+                    ])
+                }),
+            }
+        })
+        .collect()
 }
 
 /// Poses of all bodies and frames for configuration `q`, in `data.body_pose` and

@@ -161,6 +161,9 @@ pub struct Model {
     pub(crate) revolute: Vec<bool>,
     /// Body inertia (own link plus merged fixed links) in the body frame.
     pub(crate) inertias: Vec<Inertia>,
+    /// The same, four bodies to a lane vector as [`crate::kinematics`]'s world inertias
+    /// take them (group g: bodies from min(4g, n − 4); none below four bodies).
+    pub(crate) inertia_groups: Vec<Inertia<crate::F64x4>>,
     /// Index into `joints` of each body's joint.
     body_joints: Vec<usize>,
     frames: Vec<Frame>,
@@ -192,6 +195,7 @@ impl Model {
             axes: Vec::new(),
             revolute: Vec::new(),
             inertias: Vec::new(),
+            inertia_groups: Vec::new(),
             body_joints: Vec::new(),
             frames: Vec::new(),
             visuals: Vec::new(),
@@ -375,6 +379,7 @@ impl Model {
             ));
         }
 
+        self.inertia_groups = crate::kinematics::inertia_groups(&self.inertias);
         self.visuals.clear();
         self.collisions.clear();
         for (li, link) in self.links.iter().enumerate() {
