@@ -68,6 +68,11 @@ impl<T: Lane> Stepper<T> {
         self.kind
     }
 
+    /// Switches the scheme (the stage buffers serve either).
+    pub fn set_kind(&mut self, kind: Integrator) {
+        self.kind = kind;
+    }
+
     /// Weight of each acceleration evaluation, in call order, in the step's average
     /// (RK4: 1/6, 1/3, 1/3, 1/6; Euler: 1). A quantity evaluated at every stage and
     /// combined with these weights is what acted on average over the step.

@@ -1,8 +1,9 @@
 //! Up to four plants of one robot advanced in lockstep (a sweep's cases, see
 //! [`crate::simulation::run_lockstep`]): each integrator stage places the bodies and runs
-//! ABA for every lane in one batched kernel call ([`dynamics::batch`]), while the contacts,
-//! pushes, friction and the free obstacles stay each plant's own scalar code (reading its
-//! lane of the placements in place). The stage
+//! ABA for every lane in one batched kernel call ([`dynamics::batch`]). The contacts,
+//! pushes, friction and free obstacles stay each plant's own scalar code, reading its lane
+//! of the placements in place; where every lane's only contact is its hand sphere's (the
+//! seed's case), the four hands' contacts and the integrator run in lanes too. The stage
 //! arithmetic is [`Plant::advance`]'s, lane by lane, so each plant ends where it would have
 //! alone, to the bit.
 
@@ -63,7 +64,7 @@ impl PlantBatch {
 
     /// [`Plant::advance`] for each lane (the `Some` entries, a prefix of 1 to [`LANES`],
     /// each one that [`PlantBatch::fits`] the first), over the same period `dt` (s).
-    /// Allocates nothing (but once for an integrator other than the last one's).
+    /// Allocates nothing.
     pub fn advance(&mut self, lanes: &mut [Option<PlantLane<'_>>; LANES], dt: f64) {
         let m = lanes.iter().take_while(|l| l.is_some()).count();
         assert!(
@@ -102,9 +103,7 @@ impl PlantBatch {
         t0: &[f64; LANES],
     ) {
         let kind = lanes[0].as_ref().expect("checked").plant.stepper.kind();
-        if self.stepper.kind() != kind {
-            self.stepper = Stepper::new(kind, self.model.dof());
-        }
+        self.stepper.set_kind(kind);
         let Self {
             model,
             data,
