@@ -289,58 +289,53 @@ mod tests {
         assert!((s.normal_force - fn_).abs() < 1e-3 && (s.force - f).norm() < 1e-3);
     }
 
-    /// Four hands in lanes, each as it would be alone, to the bit: pressing into a moving
-    /// wall, apart, the wall off, and pressing with another law and sphere.
-    #[test]
-    fn hands_in_lanes_are_each_hand_alone() {
-        let model = crate::test_support::sawyer();
+    /// One lane of `lanes_against_alone`: its law, sphere radius, whether the wall is
+    /// on, how deep the wall reaches into the sphere (m), the wall's normal and speed along
+    /// it (m/s), and the state (rad, rad/s).
+    struct Case {
+        law: ContactLaw,
+        radius: f64,
+        on: bool,
+        depth: f64,
+        normal: Vector3<f64>,
+        speed: f64,
+        q: Vec<f64>,
+        v: Vec<f64>,
+    }
+
+    /// Each case's hand evaluated alone and the four in lanes: every state field, force
+    /// and torque the same to the bit. Returns the cases' states alone.
+    fn lanes_against_alone(model: &Model, cases: &[Case; 4]) -> Vec<(ContactState, Vector3<f64>)> {
         let hand = model.frame_id("right_hand").unwrap();
-        let q0 = crate::test_support::SEED_Q0;
-        let qs: [Vec<f64>; 4] =
-            std::array::from_fn(|k| q0.iter().map(|x| x + 0.05 * k as f64).collect());
-        let vs: [Vec<f64>; 4] = std::array::from_fn(|k| {
-            (0..7)
-                .map(|j| 0.1 * (j as f64 - 3.0) + 0.2 * k as f64)
-                .collect()
-        });
-        let mut other = law();
-        other.stiffness *= 3.0;
-        other.friction = 0.9;
-        let n = Vector3::new(-1.0, 0.0, 0.0);
-        let mut data = Data::new(&model);
-        // (law, radius, wall on, how deep the wall reaches into the sphere, m).
-        let cases = [
-            (law(), 0.03, true, 1e-3),
-            (law(), 0.03, true, -1e-2),
-            (law(), 0.03, false, 1e-3),
-            (other, 0.05, true, 2e-3),
-        ];
+        let mut data = Data::new(model);
         let mut alone = Vec::new();
         let mut hands = Vec::new();
-        for (k, (law, radius, on, depth)) in cases.into_iter().enumerate() {
+        for c in cases {
             let sphere = Sphere {
                 frame: hand,
                 offset: Vector3::new(0.0, 0.01, 0.02),
-                radius,
+                radius: c.radius,
             };
-            let centre = dynamics::frame_pose_at(&model, &mut data, &qs[k], hand)
+            let centre = dynamics::frame_pose_at(model, &mut data, &c.q, hand)
                 .transform_point(&sphere.offset);
             let plane = Plane {
-                point: centre - n * (radius - depth),
-                normal: n,
-                velocity: n * (0.05 * k as f64),
+                point: centre - c.normal * (c.radius - c.depth),
+                normal: c.normal,
+                velocity: c.normal * c.speed,
             };
-            let mut h = HandWall::new(&model, sphere, law, on);
+            let mut h = HandWall::new(model, sphere, c.law, c.on);
             let mut tau = [0.1; 7];
-            let f = h.evaluate(&model, &data, &vs[k], &plane, Some(&mut tau));
+            let f = h.evaluate(model, &data, &c.v, &plane, Some(&mut tau));
             alone.push((*h.state(), f, tau));
-            hands.push((HandWall::new(&model, sphere, law, on), plane, [0.1; 7]));
+            hands.push((HandWall::new(model, sphere, c.law, c.on), plane, [0.1; 7]));
         }
-        let mut placed = Data::<F64x4>::new(&model);
-        let lanes_of = |x: &[Vec<f64>; 4]| -> Vec<F64x4> {
-            (0..7).map(|j| F64x4::from_fn(|k| x[k][j])).collect()
+        let mut placed = Data::<F64x4>::new(model);
+        let lanes_of = |x: &dyn Fn(&Case) -> &[f64]| -> Vec<F64x4> {
+            (0..7)
+                .map(|j| F64x4::from_fn(|k| x(&cases[k])[j]))
+                .collect()
         };
-        dynamics::batch::body_placements_x4(&model, &mut placed, &lanes_of(&qs));
+        dynamics::batch::body_placements_x4(model, &mut placed, &lanes_of(&|c| &c.q));
         let mut it = hands.iter_mut();
         let mut lanes: [Option<HandLane<'_>>; LANES] = std::array::from_fn(|_| {
             it.next().map(|(hand, plane, tau)| HandLane {
@@ -349,7 +344,8 @@ mod tests {
                 tau,
             })
         });
-        let forces = HandWall::evaluate_lanes(&model, &placed, &lanes_of(&vs), &mut lanes);
+        let v = lanes_of(&|c| &c.v);
+        let forces = HandWall::evaluate_lanes(model, &placed, &v, &mut lanes);
         let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
         for (k, ((h, _, tau), (state, f, tau_alone))) in hands.iter().zip(&alone).enumerate() {
             let (a, b) = (h.state(), state);
@@ -371,11 +367,86 @@ mod tests {
                 assert_eq!(bits(&x), bits(&y), "lane {k}: {a:?} vs {b:?}");
             }
         }
+        alone.into_iter().map(|(s, f, _)| (s, f)).collect()
+    }
+
+    /// Four hands in lanes, each as it would be alone, to the bit: pressing into a moving
+    /// wall, apart, the wall off, and pressing with another law and sphere.
+    #[test]
+    fn hands_in_lanes_are_each_hand_alone() {
+        let model = crate::test_support::sawyer();
+        let q0 = crate::test_support::SEED_Q0;
+        let mut other = law();
+        other.stiffness *= 3.0;
+        other.friction = 0.9;
+        let n = Vector3::new(-1.0, 0.0, 0.0);
+        let case = |k: usize, law: ContactLaw, radius: f64, on: bool, depth: f64| Case {
+            law,
+            radius,
+            on,
+            depth,
+            normal: n,
+            speed: 0.05 * k as f64,
+            q: q0.iter().map(|x| x + 0.05 * k as f64).collect(),
+            v: (0..7)
+                .map(|j| 0.1 * (j as f64 - 3.0) + 0.2 * k as f64)
+                .collect(),
+        };
+        let alone = lanes_against_alone(
+            &model,
+            &[
+                case(0, law(), 0.03, true, 1e-3),
+                case(1, law(), 0.03, true, -1e-2),
+                case(2, law(), 0.03, false, 1e-3),
+                case(3, other, 0.05, true, 2e-3),
+            ],
+        );
         // The cases are what they say: two press, one is apart, one has no wall.
-        let pressing: Vec<bool> = alone.iter().map(|(s, _, _)| s.in_contact).collect();
+        let pressing: Vec<bool> = alone.iter().map(|(s, _)| s.in_contact).collect();
         assert_eq!(pressing, [true, false, false, true]);
         assert!(alone[0].1.norm() > 1.0 && alone[3].1.norm() > alone[0].1.norm());
         assert!(alone[2].0.penetration.is_nan());
+    }
+
+    /// The same on 200 random sets of four: states, walls tilted any way and moving, laws,
+    /// spheres, depths from apart to deep, the wall now and then off.
+    #[test]
+    fn random_hands_in_lanes_are_each_hand_alone() {
+        let model = crate::test_support::sawyer();
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        // A uniform number in [a, b) (xorshift; the test needs spread, not quality).
+        let mut uniform = |a: f64, b: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            a + (b - a) * (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut pressed = 0;
+        for _ in 0..200 {
+            let cases: [Case; 4] = std::array::from_fn(|_| {
+                let normal =
+                    Vector3::new(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-1.0, 1.0))
+                        .normalize();
+                let mut law = law();
+                law.stiffness *= uniform(0.1, 10.0);
+                law.damping *= uniform(0.0, 3.0);
+                law.friction = uniform(0.0, 1.2);
+                Case {
+                    law,
+                    radius: uniform(0.01, 0.08),
+                    on: uniform(0.0, 1.0) > 0.1,
+                    depth: uniform(-3e-3, 5e-3),
+                    normal,
+                    speed: uniform(-0.3, 0.3),
+                    q: (0..7).map(|_| uniform(-3.0, 3.0)).collect(),
+                    v: (0..7).map(|_| uniform(-2.0, 2.0)).collect(),
+                }
+            });
+            let alone = lanes_against_alone(&model, &cases);
+            pressed += alone.iter().filter(|(s, _)| s.in_contact).count();
+        }
+        // Both branches taken many times over.
+        assert!((200..600).contains(&pressed), "{pressed} of 800 pressed");
     }
 
     #[test]
