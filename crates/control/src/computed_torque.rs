@@ -336,40 +336,31 @@ mod tests {
         }
     }
 
-    /// The same on 100 random measured and desired states, gains and limits.
-    #[test]
-    fn random_torque_and_desired_on_lanes_are_the_scalar_calls() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut uniform = |a: f64, b: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            a + (b - a) * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let model = sawyer();
-        for case in 0..100 {
-            let mut ct =
-                ComputedTorque::new(model.clone(), uniform(1.0, 80.0), uniform(0.3, 1.5)).unwrap();
-            ct.set_torque_limits(case % 2 == 0);
-            let q: Vec<f64> = (0..7).map(|_| uniform(-3.0, 3.0)).collect();
-            let qdot: Vec<f64> = (0..7).map(|_| uniform(-2.0, 2.0)).collect();
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config::with_cases(100))]
+        /// The same on random measured and desired states, gains and limits.
+        #[test]
+        fn random_torque_and_desired_on_lanes_are_the_scalar_calls(
+            (wn, zeta, limited) in (1.0..80.0f64, 0.3..1.5f64, proptest::bool::ANY),
+            q in proptest::array::uniform7(-3.0..3.0f64),
+            qdot in proptest::array::uniform7(-2.0..2.0f64),
+            dq in proptest::array::uniform7(-3.0..3.0f64),
+            dqd in proptest::array::uniform7(-2.0..2.0f64),
+            dqdd in proptest::array::uniform7(-10.0..10.0f64),
+        ) {
+            let mut ct = ComputedTorque::new(sawyer(), wn, zeta).unwrap();
+            ct.set_torque_limits(limited);
             let mut d = Desired::zeros(7);
-            for j in 0..7 {
-                d.q[j] = uniform(-3.0, 3.0);
-                d.qd[j] = uniform(-2.0, 2.0);
-                d.qdd[j] = uniform(-10.0, 10.0);
-            }
+            d.q.copy_from_slice(&dq);
+            d.qd.copy_from_slice(&dqd);
+            d.qdd.copy_from_slice(&dqdd);
             let (mut u, mut tau_hat) = ([0.0; 7], [0.0; 7]);
             ct.torque(&q, &qdot, &d, &mut u);
             ct.desired_torque(&d, &mut tau_hat);
             let (mut u2, mut tau_hat2) = ([0.0; 7], [0.0; 7]);
             ct.torque_and_desired(&q, &qdot, &d, &mut u2, &mut tau_hat2);
-            assert_eq!(u.map(f64::to_bits), u2.map(f64::to_bits), "case {case}");
-            assert_eq!(
-                tau_hat.map(f64::to_bits),
-                tau_hat2.map(f64::to_bits),
-                "case {case}"
-            );
+            assert_eq!(u.map(f64::to_bits), u2.map(f64::to_bits));
+            assert_eq!(tau_hat.map(f64::to_bits), tau_hat2.map(f64::to_bits));
         }
     }
 

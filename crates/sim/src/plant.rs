@@ -380,11 +380,11 @@ impl Plant {
     }
 
     /// Whether this plant's stage forces are its hand sphere's contact alone (no link
-    /// shapes or obstacles, no push, no free obstacle): what a batch evaluates in lanes.
+    /// shapes or obstacles, so no free obstacle either, and no push): what a batch
+    /// evaluates in lanes. The hand's body when so.
     fn hand_only(&self) -> Option<usize> {
-        let alone = self.world.hand_only()
-            && self.q.len() == self.dof
-            && self.pushes.iter().all(|p| p.force == Vector3::zeros());
+        let alone =
+            self.world.hand_only() && self.pushes.iter().all(|p| p.force == Vector3::zeros());
         alone.then(|| self.hand().body()).flatten()
     }
 

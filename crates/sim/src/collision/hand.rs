@@ -12,7 +12,7 @@
 use dynamics::{Data, F64x4, Lane, Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 
-use super::press::{press, Touch};
+use super::press::{chain_jt_force, chain_point_velocity, press, Touch};
 use super::Placed;
 use crate::contact::{ContactLaw, ContactState, Plane, Sphere};
 use crate::plant::LANES;
@@ -165,12 +165,8 @@ impl HandWall {
         let centre = pose.transform_point(&offset);
         let point = centre - normal * radius;
         let penetration = radius - normal.dot(&(centre - on_plane));
-        let mut pv = Vector3::<F64x4>::zeros();
-        let mut j = Some(b);
-        while let Some(i) = j {
-            pv += placed.joint_motion[i].point_velocity(&point) * v[i];
-            j = model.parent(i);
-        }
+        let twist = |j: usize| placed.joint_motion[j];
+        let pv = chain_point_velocity(model, twist, v, b, &point);
         // The other side of the touch is the wall (no second body: zero velocity).
         let rel = pv - Vector3::zeros() - wall_velocity;
         let (normal_force, force) = law.force_touching(penetration, &normal, &rel);
@@ -211,16 +207,13 @@ impl HandWall {
             pressed[k] = true;
         }
         if pressed.contains(&true) {
-            let mut j = Some(b);
-            while let Some(i) = j {
-                let t = placed.joint_motion[i].point_velocity(&point).dot(&force);
+            chain_jt_force(model, twist, b, &point, &force, |j, t| {
                 for (k, l) in lanes.iter_mut().enumerate() {
                     if let (Some(l), true) = (l, pressed[k]) {
-                        l.tau[i] += t.lane(k);
+                        l.tau[j] += t.lane(k);
                     }
                 }
-                j = model.parent(i);
-            }
+            });
         }
         forces
     }
@@ -292,6 +285,7 @@ mod tests {
     /// One lane of `lanes_against_alone`: its law, sphere radius, whether the wall is
     /// on, how deep the wall reaches into the sphere (m), the wall's normal and speed along
     /// it (m/s), and the state (rad, rad/s).
+    #[derive(Debug, Clone)]
     struct Case {
         law: ContactLaw,
         radius: f64,
@@ -408,45 +402,55 @@ mod tests {
         assert!(alone[2].0.penetration.is_nan());
     }
 
-    /// The same on 200 random sets of four: states, walls tilted any way and moving, laws,
-    /// spheres, depths from apart to deep, the wall now and then off.
-    #[test]
-    fn random_hands_in_lanes_are_each_hand_alone() {
-        let model = crate::test_support::sawyer();
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        // A uniform number in [a, b) (xorshift; the test needs spread, not quality).
-        let mut uniform = |a: f64, b: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            a + (b - a) * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut pressed = 0;
-        for _ in 0..200 {
-            let cases: [Case; 4] = std::array::from_fn(|_| {
-                let normal =
-                    Vector3::new(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-1.0, 1.0))
-                        .normalize();
-                let mut law = law();
-                law.stiffness *= uniform(0.1, 10.0);
-                law.damping *= uniform(0.0, 3.0);
-                law.friction = uniform(0.0, 1.2);
-                Case {
-                    law,
-                    radius: uniform(0.01, 0.08),
-                    on: uniform(0.0, 1.0) > 0.1,
-                    depth: uniform(-3e-3, 5e-3),
-                    normal,
-                    speed: uniform(-0.3, 0.3),
-                    q: (0..7).map(|_| uniform(-3.0, 3.0)).collect(),
-                    v: (0..7).map(|_| uniform(-2.0, 2.0)).collect(),
-                }
-            });
-            let alone = lanes_against_alone(&model, &cases);
-            pressed += alone.iter().filter(|(s, _)| s.in_contact).count();
+    /// A random lane: a state, a wall tilted any way and moving, a law, a sphere, a depth
+    /// from apart to deep, the wall now and then off.
+    fn random_case() -> impl proptest::strategy::Strategy<Value = Case> {
+        use proptest::prelude::*;
+        let unit = -1.0..1.0f64;
+        (
+            (unit.clone(), unit.clone(), unit),
+            (0.1..10.0f64, 0.0..3.0f64, 0.0..1.2f64),
+            (0.01..0.08f64, proptest::bool::weighted(0.9), -3e-3..5e-3f64),
+            -0.3..0.3f64,
+            proptest::array::uniform7(-3.0..3.0f64),
+            proptest::array::uniform7(-2.0..2.0f64),
+        )
+            .prop_map(
+                |((x, y, z), (k, d, mu), (radius, on, depth), speed, q, v)| {
+                    let mut law = law();
+                    law.stiffness *= k;
+                    law.damping *= d;
+                    law.friction = mu;
+                    Case {
+                        law,
+                        radius,
+                        on,
+                        depth,
+                        normal: Vector3::new(x, y, z).normalize(),
+                        speed,
+                        q: q.to_vec(),
+                        v: v.to_vec(),
+                    }
+                },
+            )
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config::with_cases(1))]
+        /// The same on 200 random sets of four lanes.
+        #[test]
+        fn random_hands_in_lanes_are_each_hand_alone(
+            sets in proptest::collection::vec(proptest::array::uniform4(random_case()), 200)
+        ) {
+            let model = crate::test_support::sawyer();
+            let mut pressed = 0;
+            for cases in &sets {
+                let alone = lanes_against_alone(&model, cases);
+                pressed += alone.iter().filter(|(s, _)| s.in_contact).count();
+            }
+            // Both branches taken many times over.
+            assert!((200..600).contains(&pressed), "{pressed} of 800 pressed");
         }
-        // Both branches taken many times over.
-        assert!((200..600).contains(&pressed), "{pressed} of 800 pressed");
     }
 
     #[test]

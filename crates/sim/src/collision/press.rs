@@ -2,7 +2,7 @@
 //! shapes' against the obstacles and each other, the hand sphere's against the wall): the
 //! law on the relative velocity there, `Jᵀ F` by a walk along the joint twists.
 
-use dynamics::Model;
+use dynamics::{Lane, Model, Motion};
 use nalgebra::Vector3;
 
 use super::{PairPoint, Placed};
@@ -86,13 +86,10 @@ pub(crate) fn point_velocity<P: Placed + ?Sized>(
     body: Option<usize>,
     p: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let mut out = Vector3::zeros();
-    let mut j = body;
-    while let Some(b) = j {
-        out += data.joint_motion(b).point_velocity(p) * v[b];
-        j = model.parent(b);
+    match body {
+        Some(b) => chain_point_velocity(model, |j| data.joint_motion(j), v, b, p),
+        None => Vector3::zeros(),
     }
-    out
 }
 
 /// `tau += J(p)ᵀ f` for a force `f` (N) on body `body` at `p` (m, world).
@@ -104,9 +101,44 @@ pub(crate) fn add_jt_force<P: Placed + ?Sized>(
     f: &Vector3<f64>,
     tau: &mut [f64],
 ) {
-    let mut j = body;
+    if let Some(b) = body {
+        chain_jt_force(model, |j| data.joint_motion(j), b, p, f, |j, t| tau[j] += t);
+    }
+}
+
+/// [`point_velocity`] of a moving body, for one state or four side by side (`T` a
+/// [`Lane`]), the joint twists from `twist`: the same operations either way.
+#[inline(always)]
+pub(crate) fn chain_point_velocity<T: Lane>(
+    model: &Model,
+    twist: impl Fn(usize) -> Motion<T>,
+    v: &[T],
+    body: usize,
+    p: &Vector3<T>,
+) -> Vector3<T> {
+    let mut out = Vector3::zeros();
+    let mut j = Some(body);
     while let Some(b) = j {
-        tau[b] += data.joint_motion(b).point_velocity(p).dot(f);
+        out += twist(b).point_velocity(p) * v[b];
+        j = model.parent(b);
+    }
+    out
+}
+
+/// `J(p)ᵀ f` of a moving body, joint by joint along its path to the root into `add(j,
+/// torque)`, for one state or four side by side (as [`chain_point_velocity`]).
+#[inline(always)]
+pub(crate) fn chain_jt_force<T: Lane>(
+    model: &Model,
+    twist: impl Fn(usize) -> Motion<T>,
+    body: usize,
+    p: &Vector3<T>,
+    f: &Vector3<T>,
+    mut add: impl FnMut(usize, T),
+) {
+    let mut j = Some(body);
+    while let Some(b) = j {
+        add(b, twist(b).point_velocity(p).dot(f));
         j = model.parent(b);
     }
 }
