@@ -45,6 +45,8 @@ pub struct Data<T: Lane = f64> {
     pub(crate) bias_acc: Vec<Motion<T>>,
     // Sine and cosine of each joint angle (revolute joints), for the placements.
     pub(crate) sin_cos: Vec<(T, T)>,
+    /// One state's body poses on padded columns ([`crate::padded`]; unused by lanes).
+    pub(crate) padded_pose: Vec<crate::padded::PaddedPose>,
     // Composite inertias for CRBA.
     pub(crate) composite: Vec<Inertia<T>>,
     // Reflected mass: a Cholesky factor of M, Jᵀu and M⁻¹ Jᵀu.
@@ -82,6 +84,7 @@ impl<T: Lane> Data<T> {
             u_tau: vec![z; n],
             bias_acc: vec![Motion::zero(); n],
             sin_cos: vec![(z, z); n],
+            padded_pose: vec![[crate::F64x4::default(); 4]; n],
             composite: vec![Inertia::zero(); n],
             chol: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),

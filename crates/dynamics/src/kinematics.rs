@@ -11,7 +11,7 @@ use crate::spatial::{axis_angle_sin_cos, Inertia, Motion, Pose};
 /// algorithm starts here.
 #[inline]
 pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
-    place(model, data, q)
+    crate::padded::place_one(model, data, q)
 }
 
 /// [`body_placements`] for `f64` or four configurations side by side ([`crate::F64x4`]),

@@ -108,16 +108,22 @@ pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     };
     let sin_r = r + (r * r2) * horner(&S);
     let cos_r = (F64x4::one() - F64x4::splat(0.5) * r2) + (r2 * r2) * horner(&C);
+    let k = k.0;
+    quadrant_on_lanes(x, k, sin_r.0, cos_r.0).unwrap_or_else(|| quadrant(x, k, sin_r.0, cos_r.0))
+}
+
+/// sin x and cos x of each lane from sin r and cos r, r = |x| − kπ/2: k is a
+/// non-negative whole number (below 2^53 where the reduction holds), its low two bits the
+/// quadrant: sin(r + qπ/2) is ±sin r or ±cos r. Signs are set on the bits (sin is odd,
+/// cos even). NaN where x is not finite.
+fn quadrant(x: [f64; 4], k: [f64; 4], sin_r: [f64; 4], cos_r: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
     for l in 0..4 {
-        // k is a non-negative whole number (below 2^53 where the reduction holds); its
-        // low two bits are the quadrant: sin(r + qπ/2) is ±sin r or ±cos r. Signs are
-        // set on the bits (sin is odd, cos even).
-        let q = k.0[l] as u64;
+        let q = k[l] as u64;
         let (a, b) = if q & 1 == 1 {
-            (cos_r.0[l], sin_r.0[l])
+            (cos_r[l], sin_r[l])
         } else {
-            (sin_r.0[l], cos_r.0[l])
+            (sin_r[l], cos_r[l])
         };
         let sin_sign = ((q >> 1) & 1) ^ (x[l].to_bits() >> 63);
         let cos_sign = (q.wrapping_add(1) >> 1) & 1;
@@ -128,6 +134,40 @@ pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         }
     }
     (s, c)
+}
+
+/// [`quadrant`] on all four lanes at once, when every k is below 2^52 (every finite |x|
+/// under 7e15 rad), else `None`: then the quadrant's bits are those of k + 2^52's
+/// significand, and each lane gets the same selection and sign bits as in [`quadrant`]
+/// (test `quadrant_on_lanes_is_the_lane_by_lane_one`). Lane by lane the selection was a
+/// third of the placements' sine and cosine.
+#[inline(always)]
+fn quadrant_on_lanes(
+    x: [f64; 4],
+    k: [f64; 4],
+    sin_r: [f64; 4],
+    cos_r: [f64; 4],
+) -> Option<([f64; 4], [f64; 4])> {
+    use wide::{f64x4, u64x4};
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let k = f64x4::from(k);
+    // False for NaN and ∞ too: those take the lane-by-lane path.
+    if !k.simd_lt(f64x4::splat(TWO_52)).all() {
+        return None;
+    }
+    let sign = u64x4::splat(1 << 63);
+    let q = (k + f64x4::splat(TWO_52)).to_bits();
+    let odd = (q & u64x4::splat(1)).simd_eq(u64x4::splat(1));
+    let (sin_r, cos_r) = (f64x4::from(sin_r).to_bits(), f64x4::from(cos_r).to_bits());
+    let a = odd.bitselect(cos_r, sin_r);
+    let b = odd.bitselect(sin_r, cos_r);
+    // Bit 1 of q, and of q + 1, to the sign bit.
+    let sin_sign = ((q << 62) & sign) ^ (f64x4::from(x).to_bits() & sign);
+    let cos_sign = ((q + u64x4::splat(1)) << 62) & sign;
+    Some((
+        f64x4::from_bits(a ^ sin_sign).to_array(),
+        f64x4::from_bits(b ^ cos_sign).to_array(),
+    ))
 }
 
 impl Lane for f64 {
@@ -359,6 +399,59 @@ mod tests {
         assert!(s[0].is_nan() && c[0].is_nan() && s[1].is_nan() && c[1].is_nan());
         assert_eq!((s[2].to_bits(), c[2]), (0.0f64.to_bits(), 1.0));
         assert_eq!((s[3].to_bits(), c[3]), ((-0.0f64).to_bits(), 1.0));
+    }
+
+    /// The four-lane quadrant selection gives [`quadrant`]'s bits: k on both sides of
+    /// every quadrant boundary from 0 to just under 2^52, x of either sign (±0 included),
+    /// and each r's sine and cosine of either sign; where it declines (k at or past 2^52,
+    /// ±∞, NaN) the lane-by-lane one runs.
+    #[test]
+    fn quadrant_on_lanes_is_the_lane_by_lane_one() {
+        let two_52 = 4_503_599_627_370_496.0_f64;
+        let mut ks: Vec<f64> = (0..64).map(|k| k as f64).collect();
+        for e in 2..52 {
+            let p = (1u64 << e) as f64;
+            ks.extend([p - 3.0, p - 2.0, p - 1.0, p, p + 1.0, p + 2.0]);
+        }
+        ks.extend([two_52 - 1.0, two_52 - 2.0, 12_345_678.0, 987_654_321.0]);
+        let r = [(0.3, 0.95), (-0.2, 0.98), (0.0, 1.0), (-0.0, 1.0)];
+        let xs = [1.5, -1.5, 0.0, -0.0, 2e9, -7e15];
+        for (n, &k0) in ks.iter().enumerate() {
+            let k = [
+                k0,
+                ks[(n + 7) % ks.len()],
+                ks[(n + 31) % ks.len()],
+                ks[(n + 101) % ks.len()],
+            ];
+            let x = std::array::from_fn(|l| xs[(n + l) % xs.len()]);
+            let sin_r = std::array::from_fn(|l| r[(n + l) % 4].0);
+            let cos_r = std::array::from_fn(|l| {
+                r[(n + 2 * l) % 4].1 * if (n + l) % 3 == 0 { -1.0 } else { 1.0 }
+            });
+            let lanes = quadrant_on_lanes(x, k, sin_r, cos_r).expect("every k is below 2^52");
+            let one = quadrant(x, k, sin_r, cos_r);
+            for l in 0..4 {
+                assert_eq!(
+                    lanes.0[l].to_bits(),
+                    one.0[l].to_bits(),
+                    "sin, k = {}, x = {}",
+                    k[l],
+                    x[l]
+                );
+                assert_eq!(
+                    lanes.1[l].to_bits(),
+                    one.1[l].to_bits(),
+                    "cos, k = {}, x = {}",
+                    k[l],
+                    x[l]
+                );
+            }
+        }
+        for bad in [two_52, 1e17, f64::INFINITY, f64::NAN] {
+            assert!(
+                quadrant_on_lanes([1.0; 4], [0.0, 1.0, bad, 3.0], [0.5; 4], [0.8; 4]).is_none()
+            );
+        }
     }
 
     /// A value's sin and cos do not depend on the lane it is in or on its neighbours: one

@@ -25,6 +25,7 @@ mod kinematics;
 mod lane;
 mod mesh_path;
 mod model;
+mod padded;
 mod reflected;
 mod regular_file;
 mod rnea;

@@ -164,6 +164,9 @@ pub struct Model {
     /// The same, four bodies to a lane vector as [`crate::kinematics`]'s world inertias
     /// take them (group g: bodies from min(4g, n − 4); none below four bodies).
     pub(crate) inertia_groups: Vec<Inertia<crate::F64x4>>,
+    /// `placements` on padded columns, as one state's placements take them
+    /// ([`crate::padded`]).
+    pub(crate) padded_placements: Vec<crate::padded::PaddedPose>,
     /// Index into `joints` of each body's joint.
     body_joints: Vec<usize>,
     frames: Vec<Frame>,
@@ -196,6 +199,7 @@ impl Model {
             revolute: Vec::new(),
             inertias: Vec::new(),
             inertia_groups: Vec::new(),
+            padded_placements: Vec::new(),
             body_joints: Vec::new(),
             frames: Vec::new(),
             visuals: Vec::new(),
@@ -380,6 +384,11 @@ impl Model {
         }
 
         self.inertia_groups = crate::kinematics::inertia_groups(&self.inertias);
+        self.padded_placements = self
+            .placements
+            .iter()
+            .map(crate::padded::pad_pose)
+            .collect();
         self.visuals.clear();
         self.collisions.clear();
         for (li, link) in self.links.iter().enumerate() {
