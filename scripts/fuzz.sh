@@ -9,6 +9,7 @@
 #   FUZZ_SANITIZER  none (default: the code is safe Rust) or address, for cargo fuzz -s
 #   FUZZ_TIMEOUT    slowest input allowed, s (default 10)
 #   FUZZ_RSS_MB     memory allowed, MB (default 2048)
+#   FUZZ_JOBS       targets run at once (default: the number of cores)
 #   FUZZ_SEED       libFuzzer's seed (default 1: CI explores the same inputs every run, so a
 #                   green run stays green until the code changes; 0 for a random one)
 #
@@ -53,9 +54,12 @@ fi
 
 # Every [[bin]] of fuzz/Cargo.toml is a target (what `cargo fuzz list` prints).
 targets="${FUZZ_TARGETS:-$(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -vx safetrack-fuzz)}"
-failed=()
-for target in $targets; do
-  corpus="fuzz/corpus/$target"
+# Each target is one libFuzzer process on one core: they run side by side, as many at a
+# time as there are cores (FUZZ_JOBS), each into its own log, printed in order after.
+jobs="${FUZZ_JOBS:-$(nproc)}"
+logs="$(mktemp -d)"
+fuzz_one() {
+  local target="$1" corpus="fuzz/corpus/$1" status=0
   mkdir -p "$corpus"
   cp -n fuzz/seeds/"$target"/* "$corpus"/ 2>/dev/null || true
   if [ "$target" = urdf ]; then
@@ -67,19 +71,36 @@ for target in $targets; do
   if [ "$target" = sweep_spec ]; then
     cp -n sweeps/*.toml "$corpus"/
   fi
-  log="$(mktemp)"
-  echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
-  status=0
-  libfuzzer_args=(-max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb"
+  local libfuzzer_args=(-max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb"
     -seed="$seed" -max_len=65536 -print_final_stats=1)
   if [ "$sanitizer" = none ]; then
     mkdir -p "fuzz/artifacts/$target"
     "$fuzz_target_dir/$triple/release/$target" -artifact_prefix="fuzz/artifacts/$target/" \
-      "$corpus" "${libfuzzer_args[@]}" >"$log" 2>&1 || status=$?
+      "$corpus" "${libfuzzer_args[@]}" >"$logs/$target.log" 2>&1 || status=$?
   else
     (cd fuzz && cargo fuzz run -s "$sanitizer" "$target" "../$corpus" -- \
-      "${libfuzzer_args[@]}") >"$log" 2>&1 || status=$?
+      "${libfuzzer_args[@]}") >"$logs/$target.log" 2>&1 || status=$?
   fi
+  echo "$status" >"$logs/$target.status"
+}
+
+running=0
+for target in $targets; do
+  echo "== fuzz $target for ${seconds} s (sanitizer: $sanitizer)"
+  fuzz_one "$target" &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+done
+wait
+
+failed=()
+for target in $targets; do
+  log="$logs/$target.log"
+  status="$(cat "$logs/$target.status" 2>/dev/null || echo 1)"
+  echo "== $target"
   # The counts: executions, time, peak memory.
   grep -E '^Done [0-9]+ runs|stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
   if [ "$status" -ne 0 ]; then
@@ -87,8 +108,8 @@ for target in $targets; do
     grep -E 'panicked|ERROR|SUMMARY|Test unit written|timeout|out-of-memory' "$log" | head -20 || tail -40 "$log"
     failed+=("$target")
   fi
-  rm -f "$log"
 done
+rm -rf "$logs"
 
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: crash in ${failed[*]}; inputs in fuzz/artifacts/"
