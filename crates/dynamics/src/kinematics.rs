@@ -14,10 +14,10 @@ pub fn body_placements(model: &Model, data: &mut Data, q: &[f64]) {
     crate::padded::place_one(model, data, q)
 }
 
-/// [`body_placements`] for `f64` or four configurations side by side ([`crate::F64x4`]),
-/// always inlined into its callers: the batched kernels ([`crate::batch`]) and the scalar
-/// entry points, which stay plain `f64` functions so that their code and inlining are what
-/// they were before the lanes.
+/// [`body_placements`] for four configurations side by side ([`crate::F64x4`]), always
+/// inlined into the batched kernels ([`crate::batch`]). For one state (`f64`) it is the
+/// reference that [`crate::padded`]'s faster placements, which the scalar entry points
+/// use, are tested against bit for bit.
 #[inline(always)]
 pub(crate) fn place<T: Lane>(model: &Model, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();
