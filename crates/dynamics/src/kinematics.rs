@@ -78,17 +78,36 @@ fn rotate_about<T: Lane>(r: &Matrix3<T>, axis: &Vector3<f64>, (s, c): (T, T)) ->
         let s = s * T::splat(sign);
         (ca * c + cb * s, cb * c - ca * s)
     };
+    match coordinate_axis(axis) {
+        Some(2) => {
+            let (a, b) = mix(c0.into_owned(), c1.into_owned(), axis.z);
+            Matrix3::from_columns(&[a, b, c2.into_owned()])
+        }
+        Some(0) => {
+            let (a, b) = mix(c1.into_owned(), c2.into_owned(), axis.x);
+            Matrix3::from_columns(&[c0.into_owned(), a, b])
+        }
+        Some(1) => {
+            let (a, b) = mix(c2.into_owned(), c0.into_owned(), axis.y);
+            Matrix3::from_columns(&[b, c1.into_owned(), a])
+        }
+        _ => r * axis_angle_sin_cos(&T::splat_vector(axis), s, c),
+    }
+}
+
+/// The index k of a coordinate axis ±e_k, or `None` for any other axis: a rotation about
+/// ±e_k mixes columns k + 1 and k + 2 (mod 3) and keeps column k. Shared by the generic and
+/// the padded placements, so the two take the same case for every joint.
+#[inline(always)]
+pub(crate) fn coordinate_axis(axis: &Vector3<f64>) -> Option<usize> {
     if axis.x == 0.0 && axis.y == 0.0 {
-        let (a, b) = mix(c0.into_owned(), c1.into_owned(), axis.z);
-        Matrix3::from_columns(&[a, b, c2.into_owned()])
+        Some(2)
     } else if axis.y == 0.0 && axis.z == 0.0 {
-        let (a, b) = mix(c1.into_owned(), c2.into_owned(), axis.x);
-        Matrix3::from_columns(&[c0.into_owned(), a, b])
+        Some(0)
     } else if axis.z == 0.0 && axis.x == 0.0 {
-        let (a, b) = mix(c2.into_owned(), c0.into_owned(), axis.y);
-        Matrix3::from_columns(&[b, c1.into_owned(), a])
+        Some(1)
     } else {
-        r * axis_angle_sin_cos(&T::splat_vector(axis), s, c)
+        None
     }
 }
 

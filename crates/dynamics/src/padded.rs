@@ -10,9 +10,10 @@
 //! `Vector3::cross` writes them), so the poses and twists are the generic path's to the bit
 //! (test below).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::data::Data;
+use crate::kinematics::coordinate_axis;
 use crate::lane::{F64x4, Lane};
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::{axis_angle_sin_cos, Pose};
@@ -22,13 +23,17 @@ pub(crate) type PaddedPose = [F64x4; 4];
 
 /// A joint's placement in its parent, padded (kept in the model: see [`Model`]).
 pub(crate) fn pad_pose(p: &Pose) -> PaddedPose {
-    let col = |v: Vector3<f64>| F64x4([v.x, v.y, v.z, 0.0]);
-    [
-        col(p.rotation.column(0).into_owned()),
-        col(p.rotation.column(1).into_owned()),
-        col(p.rotation.column(2).into_owned()),
-        col(p.translation),
-    ]
+    let [c0, c1, c2] = pad_matrix(&p.rotation);
+    [c0, c1, c2, pad(&p.translation)]
+}
+
+fn pad(v: &Vector3<f64>) -> F64x4 {
+    F64x4([v.x, v.y, v.z, 0.0])
+}
+
+/// A 3×3 matrix's columns, padded.
+fn pad_matrix(m: &Matrix3<f64>) -> [F64x4; 3] {
+    std::array::from_fn(|c| pad(&m.column(c).into_owned()))
 }
 
 #[inline(always)]
@@ -105,7 +110,7 @@ pub(crate) fn place_one(model: &Model, data: &mut Data, q: &[f64]) {
                 mat_vec(&p[..3], local_translation) + p[3],
             )
         };
-        let world_axis = mat_vec(&rotation, F64x4([axis.x, axis.y, axis.z, 0.0]));
+        let world_axis = mat_vec(&rotation, pad(axis));
         let motion = &mut data.joint_motion[i];
         if model.revolute[i] {
             store(&mut motion.lin, cross(translation, world_axis));
@@ -137,19 +142,20 @@ fn rotate_about(
         let (s, c) = (F64x4::splat(s * sign), F64x4::splat(c));
         (ca * c + cb * s, cb * c - ca * s)
     };
-    if axis.x == 0.0 && axis.y == 0.0 {
-        let (a, b) = mix(r[0], r[1], axis.z);
-        [a, b, r[2]]
-    } else if axis.y == 0.0 && axis.z == 0.0 {
-        let (a, b) = mix(r[1], r[2], axis.x);
-        [r[0], a, b]
-    } else if axis.z == 0.0 && axis.x == 0.0 {
-        let (a, b) = mix(r[2], r[0], axis.y);
-        [b, r[1], a]
-    } else {
-        let m = placement.rotation * axis_angle_sin_cos(axis, s, c);
-        let p = pad_pose(&Pose::new(m, Vector3::zeros()));
-        [p[0], p[1], p[2]]
+    match coordinate_axis(axis) {
+        Some(2) => {
+            let (a, b) = mix(r[0], r[1], axis.z);
+            [a, b, r[2]]
+        }
+        Some(0) => {
+            let (a, b) = mix(r[1], r[2], axis.x);
+            [r[0], a, b]
+        }
+        Some(1) => {
+            let (a, b) = mix(r[2], r[0], axis.y);
+            [b, r[1], a]
+        }
+        _ => pad_matrix(&(placement.rotation * axis_angle_sin_cos(axis, s, c))),
     }
 }
 
